@@ -1,0 +1,54 @@
+"""Entry point of the ``robopose`` command.
+
+Each subcommand lives in its own module under :mod:`robopose.cli` with two functions:
+``register(subparsers)`` adds its parser (cheap: no heavy imports at module level) and
+``run(args) -> int`` does the work, importing what it needs inside. So ``robopose play``
+never imports pygame and ``robopose --help`` stays fast.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from robopose.errors import RoboposeError
+
+# Order is the order shown in ``robopose --help``.
+COMMANDS = ("check",)
+
+EXIT_OK = 0
+EXIT_FAILED = 1  # the command ran and found a problem (a limit exceeded, a fault)
+EXIT_BAD_INPUT = 2  # a bad file or argument, reported without a traceback
+EXIT_INTERRUPTED = 130
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="robopose",
+        description="Pose, animate and drive servo robot arms (Dynamixel), with a simulated bus.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for name in COMMANDS:
+        module = importlib.import_module(f"robopose.cli.{name}")
+        command = module.register(sub)
+        command.set_defaults(_run=module.run)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args._run(args) or EXIT_OK)
+    except RoboposeError as exc:
+        print(f"robopose {args.command}: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print(f"robopose {args.command}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+if __name__ == "__main__":
+    sys.exit(main())

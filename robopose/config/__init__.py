@@ -1,0 +1,1 @@
+"""Files → model types: arm configs (YAML, URDF), with located errors."""

@@ -1,0 +1,107 @@
+"""The exception hierarchy of robopose.
+
+Every error raised on purpose derives from :class:`RoboposeError`, so a caller (the CLI, the
+editor) can catch one type and print its message. Errors carry the offending values as
+attributes, not only in their text, so code can react to them without parsing strings.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+
+def _listing(names: Iterable[str]) -> str:
+    names = list(names)
+    return ", ".join(names) if names else "(none)"
+
+
+class RoboposeError(Exception):
+    """Base class of every error robopose raises on purpose."""
+
+
+class ModelError(RoboposeError):
+    """An arm model (joint tree, pose, servo map) is inconsistent.
+
+    ``subject`` names the offending joint, effector or servo where there is one.
+    """
+
+    def __init__(self, message: str, subject: str | None = None) -> None:
+        super().__init__(message)
+        self.subject = subject
+
+
+class UnknownNameError(ModelError, KeyError):
+    """A joint, effector or pose name that does not exist; the message lists those that do."""
+
+    def __init__(self, kind: str, name: str, known: Iterable[str]) -> None:
+        self.kind = kind
+        self.name = name
+        self.known = tuple(known)
+        ModelError.__init__(
+            self, f"unknown {kind} {name!r}; known: {_listing(self.known)}", subject=name
+        )
+
+    def __str__(self) -> str:  # KeyError would otherwise quote the message
+        return self.args[0]
+
+
+class ConfigError(RoboposeError):
+    """A configuration or animation file is invalid.
+
+    The message reads ``file:line: key.path: what is wrong`` so an editor can jump to it.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        file: str | None = None,
+        line: int | None = None,
+        key: str | None = None,
+    ) -> None:
+        self.file = file
+        self.line = line
+        self.key = key
+        self.detail = message
+        where = ""
+        if file is not None:
+            where = f"{file}:{line}: " if line is not None else f"{file}: "
+        if key:
+            where += f"{key}: "
+        super().__init__(where + message)
+
+
+class LimitError(RoboposeError):
+    """A joint value outside its limits where clamping is not allowed [rad or m]."""
+
+    def __init__(self, joint: str, value: float, lower: float, upper: float) -> None:
+        self.joint = joint
+        self.value = value
+        self.lower = lower
+        self.upper = upper
+        super().__init__(
+            f"joint {joint!r}: {value:.6g} is outside its limits [{lower:.6g}, {upper:.6g}]"
+        )
+
+
+class BusError(RoboposeError):
+    """Communication with the servo bus failed."""
+
+
+class ServoTimeout(BusError):
+    """A servo did not answer (or answered garbage) while reading or writing ``item``."""
+
+    def __init__(self, servo_id: int, item: str, detail: str = "no status packet") -> None:
+        self.servo_id = servo_id
+        self.item = item
+        super().__init__(f"servo {servo_id}: {item}: {detail}")
+
+
+class ServoFault(BusError):
+    """A servo reported an error in its status packet or hardware error register."""
+
+    def __init__(self, servo_id: int, error_bits: int, detail: str = "") -> None:
+        self.servo_id = servo_id
+        self.error_bits = error_bits
+        text = f"servo {servo_id}: error 0x{error_bits:02X}"
+        super().__init__(f"{text}: {detail}" if detail else text)

@@ -1,0 +1,168 @@
+"""An arm: the joint tree plus how its joints map onto servos and the bus they share."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from robopose.errors import ModelError, UnknownNameError
+from robopose.model.pose import Pose
+from robopose.model.servo_models import ServoModel, servo_model
+from robopose.model.tree import JointTree
+
+BAUD_RATES = (9600, 57600, 115200, 1_000_000, 2_000_000, 3_000_000, 4_000_000, 4_500_000)
+
+
+@dataclass(frozen=True)
+class ServoSpec:
+    """How one joint maps onto one servo.
+
+    The servo's angle [rad, 0 at the model's zero tick] is
+    ``direction * ratio * q + offset`` for joint value ``q`` [rad or m]. ``ratio`` is servo
+    radians per joint unit (1 for a directly driven revolute joint; required for prismatic
+    joints, e.g. rad per m of a rack and pinion). ``limits`` narrows the joint's limits
+    [joint units]; ``max_velocity`` [unit/s] and ``max_acceleration`` [unit/s²] are caps that
+    motion checks and the driver enforce.
+    """
+
+    joint: str
+    id: int
+    model: str
+    direction: int = 1
+    offset: float = 0.0
+    ratio: float = 1.0
+    limits: tuple[float, float] | None = None
+    max_velocity: float | None = None
+    max_acceleration: float | None = None
+
+    def __post_init__(self) -> None:
+        who = f"servo for joint {self.joint!r}"
+        if not isinstance(self.id, int) or not 0 <= self.id <= 252:
+            raise ModelError(f"{who}: id must be an integer 0..252, got {self.id!r}", self.joint)
+        model = servo_model(self.model)
+        object.__setattr__(self, "model", model.name)
+        if self.direction not in (1, -1):
+            raise ModelError(f"{who}: direction must be 1 or -1, got {self.direction!r}", self.joint)
+        if not math.isfinite(self.offset):
+            raise ModelError(f"{who}: offset must be finite", self.joint)
+        if not (math.isfinite(self.ratio) and self.ratio > 0):
+            raise ModelError(f"{who}: ratio must be a positive number, got {self.ratio!r}", self.joint)
+        if self.limits is not None:
+            lo, hi = (float(v) for v in self.limits)
+            if not lo <= hi:
+                raise ModelError(f"{who}: limits {lo:g} > {hi:g}", self.joint)
+            object.__setattr__(self, "limits", (lo, hi))
+        for cap in ("max_velocity", "max_acceleration"):
+            value = getattr(self, cap)
+            if value is not None and not (math.isfinite(value) and value > 0):
+                raise ModelError(f"{who}: {cap} must be a positive number, got {value!r}", self.joint)
+
+    @property
+    def servo_model(self) -> ServoModel:
+        return servo_model(self.model)
+
+    @property
+    def velocity_cap(self) -> float:
+        """The velocity cap in force [joint unit/s]: the configured one, else the model's rated speed."""
+        if self.max_velocity is not None:
+            return self.max_velocity
+        return self.servo_model.max_speed / self.ratio
+
+
+@dataclass(frozen=True)
+class BusSpec:
+    """The bus the servos share: ``port`` (a device path, ``sim://NAME`` or a pyserial URL;
+    ``None`` means the simulated bus), ``baudrate`` [bit/s] and Dynamixel ``protocol`` (1 or 2)."""
+
+    port: str | None = None
+    baudrate: int = 1_000_000
+    protocol: int = 2
+
+    def __post_init__(self) -> None:
+        if self.baudrate not in BAUD_RATES:
+            raise ModelError(
+                f"bus: baudrate {self.baudrate!r} is not a Dynamixel rate; "
+                f"choose one of {', '.join(map(str, BAUD_RATES))}"
+            )
+        if self.protocol not in (1, 2):
+            raise ModelError(f"bus: protocol must be 1 or 2, got {self.protocol!r}")
+
+
+@dataclass(frozen=True)
+class MirrorPair:
+    """Two joints that mirror each other: ``right = sign * left`` when a pose is mirrored."""
+
+    left: str
+    right: str
+    sign: int = -1
+
+
+@dataclass(frozen=True)
+class Arm:
+    """Everything robopose knows about one arm.
+
+    ``tree`` carries the limits in force: each joint's own limits intersected with its servo's.
+    ``poses`` are named poses from the config (``home`` and ``rest`` have defaults: the zero
+    pose, and ``home``). ``source`` is the file it was loaded from, if any.
+    """
+
+    name: str
+    tree: JointTree
+    servos: tuple[ServoSpec, ...] = ()
+    bus: BusSpec = field(default_factory=BusSpec)
+    mirror: tuple[MirrorPair, ...] = ()
+    poses: tuple[tuple[str, Pose], ...] = ()
+    source: Path | None = None
+
+    def __post_init__(self) -> None:
+        ids: dict[int, str] = {}
+        joints: set[str] = set()
+        for servo in self.servos:
+            if servo.joint not in self.tree:
+                raise UnknownNameError("joint", servo.joint, self.tree.names)
+            if servo.joint in joints:
+                raise ModelError(f"joint {servo.joint!r} has two servos", servo.joint)
+            joints.add(servo.joint)
+            if servo.id in ids:
+                raise ModelError(
+                    f"servo id {servo.id} is used by joints {ids[servo.id]!r} and {servo.joint!r}",
+                    servo.joint,
+                )
+            ids[servo.id] = servo.joint
+            if servo.servo_model.protocol != self.bus.protocol:
+                raise ModelError(
+                    f"servo {servo.id} ({servo.model}) speaks protocol "
+                    f"{servo.servo_model.protocol}, the bus is protocol {self.bus.protocol}",
+                    servo.joint,
+                )
+        for pair in self.mirror:
+            for name in (pair.left, pair.right):
+                if name not in self.tree:
+                    raise UnknownNameError("joint", name, self.tree.names)
+
+    def servo(self, joint: str) -> ServoSpec | None:
+        """The servo driving ``joint``, or ``None`` for a joint without one."""
+        for servo in self.servos:
+            if servo.joint == joint:
+                return servo
+        return None
+
+    def named_pose(self, name: str) -> Pose:
+        """A named pose from the config; ``home`` defaults to the zero pose, ``rest`` to home."""
+        table = dict(self.poses)
+        if name in table:
+            return table[name]
+        if name == "home":
+            return self.tree.zero_pose()
+        if name == "rest":
+            return self.named_pose("home")
+        raise UnknownNameError("pose", name, sorted({*table, "home", "rest"}))
+
+    def mirrored(self, pose: Pose) -> Pose:
+        """``pose`` with each mirror pair swapped (values multiplied by the pair's sign)."""
+        values = {}
+        for pair in self.mirror:
+            values[pair.right] = pair.sign * pose[pair.left]
+            values[pair.left] = pair.sign * pose[pair.right]
+        return pose.replace(values).clip(self.tree)

@@ -1,0 +1,113 @@
+"""Joints and effectors: the parts a :class:`~robopose.model.tree.JointTree` is made of."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import Enum
+
+from robopose.errors import ModelError
+from robopose.model.transforms import Vec3
+
+
+class JointKind(str, Enum):
+    """How a joint moves: about its axis, along it, or not at all."""
+
+    REVOLUTE = "revolute"
+    PRISMATIC = "prismatic"
+    FIXED = "fixed"
+
+    @property
+    def unit(self) -> str:
+        """The unit of the joint's value: ``rad``, ``m`` or empty for fixed joints."""
+        return {"revolute": "rad", "prismatic": "m", "fixed": ""}[self.value]
+
+
+def _vec3(value, what: str, owner: str, subject: str) -> Vec3:
+    try:
+        x, y, z = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ModelError(f"{owner}: {what} must be 3 numbers, got {value!r}", subject) from None
+    if not all(math.isfinite(v) for v in (x, y, z)):
+        raise ModelError(f"{owner}: {what} must be finite, got {value!r}", subject)
+    return (x, y, z)
+
+
+@dataclass(frozen=True)
+class Joint:
+    """One joint of an arm.
+
+    The joint's frame is its parent's frame moved by ``origin_xyz`` [m] and ``origin_rpy``
+    [rad] (URDF convention), then by the joint's own motion: a rotation of ``q`` [rad] about
+    ``axis`` (revolute) or a translation of ``q`` [m] along it (prismatic). ``parent`` is the
+    name of the parent joint, or ``None`` for a joint attached to the base. ``lower``/``upper``
+    are the limits of ``q``; a revolute joint may have infinite limits (continuous).
+    """
+
+    name: str
+    parent: str | None = None
+    kind: JointKind = JointKind.REVOLUTE
+    axis: Vec3 = (0.0, 0.0, 1.0)
+    origin_xyz: Vec3 = (0.0, 0.0, 0.0)
+    origin_rpy: Vec3 = (0.0, 0.0, 0.0)
+    lower: float = -math.pi
+    upper: float = math.pi
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name:
+            raise ModelError(f"joint name must be a non-empty string, got {self.name!r}")
+        kind = JointKind(self.kind) if not isinstance(self.kind, JointKind) else self.kind
+        object.__setattr__(self, "kind", kind)
+        owner = f"joint {self.name!r}"
+        axis = _vec3(self.axis, "axis", owner, self.name)
+        norm = math.sqrt(sum(v * v for v in axis))
+        if kind is not JointKind.FIXED and norm < 1e-12:
+            raise ModelError(f"joint {self.name!r}: axis is the zero vector", self.name)
+        if norm >= 1e-12:
+            axis = (axis[0] / norm, axis[1] / norm, axis[2] / norm)
+        object.__setattr__(self, "axis", axis)
+        object.__setattr__(self, "origin_xyz", _vec3(self.origin_xyz, "origin xyz", owner, self.name))
+        object.__setattr__(self, "origin_rpy", _vec3(self.origin_rpy, "origin rpy", owner, self.name))
+        lower, upper = float(self.lower), float(self.upper)
+        if kind is JointKind.FIXED:
+            lower = upper = 0.0
+        if math.isnan(lower) or math.isnan(upper):
+            raise ModelError(f"joint {self.name!r}: limits must be numbers", self.name)
+        if lower > upper:
+            raise ModelError(
+                f"joint {self.name!r}: lower limit {lower:g} is above upper limit {upper:g}",
+                self.name,
+            )
+        if kind is JointKind.PRISMATIC and not (math.isfinite(lower) and math.isfinite(upper)):
+            raise ModelError(f"joint {self.name!r}: a prismatic joint needs finite limits", self.name)
+        object.__setattr__(self, "lower", lower)
+        object.__setattr__(self, "upper", upper)
+
+    @property
+    def movable(self) -> bool:
+        """True for revolute and prismatic joints."""
+        return self.kind is not JointKind.FIXED
+
+    @property
+    def continuous(self) -> bool:
+        """True for a revolute joint without finite limits."""
+        return self.kind is JointKind.REVOLUTE and not (
+            math.isfinite(self.lower) and math.isfinite(self.upper)
+        )
+
+
+@dataclass(frozen=True)
+class Effector:
+    """A named point fixed in a joint's frame: ``point`` [m] in the frame of ``joint``."""
+
+    name: str
+    joint: str
+    point: Vec3 = field(default=(0.0, 0.0, 0.0))
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name:
+            raise ModelError(f"effector name must be a non-empty string, got {self.name!r}")
+        if not isinstance(self.joint, str) or not self.joint:
+            raise ModelError(f"effector {self.name!r}: joint must be a joint name", self.name)
+        point = _vec3(self.point, "point", f"effector {self.name!r}", self.name)
+        object.__setattr__(self, "point", point)

@@ -1,0 +1,92 @@
+"""Poses: joint values by name over a read-only array in tree order."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from robopose.errors import ModelError, UnknownNameError
+
+if TYPE_CHECKING:
+    from robopose.model.tree import JointTree
+
+
+class Pose(Mapping[str, float]):
+    """Joint values [rad for revolute, m for prismatic] keyed by joint name.
+
+    ``pose.q`` is a read-only float array in the tree's order; ``pose["elbow"]`` reads one
+    value. A pose is immutable: :meth:`replace` and :meth:`clip` return new poses.
+    """
+
+    __slots__ = ("_index", "_names", "_q")
+
+    def __init__(self, names: tuple[str, ...], q) -> None:
+        names = tuple(names)
+        arr = np.array(q, dtype=float).reshape(-1)
+        if arr.shape != (len(names),):
+            raise ModelError(f"pose has {arr.size} values for {len(names)} joints")
+        if not np.all(np.isfinite(arr)):
+            bad = [n for n, v in zip(names, arr) if not np.isfinite(v)]
+            raise ModelError(f"pose values must be finite; not finite: {', '.join(bad)}")
+        arr.setflags(write=False)
+        self._names = names
+        self._q = arr
+        self._index = {n: i for i, n in enumerate(names)}
+        if len(self._index) != len(names):
+            raise ModelError("pose joint names must be unique")
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return self._names
+
+    @property
+    def q(self) -> np.ndarray:
+        """The values in tree order (read-only)."""
+        return self._q
+
+    def __getitem__(self, name: str) -> float:
+        try:
+            return float(self._q[self._index[name]])
+        except KeyError:
+            raise UnknownNameError("joint", name, self._names) from None
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._names)
+
+    def __len__(self) -> int:
+        return len(self._names)
+
+    def replace(self, values: Mapping[str, float] | None = None, **named: float) -> Pose:
+        """A copy with some joints set; unknown names raise :class:`UnknownNameError`."""
+        q = self._q.copy()
+        for source in (values or {}, named):
+            for name, value in source.items():
+                if name not in self._index:
+                    raise UnknownNameError("joint", name, self._names)
+                q[self._index[name]] = float(value)
+        return Pose(self._names, q)
+
+    def with_q(self, q) -> Pose:
+        """A pose over the same joints with all values replaced."""
+        return Pose(self._names, q)
+
+    def clip(self, tree: JointTree) -> Pose:
+        """This pose with every value clipped into ``tree``'s limits."""
+        return Pose(self._names, tree.clip(tree.check_pose(self)))
+
+    def as_dict(self) -> dict[str, float]:
+        return {n: float(v) for n, v in zip(self._names, self._q)}
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Pose):
+            return self._names == other._names and bool(np.array_equal(self._q, other._q))
+        return NotImplemented
+
+    def __hash__(self) -> int:
+        return hash((self._names, self._q.tobytes()))
+
+    def __repr__(self) -> str:
+        body = ", ".join(f"{n}={v:.6g}" for n, v in zip(self._names, self._q))
+        return f"Pose({body})"
