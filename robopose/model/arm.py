@@ -62,6 +62,16 @@ class ServoSpec:
     def servo_model(self) -> ServoModel:
         return servo_model(self.model)
 
+    def joint_range(self) -> tuple[float, float]:
+        """The joint values [joint units] the servo can reach: its model's position range
+        (centred on the zero tick) mapped back through direction, ratio and offset."""
+        model = self.servo_model
+        lo_angle = (model.min_tick - model.zero_tick) * model.rad_per_tick
+        hi_angle = (model.max_tick - model.zero_tick) * model.rad_per_tick
+        scale = self.direction * self.ratio
+        a, b = (lo_angle - self.offset) / scale, (hi_angle - self.offset) / scale
+        return (min(a, b), max(a, b))
+
     @property
     def velocity_cap(self) -> float:
         """The velocity cap in force [joint unit/s]: the configured one, else the model's rated speed."""

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Mapping
 from dataclasses import replace
 from functools import cached_property
@@ -290,5 +289,6 @@ class JointTree:
         return hash((self._joints, self._effectors))
 
     def __repr__(self) -> str:
-        return f"JointTree({len(self)} joints: {', '.join(self.names)}; effectors: {', '.join(self.effector_names)})"
+        joints, effectors = ", ".join(self.names), ", ".join(self.effector_names)
+        return f"JointTree({len(self)} joints: {joints}; effectors: {effectors})"
 

@@ -1,0 +1,12 @@
+# The OpenMANIPULATOR-X again, with its kinematics imported from URDF; servos as in
+# openmanipulator_x.yaml. Leaf links (end_effector, gripper) become effectors.
+version: 1
+name: OpenMANIPULATOR-X (URDF)
+urdf: openmanipulator_x.urdf
+servos:
+  joint1: {id: 11, model: XM430-W350, max_velocity: 2.0, max_acceleration: 8.0}
+  joint2: {id: 12, model: XM430-W350, max_velocity: 2.0, max_acceleration: 8.0}
+  joint3: {id: 13, model: XM430-W350, max_velocity: 2.0, max_acceleration: 8.0}
+  joint4: {id: 14, model: XM430-W350, max_velocity: 2.5, max_acceleration: 10.0}
+  gripper: {id: 15, model: XM430-W350, ratio: 100.0, max_velocity: 0.02, max_acceleration: 0.2}
+bus: {port: null, baudrate: 1000000, protocol: 2}

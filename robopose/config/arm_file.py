@@ -1,0 +1,309 @@
+"""Arm config files (YAML, format version 1) → :class:`~robopose.model.Arm`, and back.
+
+Layout (every angle in [rad], every length in [m])::
+
+    version: 1
+    name: My arm
+    joints:                      # or   urdf: my_arm.urdf   (relative to this file)
+      - {name: shoulder, type: revolute, axis: [0, 0, 1], xyz: [0, 0, 0.05], limits: [-2, 2]}
+      - {name: elbow, parent: shoulder, axis: [0, 1, 0], xyz: [0, 0, 0.1], limits: [-2, 2]}
+    effectors:
+      - {name: tip, joint: elbow, point: [0.1, 0, 0]}
+    servos:
+      shoulder: {id: 1, model: XL430-W250, direction: 1, offset: 0.0, max_velocity: 2.0}
+    bus: {port: null, baudrate: 1000000, protocol: 2}
+    mirror:
+      - {left: l_arm, right: r_arm, sign: -1}
+    poses:
+      home: {shoulder: 0.0, elbow: 0.5}
+
+Each joint's limits in the resulting tree are its own limits intersected with its servo's
+``limits`` and with what the servo model can physically reach.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import yaml
+
+from robopose.config.atomic import write_text_atomic
+from robopose.config.source import Document, Node
+from robopose.config.urdf import load_urdf
+from robopose.errors import ModelError
+from robopose.model import (
+    Arm,
+    BusSpec,
+    Effector,
+    Joint,
+    JointKind,
+    JointTree,
+    MirrorPair,
+    Pose,
+    ServoSpec,
+)
+
+FORMAT_VERSION = 1
+_TOP = ("name", "joints", "urdf", "effectors", "servos", "bus", "mirror", "poses")
+_JOINT_KEYS = ("name", "parent", "type", "axis", "xyz", "rpy", "limits")
+_SERVO_KEYS = ("id", "model", "direction", "offset", "ratio", "limits", "max_velocity",
+               "max_acceleration")
+
+
+def _located(node: Node, build):
+    """Run ``build()``, turning a :class:`ModelError` into a :class:`ConfigError` at ``node``."""
+    try:
+        return build()
+    except ModelError as exc:
+        raise node.error(str(exc)) from None
+
+
+def _limits(node: Node, allow_inf: bool) -> tuple[float, float]:
+    lo, hi = node.as_floats(2, allow_inf=allow_inf)
+    if lo > hi:
+        raise node.error(f"lower limit {lo:g} is above upper limit {hi:g}")
+    return lo, hi
+
+
+def _joint(node: Node) -> Joint:
+    node.mapping(required=("name",), optional=_JOINT_KEYS[1:])
+    name = node["name"].as_str()
+    kind = JointKind(node["type"].as_str(tuple(k.value for k in JointKind))) if node.has(
+        "type") else JointKind.REVOLUTE
+    parent = node["parent"].as_str() if node.get("parent") else None
+    fields: dict = {"name": name, "parent": parent, "kind": kind}
+    for key, attr in (("axis", "axis"), ("xyz", "origin_xyz"), ("rpy", "origin_rpy")):
+        if node.has(key):
+            fields[attr] = node[key].as_floats(3)
+    if kind is not JointKind.FIXED:
+        if not node.has("limits"):
+            raise node.error(f"a {kind.value} joint needs limits: [lower, upper]")
+        fields["lower"], fields["upper"] = _limits(
+            node["limits"], allow_inf=kind is JointKind.REVOLUTE
+        )
+    return _located(node, lambda: Joint(**fields))
+
+
+def _servo(joint: str, node: Node) -> ServoSpec:
+    node.mapping(required=("id", "model"), optional=_SERVO_KEYS[2:])
+    fields: dict = {
+        "joint": joint,
+        "id": node["id"].as_int(minimum=0, maximum=252),
+        "model": node["model"].as_str(),
+    }
+    if node.has("direction"):
+        fields["direction"] = node["direction"].as_int(choices=(1, -1))
+    if node.has("offset"):
+        fields["offset"] = node["offset"].as_float()
+    if node.has("ratio"):
+        fields["ratio"] = node["ratio"].as_float(positive=True)
+    if node.has("limits"):
+        fields["limits"] = _limits(node["limits"], allow_inf=False)
+    for key in ("max_velocity", "max_acceleration"):
+        if node.has(key):
+            fields[key] = node[key].as_float(positive=True)
+    return _located(node, lambda: ServoSpec(**fields))
+
+
+def _narrowed(tree: JointTree, servos: list[tuple[Node, ServoSpec]]) -> JointTree:
+    """The tree with each servo-driven joint's limits intersected with the servo's."""
+    for node, servo in servos:
+        joint = tree.joint(servo.joint)
+        lo, hi = servo.joint_range()
+        if servo.limits is not None:
+            lo, hi = max(lo, servo.limits[0]), min(hi, servo.limits[1])
+        lo, hi = max(lo, joint.lower), min(hi, joint.upper)
+        if lo > hi:
+            raise node.error(
+                f"joint limits [{joint.lower:g}, {joint.upper:g}] and the servo's reachable "
+                f"range do not overlap"
+            )
+        if (lo, hi) != (joint.lower, joint.upper):
+            tree = tree.replace_joint(joint.name, lower=lo, upper=hi)
+    return tree
+
+
+def _pose(tree: JointTree, name: str, node: Node) -> Pose:
+    values = {}
+    for joint, value_node in node.items():
+        if joint not in tree:
+            raise value_node.error(f"unknown joint {joint!r}; joints: {', '.join(tree.names)}")
+        index = tree.index(joint)
+        value = value_node.as_float()
+        if not tree.lower[index] - 1e-9 <= value <= tree.upper[index] + 1e-9:
+            raise value_node.error(
+                f"{value:g} is outside the limits [{tree.lower[index]:g}, {tree.upper[index]:g}]"
+            )
+        values[joint] = value
+    return tree.pose(values)
+
+
+def parse_arm(doc: Document, base_dir: Path | None = None) -> Arm:
+    """Build an :class:`Arm` from a parsed arm config; ``base_dir`` resolves ``urdf:`` paths."""
+    root = doc.root
+    root.mapping(required=("version",), optional=_TOP)
+    version = root["version"].as_int()
+    if version != FORMAT_VERSION:
+        raise root["version"].error(f"unsupported version {version}; this robopose reads {FORMAT_VERSION}")
+    if root.has("joints") == root.has("urdf"):
+        raise root.error("give exactly one of 'joints' (inline kinematics) or 'urdf' (a file)")
+    base_dir = base_dir if base_dir is not None else Path(doc.file).parent
+    effectors: list[Effector] = []
+    if root.has("urdf"):
+        urdf_name, urdf_tree = load_urdf(base_dir / root["urdf"].as_str())
+        joints = list(urdf_tree.joints)
+        effectors = list(urdf_tree.effectors)
+        default_name = urdf_name
+    else:
+        joints = [_joint(n) for n in root["joints"].list(min_length=1)]
+        default_name = Path(doc.file).stem
+    effector_nodes = root["effectors"].list() if root.get("effectors") else []
+    for node in effector_nodes:
+        node.mapping(required=("name", "joint"), optional=("point",))
+        point = node["point"].as_floats(3) if node.has("point") else (0.0, 0.0, 0.0)
+        effectors.append(
+            _located(node, lambda n=node, p=point: Effector(n["name"].as_str(), n["joint"].as_str(), p))
+        )
+    tree = _located(root["joints"] if root.has("joints") else root["urdf"],
+                    lambda: JointTree(joints, effectors))
+
+    servos: list[tuple[Node, ServoSpec]] = []
+    if root.get("servos"):
+        for joint, node in root["servos"].items():
+            if joint not in tree:
+                raise node.error(f"unknown joint {joint!r}; joints: {', '.join(tree.names)}")
+            if not tree.joint(joint).movable:
+                raise node.error(f"joint {joint!r} is fixed and cannot have a servo")
+            servos.append((node, _servo(joint, node)))
+    tree = _narrowed(tree, servos)
+
+    bus = BusSpec()
+    if root.get("bus"):
+        node = root["bus"].mapping(optional=("port", "baudrate", "protocol"))
+        bus = _located(node, lambda: BusSpec(
+            port=node["port"].as_str() if node.get("port") else None,
+            baudrate=node["baudrate"].as_int() if node.has("baudrate") else 1_000_000,
+            protocol=node["protocol"].as_int(choices=(1, 2)) if node.has("protocol") else 2,
+        ))
+
+    mirror = []
+    for node in root["mirror"].list() if root.get("mirror") else []:
+        node.mapping(required=("left", "right"), optional=("sign",))
+        pair = MirrorPair(node["left"].as_str(), node["right"].as_str(),
+                          node["sign"].as_int(choices=(1, -1)) if node.has("sign") else -1)
+        for side in ("left", "right"):
+            if getattr(pair, side) not in tree:
+                raise node[side].error(
+                    f"unknown joint {getattr(pair, side)!r}; joints: {', '.join(tree.names)}"
+                )
+        mirror.append(pair)
+
+    poses = []
+    if root.get("poses"):
+        for name, node in root["poses"].items():
+            poses.append((name, _pose(tree, name, node)))
+
+    name = root["name"].as_str() if root.get("name") else default_name
+    return _located(root.get("servos") or root, lambda: Arm(
+        name, tree, tuple(s for _, s in servos), bus, tuple(mirror), tuple(poses),
+        Path(doc.file),
+    ))
+
+
+def load_arm(path: str | Path) -> Arm:
+    """Load an arm from a YAML config, or just its kinematics from a ``.urdf`` file."""
+    path = Path(path)
+    if path.suffix.lower() == ".urdf":
+        name, tree = load_urdf(path)
+        return Arm(name, tree, source=path)
+    return parse_arm(Document.load(path))
+
+
+# -- writing -----------------------------------------------------------------------------------
+
+
+def _number(value: float) -> float:
+    """A float rounded to 12 decimals, so 0.1 + 0.2 is written as 0.3 (infinities kept)."""
+    return float(value) if math.isinf(value) else round(float(value), 12)
+
+
+class _Dumper(yaml.SafeDumper):
+    """Lists of numbers on one line (``[0, 0, 1]``), everything else in block style."""
+
+
+def _represent_list(dumper: yaml.SafeDumper, data: list):
+    flow = all(isinstance(v, (int, float)) for v in data)
+    return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flow)
+
+
+def _represent_float(dumper: yaml.SafeDumper, data: float):
+    if math.isinf(data):
+        return dumper.represent_scalar("tag:yaml.org,2002:float", ".inf" if data > 0 else "-.inf")
+    return dumper.represent_float(data)
+
+
+_Dumper.add_representer(list, _represent_list)
+_Dumper.add_representer(float, _represent_float)
+
+
+def arm_to_data(arm: Arm) -> dict:
+    """The arm as plain data in the config layout (joints always written inline)."""
+    joints = []
+    for joint in arm.tree.joints:
+        entry: dict = {"name": joint.name}
+        if joint.parent is not None:
+            entry["parent"] = joint.parent
+        entry["type"] = joint.kind.value
+        entry["axis"] = [_number(v) for v in joint.axis]
+        entry["xyz"] = [_number(v) for v in joint.origin_xyz]
+        if any(joint.origin_rpy):
+            entry["rpy"] = [_number(v) for v in joint.origin_rpy]
+        if joint.movable:
+            entry["limits"] = [float(joint.lower), float(joint.upper)]
+        joints.append(entry)
+    data: dict = {"version": FORMAT_VERSION, "name": arm.name, "joints": joints}
+    data["effectors"] = [
+        {"name": e.name, "joint": e.joint, "point": [_number(v) for v in e.point]}
+        for e in arm.tree.effectors
+    ]
+    if arm.servos:
+        servos = {}
+        for s in arm.servos:
+            entry = {"id": s.id, "model": s.model, "direction": s.direction,
+                     "offset": _number(s.offset)}
+            if s.ratio != 1.0:
+                entry["ratio"] = _number(s.ratio)
+            if s.limits is not None:
+                entry["limits"] = [_number(v) for v in s.limits]
+            for key in ("max_velocity", "max_acceleration"):
+                if getattr(s, key) is not None:
+                    entry[key] = _number(getattr(s, key))
+            servos[s.joint] = entry
+        data["servos"] = servos
+    data["bus"] = {"port": arm.bus.port, "baudrate": arm.bus.baudrate, "protocol": arm.bus.protocol}
+    if arm.mirror:
+        data["mirror"] = [{"left": m.left, "right": m.right, "sign": m.sign} for m in arm.mirror]
+    if arm.poses:
+        data["poses"] = {name: {k: _number(v) for k, v in pose.items()} for name, pose in arm.poses}
+    return data
+
+
+def dump_arm(arm: Arm) -> str:
+    """The arm as config text (YAML, stable key order)."""
+    return yaml.dump(arm_to_data(arm), Dumper=_Dumper, sort_keys=False, allow_unicode=True,
+                     width=100)
+
+
+def save_arm(arm: Arm, path: str | Path) -> Arm:
+    """Write ``arm`` to ``path`` atomically and return it with ``source`` set to ``path``.
+
+    An arm imported from URDF is written with its joints inline.
+    """
+    path = Path(path)
+    text = dump_arm(arm)
+    parse_arm(Document(text, str(path)), path.parent)  # never write what cannot be read back
+    write_text_atomic(path, text)
+    return replace(arm, source=path)
+

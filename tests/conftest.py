@@ -1,0 +1,20 @@
+"""Test-wide settings: pygame runs headless, and hypothesis is deterministic and patient."""
+
+import os
+
+# Set before anything imports pygame, so no test needs a display or a sound card.
+os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
+os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+
+from hypothesis import HealthCheck, settings  # noqa: E402
+
+# No per-example deadline: the machine is shared and timing is measured in benchmarks/.
+settings.register_profile(
+    "robopose",
+    deadline=None,
+    derandomize=True,
+    max_examples=60,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+settings.load_profile("robopose")
