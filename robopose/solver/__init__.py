@@ -1,0 +1,10 @@
+"""Inverse kinematics: closed-form cyclic coordinate descent, polished by damped least squares.
+
+:func:`solve` moves named effectors to target points [m] and returns an :class:`IKResult`;
+:func:`step` runs exactly one CCD sweep. See docs/solver.md for the algorithm and its figures.
+"""
+
+from robopose.solver.ccd import best_angle
+from robopose.solver.ik import DEFAULT_RELATIVE_TOL, IKResult, Ordering, solve, step
+
+__all__ = ["DEFAULT_RELATIVE_TOL", "IKResult", "Ordering", "best_angle", "solve", "step"]

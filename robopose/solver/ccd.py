@@ -1,0 +1,141 @@
+"""Cyclic coordinate descent: each joint in turn jumps to its closed-form best in-limit value.
+
+For a revolute joint with world axis ``a`` through ``p``, an effector at ``e`` and its target ``t``
+(``r = e − p``, ``s = t − p``) the weighted squared error after turning by ``δ`` is
+``const − 2 (C cos δ + S sin δ)`` with ``S = Σ w a·(r × s)`` and ``C = Σ w (r·s − (a·r)(a·s))``
+(the components perpendicular to the axis); it is least at ``δ* = atan2(S, C)``. A prismatic joint
+sliding by ``d`` along ``a`` has a quadratic error, least at ``d* = Σ w a·(t − e) / Σ w``. Both
+are then brought into the joint's limits without ever raising the error, so a sweep never does.
+"""
+
+from __future__ import annotations
+
+import math
+
+from robopose.solver.kernel import REVOLUTE, Kernel, Vec3
+from robopose.solver.problem import Problem
+
+TAU = 2.0 * math.pi
+
+
+def best_angle(q: float, c: float, s: float, lower: float, upper: float) -> float:
+    """The in-limit angle [rad] nearest the unconstrained optimum ``q + atan2(s, c)``.
+
+    The error is ``−ρ cos(θ − q − φ)``, unimodal on the circle: the optimum, moved by whole turns
+    into ``[lower, upper]`` when that is possible, is the constrained minimum; otherwise the
+    minimum is at whichever bound has the lower error.
+    """
+    if c == 0.0 and s == 0.0:
+        return q
+    phi = math.atan2(s, c)
+    best = q + phi
+    if lower <= best <= upper:
+        return best
+    turns = math.ceil((lower - best) / TAU)
+    wrapped = best + turns * TAU
+    if wrapped <= upper:
+        return min(max(wrapped, lower), upper)
+    return lower if math.cos(lower - best) >= math.cos(upper - best) else upper
+
+
+def _rotate(v: Vec3, a: Vec3, c: float, s: float) -> Vec3:
+    """``v`` turned about the unit vector ``a`` by the angle with cosine ``c`` and sine ``s``."""
+    x, y, z = v
+    ax, ay, az = a
+    k = (ax * x + ay * y + az * z) * (1.0 - c)
+    return (
+        x * c + (ay * z - az * y) * s + ax * k,
+        y * c + (az * x - ax * z) * s + ay * k,
+        z * c + (ax * y - ay * x) * s + az * k,
+    )
+
+
+def _update(kernel: Kernel, problem: Problem, q: list[float], j: int, targets, e: list[Vec3], p, a):
+    """Move joint ``j`` to its best value; returns ``(kind, cos δ, sin δ)`` or the slide [m]."""
+    points, weights = problem.points, problem.weights
+    ax, ay, az = a
+    if kernel.kind[j] == REVOLUTE:
+        px, py, pz = p
+        cc = ss = 0.0
+        for k in targets:
+            w = weights[k]
+            ex, ey, ez = e[k]
+            tx, ty, tz = points[k]
+            rx, ry, rz = ex - px, ey - py, ez - pz
+            sx, sy, sz = tx - px, ty - py, tz - pz
+            ss += w * (ax * (ry * sz - rz * sy) + ay * (rz * sx - rx * sz) + az * (rx * sy - ry * sx))
+            along = (ax * rx + ay * ry + az * rz) * (ax * sx + ay * sy + az * sz)
+            cc += w * (rx * sx + ry * sy + rz * sz - along)
+        old = q[j]
+        new = best_angle(old, cc, ss, kernel.lower[j], kernel.upper[j])
+        q[j] = new
+        delta = new - old
+        return True, math.cos(delta), math.sin(delta)
+    num = den = 0.0
+    for k in targets:
+        w = weights[k]
+        ex, ey, ez = e[k]
+        tx, ty, tz = points[k]
+        num += w * (ax * (tx - ex) + ay * (ty - ey) + az * (tz - ez))
+        den += w
+    old = q[j]
+    new = min(max(old + num / den, kernel.lower[j]), kernel.upper[j])
+    q[j] = new
+    return False, new - old, 0.0
+
+
+def _move(v: Vec3, p: Vec3, a: Vec3, revolute: bool, c: float, s: float) -> Vec3:
+    if revolute:
+        x, y, z = _rotate((v[0] - p[0], v[1] - p[1], v[2] - p[2]), a, c, s)
+        return (x + p[0], y + p[1], z + p[2])
+    return (v[0] + a[0] * c, v[1] + a[1] * c, v[2] + a[2] * c)
+
+
+def sweep_tip_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[Vec3]:
+    """One sweep from the deepest joint to the root, in place on ``q``; returns effector positions.
+
+    A joint's frame depends only on its ancestors, which this order has not moved yet, so one
+    forward pass at the start gives every pivot and axis the sweep needs.
+    """
+    rots, pos, axes = kernel.frames(q)
+    e = problem.positions(kernel, rots, pos)
+    active, reaches = problem.active, problem.reaches
+    for n in range(len(active) - 1, -1, -1):
+        j = active[n]
+        targets = reaches[n]
+        p, a = pos[j], axes[j]
+        revolute, c, s = _update(kernel, problem, q, j, targets, e, p, a)
+        if c != 1.0 or s != 0.0 or not revolute:
+            for k in targets:
+                e[k] = _move(e[k], p, a, revolute, c, s)
+    return e
+
+
+def sweep_root_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[Vec3]:
+    """One sweep from the root to the tips, in place on ``q``; returns effector positions.
+
+    Moving a joint moves the frames below it, so the pivots and axes of the active joints
+    further down are carried along with the effectors.
+    """
+    rots, pos, axes = kernel.frames(q)
+    e = problem.positions(kernel, rots, pos)
+    active, reaches = problem.active, problem.reaches
+    pos = list(pos)
+    axes = list(axes)
+    for n, j in enumerate(active):
+        targets = reaches[n]
+        p, a = pos[j], axes[j]
+        revolute, c, s = _update(kernel, problem, q, j, targets, e, p, a)
+        if revolute and c == 1.0 and s == 0.0:
+            continue
+        for k in targets:
+            e[k] = _move(e[k], p, a, revolute, c, s)
+        end = kernel.subtree_end[j]
+        for m in range(n + 1, len(active)):
+            i = active[m]
+            if i >= end:
+                break
+            pos[i] = _move(pos[i], p, a, revolute, c, s)
+            if revolute:
+                axes[i] = _rotate(axes[i], a, c, s)
+    return e

@@ -1,0 +1,170 @@
+"""The public solver: :func:`solve` (robust, to convergence) and :func:`step` (one CCD sweep)."""
+
+from __future__ import annotations
+
+import math
+import random
+from collections.abc import Mapping, Sequence
+from enum import Enum
+from typing import NamedTuple
+
+from robopose.model import JointTree, Pose
+from robopose.solver.ccd import sweep_root_first, sweep_tip_first
+from robopose.solver.kernel import Kernel, kernel_for
+from robopose.solver.polish import polish
+from robopose.solver.problem import Problem
+
+ArrayLike3 = Sequence[float]
+
+#: Default tolerance as a fraction of the tree's reach (``JointTree.reach``).
+DEFAULT_RELATIVE_TOL = 1e-5
+
+
+class Ordering(Enum):
+    """The order in which a CCD sweep visits the joints."""
+
+    TIP_FIRST = "tip-first"
+    """Deepest joint first, the classic CCD order."""
+    ROOT_FIRST = "root-first"
+    """Root first: large joints move first and the wrist corrects last."""
+
+
+class IKResult(NamedTuple):
+    """The outcome of :func:`solve` or :func:`step`.
+
+    ``errors`` is the distance [m] of each targeted effector from its target; ``converged`` is
+    True when every positively weighted target is within the tolerance. ``total_error`` is the
+    weighted sum of squared distances [m²], ``restarts`` the number of fresh starts used.
+    """
+
+    pose: Pose
+    errors: dict[str, float]
+    iterations: int
+    converged: bool
+    total_error: float
+    restarts: int = 0
+
+
+def _sweep(ordering: Ordering):
+    return sweep_tip_first if ordering is Ordering.TIP_FIRST else sweep_root_first
+
+
+def _result(tree, problem, q, e, tol, iterations, restarts) -> IKResult:
+    errors = {}
+    for name, (x, y, z), (tx, ty, tz) in zip(problem.names, e, problem.points):
+        errors[name] = math.sqrt((x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2)
+    return IKResult(
+        Pose(tree.names, q), errors, iterations, problem.worst(e) <= tol, problem.cost(e), restarts
+    )
+
+
+def _prepare(tree: JointTree, start_pose, targets, weights):
+    kernel = kernel_for(tree)
+    q = tree.check_pose(start_pose)
+    q = [min(max(float(v), lo), hi) for v, lo, hi in zip(q, kernel.lower, kernel.upper)]
+    return kernel, Problem(tree, kernel, targets, weights), q
+
+
+def step(
+    tree: JointTree,
+    pose: Pose,
+    targets: Mapping[str, ArrayLike3],
+    *,
+    weights: Mapping[str, float] | None = None,
+    ordering: Ordering = Ordering.TIP_FIRST,
+    tol: float | None = None,
+) -> IKResult:
+    """Exactly one CCD sweep from ``pose`` towards ``targets`` (effector name → xyz [m]).
+
+    The total weighted squared error never increases and the result is inside the limits
+    (``pose`` is clipped into them first). ``tol`` [m] only decides ``converged``.
+    """
+    kernel, problem, q = _prepare(tree, pose, targets, weights)
+    tol = DEFAULT_RELATIVE_TOL * tree.reach if tol is None else float(tol)
+    _sweep(ordering)(kernel, problem, q)
+    rots, pos, _ = kernel.frames(q)
+    return _result(tree, problem, q, problem.positions(kernel, rots, pos), tol, 1, 0)
+
+
+def _ccd(kernel: Kernel, problem: Problem, q, sweep, tol: float, budget: int, stall: float):
+    """CCD sweeps until within ``tol``, ``budget`` sweeps, or a sweep gains less than ``stall``."""
+    cost = math.inf
+    sweeps = 0
+    while sweeps < budget:
+        e = sweep(kernel, problem, q)
+        sweeps += 1
+        new = problem.cost(e)
+        if problem.worst(e) <= tol or new > cost * (1.0 - stall):
+            break
+        cost = new
+    return sweeps
+
+
+def solve(
+    tree: JointTree,
+    start_pose: Pose,
+    targets: Mapping[str, ArrayLike3],
+    *,
+    tol: float | None = None,
+    weights: Mapping[str, float] | None = None,
+    max_iterations: int = 100,
+    ordering: Ordering = Ordering.TIP_FIRST,
+    polish_steps: int | None = 30,
+    ccd_sweeps: int = 3,
+    restarts: int = 20,
+    seed: int = 0,
+) -> IKResult:
+    """Move the effectors of ``tree`` to ``targets`` (effector name → xyz [m]) from ``start_pose``.
+
+    Each attempt runs up to ``ccd_sweeps`` CCD sweeps in ``ordering`` (stopping early when a
+    sweep stalls), then up to ``polish_steps`` damped Gauss–Newton steps with the limits
+    enforced. An attempt that ends short of ``tol`` [m] (default ``1e-5 × tree.reach``) is
+    followed by up to ``restarts`` attempts from random in-limit poses (seeded by ``seed``, so a
+    call is deterministic); the best pose found is returned. ``max_iterations`` caps the sweeps
+    plus steps of each attempt.
+
+    With ``polish_steps=None`` and ``restarts=0`` this is plain CCD: sweeps until converged, a
+    fixed point, or ``max_iterations``. Joint limits always hold in the result. Unknown effector
+    names raise :class:`~robopose.errors.UnknownNameError`, a pose of another tree
+    :class:`~robopose.errors.ModelError`; an unreachable target is a normal result with
+    ``converged=False`` and the closest pose found.
+    """
+    kernel, problem, start = _prepare(tree, start_pose, targets, weights)
+    tol = DEFAULT_RELATIVE_TOL * tree.reach if tol is None else float(tol)
+    sweep = _sweep(ordering)
+    if problem.unreachable(kernel):
+        restarts = 0
+    rng: random.Random | None = None
+    best_q, best_cost, iterations = start, math.inf, 0
+    for attempt in range(restarts + 1):
+        if attempt == 0:
+            q = list(start)
+        else:
+            rng = rng or random.Random(seed)
+            q = _random_pose(kernel, rng)
+        if polish_steps is None:
+            used = _ccd(kernel, problem, q, sweep, tol, max_iterations, 1e-12)
+        else:
+            used = _ccd(kernel, problem, q, sweep, tol, min(ccd_sweeps, max_iterations), 0.05)
+            _, _, steps = polish(kernel, problem, q, tol, min(polish_steps, max_iterations - used))
+            used += steps
+        iterations += used
+        rots, pos, _ = kernel.frames(q)
+        e = problem.positions(kernel, rots, pos)
+        cost = problem.cost(e)
+        if cost < best_cost:
+            best_q, best_cost, best_e = q, cost, e
+        if problem.worst(e) <= tol:
+            break
+    return _result(tree, problem, best_q, best_e, tol, iterations, attempt)
+
+
+def _random_pose(kernel: Kernel, rng: random.Random) -> list[float]:
+    """A uniformly random in-limit pose; continuous joints draw from one turn."""
+    q = []
+    for lo, hi in zip(kernel.lower, kernel.upper):
+        lo2, hi2 = max(lo, -math.pi), min(hi, math.pi)
+        if lo2 > hi2:  # a range entirely beyond ±π
+            lo2, hi2 = lo, min(hi, lo + 2 * math.pi)
+        q.append(rng.uniform(lo2, hi2) if hi2 > lo2 else lo2)
+    return q

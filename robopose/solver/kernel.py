@@ -1,0 +1,142 @@
+"""A flat, float-only copy of a :class:`~robopose.model.JointTree` for the solver's inner loops.
+
+Small numpy arrays cost about a microsecond per operation, which dominates a solver that touches
+four to ten joints per iteration. The kernel therefore keeps every constant as plain Python
+floats in tuples and evaluates forward kinematics with unrolled 3×3 arithmetic. Rotations are
+row-major 9-tuples, vectors 3-tuples; lengths are in [m], angles in [rad].
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+
+from robopose.model import JointKind, JointTree
+
+FIXED, REVOLUTE, PRISMATIC = 0, 1, 2
+_KIND_CODE = {JointKind.FIXED: FIXED, JointKind.REVOLUTE: REVOLUTE, JointKind.PRISMATIC: PRISMATIC}
+
+Mat3 = tuple[float, float, float, float, float, float, float, float, float]
+Vec3 = tuple[float, float, float]
+
+
+def _mul(a: Mat3, b: Mat3) -> Mat3:
+    a0, a1, a2, a3, a4, a5, a6, a7, a8 = a
+    b0, b1, b2, b3, b4, b5, b6, b7, b8 = b
+    return (
+        a0 * b0 + a1 * b3 + a2 * b6, a0 * b1 + a1 * b4 + a2 * b7, a0 * b2 + a1 * b5 + a2 * b8,
+        a3 * b0 + a4 * b3 + a5 * b6, a3 * b1 + a4 * b4 + a5 * b7, a3 * b2 + a4 * b5 + a5 * b8,
+        a6 * b0 + a7 * b3 + a8 * b6, a6 * b1 + a7 * b4 + a8 * b7, a6 * b2 + a7 * b5 + a8 * b8,
+    )  # fmt: skip
+
+
+def _apply(r: Mat3, v: Vec3) -> Vec3:
+    x, y, z = v
+    return (r[0] * x + r[1] * y + r[2] * z, r[3] * x + r[4] * y + r[5] * z, r[6] * x + r[7] * y + r[8] * z)
+
+
+class Kernel:
+    """Per-tree constants of the solver, built once per :class:`JointTree` (see :func:`kernel_for`).
+
+    For a revolute joint with fixed rotation ``R0`` and unit axis ``a`` the local rotation
+    ``R0·Rot(a, q)`` equals ``K + cos q·D + sin q·S`` with ``K = (R0 a) aᵀ``, ``D = R0 − K`` and
+    ``S = R0 [a]×`` (Rodrigues), so a joint costs one 9-term blend and one 3×3 product.
+    """
+
+    __slots__ = (
+        "chain_reach", "consts", "effector_joint", "effector_point", "kind", "lower", "n",
+        "parent", "subtree_end", "upper",
+    )  # fmt: skip
+
+    def __init__(self, tree: JointTree) -> None:
+        self.n = len(tree)
+        self.kind = tuple(_KIND_CODE[k] for k in tree.kinds)
+        self.parent = tuple(int(p) for p in tree.parent_indices)
+        self.subtree_end = tuple(int(e) for e in tree.subtree_end)
+        self.lower = tuple(float(v) for v in tree.lower)
+        self.upper = tuple(float(v) for v in tree.upper)
+        consts = []
+        for i in range(self.n):
+            o = tree.origins[i]
+            r0 = tuple(float(v) for v in o[:3, :3].reshape(9))
+            t0 = (float(o[0, 3]), float(o[1, 3]), float(o[2, 3]))
+            ax, ay, az = (float(v) for v in tree.axes[i])
+            u = _apply(r0, (ax, ay, az))
+            if self.kind[i] == REVOLUTE:
+                k = (u[0] * ax, u[0] * ay, u[0] * az, u[1] * ax, u[1] * ay, u[1] * az,
+                     u[2] * ax, u[2] * ay, u[2] * az)  # fmt: skip
+                d = tuple(r - kk for r, kk in zip(r0, k))
+                s = _mul(r0, (0.0, -az, ay, az, 0.0, -ax, -ay, ax, 0.0))
+                consts.append((k, d, s, t0, u))
+            else:
+                consts.append((r0, t0, u))
+        self.consts = tuple(consts)
+        self.effector_joint = tuple(int(j) for j in tree.effector_joints)
+        self.effector_point = tuple(tuple(float(v) for v in p) for p in tree.effector_points)
+        self.chain_reach = tuple(self._chain_reach(e) for e in range(len(self.effector_joint)))
+
+    def _chain_reach(self, effector: int) -> float:
+        """An upper bound of the effector's distance from the world origin [m]."""
+        total = math.hypot(*self.effector_point[effector])
+        i = self.effector_joint[effector]
+        while i >= 0:
+            total += math.hypot(*self.consts[i][3 if self.kind[i] == REVOLUTE else 1])
+            if self.kind[i] == PRISMATIC:
+                total += max(abs(self.lower[i]), abs(self.upper[i]))
+            i = self.parent[i]
+        return total
+
+    def frames(self, q) -> tuple[list[Mat3], list[Vec3], list[Vec3]]:
+        """World rotation, origin [m] and unit axis of every joint frame for joint values ``q``."""
+        cos, sin = math.cos, math.sin
+        n = self.n
+        rots: list = [None] * n
+        pos: list = [None] * n
+        axes: list = [None] * n
+        kind, parent, consts = self.kind, self.parent, self.consts
+        for i in range(n):
+            c = consts[i]
+            if kind[i] == REVOLUTE:
+                k, d, s, t, u = c
+                cq, sq = cos(q[i]), sin(q[i])
+                local = (
+                    k[0] + cq * d[0] + sq * s[0], k[1] + cq * d[1] + sq * s[1], k[2] + cq * d[2] + sq * s[2],
+                    k[3] + cq * d[3] + sq * s[3], k[4] + cq * d[4] + sq * s[4], k[5] + cq * d[5] + sq * s[5],
+                    k[6] + cq * d[6] + sq * s[6], k[7] + cq * d[7] + sq * s[7], k[8] + cq * d[8] + sq * s[8],
+                )  # fmt: skip
+            else:
+                local, t, u = c
+                if kind[i] == PRISMATIC:
+                    v = q[i]
+                    t = (t[0] + u[0] * v, t[1] + u[1] * v, t[2] + u[2] * v)
+            p = parent[i]
+            if p < 0:
+                rots[i], pos[i], axes[i] = local, t, u
+            else:
+                rp, tp = rots[p], pos[p]
+                rots[i] = _mul(rp, local)
+                x, y, z = _apply(rp, t)
+                pos[i] = (tp[0] + x, tp[1] + y, tp[2] + z)
+                axes[i] = _apply(rp, u)
+        return rots, pos, axes
+
+    def effector(self, rots: list[Mat3], pos: list[Vec3], effector: int) -> Vec3:
+        """World position [m] of effector number ``effector`` from :meth:`frames`."""
+        j = self.effector_joint[effector]
+        x, y, z = _apply(rots[j], self.effector_point[effector])
+        t = pos[j]
+        return (t[0] + x, t[1] + y, t[2] + z)
+
+
+_CACHE: dict[int, tuple[weakref.ref, Kernel]] = {}
+
+
+def kernel_for(tree: JointTree) -> Kernel:
+    """The kernel of ``tree``, built on first use and kept while the tree lives."""
+    key = id(tree)
+    hit = _CACHE.get(key)
+    if hit is not None and hit[0]() is tree:
+        return hit[1]
+    kernel = Kernel(tree)
+    _CACHE[key] = (weakref.ref(tree, lambda _ref, key=key: _CACHE.pop(key, None)), kernel)
+    return kernel

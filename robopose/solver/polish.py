@@ -1,0 +1,159 @@
+"""Damped least squares (Levenberg–Marquardt) with joint limits, to finish what CCD starts.
+
+CCD gets near a solution in a few sweeps but then creeps (linear convergence, slower the longer
+the chain). A Gauss–Newton step converges quadratically near a zero-residual solution. Each step
+solves ``min |√w (t − e) − J̃ dq|² + λ |dq|²`` over the free joints, in whichever of joint space
+or task space is smaller. Limits are handled by an active set: a joint already on a bound whose
+step points outwards is frozen and the step recomputed, and the rest is clamped.
+"""
+
+from __future__ import annotations
+
+from robopose.solver.kernel import REVOLUTE, Kernel
+from robopose.solver.problem import Problem
+
+
+def _cholesky_solve(m: list[list[float]], b: list[float]) -> list[float] | None:
+    """Solve ``m x = b`` for a small symmetric positive definite ``m``; None if it is not."""
+    n = len(b)
+    low = [[0.0] * n for _ in range(n)]
+    for i in range(n):
+        row = low[i]
+        mi = m[i]
+        for k in range(i + 1):
+            rk = low[k]
+            acc = mi[k]
+            for t in range(k):
+                acc -= row[t] * rk[t]
+            if k == i:
+                if acc <= 0.0:
+                    return None
+                row[i] = acc**0.5
+            else:
+                row[k] = acc / rk[k]
+    y = [0.0] * n
+    for i in range(n):
+        acc = b[i]
+        row = low[i]
+        for t in range(i):
+            acc -= row[t] * y[t]
+        y[i] = acc / row[i]
+    for i in range(n - 1, -1, -1):
+        acc = y[i]
+        for t in range(i + 1, n):
+            acc -= low[t][i] * y[t]
+        y[i] = acc / low[i][i]
+    return y
+
+
+def _damped_step(cols: list[list[float]], r: list[float], lam: float) -> list[float] | None:
+    """``dq`` minimising ``|r − J dq|² + lam |dq|²`` for ``J`` given by its columns."""
+    m, n = len(r), len(cols)
+    if m <= n:  # task space: dq = Jᵀ (J Jᵀ + lam I)⁻¹ r
+        mat = [[0.0] * m for _ in range(m)]
+        for c in cols:
+            for a in range(m):
+                ca = c[a]
+                if ca != 0.0:
+                    row = mat[a]
+                    for b in range(a + 1):
+                        row[b] += ca * c[b]
+        for a in range(m):
+            mat[a][a] += lam
+            for b in range(a):
+                mat[b][a] = mat[a][b]
+        y = _cholesky_solve(mat, r)
+        if y is None:
+            return None
+        return [sum(ci * yi for ci, yi in zip(c, y)) for c in cols]
+    mat = [[sum(x * y for x, y in zip(ca, cb)) for cb in cols] for ca in cols]
+    for a in range(n):
+        mat[a][a] += lam
+    return _cholesky_solve(mat, [sum(x * y for x, y in zip(c, r)) for c in cols])
+
+
+def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_steps: int):
+    """Damped Gauss–Newton steps on ``q`` (in place) until every target is within ``tol`` [m].
+
+    Returns ``(cost, worst, steps)``: the weighted squared error [m²], the largest distance [m]
+    and the number of steps taken. Stops early when the error stops falling (a local minimum,
+    a limit or an unreachable target).
+    """
+    lower, upper, kind = kernel.lower, kernel.upper, kernel.kind
+    active, reaches = problem.active, problem.reaches
+    points, roots = problem.points, problem.roots
+    ntargets = len(points)
+    rots, pos, axes = kernel.frames(q)
+    e = problem.positions(kernel, rots, pos)
+    cost = problem.cost(e)
+    worst = problem.worst(e)
+    mu = 1e-4
+    steps = 0
+    slow = 0
+    while worst > tol and steps < max_steps:
+        steps += 1
+        r = []
+        for k in range(ntargets):
+            w = roots[k]
+            ex, ey, ez = e[k]
+            tx, ty, tz = points[k]
+            r += (w * (tx - ex), w * (ty - ey), w * (tz - ez))
+        cols = []
+        for n, j in enumerate(active):
+            col = [0.0] * (3 * ntargets)
+            ax, ay, az = axes[j]
+            if kind[j] == REVOLUTE:
+                px, py, pz = pos[j]
+                for k in reaches[n]:
+                    w = roots[k]
+                    ex, ey, ez = e[k]
+                    vx, vy, vz = ex - px, ey - py, ez - pz
+                    col[3 * k] = w * (ay * vz - az * vy)
+                    col[3 * k + 1] = w * (az * vx - ax * vz)
+                    col[3 * k + 2] = w * (ax * vy - ay * vx)
+            else:
+                for k in reaches[n]:
+                    w = roots[k]
+                    col[3 * k], col[3 * k + 1], col[3 * k + 2] = w * ax, w * ay, w * az
+            cols.append(col)
+        scale = sum(sum(x * x for x in c) for c in cols) / max(len(cols), 1) or 1.0
+        accepted = False
+        while mu < 1e6:
+            free = list(range(len(active)))
+            while True:
+                dq = _damped_step([cols[f] for f in free], r, mu * scale)
+                if dq is None:
+                    break
+                pinned = [
+                    f for f, d in zip(free, dq)
+                    if (d < 0.0 and q[active[f]] <= lower[active[f]])
+                    or (d > 0.0 and q[active[f]] >= upper[active[f]])
+                ]  # fmt: skip
+                if not pinned:
+                    break
+                free = [f for f in free if f not in pinned]
+                if not free:
+                    dq = None
+                    break
+            if dq is None:
+                mu *= 10.0
+                continue
+            trial = list(q)
+            for f, d in zip(free, dq):
+                j = active[f]
+                trial[j] = min(max(q[j] + d, lower[j]), upper[j])
+            rots, pos2, axes2 = kernel.frames(trial)
+            e2 = problem.positions(kernel, rots, pos2)
+            cost2 = problem.cost(e2)
+            if cost2 < cost:
+                slow = slow + 1 if cost2 > 0.5 * cost else 0
+                q[:] = trial
+                pos, axes, e, cost = pos2, axes2, e2, cost2
+                worst = problem.worst(e)
+                mu = max(mu * 0.1, 1e-9)
+                accepted = True
+                break
+            mu *= 10.0
+        if not accepted or slow >= 4:
+            break
+    return cost, worst, steps

@@ -1,0 +1,100 @@
+"""One inverse-kinematics problem: which effectors go where, how much each counts, what moves."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+from robopose.errors import ModelError, UnknownNameError
+from robopose.model import JointTree
+from robopose.solver.kernel import FIXED, Kernel, Vec3
+
+
+class Problem:
+    """Targets of one solve, flattened for the inner loops.
+
+    ``effectors[k]``, ``points[k]`` [m] and ``weights[k]`` describe target ``k``. Only joints that
+    move and carry at least one targeted effector in their subtree are ``active``;
+    ``reaches[j]`` lists the targets joint ``j`` moves (in the order of ``active``).
+    """
+
+    __slots__ = ("active", "effectors", "names", "points", "reaches", "roots", "weights")
+
+    def __init__(
+        self,
+        tree: JointTree,
+        kernel: Kernel,
+        targets: Mapping[str, object],
+        weights: Mapping[str, float] | None = None,
+    ) -> None:
+        weights = weights or {}
+        for name in weights:
+            if name not in targets:
+                raise UnknownNameError("target", name, tuple(targets))
+        names, effs, points, ws = [], [], [], []
+        for name, target in targets.items():
+            index = tree.effector_index(name)
+            point = _point(name, target)
+            w = float(weights.get(name, 1.0))
+            if not (math.isfinite(w) and w >= 0.0):
+                raise ModelError(f"weight of target {name!r} must be a finite number ≥ 0, got {w!r}", name)
+            names.append(name)
+            effs.append(index)
+            points.append(point)
+            ws.append(w)
+        self.names = tuple(names)
+        self.effectors = tuple(effs)
+        self.points = tuple(points)
+        self.weights = tuple(ws)
+        self.roots = tuple(math.sqrt(w) for w in ws)
+        active, reaches = [], []
+        for j in range(kernel.n):
+            if kernel.kind[j] == FIXED:
+                continue
+            end = kernel.subtree_end[j]
+            mine = tuple(
+                k for k, e in enumerate(effs) if ws[k] > 0.0 and j <= kernel.effector_joint[e] < end
+            )
+            if mine:
+                active.append(j)
+                reaches.append(mine)
+        self.active = tuple(active)
+        self.reaches = tuple(reaches)
+
+    def positions(self, kernel: Kernel, rots, pos) -> list[Vec3]:
+        """World position [m] of each target's effector, from :meth:`Kernel.frames`."""
+        return [kernel.effector(rots, pos, e) for e in self.effectors]
+
+    def cost(self, positions: list[Vec3]) -> float:
+        """The weighted sum of squared distances to the targets [m²]."""
+        total = 0.0
+        for (x, y, z), (tx, ty, tz), w in zip(positions, self.points, self.weights):
+            total += w * ((x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2)
+        return total
+
+    def worst(self, positions: list[Vec3]) -> float:
+        """The largest distance [m] of a positively weighted target."""
+        out = 0.0
+        for (x, y, z), (tx, ty, tz), w in zip(positions, self.points, self.weights):
+            if w > 0.0:
+                d = (x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2
+                if d > out:
+                    out = d
+        return math.sqrt(out)
+
+    def unreachable(self, kernel: Kernel) -> bool:
+        """True when some target is certainly out of reach (beyond its chain's total length)."""
+        for e, p, w in zip(self.effectors, self.points, self.weights):
+            if w > 0.0 and math.hypot(*p) > kernel.chain_reach[e] * (1.0 + 1e-9):
+                return True
+        return False
+
+
+def _point(name: str, value: object) -> Vec3:
+    try:
+        x, y, z = (float(v) for v in value)  # type: ignore[union-attr]
+    except (TypeError, ValueError):
+        raise ModelError(f"target {name!r} must be 3 numbers [m], got {value!r}", name) from None
+    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
+        raise ModelError(f"target {name!r} must be finite, got {value!r}", name)
+    return (x, y, z)
