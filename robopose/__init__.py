@@ -21,6 +21,7 @@ from robopose.errors import (
     ServoTimeout,
 )
 from robopose.model import Arm, Effector, Joint, JointKind, JointTree, Pose, forward
+from robopose.solver import IKResult, Ordering, solve, step
 
 __version__ = "0.1.0"
 
@@ -29,11 +30,13 @@ __all__ = [
     "BusError",
     "ConfigError",
     "Effector",
+    "IKResult",
     "Joint",
     "JointKind",
     "JointTree",
     "LimitError",
     "ModelError",
+    "Ordering",
     "Pose",
     "RoboposeError",
     "ServoFault",
@@ -41,4 +44,6 @@ __all__ = [
     "forward",
     "load_arm",
     "save_arm",
+    "solve",
+    "step",
 ]
