@@ -92,11 +92,11 @@ class BusSpec:
     def __post_init__(self) -> None:
         if self.baudrate not in BAUD_RATES:
             raise ModelError(
-                f"bus: baudrate {self.baudrate!r} is not a Dynamixel rate; "
+                f"baudrate {self.baudrate!r} is not a Dynamixel rate; "
                 f"choose one of {', '.join(map(str, BAUD_RATES))}"
             )
         if self.protocol not in (1, 2):
-            raise ModelError(f"bus: protocol must be 1 or 2, got {self.protocol!r}")
+            raise ModelError(f"protocol must be 1 or 2, got {self.protocol!r}")
 
 
 @dataclass(frozen=True)

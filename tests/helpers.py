@@ -1,0 +1,35 @@
+"""Small arms built in code, shared by tests of several layers."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from robopose.model import Effector, Joint, JointKind, JointTree
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIGS = ROOT / "configs"
+
+
+def planar_chain(lengths=(0.3, 0.25, 0.15), limit: float = 2.4) -> JointTree:
+    """A planar chain of revolute z joints with a tip effector."""
+    joints, parent, offset = [], None, 0.0
+    for i, length in enumerate(lengths):
+        name = f"j{i + 1}"
+        lo, hi = (-math.pi, math.pi) if i == 0 else (-limit, limit)
+        joints.append(Joint(name, parent, JointKind.REVOLUTE, (0, 0, 1), (offset, 0, 0), lower=lo, upper=hi))
+        parent, offset = name, length
+    return JointTree(joints, [Effector("tip", parent, (offset, 0, 0))])
+
+
+def scara() -> JointTree:
+    """Two revolute z joints, a prismatic lift along −z and a wrist: a SCARA-like arm."""
+    return JointTree(
+        [
+            Joint("shoulder", None, "revolute", (0, 0, 1), (0, 0, 0.4), lower=-2.5, upper=2.5),
+            Joint("elbow", "shoulder", "revolute", (0, 0, 1), (0.3, 0, 0), lower=-2.5, upper=2.5),
+            Joint("lift", "elbow", "prismatic", (0, 0, -1), (0.25, 0, 0), lower=0.0, upper=0.3),
+            Joint("wrist", "lift", "revolute", (0, 0, 1), (0, 0, 0), lower=-3.0, upper=3.0),
+        ],
+        [Effector("tool", "wrist", (0.05, 0, -0.05))],
+    )
