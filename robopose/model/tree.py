@@ -263,7 +263,7 @@ class JointTree:
 
     # -- edits (used by the structure editor) ----------------------------------------------
 
-    def replace_joint(self, name: str, **changes) -> JointTree:
+    def replace_joint(self, name: str, /, **changes) -> JointTree:
         """A new tree with joint ``name`` changed; renaming also renames children and effectors."""
         old = self.joint(name)
         new = replace(old, **changes)
