@@ -1,0 +1,87 @@
+"""``robopose ik CONFIG [--target EFFECTOR=X,Y,Z ...]``: solve inverse kinematics on an arm."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from robopose.errors import RoboposeError
+
+
+class TargetError(RoboposeError):
+    """A ``--target`` argument that is not ``EFFECTOR=X,Y,Z``."""
+
+
+def parse_target(text: str) -> tuple[str, tuple[float, float, float]]:
+    """``"tip=0.2,0,0.1"`` → ``("tip", (0.2, 0.0, 0.1))`` [m]."""
+    name, sep, values = text.partition("=")
+    try:
+        x, y, z = (float(v) for v in values.split(","))
+    except ValueError:
+        raise TargetError(f"--target {text!r}: expected EFFECTOR=X,Y,Z in metres") from None
+    if not sep or not name:
+        raise TargetError(f"--target {text!r}: expected EFFECTOR=X,Y,Z in metres")
+    return name, (x, y, z)
+
+
+def register(subparsers) -> argparse.ArgumentParser:
+    parser = subparsers.add_parser(
+        "ik",
+        help="solve inverse kinematics for effector targets",
+        description="Move effectors to target points with the CCD solver and print the joint "
+        "values. Without --target, a demo: the targets are where the arm's 'home' pose puts "
+        "its effectors, solved from the zero pose.",
+    )
+    parser.add_argument("config", help="arm config file (.yaml or .urdf)")
+    parser.add_argument("--target", action="append", default=[], metavar="EFFECTOR=X,Y,Z",
+                        help="a target point [m] for an effector; repeat for several")
+    parser.add_argument("--from", dest="start", default=None, metavar="POSE",
+                        help="start from this named pose (default: the zero pose)")
+    parser.add_argument("--tol", type=float, default=None, help="tolerance [m]")
+    parser.add_argument("--steps", type=int, default=None, metavar="N",
+                        help="run only N plain CCD sweeps instead of solving to convergence")
+    return parser
+
+
+def run(args: argparse.Namespace) -> int:
+    from robopose.config import load_arm
+    from robopose.model import forward
+    from robopose.solver import solve, step
+
+    arm = load_arm(args.config)
+    tree = arm.tree
+    start = arm.named_pose(args.start) if args.start else tree.zero_pose()
+    if args.target:
+        targets = dict(parse_target(t) for t in args.target)
+    else:
+        home = forward(tree, arm.named_pose("home"))
+        targets = {name: tuple(float(v) for v in home[name]) for name in tree.effector_names}
+        print("demo: targets are where the 'home' pose puts the effectors")
+    for name in targets:
+        tree.effector(name)  # an unknown name raises with the list of effectors
+    if args.steps is not None:
+        if args.steps < 1:
+            raise TargetError("--steps must be at least 1")
+        pose = start
+        for _ in range(args.steps):
+            result = step(tree, pose, targets, tol=args.tol)
+            pose = result.pose
+        result = result._replace(iterations=args.steps)
+    else:
+        result = solve(tree, start, targets, tol=args.tol)
+    reached = forward(tree, result.pose)
+    width = max(len(n) for n in tree.names)
+    print(f"{arm.name}: {'converged' if result.converged else 'NOT converged'} after "
+          f"{result.iterations} iterations")
+    for name, target in targets.items():
+        got = ", ".join(f"{v:+.4f}" for v in reached[name])
+        want = ", ".join(f"{v:+.4f}" for v in target)
+        print(f"  {name}: target ({want}) m, reached ({got}) m, error "
+              f"{result.errors[name] * 1000:.3f} mm")
+    for joint in tree.joints:
+        if joint.movable:
+            value = result.pose[joint.name]
+            shown = f"{math.degrees(value):+8.2f}°" if joint.kind.value == "revolute" else \
+                f"{value * 1000:+8.2f} mm"
+            print(f"  {joint.name:<{width}} {value:+.5f} {joint.kind.unit}  ({shown})")
+    return 0 if result.converged else 1
