@@ -1,0 +1,52 @@
+"""Motion: poses become key frames, key frames a timeline, a timeline a checked motion.
+
+Pure numpy over :mod:`robopose.model`; no files and no drawing. The editor edits
+:class:`Timeline` values, the driver samples them and plans soft starts and stops with
+:func:`plan_transition`, and the CLI runs :func:`check` and :func:`retime`.
+"""
+
+from robopose.motion.animation import Animation, Loop
+from robopose.motion.interpolation import Interpolation
+from robopose.motion.poses import PartialPose, PoseLibrary
+from robopose.motion.preflight import (
+    DEFAULT_RATE_HZ,
+    Excess,
+    JointSummary,
+    PreflightReport,
+    Quantity,
+    check,
+)
+from robopose.motion.retime import RetimeResult, Stretch, retime
+from robopose.motion.timeline import Keyframe, Timeline, uniform_times
+from robopose.motion.transition import (
+    Profile,
+    Transition,
+    plan_soft_start,
+    plan_soft_stop,
+    plan_transition,
+)
+
+__all__ = [
+    "DEFAULT_RATE_HZ",
+    "Animation",
+    "Excess",
+    "Interpolation",
+    "JointSummary",
+    "Keyframe",
+    "Loop",
+    "PartialPose",
+    "PoseLibrary",
+    "PreflightReport",
+    "Profile",
+    "Quantity",
+    "RetimeResult",
+    "Stretch",
+    "Timeline",
+    "Transition",
+    "check",
+    "plan_soft_start",
+    "plan_soft_stop",
+    "plan_transition",
+    "retime",
+    "uniform_times",
+]

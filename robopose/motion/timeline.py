@@ -1,0 +1,276 @@
+"""Key frames and the immutable timeline that holds them.
+
+A key frame sits at ``time`` [s] and names a pose: a (possibly masked) :class:`PartialPose`
+or the name of a pose in the timeline's :class:`PoseLibrary`. It holds that pose for
+``hold`` [s], then moves to the next key frame along its ``interpolation``, arriving at the
+next key's time. Every edit returns a new timeline, so an editor's undo is a stack of them.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from robopose.errors import ModelError
+from robopose.model import JointTree, Pose
+from robopose.motion.interpolation import Interpolation
+from robopose.motion.poses import PartialPose, PoseLibrary, as_partial
+from robopose.motion.tracks import KeySpec, Tracks
+
+MIN_SEGMENT = 1e-6  # [s] the shortest motion between two key frames
+
+
+@dataclass(frozen=True)
+class Keyframe:
+    """A key frame: at ``time`` [s] the arm is at ``pose`` (a partial pose, or a library
+    pose name), stays there for ``hold`` [s], then follows ``interpolation`` to the next key."""
+
+    time: float
+    pose: PartialPose | str
+    interpolation: Interpolation = Interpolation.SMOOTH
+    hold: float = 0.0
+
+    def __post_init__(self) -> None:
+        time, hold = float(self.time), float(self.hold)
+        if not (math.isfinite(time) and time >= 0.0):
+            raise ModelError(f"key frame time must be a finite number ≥ 0 s, got {self.time!r}")
+        if not (math.isfinite(hold) and hold >= 0.0):
+            raise ModelError(f"key frame hold must be a finite number ≥ 0 s, got {self.hold!r}")
+        object.__setattr__(self, "time", time)
+        object.__setattr__(self, "hold", hold)
+        object.__setattr__(self, "interpolation", Interpolation(self.interpolation))
+        if not isinstance(self.pose, (PartialPose, str)) or self.pose == "":
+            raise ModelError("a key frame's pose is a PartialPose or a pose name")
+
+    @property
+    def departure(self) -> float:
+        """When the motion to the next key starts: ``time + hold`` [s]."""
+        return self.time + self.hold
+
+
+class Timeline:
+    """An immutable, time-ordered sequence of key frames over one joint tree.
+
+    Joints that a key frame leaves out are interpolated from the key frames that set them
+    (each joint has its own track); a joint no key frame sets stays at the tree's zero pose.
+    """
+
+    __slots__ = ("_keys", "_library", "_resolved", "_tracks", "_tree")
+
+    def __init__(self, tree: JointTree, keys: Iterable[Keyframe] = (),
+                 library: PoseLibrary | Mapping | None = None) -> None:
+        self._tree = tree
+        if library is None:
+            library = PoseLibrary(tree)
+        elif not isinstance(library, PoseLibrary):
+            library = PoseLibrary(tree, library)
+        elif library.tree != tree:
+            raise ModelError("the pose library belongs to another joint tree")
+        self._library = library
+        keys = tuple(keys)
+        resolved = []
+        for i, key in enumerate(keys):
+            if not isinstance(key, Keyframe):
+                raise ModelError(f"key frame {i}: expected a Keyframe, got {type(key).__name__}")
+            if isinstance(key.pose, str):
+                resolved.append(library[key.pose])
+            else:
+                resolved.append(as_partial(tree, key.pose))
+            if i and key.time <= keys[i - 1].departure + MIN_SEGMENT * 0.5:
+                prev = keys[i - 1]
+                raise ModelError(
+                    f"key frame {i} at {key.time:g} s must come after key frame {i - 1}'s "
+                    f"time {prev.time:g} s + hold {prev.hold:g} s"
+                )
+        self._keys = keys
+        self._resolved = tuple(resolved)
+        self._tracks: Tracks | None = None
+
+    # -- reading -------------------------------------------------------------------------
+
+    @property
+    def tree(self) -> JointTree:
+        return self._tree
+
+    @property
+    def library(self) -> PoseLibrary:
+        return self._library
+
+    @property
+    def keys(self) -> tuple[Keyframe, ...]:
+        return self._keys
+
+    def __len__(self) -> int:
+        return len(self._keys)
+
+    def __getitem__(self, index: int) -> Keyframe:
+        return self._keys[index]
+
+    def resolved(self, index: int) -> PartialPose:
+        """Key frame ``index``'s pose with a library reference looked up."""
+        return self._resolved[index]
+
+    @property
+    def duration(self) -> float:
+        """From 0 to the end of the last key frame's hold [s]."""
+        return self._keys[-1].departure if self._keys else 0.0
+
+    @property
+    def segment_durations(self) -> tuple[float, ...]:
+        """Motion time between each key frame's departure and the next key [s]."""
+        return tuple(b.time - a.departure for a, b in zip(self._keys, self._keys[1:]))
+
+    def segment_at(self, t: float) -> int:
+        """The index of the key frame whose hold or following segment contains ``t`` [s]."""
+        times = [k.time for k in self._keys]
+        return max(int(np.searchsorted(times, t, side="right")) - 1, 0) if times else -1
+
+    @property
+    def unset_joints(self) -> tuple[str, ...]:
+        """Joints that no key frame sets (they stay at the zero pose)."""
+        used = {n for p in self._resolved for n in p}
+        return tuple(n for n in self._tree.names if n not in used)
+
+    # -- sampling ------------------------------------------------------------------------
+
+    @property
+    def tracks(self) -> Tracks:
+        """The compiled per-joint curves (built once, on first use)."""
+        if self._tracks is None:
+            specs = [KeySpec(k.time, k.hold, k.interpolation, p) for k, p in zip(self._keys, self._resolved)]
+            self._tracks = Tracks.build(self._tree, specs)
+        return self._tracks
+
+    def sample(self, t: float) -> Pose:
+        """The pose at time ``t`` [s]; before 0 and after the end the ends are held."""
+        return Pose(self._tree.names, self.tracks.sample_one(float(t)))
+
+    def sample_many(self, times: Sequence[float] | np.ndarray) -> np.ndarray:
+        """Joint values at ``times`` [s], shape (T, N) in tree order."""
+        return self.tracks.sample(np.asarray(times, dtype=float))
+
+    def sample_uniform(self, rate_hz: float) -> tuple[np.ndarray, np.ndarray]:
+        """Samples every ``1/rate_hz`` s from 0 through the duration: ``(times, q)`` with
+        shapes (T,) and (T, N)."""
+        times = uniform_times(self.duration, rate_hz)
+        return times, self.tracks.sample(times)
+
+    def keyframe_at(self, t: float, interpolation: Interpolation = Interpolation.SMOOTH) -> Keyframe:
+        """A key frame at ``t`` [s] holding the full interpolated pose there."""
+        return Keyframe(t, PartialPose.from_pose(self._tree, self.sample(t)), interpolation)
+
+    # -- edits ---------------------------------------------------------------------------
+
+    def _with(self, keys: Iterable[Keyframe], library: PoseLibrary | None = None) -> Timeline:
+        return Timeline(self._tree, keys, self._library if library is None else library)
+
+    def add(self, key: Keyframe) -> Timeline:
+        """A timeline with ``key`` inserted at its time."""
+        return self._with(sorted((*self._keys, key), key=lambda k: k.time))
+
+    def add_pose(self, time: float, pose: PartialPose | Pose | Mapping[str, float] | str,
+                 interpolation: Interpolation = Interpolation.SMOOTH, hold: float = 0.0) -> Timeline:
+        """A timeline with a key frame for ``pose`` (a pose or a library name) at ``time`` [s]."""
+        if not isinstance(pose, str):
+            pose = as_partial(self._tree, pose)
+        return self.add(Keyframe(time, pose, interpolation, hold))
+
+    def add_sampled(self, t: float, interpolation: Interpolation = Interpolation.SMOOTH) -> Timeline:
+        """A timeline with a key frame made from the interpolated pose at ``t`` [s]."""
+        return self.add(self.keyframe_at(t, interpolation))
+
+    def delete(self, index: int) -> Timeline:
+        self._check_index(index)
+        return self._with(k for i, k in enumerate(self._keys) if i != index)
+
+    def move(self, index: int, time: float) -> Timeline:
+        """Key frame ``index`` moved to ``time`` [s]; the others stay where they are."""
+        self._check_index(index)
+        keys = list(self._keys)
+        keys[index] = replace(keys[index], time=time)
+        return self._with(sorted(keys, key=lambda k: k.time))
+
+    def set_pose(self, index: int, pose: PartialPose | Pose | Mapping[str, float] | str) -> Timeline:
+        self._check_index(index)
+        if not isinstance(pose, str):
+            pose = as_partial(self._tree, pose)
+        return self._replace(index, pose=pose)
+
+    def set_interpolation(self, index: int, interpolation: Interpolation) -> Timeline:
+        self._check_index(index)
+        return self._replace(index, interpolation=Interpolation(interpolation))
+
+    def set_hold(self, index: int, hold: float) -> Timeline:
+        """Key frame ``index`` holding for ``hold`` [s]; later key frames shift by the change,
+        so every motion segment keeps its duration."""
+        self._check_index(index)
+        shift = float(hold) - self._keys[index].hold
+        keys = [
+            replace(k, hold=hold) if i == index else (replace(k, time=k.time + shift) if i > index else k)
+            for i, k in enumerate(self._keys)
+        ]
+        return self._with(keys)
+
+    def set_segment_duration(self, index: int, duration: float) -> Timeline:
+        """The motion from key frame ``index`` to the next lasting ``duration`` [s]; later key
+        frames shift by the change."""
+        durations = list(self.segment_durations)
+        if not 0 <= index < len(durations):
+            raise ModelError(f"segment {index} does not exist; segments: 0..{len(durations) - 1}")
+        durations[index] = duration
+        return self.with_segment_durations(durations)
+
+    def with_segment_durations(self, durations: Sequence[float]) -> Timeline:
+        """Key times rebuilt from the first key's time, the holds and these motion durations [s]."""
+        if len(durations) != max(len(self._keys) - 1, 0):
+            raise ModelError(f"expected {len(self._keys) - 1} segment durations, got {len(durations)}")
+        if not self._keys:
+            return self
+        keys = [self._keys[0]]
+        for key, d in zip(self._keys[1:], durations):
+            if not (math.isfinite(d) and d >= MIN_SEGMENT):
+                raise ModelError(f"a segment lasts at least {MIN_SEGMENT:g} s, got {d!r}")
+            keys.append(replace(key, time=keys[-1].departure + float(d)))
+        return self._with(keys)
+
+    def scaled(self, factor: float) -> Timeline:
+        """Every time and hold multiplied by ``factor`` (> 1 plays slower)."""
+        if not (math.isfinite(factor) and factor > 0):
+            raise ModelError(f"time scale must be a positive number, got {factor!r}")
+        return self._with(replace(k, time=k.time * factor, hold=k.hold * factor) for k in self._keys)
+
+    def with_library(self, library: PoseLibrary) -> Timeline:
+        """The same key frames over another library (references are looked up again)."""
+        return self._with(self._keys, library)
+
+    def _replace(self, index: int, **changes) -> Timeline:
+        return self._with(replace(k, **changes) if i == index else k for i, k in enumerate(self._keys))
+
+    def _check_index(self, index: int) -> None:
+        if not 0 <= index < len(self._keys):
+            raise ModelError(f"key frame {index} does not exist; the timeline has {len(self._keys)}")
+
+    # -- identity ------------------------------------------------------------------------
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Timeline):
+            return NotImplemented
+        return self._tree == other._tree and self._keys == other._keys and self._library == other._library
+
+    def __hash__(self) -> int:
+        return hash((self._keys, self._library))
+
+    def __repr__(self) -> str:
+        joints = ", ".join(self._tree.names)
+        return f"Timeline({len(self._keys)} key frames, {self.duration:g} s, joints: {joints})"
+
+
+def uniform_times(duration: float, rate_hz: float) -> np.ndarray:
+    """``0, 1/rate, 2/rate, …`` up to ``duration`` [s] (inclusive when it falls on the grid)."""
+    if not (math.isfinite(rate_hz) and rate_hz > 0):
+        raise ModelError(f"sample rate must be a positive number of Hz, got {rate_hz!r}")
+    count = math.floor(duration * rate_hz + 1e-9) + 1
+    return np.arange(count) / rate_hz
