@@ -1,0 +1,261 @@
+"""Draw a :class:`~robopose.ui.geometry.Scene` through a camera onto a pygame Surface.
+
+The one drawing routine shared by ``robopose render`` and the editor's viewport. It needs a
+Surface, not a window, so it runs headless. Widths scale with the surface (see
+:class:`~robopose.ui.style.DrawOptions`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pygame
+
+from robopose.model import JointKind
+from robopose.ui import primitives as pr
+from robopose.ui.camera import Camera
+from robopose.ui.geometry import ArmGeometry, LimitSide, Scene, arm_geometry
+from robopose.ui.style import DEFAULT_OPTIONS, DEFAULT_THEME, Colour, DrawOptions, Theme, mix
+
+ARC_RADIUS = 28.0  # [unit px] on-screen radius of a revolute joint's limit arc
+
+
+def nice_step(minimum: float) -> float:
+    """The smallest of 1, 2, 5 × 10^k that is at least ``minimum`` (> 0)."""
+    exponent = math.floor(math.log10(minimum))
+    for m in (1.0, 2.0, 5.0, 10.0):
+        step = m * 10.0**exponent
+        if step >= minimum * (1 - 1e-9):
+            return step
+    return 10.0 ** (exponent + 1)
+
+
+def grid_plane(camera: Camera) -> int:
+    """The world axis (0 x, 1 y, 2 z) normal to the grid: the coordinate plane facing the camera."""
+    back = np.abs(camera.back)
+    best = 2
+    for axis in (1, 0):  # ties go to the ground plane
+        if back[axis] > back[best] + 1e-6:
+            best = axis
+    return best
+
+
+def draw_grid(
+    surface: pygame.Surface, camera: Camera, extent: float, theme: Theme, unit: float, aa: bool
+) -> None:
+    """A square grid through the origin, ``extent`` [m] each way, plus the world axes."""
+    normal = grid_plane(camera)
+    u_axis, v_axis = [a for a in (0, 1, 2) if a != normal]
+    ppm = camera.pixels_per_metre(np.zeros(3))
+    step = nice_step(max(28.0 * unit / max(ppm, 1e-9), 1e-4))
+    count = min(math.ceil(extent / step), 80)
+    span = count * step
+    offsets = np.arange(-count, count + 1) * step
+    lines = []
+    for axis, other in ((u_axis, v_axis), (v_axis, u_axis)):
+        for k, off in enumerate(offsets):
+            a, b = np.zeros(3), np.zeros(3)
+            a[axis], b[axis] = off, off
+            a[other], b[other] = -span, span
+            major = (k - count) % 5 == 0
+            lines.append((a, b, major))
+    ends = camera.project(np.array([p for a, b, _ in lines for p in (a, b)]))
+    for i, (_, _, major) in enumerate(lines):
+        colour = theme.grid_major if major else theme.grid
+        pr.line(surface, colour, tuple(ends[2 * i]), tuple(ends[2 * i + 1]), 1.0, aa)
+    # World axes from the origin, a fifth of the grid long.
+    length = max(span / 5.0, step)
+    origin = camera.project(np.zeros((1, 3)))[0]
+    tips = camera.project(np.eye(3) * length)
+    for tip, colour in zip(tips, (theme.axis_x, theme.axis_y, theme.axis_z)):
+        if np.hypot(*(tip - origin)) > 2.0:
+            pr.line(surface, colour, tuple(origin), tuple(tip), 2.0 * unit, aa)
+
+
+def _arm_colours(theme: Theme, ghost: bool) -> dict[str, Colour]:
+    names = ("link", "link_edge", "revolute", "prismatic", "fixed", "joint_core", "effector")
+    colours = {n: getattr(theme, n) for n in names}
+    if ghost:
+        colours = {n: mix(c, theme.background, theme.ghost_fade) for n, c in colours.items()}
+    return colours
+
+
+def _draw_annotations(
+    surface: pygame.Surface,
+    camera: Camera,
+    geo: ArmGeometry,
+    theme: Theme,
+    unit: float,
+    aa: bool,
+) -> None:
+    """Limit arcs of revolute joints and travel rails of prismatic joints (under the links)."""
+    for i, joint in enumerate(geo.tree.joints):
+        side = geo.limit_sides[i]
+        if joint.kind is JointKind.REVOLUTE and np.any(geo.zero_dirs[i]):
+            radius = ARC_RADIUS * unit / camera.pixels_per_metre(geo.positions[i])
+            arc = camera.project(geo.revolute_arc(i, radius))
+            pr.polyline(surface, theme.limit_arc, [tuple(p) for p in arc], 2.0 * unit, aa)
+            if not joint.continuous:
+                q = float(geo.pose.q[i])
+                for limit, which in ((joint.lower, LimitSide.LOWER), (joint.upper, LimitSide.UPPER)):
+                    tick = geo.arc_points(i, np.array([limit - q, limit - q]), 1.0)
+                    inner = geo.positions[i] + (tick[0] - geo.positions[i]) * radius * 0.6
+                    outer = geo.positions[i] + (tick[1] - geo.positions[i]) * radius * 1.35
+                    a, b = camera.project(np.array([inner, outer]))
+                    colour = theme.at_limit if side is which else theme.limit_arc
+                    width = (3.5 if side is which else 2.0) * unit
+                    pr.line(surface, colour, tuple(a), tuple(b), width, aa)
+            needle = camera.project(geo.arc_points(i, np.zeros(1), radius))[0]
+            pr.disc(surface, theme.revolute, tuple(needle), 3.0 * unit, aa)
+        elif joint.kind is JointKind.PRISMATIC:
+            lo, hi = geo.prismatic_rail(i)
+            a, b = camera.project(np.array([lo, hi]))
+            rail = mix(theme.prismatic, theme.background, 0.45)
+            pr.line(surface, rail, tuple(a), tuple(b), 4.0 * unit, aa)
+            d = b - a
+            n = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-9) * 7.0 * unit
+            for end, which in ((a, LimitSide.LOWER), (b, LimitSide.UPPER)):
+                colour = theme.at_limit if side is which else theme.prismatic
+                pr.line(surface, colour, tuple(end - n), tuple(end + n), 2.5 * unit, aa)
+
+
+def _draw_arm(
+    surface: pygame.Surface,
+    camera: Camera,
+    geo: ArmGeometry,
+    theme: Theme,
+    unit: float,
+    aa: bool,
+    ghost: bool = False,
+    scene: Scene | None = None,
+) -> np.ndarray:
+    """Links and joints, far to near; returns the joints' screen positions, shape (N, 2)."""
+    colours = _arm_colours(theme, ghost)
+    tree = geo.tree
+    joint_px, joint_depth = camera.project_depth(geo.positions)
+    mount_px = camera.project(geo.mounts)
+    items: list[tuple[float, int, int]] = []  # (depth, 0 link / 1 joint, index)
+    link_ends = [camera.project_depth(np.array([lk.start, lk.end])) for lk in geo.links]
+    for k, (_, depth) in enumerate(link_ends):
+        items.append((float(depth.mean()), 0, k))
+    for i in range(len(tree)):
+        items.append((float(joint_depth[i]) - 1e-6, 1, i))
+    items.sort(key=lambda item: (-item[0], item[1]))
+
+    # The base: a plate under the first joints.
+    base_px = camera.project(np.zeros((1, 3)))[0]
+    half = 16.0 * unit
+    plate = [(base_px[0] - half, base_px[1] + 5 * unit), (base_px[0] + half, base_px[1] + 5 * unit),
+             (base_px[0] + half * 0.6, base_px[1] - 3 * unit),
+             (base_px[0] - half * 0.6, base_px[1] - 3 * unit)]
+    pr.polygon(surface, mix(theme.base, theme.background, theme.ghost_fade) if ghost else theme.base,
+               plate, aa)
+
+    width = 8.0 * unit
+    for _, what, k in items:
+        if what == 0:
+            (a, b), _ = link_ends[k]
+            pr.line(surface, colours["link_edge"], tuple(a), tuple(b), width + 3.0 * unit, aa)
+            pr.line(surface, colours["link"], tuple(a), tuple(b), width, aa)
+            continue
+        joint = tree.joints[k]
+        centre = tuple(joint_px[k])
+        at_limit = geo.limit_sides[k] is not LimitSide.NONE and not ghost
+        kind_colour = colours[joint.kind.value]
+        colour = theme.at_limit if at_limit else kind_colour
+        if joint.kind is JointKind.PRISMATIC:
+            mount = tuple(mount_px[k])
+            pr.disc(surface, colours["link_edge"], mount, 4.0 * unit, aa)
+            s = 7.0 * unit
+            square = [(centre[0] - s, centre[1] - s), (centre[0] + s, centre[1] - s),
+                      (centre[0] + s, centre[1] + s), (centre[0] - s, centre[1] + s)]
+            pr.polygon(surface, colours["link_edge"], [(x + (1 if x > centre[0] else -1) * unit,
+                       y + (1 if y > centre[1] else -1) * unit) for x, y in square], aa)
+            pr.polygon(surface, colour, square, aa)
+        elif joint.kind is JointKind.REVOLUTE:
+            if not ghost:
+                axis_tip = camera.project(np.array([geo.positions[k], geo.positions[k] + geo.axes[k]]))
+                d = axis_tip[1] - axis_tip[0]
+                norm = float(np.hypot(*d))
+                if norm > 1e-9:
+                    d = d / norm * 13.0 * unit * min(1.0, norm / camera.pixels_per_metre(
+                        geo.positions[k]))
+                    pr.line(surface, colour, tuple(joint_px[k] - d), tuple(joint_px[k] + d),
+                            3.0 * unit, aa)
+            pr.disc(surface, colours["link_edge"], centre, 9.0 * unit, aa)
+            pr.disc(surface, colour, centre, 7.5 * unit, aa)
+            pr.disc(surface, colours["joint_core"], centre, 3.0 * unit, aa)
+        else:
+            pr.disc(surface, colours["fixed"], centre, 4.0 * unit, aa)
+        if scene is not None and not ghost:
+            if scene.selected == joint.name:
+                pr.ring(surface, theme.selected, centre, 13.0 * unit, 2.5 * unit, aa)
+            elif scene.hovered == joint.name:
+                pr.ring(surface, theme.hovered, centre, 12.0 * unit, 1.5 * unit, aa)
+    return joint_px
+
+
+def _draw_targets(
+    surface: pygame.Surface,
+    camera: Camera,
+    geo: ArmGeometry,
+    scene: Scene,
+    theme: Theme,
+    unit: float,
+    aa: bool,
+) -> None:
+    tree = scene.tree
+    for name, xyz in scene.targets.items():
+        target = camera.project(np.asarray(xyz, dtype=float).reshape(1, 3))[0]
+        effector = camera.project(geo.effectors[tree.effector_index(name)].reshape(1, 3))[0]
+        colour = theme.unreachable if name in scene.unreachable else theme.target
+        pr.dashed(surface, theme.residual, tuple(effector), tuple(target), 2.0 * unit,
+                  6.0 * unit, aa)
+        r = 11.0 * unit
+        pr.ring(surface, colour, tuple(target), r, 2.5 * unit, aa)
+        for dx, dy in ((1, 0), (0, 1)):
+            a = (target[0] - dx * r * 1.5, target[1] - dy * r * 1.5)
+            b = (target[0] + dx * r * 1.5, target[1] + dy * r * 1.5)
+            pr.line(surface, colour, a, b, 1.5 * unit, aa)
+        if scene.selected_target == name:
+            pr.ring(surface, theme.selected, tuple(target), r + 5 * unit, 2.0 * unit, aa)
+
+
+def draw_scene(
+    surface: pygame.Surface,
+    camera: Camera,
+    scene: Scene,
+    theme: Theme = DEFAULT_THEME,
+    options: DrawOptions = DEFAULT_OPTIONS,
+    clear: bool = True,
+) -> ArmGeometry:
+    """Draw ``scene`` as ``camera`` sees it; returns the arm's geometry at ``scene.pose``."""
+    width, height = surface.get_size()
+    unit = options.unit_for(width, height)
+    aa = options.antialias
+    if clear:
+        surface.fill(theme.background)
+    geo = arm_geometry(scene.tree, scene.pose)
+    if options.grid:
+        extent = max(scene.tree.reach * 1.25, 0.05)
+        draw_grid(surface, camera, extent, theme, unit, aa)
+    for ghost in scene.ghosts:
+        _draw_arm(surface, camera, arm_geometry(scene.tree, ghost), theme, unit, aa, ghost=True)
+    if options.limits:
+        _draw_annotations(surface, camera, geo, theme, unit, aa)
+    joint_px = _draw_arm(surface, camera, geo, theme, unit, aa, scene=scene)
+    eff_px = camera.project(geo.effectors) if len(geo.effectors) else np.zeros((0, 2))
+    for p in eff_px:
+        pr.disc(surface, theme.link_edge, tuple(p), 7.0 * unit, aa)
+        pr.disc(surface, theme.effector, tuple(p), 5.5 * unit, aa)
+    _draw_targets(surface, camera, geo, scene, theme, unit, aa)
+    if options.labels:
+        size = max(12, round(21 * unit))
+        for i, name in enumerate(scene.tree.names):
+            at = (joint_px[i][0] + 12 * unit, joint_px[i][1] - 12 * unit)
+            pr.text(surface, name, at, size, theme.label, aa, "bottomleft", theme.background)
+        for e, name in enumerate(scene.tree.effector_names):
+            at = (eff_px[e][0] + 10 * unit, eff_px[e][1] + 6 * unit)
+            pr.text(surface, name, at, size, theme.effector, aa, "topleft", theme.background)
+    return geo

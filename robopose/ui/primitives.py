@@ -1,0 +1,162 @@
+"""Antialiased drawing primitives on a pygame Surface: thick lines, discs, rings, dashes, text.
+
+pygame's own ``draw.line`` has no antialiasing and ``draw.aaline`` no width, so thick lines are
+filled quadrilaterals with antialiased edges and round caps (``pygame.gfxdraw``).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Sequence
+from functools import lru_cache
+
+import pygame
+import pygame.gfxdraw
+
+from robopose.ui.style import Colour
+
+Point = tuple[float, float]
+
+# gfxdraw takes 16-bit coordinates; anything projected far outside the surface is clamped.
+_LIMIT = 30000
+
+
+def _i(v: float) -> int:
+    return round(max(-_LIMIT, min(_LIMIT, v)))
+
+
+def line(surface: pygame.Surface, colour: Colour, a: Point, b: Point, width: float, aa: bool) -> None:
+    """A line of ``width`` [px] from ``a`` to ``b`` with round ends."""
+    if width <= 1.5:
+        if aa:
+            pygame.draw.aaline(surface, colour, a, b)
+        else:
+            pygame.draw.line(surface, colour, a, b, 1)
+        return
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    length = math.hypot(dx, dy)
+    half = width / 2.0
+    if length > 1e-6:
+        nx, ny = -dy / length * half, dx / length * half
+        quad = [
+            (_i(a[0] + nx), _i(a[1] + ny)),
+            (_i(b[0] + nx), _i(b[1] + ny)),
+            (_i(b[0] - nx), _i(b[1] - ny)),
+            (_i(a[0] - nx), _i(a[1] - ny)),
+        ]
+        if aa:
+            pygame.gfxdraw.aapolygon(surface, quad, colour)
+            pygame.gfxdraw.filled_polygon(surface, quad, colour)
+        else:
+            pygame.draw.polygon(surface, colour, quad)
+    disc(surface, colour, a, half, aa)
+    disc(surface, colour, b, half, aa)
+
+
+def polyline(
+    surface: pygame.Surface, colour: Colour, points: Sequence[Point], width: float, aa: bool
+) -> None:
+    """Connected lines through ``points``."""
+    if len(points) < 2:
+        return
+    if width <= 1.5:
+        pts = [(_i(x), _i(y)) for x, y in points]
+        if aa:
+            pygame.draw.aalines(surface, colour, False, pts)
+        else:
+            pygame.draw.lines(surface, colour, False, pts, 1)
+        return
+    for a, b in itertools.pairwise(points):
+        line(surface, colour, a, b, width, aa)
+
+
+def dashed(
+    surface: pygame.Surface,
+    colour: Colour,
+    a: Point,
+    b: Point,
+    width: float,
+    dash: float,
+    aa: bool,
+) -> None:
+    """A dashed line: ``dash`` [px] on, ``dash`` off."""
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    length = math.hypot(dx, dy)
+    if length < 1e-6:
+        return
+    ux, uy = dx / length, dy / length
+    s = 0.0
+    while s < length:
+        e = min(s + dash, length)
+        line(surface, colour, (a[0] + ux * s, a[1] + uy * s), (a[0] + ux * e, a[1] + uy * e), width, aa)
+        s += 2 * dash
+
+
+def disc(surface: pygame.Surface, colour: Colour, centre: Point, radius: float, aa: bool) -> None:
+    """A filled circle of ``radius`` [px]."""
+    x, y, r = _i(centre[0]), _i(centre[1]), max(1, round(radius))
+    if aa:
+        pygame.gfxdraw.aacircle(surface, x, y, r, colour)
+        pygame.gfxdraw.filled_circle(surface, x, y, r, colour)
+    else:
+        pygame.draw.circle(surface, colour, (x, y), r)
+
+
+def ring(
+    surface: pygame.Surface, colour: Colour, centre: Point, radius: float, width: float, aa: bool
+) -> None:
+    """A circle outline of ``radius`` [px] and line ``width`` [px]."""
+    x, y = _i(centre[0]), _i(centre[1])
+    r, w = max(1, round(radius)), max(1, round(width))
+    pygame.draw.circle(surface, colour, (x, y), r, w)
+    if aa:
+        pygame.gfxdraw.aacircle(surface, x, y, r, colour)
+        if w > 1:
+            pygame.gfxdraw.aacircle(surface, x, y, r - w + 1, colour)
+
+
+def polygon(surface: pygame.Surface, colour: Colour, points: Sequence[Point], aa: bool) -> None:
+    pts = [(_i(x), _i(y)) for x, y in points]
+    if aa:
+        pygame.gfxdraw.aapolygon(surface, pts, colour)
+        pygame.gfxdraw.filled_polygon(surface, pts, colour)
+    else:
+        pygame.draw.polygon(surface, colour, pts)
+
+
+@lru_cache(maxsize=8)
+def font(size: int) -> pygame.font.Font:
+    """pygame's bundled default font at ``size`` [px] (initialises the font module if needed)."""
+    if not pygame.font.get_init():
+        pygame.font.init()
+    return pygame.font.Font(None, size)
+
+
+@lru_cache(maxsize=1024)
+def _text_surface(text: str, size: int, colour: Colour, aa: bool) -> pygame.Surface:
+    return font(size).render(text, aa, colour)
+
+
+def text(
+    surface: pygame.Surface,
+    message: str,
+    at: Point,
+    size: int,
+    colour: Colour,
+    aa: bool = True,
+    anchor: str = "topleft",
+    halo: Colour | None = None,
+) -> pygame.Rect:
+    """Blit ``message`` with its rect's ``anchor`` (a pygame.Rect attribute) at ``at``.
+
+    ``halo`` draws a one-pixel rim of that colour around the letters. Returns the text's rect.
+    """
+    rendered = _text_surface(message, int(size), tuple(colour), aa)
+    rect = rendered.get_rect(**{anchor: (int(at[0]), int(at[1]))})
+    if halo is not None:  # a dark rim keeps text readable over links of the same colour
+        rim = _text_surface(message, int(size), tuple(halo), aa)
+        for dx, dy in ((-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (1, 1), (-1, 1), (1, -1)):
+            surface.blit(rim, rect.move(dx, dy))
+    surface.blit(rendered, rect)
+    return rect

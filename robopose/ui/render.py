@@ -1,0 +1,151 @@
+"""Render a motion headless: one picture per frame, as numbered PNG files and optionally a GIF.
+
+The motion is any ``sample(t) -> Pose`` over ``[0, duration]`` [s], so this module does not
+depend on how animations are stored. The camera is framed once over the whole motion, so the
+view does not jump between frames.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pygame
+
+from robopose.errors import RoboposeError
+from robopose.model import JointTree, Pose
+from robopose.ui.camera import Camera, ViewPreset
+from robopose.ui.draw import draw_scene
+from robopose.ui.geometry import Scene, default_camera, reach_points
+from robopose.ui.style import DEFAULT_OPTIONS, DEFAULT_THEME, DrawOptions, Theme
+
+Sampler = Callable[[float], Pose]
+Progress = Callable[[int, int], None]
+
+FRAME_PATTERN = "frame_{:05d}.png"
+_FRAMING_SAMPLES = 64  # poses sampled over the motion to frame the camera
+
+
+@dataclass(frozen=True)
+class RenderSettings:
+    """How to render: ``fps`` [1/s], ``width``/``height`` [px], ``view`` (None: the arm's default)."""
+
+    fps: float = 30.0
+    width: int = 1280
+    height: int = 720
+    view: ViewPreset | None = None
+    theme: Theme = DEFAULT_THEME
+    options: DrawOptions = field(default=DEFAULT_OPTIONS)
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.fps) and self.fps > 0):
+            raise RoboposeError(f"fps must be a positive number, got {self.fps!r}")
+        if self.width < 16 or self.height < 16:
+            raise RoboposeError(f"frame size must be at least 16x16, got {self.width}x{self.height}")
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """``"1280x720"`` → (1280, 720)."""
+    try:
+        w, h = text.lower().split("x")
+        return int(w), int(h)
+    except ValueError:
+        raise RoboposeError(f"size must look like 1280x720, got {text!r}") from None
+
+
+def frame_times(duration: float, fps: float) -> np.ndarray:
+    """Times [s] of every frame: 0, 1/fps, ... up to and including ``duration`` when it falls on one."""
+    if not (math.isfinite(duration) and duration >= 0):
+        raise RoboposeError(f"duration must be a finite number ≥ 0, got {duration!r}")
+    count = math.floor(duration * fps + 1e-9) + 1
+    return np.arange(count) / fps
+
+
+def framed_camera(
+    tree: JointTree, sample: Sampler, duration: float, settings: RenderSettings
+) -> Camera:
+    """A camera that keeps the whole motion in view."""
+    times = np.linspace(0.0, duration, _FRAMING_SAMPLES) if duration > 0 else np.zeros(1)
+    points = reach_points(tree, [sample(float(t)) for t in times])
+    camera = default_camera(tree, settings.width, settings.height, settings.view)
+    return camera.fit(points)
+
+
+def iter_frames(
+    tree: JointTree,
+    sample: Sampler,
+    duration: float,
+    settings: RenderSettings = RenderSettings(),
+    camera: Camera | None = None,
+) -> Iterator[tuple[float, pygame.Surface]]:
+    """Yield (time [s], surface) per frame; the same surface is redrawn each time."""
+    camera = camera or framed_camera(tree, sample, duration, settings)
+    surface = pygame.Surface((settings.width, settings.height))
+    for t in frame_times(duration, settings.fps):
+        scene = Scene(tree, sample(float(t)))
+        draw_scene(surface, camera, scene, settings.theme, settings.options)
+        yield float(t), surface
+
+
+def render_frames(
+    tree: JointTree,
+    sample: Sampler,
+    duration: float,
+    out_dir: str | Path,
+    settings: RenderSettings = RenderSettings(),
+    progress: Progress | None = None,
+    gif: str | Path | None = None,
+) -> list[Path]:
+    """Write ``frame_00000.png``... into ``out_dir`` (created if needed); the paths written.
+
+    ``progress(done, total)`` is called after each frame; ``gif`` also writes an animated GIF
+    (needs Pillow).
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    writer = GifWriter(gif, settings.fps) if gif is not None else None
+    total = len(frame_times(duration, settings.fps))
+    paths: list[Path] = []
+    for k, (_, surface) in enumerate(iter_frames(tree, sample, duration, settings)):
+        path = out / FRAME_PATTERN.format(k)
+        pygame.image.save(surface, str(path))
+        paths.append(path)
+        if writer is not None:
+            writer.add(surface)
+        if progress is not None:
+            progress(k + 1, total)
+    if writer is not None:
+        writer.close()
+    return paths
+
+
+class GifWriter:
+    """Collects frames and writes them as one looping GIF with Pillow."""
+
+    def __init__(self, path: str | Path, fps: float) -> None:
+        try:
+            from PIL import Image
+        except ImportError:
+            raise RoboposeError(
+                "writing a GIF needs Pillow: pip install 'robopose[media]' (or pip install Pillow)"
+            ) from None
+        self._image = Image
+        self._path = Path(path)
+        self._frame_ms = max(10, round(1000.0 / fps / 10.0) * 10)  # GIF counts 1/100 s
+        self._frames: list = []
+
+    def add(self, surface: pygame.Surface) -> None:
+        size = surface.get_size()
+        rgb = self._image.frombytes("RGB", size, pygame.image.tobytes(surface, "RGB"))
+        self._frames.append(rgb.quantize(colors=128, method=self._image.Quantize.MEDIANCUT))
+
+    def close(self) -> None:
+        if not self._frames:
+            raise RoboposeError("no frames to write to the GIF")
+        self._path.parent.mkdir(parents=True, exist_ok=True)
+        first, *rest = self._frames
+        first.save(self._path, save_all=True, append_images=rest, duration=self._frame_ms,
+                   loop=0, optimize=False)
