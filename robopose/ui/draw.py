@@ -73,6 +73,18 @@ def draw_grid(
             pr.line(surface, colour, tuple(origin), tuple(tip), 2.0 * unit, aa)
 
 
+def _draw_base(
+    surface: pygame.Surface, camera: Camera, reach: float, theme: Theme, unit: float, aa: bool
+) -> None:
+    """The base: a disc on the ground (z = 0) around the origin."""
+    radius = max(0.06 * reach, 1e-3)
+    angles = np.linspace(0.0, 2 * math.pi, 33)[:-1]
+    disc3 = np.column_stack((np.cos(angles), np.sin(angles), np.zeros(32))) * radius
+    outline = [tuple(p) for p in camera.project(disc3)]
+    pr.polygon(surface, mix(theme.base, theme.background, 0.6), outline, aa)
+    pr.polyline(surface, theme.base, [*outline, outline[0]], 2.0 * unit, aa)
+
+
 def _arm_colours(theme: Theme, ghost: bool) -> dict[str, Colour]:
     names = ("link", "link_edge", "revolute", "prismatic", "fixed", "joint_core", "effector")
     colours = {n: getattr(theme, n) for n in names}
@@ -139,18 +151,15 @@ def _draw_arm(
     link_ends = [camera.project_depth(np.array([lk.start, lk.end])) for lk in geo.links]
     for k, (_, depth) in enumerate(link_ends):
         items.append((float(depth.mean()), 0, k))
+    # A joint goes on top of the links it joins, so it sorts as near as the nearest of them.
+    joint_key = [float(d) for d in joint_depth]
+    for k, lk in enumerate(geo.links):
+        mean = float(link_ends[k][1].mean())
+        for i in {lk.joint, lk.source} - {-1}:
+            joint_key[i] = min(joint_key[i], mean)
     for i in range(len(tree)):
-        items.append((float(joint_depth[i]) - 1e-6, 1, i))
+        items.append((joint_key[i] - 1e-6, 1, i))
     items.sort(key=lambda item: (-item[0], item[1]))
-
-    # The base: a plate under the first joints.
-    base_px = camera.project(np.zeros((1, 3)))[0]
-    half = 16.0 * unit
-    plate = [(base_px[0] - half, base_px[1] + 5 * unit), (base_px[0] + half, base_px[1] + 5 * unit),
-             (base_px[0] + half * 0.6, base_px[1] - 3 * unit),
-             (base_px[0] - half * 0.6, base_px[1] - 3 * unit)]
-    pr.polygon(surface, mix(theme.base, theme.background, theme.ghost_fade) if ghost else theme.base,
-               plate, aa)
 
     width = 8.0 * unit
     for _, what, k in items:
@@ -240,6 +249,7 @@ def draw_scene(
     if options.grid:
         extent = max(scene.tree.reach * 1.25, 0.05)
         draw_grid(surface, camera, extent, theme, unit, aa)
+    _draw_base(surface, camera, scene.tree.reach, theme, unit, aa)
     for ghost in scene.ghosts:
         _draw_arm(surface, camera, arm_geometry(scene.tree, ghost), theme, unit, aa, ghost=True)
     if options.limits:
@@ -256,6 +266,8 @@ def draw_scene(
             at = (joint_px[i][0] + 12 * unit, joint_px[i][1] - 12 * unit)
             pr.text(surface, name, at, size, theme.label, aa, "bottomleft", theme.background)
         for e, name in enumerate(scene.tree.effector_names):
+            if name in scene.tree and np.hypot(*(eff_px[e] - joint_px[scene.tree.index(name)])) < 16 * unit:
+                continue  # the joint of the same name is labelled right there
             at = (eff_px[e][0] + 10 * unit, eff_px[e][1] + 6 * unit)
             pr.text(surface, name, at, size, theme.effector, aa, "topleft", theme.background)
     return geo

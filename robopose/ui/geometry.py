@@ -32,11 +32,16 @@ class LimitSide(Enum):
 
 @dataclass(frozen=True)
 class Link:
-    """A straight piece of the arm from ``start`` to ``end`` [m], owned by joint ``joint`` (index)."""
+    """A straight piece of the arm from ``start`` to ``end`` [m].
+
+    It joins joint index ``source`` (−1: the base) to joint index ``joint`` (for an effector's
+    link, both are the effector's joint).
+    """
 
     start: np.ndarray
     end: np.ndarray
     joint: int
+    source: int
 
 
 @dataclass(frozen=True)
@@ -133,10 +138,10 @@ def arm_geometry(tree: JointTree, pose: Pose, base: np.ndarray | None = None) ->
     for i, parent in enumerate(tree.parent_indices):
         start = base_point if parent < 0 else positions[parent]
         if np.linalg.norm(mounts[i] - start) > 1e-9:
-            links.append(Link(start, mounts[i], i))
+            links.append(Link(start, mounts[i], i, int(parent)))
     for e, j in enumerate(tree.effector_joints):
         if np.linalg.norm(effectors[e] - positions[j]) > 1e-9:
-            links.append(Link(positions[j], effectors[e], int(j)))
+            links.append(Link(positions[j], effectors[e], int(j), int(j)))
 
     # The needle of a revolute joint follows whatever hangs off it, else its own frame.
     zero_dirs = np.zeros_like(axes)
