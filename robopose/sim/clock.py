@@ -1,0 +1,56 @@
+"""Clocks for the simulated bus: virtual time that only moves when told, or the wall clock."""
+
+from __future__ import annotations
+
+import time
+from typing import Protocol
+
+
+class Clock(Protocol):
+    def now(self) -> float:
+        """Bus time [s]."""
+        ...
+
+    def advance(self, dt: float) -> None:
+        """Let ``dt`` [s] pass (a no-op for a clock that runs on its own)."""
+        ...
+
+    @property
+    def virtual(self) -> bool: ...
+
+
+class VirtualClock:
+    """Time that moves only through :meth:`advance` or :meth:`set` (deterministic tests)."""
+
+    virtual = True
+
+    def __init__(self, start: float = 0.0) -> None:
+        self._t = float(start)
+
+    def now(self) -> float:
+        return self._t
+
+    def advance(self, dt: float) -> None:
+        if dt < 0:
+            raise ValueError(f"time cannot go back: advance({dt})")
+        self._t += dt
+
+    def set(self, t: float) -> None:
+        if t < self._t:
+            raise ValueError(f"time cannot go back: {t} < {self._t}")
+        self._t = float(t)
+
+
+class RealClock:
+    """Monotonic wall-clock time since construction; advancing it is a no-op."""
+
+    virtual = False
+
+    def __init__(self) -> None:
+        self._origin = time.monotonic()
+
+    def now(self) -> float:
+        return time.monotonic() - self._origin
+
+    def advance(self, dt: float) -> None:
+        pass

@@ -1,0 +1,279 @@
+"""One simulated servo: its register image, the checks a write must pass, and its motion.
+
+The image holds the control table bytes exactly as the host reads them. Items the servo itself
+produces (Present Position, Moving, ...) are refreshed from the physical state by
+:meth:`SimServo.advance`, so a read always sees the state at the bus's current time.
+Position state is kept in the motor's own frame (``shaft``, ticks, multi-turn); Present Position
+is ``shaft`` (or its mirror under Drive Mode bit 0) plus Homing Offset.
+"""
+
+from __future__ import annotations
+
+from robopose.model.servo_models import ServoModel
+from robopose.sim import motion, physics
+from robopose.sim.status import HardwareError, Result
+from robopose.sim.tables import Access, ControlTable, Item, control_table
+
+X_BAUD = {0: 9600, 1: 57600, 2: 115200, 3: 1_000_000, 4: 2_000_000, 5: 3_000_000,
+          6: 4_000_000, 7: 4_500_000}
+GOALS = ("Goal Position", "Goal Velocity", "Goal PWM", "Goal Current")
+
+
+def x_baud_code(baudrate: int) -> int:
+    for code, rate in X_BAUD.items():
+        if rate == baudrate:
+            return code
+    raise ValueError(f"{baudrate} bit/s is not an X-series rate; choose one of {sorted(X_BAUD.values())}")
+
+
+def ax_baud_code(baudrate: int) -> int:
+    return max(0, min(254, round(2_000_000 / baudrate) - 1))
+
+
+class SimServo:
+    """A servo of ``model`` with ``id``, listening at ``baudrate`` [bit/s].
+
+    ``position`` is the initial Present Position [ticks] (default: the model's zero tick) and
+    ``goal`` the Goal Position left in RAM (default: equal to ``position``).
+    """
+
+    def __init__(self, model: str, id: int = 1, *, baudrate: int | None = None,
+                 position: int | None = None, goal: int | None = None) -> None:
+        self.table: ControlTable = control_table(model)
+        self.model: ServoModel = self.table.model
+        self.is_ax = self.model.protocol == 1
+        self.image = self.table.initial_image()
+        self._eeprom_defaults = bytes(self.image)
+        self.set("ID", id)
+        if baudrate is not None:
+            self.set("Baud Rate", ax_baud_code(baudrate) if self.is_ax else x_baud_code(baudrate))
+        self.time = 0.0
+        self.supply_voltage = self.model.nominal_voltage  # [V]; change it to provoke errors
+        self.temperature = physics.AMBIENT + 3.0  # [°C]
+        self.hardware_error = HardwareError.NONE
+        self.registered: tuple[int, bytes] | None = None
+        self.last_contact = 0.0
+        self._move_limits: motion.Limits | None = None
+        start = self.model.zero_tick if position is None else position
+        self.shaft = 0.0
+        self.state = motion.State(0.0)
+        self._place(start)
+        self.set("Goal Position", start if goal is None else goal)
+        self._publish()
+
+    # ----------------------------------------------------------------- plain register access
+    def get(self, name: str) -> int:
+        """The value of item ``name`` (no checks, no side effects)."""
+        item = self.table[name]
+        return item.decode(bytes(self.image[item.address:item.end]))
+
+    def set(self, name: str, value: int) -> None:
+        """Store ``value`` in item ``name`` without any checks (tests, power-up, the servo)."""
+        item = self.table[name]
+        self.image[item.address:item.end] = item.encode(int(value))
+
+    def has(self, name: str) -> bool:
+        return name in self.table
+
+    @property
+    def id(self) -> int:
+        return self.get("ID")
+
+    @property
+    def baudrate(self) -> int:
+        code = self.get("Baud Rate")
+        return round(2_000_000 / (code + 1)) if self.is_ax else X_BAUD[code]
+
+    def hears(self, baudrate: float) -> bool:
+        """Whether a host at ``baudrate`` is understood (UARTs tolerate about 3 %)."""
+        return abs(baudrate / self.baudrate - 1.0) < 0.03
+
+    @property
+    def protocol(self) -> int:
+        return self.get("Protocol Type") if self.has("Protocol Type") else self.model.protocol
+
+    @property
+    def return_delay(self) -> float:
+        """Return Delay Time [s] (2 µs per unit)."""
+        return self.get("Return Delay Time") * 2e-6
+
+    @property
+    def status_return_level(self) -> int:
+        return self.get("Status Return Level")
+
+    @property
+    def torque(self) -> bool:
+        return self.get("Torque Enable") == 1
+
+    @property
+    def present_position(self) -> int:
+        return self.get("Present Position")
+
+    # ----------------------------------------------------------------- host access with checks
+    def read(self, address: int, length: int) -> tuple[Result, bytes]:
+        if length <= 0:
+            return Result.DATA_LENGTH, b""
+        if address + length > self.table.size:
+            return Result.ACCESS, b""
+        return Result.OK, bytes(self.image[address:address + length])
+
+    def check_write(self, address: int, data: bytes) -> tuple[Result, list[tuple[Item, int]]]:
+        """Validate a write of ``data`` at ``address``; the items and values it would store."""
+        if not data:
+            return Result.DATA_LENGTH, []
+        items = self.table.items_in(address, len(data))
+        if not items or address + len(data) > self.table.size:
+            return Result.ACCESS, []
+        values: list[tuple[Item, int]] = []
+        for item in items:
+            if item.address < address or item.end > address + len(data):
+                return Result.DATA_LENGTH, []
+            if item.access is Access.R:
+                return Result.ACCESS, []
+            if item.eeprom and self._eeprom_locked():
+                return Result.ACCESS, []
+            offset = item.address - address
+            value = item.decode(data[offset:offset + item.size])
+            if not item.accepts(value):
+                return Result.DATA_RANGE, []
+            values.append((item, value))
+        for item, value in values:
+            if item.name in GOALS and self._watchdog_tripped():
+                return Result.DATA_RANGE, []
+            if item.name == "Goal Position" and not self._goal_allowed(value, values):
+                return Result.DATA_LIMIT, []
+        return Result.OK, values
+
+    def write(self, address: int, data: bytes) -> Result:
+        result, values = self.check_write(address, data)
+        if result is Result.OK:
+            self._apply(address, data, values)
+        return result
+
+    def reg_write(self, address: int, data: bytes) -> Result:
+        result, _ = self.check_write(address, data)
+        if result is Result.OK:
+            self.registered = (address, bytes(data))
+            self.set("Registered" if self.is_ax else "Registered Instruction", 1)
+        return result
+
+    def action(self) -> Result:
+        if self.registered is None:
+            return Result.INSTRUCTION
+        address, data = self.registered
+        self.registered = None
+        self.set("Registered" if self.is_ax else "Registered Instruction", 0)
+        return self.write(address, data)
+
+    def reboot(self) -> None:
+        """Restart: RAM back to its initial values, errors cleared, position within one turn."""
+        self.hardware_error = HardwareError.NONE
+        present = self._present_from_shaft(self.shaft)
+        defaults = self.table.initial_image()
+        for item in self.table.items:
+            if not item.eeprom:
+                self.image[item.address:item.end] = defaults[item.address:item.end]
+        self.registered = None
+        self._move_limits = None
+        self._place(present % self.model.ticks if not self.is_ax else present)
+        self.set("Goal Position", self.present_position)
+        self.state = motion.State(self.shaft)
+        self._publish()
+
+    def factory_reset(self, option: int) -> Result:
+        """0xFF everything, 0x01 all but ID, 0x02 all but ID and baud rate (Protocol 1.0: all)."""
+        keep = {0x01: ("ID",), 0x02: ("ID", "Baud Rate")}.get(option, ())
+        if option not in (0x01, 0x02, 0xFF) and not self.is_ax:
+            return Result.DATA_RANGE
+        kept = {name: self.get(name) for name in keep}
+        self.image[:] = self._eeprom_defaults
+        self.image[self.table["ID"].address] = 1
+        for name, value in kept.items():
+            self.set(name, value)
+        self.reboot()
+        return Result.OK
+
+    def clear_multi_turn(self) -> Result:
+        if not self.state.at_rest:
+            return Result.RESULT_FAIL
+        self._place(self.present_position % self.model.ticks)
+        self.set("Goal Position", self.present_position)
+        self.state = motion.State(self.shaft)
+        self._publish()
+        return Result.OK
+
+    def trip(self, error: HardwareError) -> None:
+        """A hardware error happens; if Shutdown masks it, torque goes off until reboot."""
+        self.hardware_error |= error
+        if not self.is_ax:
+            self.set("Hardware Error Status", int(self.hardware_error))
+        if int(error) & self.get("Shutdown"):
+            self.set("Torque Enable", 0)
+            self.state = motion.State(self.shaft)
+
+    @property
+    def shut_down(self) -> bool:
+        return bool(int(self.hardware_error) & self.get("Shutdown"))
+
+    # ----------------------------------------------------------------- internals
+    def _eeprom_locked(self) -> bool:
+        return self.get("Lock") == 1 if self.is_ax else self.torque
+
+    def _watchdog_tripped(self) -> bool:
+        return self.has("Bus Watchdog") and self.get("Bus Watchdog") < 0
+
+    def _goal_allowed(self, goal: int, values: list[tuple[Item, int]]) -> bool:
+        pending = {item.name: value for item, value in values}
+        if self.is_ax:
+            low = pending.get("CW Angle Limit", self.get("CW Angle Limit"))
+            high = pending.get("CCW Angle Limit", self.get("CCW Angle Limit"))
+            return (low == 0 and high == 0) or low <= goal <= high
+        if pending.get("Operating Mode", self.get("Operating Mode")) != 3:
+            return True
+        low = pending.get("Min Position Limit", self.get("Min Position Limit"))
+        high = pending.get("Max Position Limit", self.get("Max Position Limit"))
+        return low <= goal <= high
+
+    def _apply(self, address: int, data: bytes, values: list[tuple[Item, int]]) -> None:
+        shutdown = self.shut_down
+        self.image[address:address + len(data)] = data
+        names = {item.name for item, _ in values}
+        if "Torque Enable" in names and shutdown:
+            self.set("Torque Enable", 0)  # only a reboot brings torque back
+        if "Torque Enable" in names and not self.torque:
+            self.state = motion.State(self.shaft)
+        if "Goal Position" in names:
+            self._move_limits = self._plan_move()
+        if "Homing Offset" in names or "Drive Mode" in names:
+            self._publish()
+
+    def _direction(self) -> int:
+        return -1 if (not self.is_ax and self.get("Drive Mode") & 1) else 1
+
+    def _present_from_shaft(self, shaft: float) -> int:
+        if self.is_ax:
+            return round(shaft)
+        mirror = self.model.ticks if self._direction() < 0 else 0
+        return round(self._direction() * shaft + mirror + self.get("Homing Offset"))
+
+    def _shaft_from_present(self, present: float) -> float:
+        if self.is_ax:
+            return float(present)
+        mirror = self.model.ticks if self._direction() < 0 else 0
+        return self._direction() * (present - mirror - self.get("Homing Offset"))
+
+    def _place(self, present: int) -> None:
+        self.shaft = self._shaft_from_present(present)
+        self.state = motion.State(self.shaft)
+        self._publish()
+
+    # motion and the items the servo publishes live in robopose.sim.physics
+    def _plan_move(self) -> motion.Limits | None:
+        return physics.plan_move(self)
+
+    def advance(self, t: float) -> None:
+        """Move the physical state on to bus time ``t`` [s] and refresh the published items."""
+        physics.advance(self, t)
+
+    def _publish(self) -> None:
+        physics.publish(self)
