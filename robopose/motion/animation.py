@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -48,18 +48,29 @@ class Animation:
     """A timeline for one arm, with its loop settings.
 
     ``arm_path`` is the arm config as written in the file: relative to the animation file's
-    folder (or absolute). ``duration`` is one pass of the timeline; :meth:`sample` samples
-    one pass, :meth:`playback_time` maps a time since playback started onto it.
+    folder (or absolute). ``source`` is the file the animation was loaded from or saved to,
+    if any (not part of equality). ``duration`` is one pass of the timeline; :meth:`sample`
+    samples one pass, :meth:`playback_time` maps a time since playback started onto it.
     """
 
     arm_path: Path
     timeline: Timeline
     loop: Loop = field(default_factory=Loop)
+    source: Path | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "arm_path", Path(self.arm_path))
+        if self.source is not None:
+            object.__setattr__(self, "source", Path(self.source))
         if not isinstance(self.timeline, Timeline):
             raise ModelError("an animation needs a Timeline")
+
+    @property
+    def resolved_arm_path(self) -> Path:
+        """``arm_path`` resolved against the folder of ``source`` (as is without a source)."""
+        if self.source is None or self.arm_path.is_absolute():
+            return self.arm_path
+        return self.source.parent / self.arm_path
 
     @property
     def tree(self) -> JointTree:
@@ -118,7 +129,7 @@ class Animation:
                 + ", ".join(bad) + "; each repeat jumps")
 
     def with_timeline(self, timeline: Timeline) -> Animation:
-        return Animation(self.arm_path, timeline, self.loop)
+        return replace(self, timeline=timeline)
 
     def with_loop(self, loop: Loop) -> Animation:
-        return Animation(self.arm_path, self.timeline, loop)
+        return replace(self, loop=loop)

@@ -82,3 +82,17 @@ def evaluate_one(shape: int, u: float, v0: float, v1: float, h: float, m0: float
     u3 = u2 * u
     return ((2.0 * u3 - 3.0 * u2 + 1.0) * v0 + (3.0 * u2 - 2.0 * u3) * v1
             + h * (m0 * (u3 - 2.0 * u2 + u) + m1 * (u3 - u2)))
+
+
+def derivatives_one(shape: int, u: float, v0: float, v1: float, h: float, m0: float,
+                    m1: float) -> tuple[float, float]:
+    """Velocity [unit/s] and acceleration [unit/s²] of one segment at normalised time ``u``
+    (inside the segment: a step's jump and a line's corners are not seen here)."""
+    if shape == CONST:
+        return 0.0, 0.0
+    if shape == LINE:
+        return (v1 - v0) / h, 0.0
+    d = v1 - v0
+    velocity = 6.0 * (u - u * u) * d / h + (3.0 * u * u - 4.0 * u + 1.0) * m0 + (3.0 * u * u - 2.0 * u) * m1
+    acceleration = (6.0 - 12.0 * u) * d / (h * h) + ((6.0 * u - 4.0) * m0 + (6.0 * u - 2.0) * m1) / h
+    return velocity, acceleration

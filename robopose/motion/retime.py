@@ -5,11 +5,17 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from robopose.model import Arm
 from robopose.motion.animation import Animation
-from robopose.motion.interpolation import CONST
+from robopose.motion.interpolation import CONST, derivatives_one
 from robopose.motion.preflight import DEFAULT_RATE_HZ, Excess, PreflightReport, Quantity, check
 from robopose.motion.timeline import Timeline
+
+# A segment whose own curve comes this close to the cap near an excess is its cause
+# (finite differences and the curve's derivative differ slightly).
+OWN_SHARE = 0.95
 
 
 @dataclass(frozen=True)
@@ -43,17 +49,36 @@ class RetimeResult:
         return self.report.ok
 
 
-def segments_for(timeline: Timeline, excess: Excess, slack: float = 0.0) -> set[int]:
-    """Timeline segments whose stretching slows ``excess`` down: the motion segments of the
-    joint's track that overlap the excess (holds and steps excluded)."""
+def segments_for(timeline: Timeline, excess: Excess, step: float) -> set[int]:
+    """Timeline segments whose stretching slows ``excess`` down.
+
+    ``step`` [s] is the check's sample spacing. The candidates are the joint's motion
+    segments (holds and steps excluded) within one step of the worst sample. Those whose own
+    curve reaches the cap there are the cause; when none does, the excess comes from where
+    they meet (a corner between linear segments), and all candidates share it.
+    """
     if excess.quantity is Quantity.POSITION:
         return set()
     track = timeline.tracks.tracks[timeline.tree.index(excess.joint)]
+    lo, hi = excess.time - step, excess.time + step
+    candidates = [s for s in range(track.knots - 1)
+                  if track.times[s] < hi and track.times[s + 1] > lo and track.shapes[s] != CONST]
+    which = 0 if excess.quantity is Quantity.VELOCITY else 1
+    own = []
+    for s in candidates:
+        t0, t1 = float(track.times[s]), float(track.times[s + 1])
+        h = t1 - t0
+        peak = 0.0
+        for t in np.linspace(max(lo, t0), min(hi, t1), 9):
+            d = derivatives_one(int(track.shapes[s]), (t - t0) / h, float(track.values[s]),
+                                float(track.values[s + 1]), h, float(track.slopes0[s]),
+                                float(track.slopes1[s]))
+            peak = max(peak, abs(d[which]))
+        if peak >= OWN_SHARE * excess.limit:
+            own.append(s)
     out: set[int] = set()
-    start, end = excess.start - slack, excess.end + slack
-    for s in range(track.knots - 1):
-        if track.times[s] <= end and track.times[s + 1] >= start and track.shapes[s] != CONST:
-            out.update(range(int(track.first_key[s]), int(track.last_key[s])))
+    for s in own or candidates:
+        out.update(range(int(track.first_key[s]), int(track.last_key[s])))
     return out
 
 
@@ -71,14 +96,14 @@ def retime(arm: Arm, motion: Timeline | Animation, rate_hz: float = DEFAULT_RATE
     durations = list(original)
     current = timeline
     report = check(arm, current, rate_hz)
-    slack = 1.0 / rate_hz
+    step = 1.0 / rate_hz
     for _ in range(max_rounds):
         factors: dict[int, float] = {}
         for excess in report.excesses:
             if excess.quantity is Quantity.POSITION:
                 continue
             ratio = excess.ratio if excess.quantity is Quantity.VELOCITY else math.sqrt(excess.ratio)
-            for segment in segments_for(current, excess, slack):
+            for segment in segments_for(current, excess, step):
                 factors[segment] = max(factors.get(segment, 1.0), ratio * margin)
         if not factors:
             break
