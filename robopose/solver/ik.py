@@ -18,6 +18,8 @@ ArrayLike3 = Sequence[float]
 
 #: Default tolerance as a fraction of the tree's reach (``JointTree.reach``).
 DEFAULT_RELATIVE_TOL = 1e-5
+#: Start errors below this fraction of the reach count as a drag: polish without CCD first.
+WARM_RADIUS = 0.05
 
 
 class Ordering(Enum):
@@ -27,6 +29,8 @@ class Ordering(Enum):
     """Deepest joint first, the classic CCD order."""
     ROOT_FIRST = "root-first"
     """Root first: large joints move first and the wrist corrects last."""
+    ALTERNATE = "alternate"
+    """Root first, and tip first on the next attempt: each escapes starts where the other stalls."""
 
 
 class IKResult(NamedTuple):
@@ -45,8 +49,10 @@ class IKResult(NamedTuple):
     restarts: int = 0
 
 
-def _sweep(ordering: Ordering):
-    return sweep_tip_first if ordering is Ordering.TIP_FIRST else sweep_root_first
+def _sweep(ordering: Ordering, attempt: int = 0):
+    if ordering is Ordering.TIP_FIRST or (ordering is Ordering.ALTERNATE and attempt % 2):
+        return sweep_tip_first
+    return sweep_root_first
 
 
 def _result(tree, problem, q, e, tol, iterations, restarts) -> IKResult:
@@ -71,7 +77,7 @@ def step(
     targets: Mapping[str, ArrayLike3],
     *,
     weights: Mapping[str, float] | None = None,
-    ordering: Ordering = Ordering.TIP_FIRST,
+    ordering: Ordering = Ordering.ROOT_FIRST,
     tol: float | None = None,
 ) -> IKResult:
     """Exactly one CCD sweep from ``pose`` towards ``targets`` (effector name → xyz [m]).
@@ -87,9 +93,13 @@ def step(
 
 
 def _ccd(kernel: Kernel, problem: Problem, q, sweep, tol: float, budget: int, stall: float):
-    """CCD sweeps until within ``tol``, ``budget`` sweeps, or a sweep gains less than ``stall``."""
+    """CCD sweeps until within ``tol``, ``budget`` sweeps, or a sweep gains less than ``stall``.
+
+    Returns the number of sweeps and the effector positions [m] after the last one.
+    """
     cost = math.inf
     sweeps = 0
+    e = None
     while sweeps < budget:
         e = sweep(kernel, problem, q)
         sweeps += 1
@@ -97,7 +107,7 @@ def _ccd(kernel: Kernel, problem: Problem, q, sweep, tol: float, budget: int, st
         if problem.worst(e) <= tol or new > cost * (1.0 - stall):
             break
         cost = new
-    return sweeps
+    return sweeps, e
 
 
 def solve(
@@ -108,20 +118,23 @@ def solve(
     tol: float | None = None,
     weights: Mapping[str, float] | None = None,
     max_iterations: int = 100,
-    ordering: Ordering = Ordering.TIP_FIRST,
+    ordering: Ordering = Ordering.ALTERNATE,
     polish_steps: int | None = 30,
     ccd_sweeps: int = 3,
     restarts: int = 20,
+    warm_radius: float = WARM_RADIUS,
     seed: int = 0,
 ) -> IKResult:
     """Move the effectors of ``tree`` to ``targets`` (effector name → xyz [m]) from ``start_pose``.
 
     Each attempt runs up to ``ccd_sweeps`` CCD sweeps in ``ordering`` (stopping early when a
     sweep stalls), then up to ``polish_steps`` damped Gauss–Newton steps with the limits
-    enforced. An attempt that ends short of ``tol`` [m] (default ``1e-5 × tree.reach``) is
-    followed by up to ``restarts`` attempts from random in-limit poses (seeded by ``seed``, so a
-    call is deterministic); the best pose found is returned. ``max_iterations`` caps the sweeps
-    plus steps of each attempt.
+    enforced. When every target is within ``warm_radius × tree.reach`` of the start (a drag in
+    the editor) the first attempt polishes straight away. An attempt that ends short of ``tol``
+    [m] (default ``1e-5 × tree.reach``) is followed by one from the start with CCD sweeps (in
+    the other order for :attr:`Ordering.ALTERNATE`) and then by up to ``restarts`` attempts
+    from random in-limit poses (seeded by ``seed``, so a call is deterministic); the best pose
+    found is returned. ``max_iterations`` caps the sweeps plus steps of each attempt.
 
     With ``polish_steps=None`` and ``restarts=0`` this is plain CCD: sweeps until converged, a
     fixed point, or ``max_iterations``. Joint limits always hold in the result. Unknown effector
@@ -129,34 +142,44 @@ def solve(
     :class:`~robopose.errors.ModelError`; an unreachable target is a normal result with
     ``converged=False`` and the closest pose found.
     """
+    if max_iterations < 1 or restarts < 0 or ccd_sweeps < 0:
+        raise ValueError("max_iterations must be ≥ 1, restarts and ccd_sweeps ≥ 0")
     kernel, problem, start = _prepare(tree, start_pose, targets, weights)
     tol = DEFAULT_RELATIVE_TOL * tree.reach if tol is None else float(tol)
-    sweep = _sweep(ordering)
-    if problem.unreachable(kernel):
-        restarts = 0
-    rng: random.Random | None = None
-    best_q, best_cost, iterations = start, math.inf, 0
-    for attempt in range(restarts + 1):
-        if attempt == 0:
-            q = list(start)
-        else:
-            rng = rng or random.Random(seed)
-            q = _random_pose(kernel, rng)
+    rots, pos, _ = kernel.frames(start)
+    e = problem.positions(kernel, rots, pos)
+    worst = problem.worst(e)
+    if worst <= tol:
+        return _result(tree, problem, start, e, tol, 0, 0)
+    plan = [(True, 0)]  # (from the start pose?, attempt number for the ordering)
+    if ordering is Ordering.ALTERNATE:
+        plan.append((True, 1))
+    if polish_steps is not None and worst <= warm_radius * tree.reach:
+        plan.insert(0, (True, -1))  # -1: polish only
+    if not problem.unreachable(kernel):
+        plan += [(False, n) for n in range(len(plan), len(plan) + restarts)]
+    rng = random.Random(seed) if any(not from_start for from_start, _ in plan) else None
+    best_q, best_cost, best_e, iterations = start, math.inf, e, 0
+    tried = 0
+    for from_start, number in plan:
+        tried += 1
+        q = list(start) if from_start else _random_pose(kernel, rng)  # type: ignore[arg-type]
+        used = 0
         if polish_steps is None:
-            used = _ccd(kernel, problem, q, sweep, tol, max_iterations, 1e-12)
+            used, e = _ccd(kernel, problem, q, _sweep(ordering, number), tol, max_iterations, 1e-12)
         else:
-            used = _ccd(kernel, problem, q, sweep, tol, min(ccd_sweeps, max_iterations), 0.05)
-            _, _, steps = polish(kernel, problem, q, tol, min(polish_steps, max_iterations - used))
+            if number >= 0:
+                budget = min(ccd_sweeps, max_iterations)
+                used, _ = _ccd(kernel, problem, q, _sweep(ordering, number), tol, budget, 0.05)
+            _, _, steps, e = polish(kernel, problem, q, tol, min(polish_steps, max_iterations - used))
             used += steps
         iterations += used
-        rots, pos, _ = kernel.frames(q)
-        e = problem.positions(kernel, rots, pos)
         cost = problem.cost(e)
         if cost < best_cost:
             best_q, best_cost, best_e = q, cost, e
         if problem.worst(e) <= tol:
             break
-    return _result(tree, problem, best_q, best_e, tol, iterations, attempt)
+    return _result(tree, problem, best_q, best_e, tol, iterations, tried - 1)
 
 
 def _random_pose(kernel: Kernel, rng: random.Random) -> list[float]:

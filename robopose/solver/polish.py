@@ -75,9 +75,9 @@ def _damped_step(cols: list[list[float]], r: list[float], lam: float) -> list[fl
 def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_steps: int):
     """Damped Gauss–Newton steps on ``q`` (in place) until every target is within ``tol`` [m].
 
-    Returns ``(cost, worst, steps)``: the weighted squared error [m²], the largest distance [m]
-    and the number of steps taken. Stops early when the error stops falling (a local minimum,
-    a limit or an unreachable target).
+    Returns ``(cost, worst, steps, positions)``: the weighted squared error [m²], the largest
+    distance [m], the number of steps taken and the effector positions [m]. Stops early when
+    the error stops falling (a local minimum, a limit or an unreachable target).
     """
     lower, upper, kind = kernel.lower, kernel.upper, kernel.kind
     active, reaches = problem.active, problem.reaches
@@ -156,4 +156,4 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
             mu *= 10.0
         if not accepted or slow >= 4:
             break
-    return cost, worst, steps
+    return cost, worst, steps, e

@@ -1,0 +1,188 @@
+"""The public solver API: solve and step on serial, branching and prismatic arms."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+import robopose
+from robopose.errors import ModelError, UnknownNameError
+from robopose.model import Effector, Joint, JointTree, Pose, forward
+from robopose.solver import IKResult, Ordering, solve, step
+
+# Reachable by construction; the benchmark shows no misses in thousands of such targets, so a
+# miss here is a regression, not bad luck.
+REACHABLE = {
+    "planar3": ("tip",),
+    "omx": ("end_effector",),
+    "figure": ("head", "l_hand", "r_hand"),
+    "scara": ("tool",),
+    "skew": ("tip",),
+}
+
+
+def errors_by_fk(tree, pose, targets):
+    points = forward(tree, pose)
+    return {n: float(np.linalg.norm(points[n] - np.asarray(t))) for n, t in targets.items()}
+
+
+def within(tree, pose):
+    return bool(np.all(pose.q >= tree.lower) and np.all(pose.q <= tree.upper))
+
+
+def test_top_level_exports_are_the_solver():
+    assert robopose.solve is solve and robopose.step is step
+    assert robopose.IKResult is IKResult and robopose.Ordering is Ordering
+
+
+@pytest.mark.parametrize("name", sorted(REACHABLE))
+@given(seed=st.integers(0, 2**31 - 1))
+def test_targets_from_random_in_limit_poses_are_reached(arms, draw, name, seed):
+    tree = arms[name]
+    goal = forward(tree, draw(tree, seed))
+    targets = {n: goal[n] for n in REACHABLE[name]}
+    result = solve(tree, tree.zero_pose(), targets)
+    tol = 1e-5 * tree.reach
+    assert result.converged
+    assert within(tree, result.pose)
+    fk = errors_by_fk(tree, result.pose, targets)
+    assert max(fk.values()) <= tol
+    for n in targets:
+        assert result.errors[n] == pytest.approx(fk[n], abs=1e-12)
+
+
+@pytest.mark.parametrize("name", sorted(REACHABLE))
+@given(seed=st.integers(0, 2**31 - 1), scale=st.floats(0.0, 3.0), offset=st.floats(-2.0, 2.0))
+def test_results_are_always_within_limits(arms, draw, name, seed, scale, offset):
+    """Any targets, reachable or not, and a start outside the limits."""
+    tree = arms[name]
+    goal = forward(tree, draw(tree, seed))
+    targets = {n: goal[n] * scale for n in REACHABLE[name]}
+    start = Pose(tree.names, draw(tree, seed + 1) + offset)
+    result = solve(tree, start, targets, restarts=3)
+    assert within(tree, result.pose)
+    assert result.total_error == pytest.approx(sum(e * e for e in result.errors.values()), abs=1e-12)
+
+
+def test_unreachable_target_is_a_normal_result(arms):
+    tree = arms["planar3"]  # links 0.3 + 0.25 + 0.15 = 0.7 m
+    result = solve(tree, tree.zero_pose(), {"tip": (0.0, 1.0, 0.0)})
+    assert not result.converged
+    assert result.errors["tip"] == pytest.approx(0.3, abs=1e-6)
+    tip = forward(tree, result.pose)["tip"]
+    np.testing.assert_allclose(tip, (0.0, 0.7, 0.0), atol=1e-5)
+
+
+def test_unknown_effector_raises_and_lists_the_known(arms):
+    tree = arms["omx"]
+    with pytest.raises(UnknownNameError) as caught:
+        solve(tree, tree.zero_pose(), {"hand": (0.2, 0, 0.1)})
+    assert caught.value.known == ("end_effector", "gripper")
+    assert "'hand'" in str(caught.value) and "end_effector, gripper" in str(caught.value)
+
+
+def test_a_pose_of_another_tree_raises(arms):
+    with pytest.raises(ModelError, match="missing joints"):
+        solve(arms["omx"], arms["planar3"].zero_pose(), {"end_effector": (0.2, 0, 0.1)})
+    with pytest.raises(ModelError, match="3 values"):
+        step(arms["omx"], np.zeros(3), {"end_effector": (0.2, 0, 0.1)})
+
+
+def two_link_with_elbow_effector() -> JointTree:
+    joints = [Joint("a", None, lower=-3, upper=3), Joint("b", "a", origin_xyz=(0.5, 0, 0), lower=-3, upper=3)]
+    return JointTree(joints, [Effector("elbow", "b"), Effector("tip", "b", (0.5, 0, 0))])
+
+
+@pytest.mark.parametrize("heavy", ["elbow", "tip"])
+def test_weights_decide_between_conflicting_targets(heavy):
+    tree = two_link_with_elbow_effector()
+    # each alone is reachable; together they are not (the tip is 0.92 m from the elbow target)
+    targets = {"elbow": (0.0, 0.5, 0.0), "tip": (0.9, 0.3, 0.0)}
+    light = "tip" if heavy == "elbow" else "elbow"
+    result = solve(tree, tree.zero_pose(), targets, weights={heavy: 20.0, light: 1.0})
+    assert not result.converged
+    assert result.errors[heavy] < 0.25 * result.errors[light]
+
+
+def test_step_is_one_sweep_and_solve_repeats_it(arms):
+    tree = arms["planar3"]
+    targets = {"tip": (0.2, 0.4, 0.0)}
+    one = step(tree, tree.zero_pose(), targets, ordering=Ordering.TIP_FIRST)
+    assert one.iterations == 1
+    plain = solve(tree, tree.zero_pose(), targets, ordering=Ordering.TIP_FIRST,
+                  polish_steps=None, restarts=0, max_iterations=1)
+    assert plain.pose == one.pose
+    pose, errors = tree.zero_pose(), []
+    for _ in range(5):
+        pose = step(tree, pose, targets).pose
+        errors.append(errors_by_fk(tree, pose, targets)["tip"])
+    assert errors == sorted(errors, reverse=True)
+
+
+@pytest.mark.parametrize("ordering", list(Ordering))
+def test_every_ordering_solves_a_branching_tree_with_three_targets(arms, draw, ordering):
+    tree = arms["figure"]
+    for seed in range(10):
+        goal = forward(tree, draw(tree, 100 + seed))
+        result = solve(tree, tree.zero_pose(), goal, ordering=ordering)
+        assert result.converged, (seed, result.errors)
+
+
+@pytest.mark.parametrize("ordering", [Ordering.TIP_FIRST, Ordering.ROOT_FIRST])
+def test_plain_ccd_converges_on_an_easy_target(arms, ordering):
+    tree = arms["planar3"]
+    targets = {"tip": (0.35, 0.3, 0.0)}
+    result = solve(tree, tree.zero_pose(), targets, ordering=ordering, polish_steps=None, restarts=0,
+                   max_iterations=2000, tol=1e-6)
+    assert result.converged and result.restarts == 0
+
+
+def test_prismatic_lift_reaches_heights(arms):
+    tree = arms["scara"]
+    for height in (0.35 - 0.03, 0.25, 0.35 - 0.23):
+        result = solve(tree, tree.zero_pose(), {"tool": (0.3, 0.2, height)})
+        assert result.converged
+        assert result.pose["lift"] == pytest.approx(0.35 - 0.03 - height, abs=1e-6)
+
+
+def test_warm_start_follows_a_drag_with_small_moves(arms, draw):
+    tree = arms["omx"]
+    q = draw(tree, 11)
+    pose = solve(tree, tree.zero_pose(), {"end_effector": forward(tree, q)["end_effector"]}).pose
+    for k in range(1, 20):
+        goal = forward(tree, q + 0.01 * k)["end_effector"]
+        result = solve(tree, pose, {"end_effector": goal})
+        assert result.converged and result.restarts == 0
+        assert result.iterations <= 4
+        assert np.max(np.abs(result.pose.q - pose.q)) < 0.1  # continuous, no jump to another branch
+        pose = result.pose
+
+
+def test_a_start_already_on_target_costs_nothing(arms, draw):
+    tree = arms["skew"]
+    pose = Pose(tree.names, draw(tree, 4))
+    result = solve(tree, pose, {"tip": forward(tree, pose)["tip"]})
+    assert result.converged and result.iterations == 0 and result.pose == pose
+
+
+def test_solve_is_deterministic(arms):
+    tree = arms["figure"]
+    targets = {"l_hand": (-0.5, 0.2, 0.0), "r_hand": (0.1, 0.9, 0.0)}
+    assert solve(tree, tree.zero_pose(), targets) == solve(tree, tree.zero_pose(), targets)
+
+
+def test_continuous_joint_takes_the_short_way(arms):
+    tree = arms["skew"]
+    start = tree.zero_pose().replace(a=10 * math.pi)
+    goal = forward(tree, start.replace(a=10 * math.pi + 0.3))["tip"]
+    result = solve(tree, start, {"tip": goal})
+    assert result.converged
+    assert abs(result.pose["a"] - start["a"]) < math.pi
+
+
+@pytest.mark.parametrize("bad", [{"max_iterations": 0}, {"restarts": -1}])
+def test_bad_options_are_rejected(arms, bad):
+    with pytest.raises(ValueError):
+        solve(arms["planar3"], arms["planar3"].zero_pose(), {"tip": (0.2, 0.2, 0)}, **bad)

@@ -1,0 +1,61 @@
+"""The damped least-squares polish: its small linear algebra, convergence and limits."""
+
+import numpy as np
+from hypothesis import given
+from hypothesis import strategies as st
+
+from robopose.model import forward
+from robopose.solver.kernel import kernel_for
+from robopose.solver.polish import _cholesky_solve, _damped_step, polish
+from robopose.solver.problem import Problem
+
+
+@given(seed=st.integers(0, 2**31 - 1), n=st.integers(1, 8))
+def test_cholesky_solve_matches_numpy(seed, n):
+    rng = np.random.default_rng(seed)
+    a = rng.normal(size=(n, n))
+    m = a @ a.T + 0.1 * np.eye(n)
+    b = rng.normal(size=n)
+    x = _cholesky_solve(m.tolist(), b.tolist())
+    np.testing.assert_allclose(x, np.linalg.solve(m, b), rtol=1e-8, atol=1e-10)
+
+
+def test_cholesky_solve_rejects_an_indefinite_matrix():
+    assert _cholesky_solve([[1.0, 2.0], [2.0, 1.0]], [1.0, 1.0]) is None
+
+
+@given(seed=st.integers(0, 2**31 - 1), rows=st.integers(1, 9), cols=st.integers(1, 9))
+def test_damped_step_is_the_regularised_least_squares_solution(seed, rows, cols):
+    """Task-space and joint-space forms agree with the normal equations."""
+    rng = np.random.default_rng(seed)
+    j = rng.normal(size=(rows, cols))
+    r = rng.normal(size=rows)
+    lam = 0.05
+    dq = _damped_step([list(c) for c in j.T], r.tolist(), lam)
+    expected = np.linalg.solve(j.T @ j + lam * np.eye(cols), j.T @ r)
+    np.testing.assert_allclose(dq, expected, rtol=1e-7, atol=1e-9)
+
+
+def test_polish_converges_quadratically_near_a_solution(arms, draw):
+    tree = arms["omx"]
+    kernel = kernel_for(tree)
+    q_goal = draw(tree, 3)
+    goal = forward(tree, q_goal)["end_effector"]
+    problem = Problem(tree, kernel, {"end_effector": goal})
+    q = list(q_goal + 0.05)
+    _, worst, steps, _ = polish(kernel, problem, q, 1e-10, 30)
+    assert worst <= 1e-10
+    assert steps <= 6
+    assert np.linalg.norm(forward(tree, np.array(q))["end_effector"] - goal) <= 1e-10
+
+
+def test_polish_holds_the_limits_against_a_target_beyond_them(arms):
+    """planar3 folded against its elbow limits: the polish stops on the bounds, never past them."""
+    tree = arms["planar3"]
+    kernel = kernel_for(tree)
+    # The limits keep the tip at least 0.0298 m from the base, so a target at the base is out of reach.
+    problem = Problem(tree, kernel, {"tip": (0.0, 0.0, 0.0)})
+    q = [0.1, 2.4, 2.4]
+    _, worst, _, _ = polish(kernel, problem, q, 1e-9, 50)
+    assert all(lo <= v <= hi for v, lo, hi in zip(q, tree.lower, tree.upper))
+    assert 0.0298 - 1e-4 <= worst < 0.1
