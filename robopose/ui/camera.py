@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 from enum import Enum
+from functools import cached_property
 
 import numpy as np
 
@@ -86,7 +87,7 @@ class Camera:
 
     # -- basis ---------------------------------------------------------------------------
 
-    @property
+    @cached_property
     def basis(self) -> np.ndarray:
         """Rows: screen right, screen up, and back (from the target toward the eye), world units."""
         ca, sa = math.cos(self.azimuth), math.sin(self.azimuth)
@@ -94,7 +95,9 @@ class Camera:
         right = np.array([ca, sa, 0.0])
         back = np.array([sa * ce, -ca * ce, se])
         up = np.cross(back, right)
-        return np.array([right, up, back])
+        basis = np.array([right, up, back])
+        basis.setflags(write=False)
+        return basis
 
     @property
     def back(self) -> np.ndarray:

@@ -8,6 +8,7 @@ Surface, not a window, so it runs headless. Widths scale with the surface (see
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 import pygame
@@ -162,6 +163,11 @@ def _draw_arm(
     items.sort(key=lambda item: (-item[0], item[1]))
 
     width = 8.0 * unit
+    if ghost:  # a ghost is only its links, thin and faded, so several stay legible together
+        for lk_ends, _ in link_ends:
+            pr.line(surface, colours["link"], tuple(lk_ends[0]), tuple(lk_ends[1]), 0.5 * width,
+                    aa)
+        return joint_px
     for _, what, k in items:
         if what == 0:
             (a, b), _ = link_ends[k]
@@ -231,6 +237,25 @@ def _draw_targets(
             pr.ring(surface, theme.selected, tuple(target), r + 5 * unit, 2.0 * unit, aa)
 
 
+@lru_cache(maxsize=4)
+def _backdrop(
+    size: tuple[int, int],
+    camera: Camera,
+    reach: float,
+    theme: Theme,
+    unit: float,
+    aa: bool,
+    grid: bool,
+) -> pygame.Surface:
+    """The background, grid and base for one camera: drawn once, blitted every frame."""
+    surface = pygame.Surface(size)
+    surface.fill(theme.background)
+    if grid:
+        draw_grid(surface, camera, max(reach * 1.25, 0.05), theme, unit, aa)
+    _draw_base(surface, camera, reach, theme, unit, aa)
+    return surface
+
+
 def draw_scene(
     surface: pygame.Surface,
     camera: Camera,
@@ -239,17 +264,20 @@ def draw_scene(
     options: DrawOptions = DEFAULT_OPTIONS,
     clear: bool = True,
 ) -> ArmGeometry:
-    """Draw ``scene`` as ``camera`` sees it; returns the arm's geometry at ``scene.pose``."""
+    """Draw ``scene`` as ``camera`` sees it; returns the arm's geometry at ``scene.pose``.
+
+    ``clear`` first paints the backdrop (background, grid, base); without it the arm is drawn
+    over whatever the surface holds.
+    """
     width, height = surface.get_size()
     unit = options.unit_for(width, height)
     aa = options.antialias
     if clear:
-        surface.fill(theme.background)
+        surface.blit(
+            _backdrop((width, height), camera, scene.tree.reach, theme, unit, aa, options.grid),
+            (0, 0),
+        )
     geo = arm_geometry(scene.tree, scene.pose)
-    if options.grid:
-        extent = max(scene.tree.reach * 1.25, 0.05)
-        draw_grid(surface, camera, extent, theme, unit, aa)
-    _draw_base(surface, camera, scene.tree.reach, theme, unit, aa)
     for ghost in scene.ghosts:
         _draw_arm(surface, camera, arm_geometry(scene.tree, ghost), theme, unit, aa, ghost=True)
     if options.limits:
@@ -261,13 +289,46 @@ def draw_scene(
         pr.disc(surface, theme.effector, tuple(p), 5.5 * unit, aa)
     _draw_targets(surface, camera, geo, scene, theme, unit, aa)
     if options.labels:
-        size = max(12, round(21 * unit))
-        for i, name in enumerate(scene.tree.names):
-            at = (joint_px[i][0] + 12 * unit, joint_px[i][1] - 12 * unit)
-            pr.text(surface, name, at, size, theme.label, aa, "bottomleft", theme.background)
-        for e, name in enumerate(scene.tree.effector_names):
-            if name in scene.tree and np.hypot(*(eff_px[e] - joint_px[scene.tree.index(name)])) < 16 * unit:
-                continue  # the joint of the same name is labelled right there
-            at = (eff_px[e][0] + 10 * unit, eff_px[e][1] + 6 * unit)
-            pr.text(surface, name, at, size, theme.effector, aa, "topleft", theme.background)
+        _draw_labels(surface, scene, joint_px, eff_px, theme, unit, aa)
     return geo
+
+
+# Where a label may go around its point: (anchor of the text rect, offset in units).
+_LABEL_SPOTS = (
+    ("bottomleft", (12, -12)),
+    ("topleft", (12, 10)),
+    ("bottomright", (-12, -12)),
+    ("topright", (-12, 10)),
+)
+
+
+def _draw_labels(
+    surface: pygame.Surface,
+    scene: Scene,
+    joint_px: np.ndarray,
+    eff_px: np.ndarray,
+    theme: Theme,
+    unit: float,
+    aa: bool,
+) -> None:
+    """Joint and effector names, each at the first spot around its point not already taken."""
+    size = max(12, round(21 * unit))
+    tree = scene.tree
+    labels = [(name, joint_px[i], theme.label) for i, name in enumerate(tree.names)]
+    for e, name in enumerate(tree.effector_names):
+        if name in tree and np.hypot(*(eff_px[e] - joint_px[tree.index(name)])) < 16 * unit:
+            continue  # the joint of the same name is labelled right there
+        labels.append((name, eff_px[e], theme.effector))
+    taken: list[pygame.Rect] = []
+    for name, point, colour in labels:
+        w, h = pr.font(size).size(name)
+        chosen = None
+        for anchor, (dx, dy) in _LABEL_SPOTS:
+            rect = pygame.Rect(0, 0, w, h)
+            setattr(rect, anchor, (int(point[0] + dx * unit), int(point[1] + dy * unit)))
+            if rect.collidelist(taken) < 0:
+                chosen = rect
+                break
+        chosen = chosen or pygame.Rect(int(point[0] + 12 * unit), int(point[1] - 12 * unit - h), w, h)
+        taken.append(chosen)
+        pr.text(surface, name, chosen.topleft, size, colour, aa, "topleft", theme.background)

@@ -60,11 +60,15 @@ def polyline(
     """Connected lines through ``points``."""
     if len(points) < 2:
         return
-    if width <= 1.5:
+    if width < 3.0:
+        # Thin paths (arcs, rims): a plain wide polyline smoothed by an antialiased centre line
+        # costs a fraction of joining round-capped quads.
         pts = [(_i(x), _i(y)) for x, y in points]
+        if width > 1.5:
+            pygame.draw.lines(surface, colour, False, pts, round(width))
         if aa:
             pygame.draw.aalines(surface, colour, False, pts)
-        else:
+        elif width <= 1.5:
             pygame.draw.lines(surface, colour, False, pts, 1)
         return
     for a, b in itertools.pairwise(points):

@@ -80,12 +80,16 @@ def iter_frames(
     duration: float,
     settings: RenderSettings = RenderSettings(),
     camera: Camera | None = None,
+    ghosts: tuple[Pose, ...] = (),
 ) -> Iterator[tuple[float, pygame.Surface]]:
-    """Yield (time [s], surface) per frame; the same surface is redrawn each time."""
+    """Yield (time [s], surface) per frame; the same surface is redrawn each time.
+
+    ``ghosts`` are poses drawn faintly behind the arm in every frame (e.g. the key frames).
+    """
     camera = camera or framed_camera(tree, sample, duration, settings)
     surface = pygame.Surface((settings.width, settings.height))
     for t in frame_times(duration, settings.fps):
-        scene = Scene(tree, sample(float(t)))
+        scene = Scene(tree, sample(float(t)), ghosts=ghosts)
         draw_scene(surface, camera, scene, settings.theme, settings.options)
         yield float(t), surface
 
@@ -98,18 +102,19 @@ def render_frames(
     settings: RenderSettings = RenderSettings(),
     progress: Progress | None = None,
     gif: str | Path | None = None,
+    ghosts: tuple[Pose, ...] = (),
 ) -> list[Path]:
     """Write ``frame_00000.png``... into ``out_dir`` (created if needed); the paths written.
 
     ``progress(done, total)`` is called after each frame; ``gif`` also writes an animated GIF
-    (needs Pillow).
+    (needs Pillow); ``ghosts`` are drawn faintly in every frame.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     writer = GifWriter(gif, settings.fps) if gif is not None else None
     total = len(frame_times(duration, settings.fps))
     paths: list[Path] = []
-    for k, (_, surface) in enumerate(iter_frames(tree, sample, duration, settings)):
+    for k, (_, surface) in enumerate(iter_frames(tree, sample, duration, settings, ghosts=ghosts)):
         path = out / FRAME_PATTERN.format(k)
         pygame.image.save(surface, str(path))
         paths.append(path)
@@ -140,7 +145,7 @@ class GifWriter:
     def add(self, surface: pygame.Surface) -> None:
         size = surface.get_size()
         rgb = self._image.frombytes("RGB", size, pygame.image.tobytes(surface, "RGB"))
-        self._frames.append(rgb.quantize(colors=128, method=self._image.Quantize.MEDIANCUT))
+        self._frames.append(rgb.quantize(colors=128, method=self._image.Quantize.FASTOCTREE))
 
     def close(self) -> None:
         if not self._frames:

@@ -41,7 +41,7 @@ class Theme:
     text_dim: Colour = (130, 138, 152)
     panel: Colour = (32, 36, 45)
     panel_edge: Colour = (52, 58, 70)
-    ghost_fade: float = 0.72  # how far a ghost's colours fade toward the background
+    ghost_fade: float = 0.78  # how far a ghost's colours fade toward the background
 
 
 @dataclass(frozen=True)
