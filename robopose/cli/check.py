@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from dataclasses import replace
 
 from robopose.model import Arm
 
@@ -16,6 +17,14 @@ def register(subparsers) -> argparse.ArgumentParser:
         "joints, limits, effectors and servo map. Exit 0 when valid, 2 with the located error.",
     )
     parser.add_argument("config", help="arm config file (.yaml or .urdf)")
+    parser.add_argument("animation", nargs="?",
+                        help="animation file to pre-flight against the arm: joint limits and servo "
+                        "velocity/acceleration caps (exit 1 when something exceeds them)")
+    parser.add_argument("--rate", type=float, default=100.0, metavar="HZ",
+                        help="sample rate of the pre-flight, the driver's streaming rate (default 100)")
+    parser.add_argument("--retime", metavar="OUT",
+                        help="also write a copy of the animation to OUT with the offending segments "
+                        "stretched until it fits (the exit status still describes the original)")
     return parser
 
 
@@ -69,5 +78,36 @@ def run(args: argparse.Namespace) -> int:
 
     arm = load_arm(args.config)
     print(summary(arm))
+    if args.animation:
+        return _preflight(arm, args)
     print("ok")
     return 0
+
+
+def _preflight(arm: Arm, args: argparse.Namespace) -> int:
+    """Check the animation against ``arm``: 0 when it fits, 1 when a limit or cap is exceeded."""
+    import os
+    from pathlib import Path
+
+    from robopose.config.animation_file import load_animation, save_animation
+    from robopose.motion import check, retime
+
+    animation = load_animation(args.animation, arm)
+    named = animation.resolved_arm_path
+    if arm.source is not None and named.resolve() != Path(arm.source).resolve():
+        print(f"note: the animation names the arm {named}; checking it against {args.config}")
+    report = check(arm, animation, args.rate)
+    print(report.format())
+    if args.retime:
+        out = Path(args.retime)
+        result = retime(arm, animation, args.rate)
+        fixed = animation.with_timeline(result.timeline)
+        if not named.is_absolute():
+            fixed = replace(fixed, arm_path=Path(os.path.relpath(named, out.parent or ".")))
+        save_animation(fixed, out)
+        for s in result.stretched:
+            print(f"retime: segment {s.segment} (key frames {s.segment}→{s.segment + 1}) "
+                  f"{s.old:.3f} s → {s.new:.3f} s")
+        print(f"retimed copy written to {out}" + ("" if result.ok else "; it still exceeds what "
+              "time cannot fix:\n" + "\n".join(f"  {e.describe()}" for e in result.report.excesses)))
+    return 0 if report.ok else 1

@@ -121,7 +121,7 @@ class PreflightReport:
         def cap(value: float | None) -> str:
             return "-" if value is None else f"{value:.3g}"
 
-        lines.append(f"  {'joint':<{width}}  {'range':>21}  {'peak vel':>9} / {'cap':<6}  "
+        lines.append(f"  {'joint':<{width}}  {'range':>22}  {'peak vel':>9} / {'cap':<6}  "
                      f"{'peak acc':>9} / {'cap':<6}")
         for j in self.joints:
             lines.append(
