@@ -105,3 +105,39 @@ class ServoFault(BusError):
         self.error_bits = error_bits
         text = f"servo {servo_id}: error 0x{error_bits:02X}"
         super().__init__(f"{text}: {detail}" if detail else text)
+
+
+class ServoSilent(ServoTimeout):
+    """A servo stayed silent past the driver's budget while streaming; the arm was stopped."""
+
+    def __init__(self, servo_id: int, joint: str, item: str, attempts: int) -> None:
+        self.joint = joint
+        self.attempts = attempts
+        super().__init__(servo_id, item, f"joint {joint!r}: no valid reply in {attempts} attempts; arm stopped")
+
+
+class HardwareFault(ServoFault):
+    """A servo raised its Alert bit: ``flags`` are the decoded hardware error names."""
+
+    def __init__(self, servo_id: int, joint: str, error_bits: int, flags: Iterable[str]) -> None:
+        self.joint = joint
+        self.flags = tuple(flags)
+        super().__init__(servo_id, error_bits,
+                         f"joint {joint!r}: hardware error: {_listing(self.flags)}; arm stopped")
+
+
+class ServoMismatch(BusError):
+    """The servos on the bus are not the ones the config expects; nothing was moved.
+
+    ``expected`` and ``found`` are ``(id, model)`` pairs; ``problems`` one line per servo.
+    """
+
+    def __init__(self, expected: Iterable[tuple[int, str]], found: Iterable[tuple[int, str]],
+                 problems: Iterable[str]) -> None:
+        self.expected = tuple(expected)
+        self.found = tuple(found)
+        self.problems = tuple(problems)
+        want = ", ".join(f"{i} {m}" for i, m in self.expected) or "(none)"
+        got = ", ".join(f"{i} {m}" for i, m in self.found) or "(none)"
+        super().__init__("the bus does not match the config:\n  " + "\n  ".join(self.problems)
+                         + f"\n  expected (id model): {want}\n  found (id model): {got}")

@@ -1,0 +1,62 @@
+"""Drivers: an arm's servo map on dynamixel-sdk, streaming joint values safely.
+
+The port string picks the transport (a device path, a pty, ``sim://NAME``, ``spy://...``);
+nothing here knows which one is underneath. Layers, bottom up:
+
+- :mod:`~robopose.drivers.port` — ``PortHandler`` over ``serial_for_url``; USB latency tuning.
+- :mod:`~robopose.drivers.bus` — :class:`DynamixelBus`: typed errors, bounded retries, a lock.
+- :mod:`~robopose.drivers.registers`, :mod:`~robopose.drivers.units` — tables and conversions.
+- :mod:`~robopose.drivers.link` — :class:`ArmLink`: connect check, limits, torque, teach.
+- :mod:`~robopose.drivers.streamer` — :class:`Streamer`: one safe tick at a time (live mode).
+- :mod:`~robopose.drivers.player` — :func:`play` / :func:`move_to`: soft start, paced playback,
+  soft stop, statistics. :mod:`~robopose.drivers.pacing` — clocks and absolute deadlines.
+"""
+
+from robopose.drivers.bus import DynamixelBus, Ping, SyncResult
+from robopose.drivers.link import ArmLink, ServoLink
+from robopose.drivers.pacing import Clock, MonotonicClock, Pacer, TimingStats
+from robopose.drivers.player import Phase, PlaybackReport, PlayOptions, Progress, move_to, play
+from robopose.drivers.port import UrlPortHandler, enable_url_handlers, tune_latency
+from robopose.drivers.registers import AX_SERIES, X_SERIES, Register, RegisterTable, register_table
+from robopose.drivers.safety import ClampCounts, CommandLimiter
+from robopose.drivers.streamer import EndAction, Streamer, StreamOptions, StreamReport, StreamState
+from robopose.drivers.teach import capture_pose, release
+from robopose.drivers.units import TickMap, joint_to_ticks, ticks_to_joint
+
+__all__ = [
+    "AX_SERIES",
+    "X_SERIES",
+    "ArmLink",
+    "ClampCounts",
+    "Clock",
+    "CommandLimiter",
+    "DynamixelBus",
+    "EndAction",
+    "MonotonicClock",
+    "Pacer",
+    "Phase",
+    "Ping",
+    "PlayOptions",
+    "PlaybackReport",
+    "Progress",
+    "Register",
+    "RegisterTable",
+    "ServoLink",
+    "StreamOptions",
+    "StreamReport",
+    "StreamState",
+    "Streamer",
+    "SyncResult",
+    "TickMap",
+    "TimingStats",
+    "UrlPortHandler",
+    "capture_pose",
+    "enable_url_handlers",
+    "joint_to_ticks",
+    "move_to",
+    "play",
+    "register_table",
+    "release",
+    "ticks_to_joint",
+    "tune_latency",
+]

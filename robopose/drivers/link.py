@@ -1,0 +1,251 @@
+"""The arm link: an arm's servo map on one bus — connect check, units, torque, teach.
+
+:meth:`ArmLink.connect` pings every configured servo, compares model numbers with the config
+and reads each servo's position limits and operating mode; anything missing or mismatched is
+reported in one :class:`~robopose.errors.ServoMismatch` and nothing moves. The limits used
+afterwards are the tree's (already narrowed by the config's servo limits) intersected with the
+servo's own Min/Max Position Limit registers.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from robopose.drivers.bus import DynamixelBus
+from robopose.drivers.registers import (
+    OPERATING_MODE_NAMES,
+    POSITION_MODE,
+    POSITION_MODES,
+    RegisterTable,
+    register_table,
+)
+from robopose.drivers.units import TickMap, intersect, joint_range_to_ticks, ticks_range_to_joint
+from robopose.errors import BusError, ServoMismatch, ServoTimeout, UnknownNameError
+from robopose.model import Arm, Pose, ServoModel, ServoSpec
+from robopose.model.servo_models import MODELS_BY_NUMBER
+
+
+@dataclass(frozen=True)
+class ServoLink:
+    """One connected servo: its spec and model, where its joint sits in the tree (``index``),
+    the limits in force [rad or m] and the goal range they allow [ticks]."""
+
+    spec: ServoSpec
+    model: ServoModel
+    table: RegisterTable
+    index: int
+    lower: float
+    upper: float
+    tick_low: int
+    tick_high: int
+    operating_mode: int
+    firmware: int
+
+    @property
+    def id(self) -> int:
+        return self.spec.id
+
+    @property
+    def joint(self) -> str:
+        return self.spec.joint
+
+
+def _model_name(number: int) -> str:
+    model = MODELS_BY_NUMBER.get(number)
+    return model.name if model else f"model {number}"
+
+
+class ArmLink:
+    """``arm``'s servos on ``bus``. The constructor does no I/O; :meth:`connect` does."""
+
+    def __init__(self, arm: Arm, bus: DynamixelBus) -> None:
+        if bus.protocol != arm.bus.protocol:
+            raise BusError(f"the bus speaks protocol {bus.protocol}, {arm.name}'s servos "
+                           f"protocol {arm.bus.protocol}")
+        self.arm = arm
+        self.bus = bus
+        self.servos: tuple[ServoLink, ...] = ()
+        self.ticks: TickMap | None = None
+        self.ids: list[int] = []
+
+    # ------------------------------------------------------------------ connect
+    def connect(self) -> ArmLink:
+        """Open the bus and check every servo; raises :class:`ServoMismatch` listing all
+        problems at once. Writes nothing."""
+        self.bus.connect()
+        specs = sorted(self.arm.servos, key=lambda s: s.id)
+        found: list[tuple[int, str]] = []
+        problems: list[str] = []
+        pings = {}
+        for spec in specs:
+            answer = self.bus.ping(spec.id)
+            if answer is None:
+                problems.append(f"id {spec.id} ({spec.model}, joint {spec.joint}): no reply")
+                continue
+            pings[spec.id] = answer
+            found.append((spec.id, _model_name(answer.model_number)))
+            expected = spec.servo_model.number
+            if answer.model_number != expected:
+                problems.append(f"id {spec.id} (joint {spec.joint}): expected {spec.model} "
+                                f"(model {expected}), found {_model_name(answer.model_number)} "
+                                f"(model {answer.model_number})")
+        links: list[ServoLink] = []
+        if not problems:
+            for spec in specs:
+                link = self._inspect(spec, pings[spec.id].firmware, problems)
+                if link is not None:
+                    links.append(link)
+        if problems:
+            raise ServoMismatch([(s.id, s.model) for s in specs], found, problems)
+        links.sort(key=lambda s: s.index)
+        self.servos = tuple(links)
+        self.ids = [s.id for s in links]
+        self.ticks = TickMap([s.spec for s in links], [s.model for s in links],
+                             [s.tick_low for s in links], [s.tick_high for s in links])
+        return self
+
+    def _inspect(self, spec: ServoSpec, firmware: int, problems: list[str]) -> ServoLink | None:
+        model = spec.servo_model
+        table = register_table(model)
+        who = f"id {spec.id} (joint {spec.joint})"
+        try:
+            low = self.bus.read(spec.id, table.min_position)
+            high = self.bus.read(spec.id, table.max_position)
+            mode = POSITION_MODE
+            if table.operating_mode is not None:
+                mode = self.bus.read(spec.id, table.operating_mode)
+        except BusError as exc:
+            problems.append(f"{who}: {exc}")
+            return None
+        if table.operating_mode is None and low == 0 and high == 0:
+            problems.append(f"{who}: in wheel mode (both angle limits 0); robopose needs joint mode")
+            return None
+        if mode not in POSITION_MODES:
+            name = OPERATING_MODE_NAMES.get(mode, str(mode))
+            problems.append(f"{who}: operating mode {name}; robopose needs position control (3, 4 or 5)")
+            return None
+        tree = self.arm.tree
+        index = tree.index(spec.joint)
+        tree_range = (float(tree.lower[index]), float(tree.upper[index]))
+        if mode == POSITION_MODE or table.operating_mode is None:
+            servo_range = ticks_range_to_joint(low, high, spec, model)
+            span = intersect(tree_range, servo_range)
+            if span is None:
+                problems.append(f"{who}: the servo's position limits {low}..{high} ticks "
+                                f"({servo_range[0]:+.4g}..{servo_range[1]:+.4g}) do not overlap the "
+                                f"joint's limits {tree_range[0]:+.4g}..{tree_range[1]:+.4g}")
+                return None
+            tick_low, tick_high = joint_range_to_ticks(*span, spec, model)
+            tick_low, tick_high = max(tick_low, low), min(tick_high, high)
+        else:  # extended modes ignore the limit registers
+            span = tree_range
+            tick_low, tick_high = joint_range_to_ticks(*span, spec, model)
+        return ServoLink(spec, model, table, index, span[0], span[1], tick_low, tick_high, mode, firmware)
+
+    def close(self) -> None:
+        self.bus.close()
+
+    def __enter__(self) -> ArmLink:
+        return self.connect()
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # ------------------------------------------------------------------ helpers
+    @property
+    def protocol(self) -> int:
+        return self.bus.protocol
+
+    @property
+    def table(self) -> RegisterTable:
+        """The register table shared by this arm's servos (one protocol per bus)."""
+        return self.servos[0].table
+
+    @property
+    def indices(self) -> np.ndarray:
+        """Tree indices of the servoed joints, in link order."""
+        return np.array([s.index for s in self.servos], dtype=np.int64)
+
+    def lower(self) -> np.ndarray:
+        return np.array([s.lower for s in self.servos])
+
+    def upper(self) -> np.ndarray:
+        return np.array([s.upper for s in self.servos])
+
+    def velocity_caps(self) -> np.ndarray:
+        return np.array([s.spec.velocity_cap for s in self.servos])
+
+    def link_for(self, joint: str) -> ServoLink:
+        for s in self.servos:
+            if s.joint == joint:
+                return s
+        raise UnknownNameError("joint with a servo", joint, [s.joint for s in self.servos])
+
+    def select(self, joints: Iterable[str] | None) -> list[ServoLink]:
+        """The links of ``joints`` (all when ``None``)."""
+        return list(self.servos) if joints is None else [self.link_for(j) for j in joints]
+
+    # ------------------------------------------------------------------ reading and torque
+    def read_present(self, retries: int | None = None) -> np.ndarray:
+        """Present positions of every servo [rad or m, link order]; raises
+        :class:`ServoTimeout` naming the servo that stays silent."""
+        result = self.bus.read_group(self.table.present_position, self.ids, retries=retries)
+        if result.missing:
+            first = next(s for s in self.servos if s.id == result.missing[0])
+            raise ServoTimeout(first.id, f"reading Present Position of joint {first.joint!r}")
+        ticks = np.array([result.values[i] for i in self.ids], dtype=float)
+        return self.ticks.to_joint(ticks)
+
+    def pose_from(self, values: np.ndarray, base: Pose | None = None) -> Pose:
+        """A full pose: ``values`` [link order] for the servoed joints, the rest from ``base``
+        (default: the tree's zero pose)."""
+        base = base if base is not None else self.arm.tree.zero_pose()
+        q = base.q.copy()
+        q[self.indices] = values
+        return base.with_q(q)
+
+    def read_pose(self, base: Pose | None = None) -> Pose:
+        """The arm's measured pose (joints without a servo from ``base``)."""
+        return self.pose_from(self.read_present(), base)
+
+    def torque_on(self, joints: Sequence[str] | None = None) -> np.ndarray:
+        """Enable torque without moving: Goal Position := Present Position first, then Torque
+        Enable. Returns the present positions [rad or m, link order] the servos now hold."""
+        chosen = {s.id for s in self.select(joints)}
+        table = self.table
+        result = self.bus.read_group(table.present_position, self.ids)
+        if result.missing:
+            first = next(s for s in self.servos if s.id == result.missing[0])
+            raise ServoTimeout(first.id, f"reading Present Position of joint {first.joint!r} "
+                                         "before torque on")
+        self.bus.sync_write(table.goal_position, [(i, result.values[i]) for i in self.ids if i in chosen])
+        for servo_id in self.ids:
+            if servo_id in chosen:
+                self.bus.write(servo_id, table.torque_enable, 1)
+        return self.ticks.to_joint(np.array([result.values[i] for i in self.ids], dtype=float))
+
+    def torque_off(self, joints: Sequence[str] | None = None) -> None:
+        """Release torque on ``joints`` (all by default): they can be moved by hand."""
+        for link in self.select(joints):
+            self.bus.write(link.id, self.table.torque_enable, 0)
+
+    def set_watchdog(self, timeout_s: float) -> bool:
+        """Arm (``timeout_s`` > 0 [s]) or disarm (0) the servos' Bus Watchdog; ``False`` when
+        the family has none (Protocol 1.0)."""
+        reg = self.table.bus_watchdog
+        if reg is None:
+            return False
+        units = 0 if timeout_s <= 0 else max(1, min(127, round(timeout_s / 0.020)))
+        for servo_id in self.ids:
+            self.bus.write(servo_id, reg, units)
+        return True
+
+    def send_goals(self, values: np.ndarray) -> np.ndarray:
+        """Sync-write goals [rad or m, link order], within the servos' tick ranges; returns the
+        ticks sent."""
+        ticks = self.ticks.to_ticks(values)
+        self.bus.sync_write(self.table.goal_position, zip(self.ids, ticks.tolist()))
+        return ticks

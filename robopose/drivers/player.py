@@ -1,0 +1,234 @@
+"""Playing motions on a :class:`~robopose.drivers.streamer.Streamer`: soft start, the animation
+at a paced rate, soft stop — and the statistics of the run.
+
+The soft start and stop are planned by :func:`robopose.motion.plan_transition` within the
+servo caps (scaled by ``transition_speed``); the animation is sampled on the tick grid.
+A stop request (another thread, or Ctrl-C) ends the animation at the current tick and blends
+to the exit pose; a second request (or Ctrl-C) during that blend holds the arm where it is.
+A fault ends the run at once, the arm held by the streamer; it is returned in the report.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+
+from robopose.drivers.pacing import Pacer, TimingStats
+from robopose.drivers.streamer import EndAction, Streamer, StreamReport
+from robopose.errors import BusError
+from robopose.model import Pose
+from robopose.motion import Animation, Loop, Transition, plan_transition
+
+CHUNK_TICKS = 256  # animation samples computed at once
+
+
+class Phase(Enum):
+    SOFT_START = "soft start"
+    ANIMATION = "animation"
+    SOFT_STOP = "soft stop"
+
+
+@dataclass(frozen=True)
+class PlayOptions:
+    """``speed`` scales playback time (2: twice as fast); ``loop`` overrides the animation's;
+    ``exit_pose`` is where the soft stop goes (default: the arm's ``rest`` pose; ``None`` with
+    ``soft_stop=False`` ends where the animation ends); ``transition_speed`` ∈ (0, 1] scales the
+    caps for the soft start and stop; ``end`` holds or releases torque at the end."""
+
+    speed: float = 1.0
+    loop: Loop | None = None
+    exit_pose: Pose | None = None
+    soft_stop: bool = True
+    transition_speed: float = 0.5
+    end: EndAction = EndAction.HOLD
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.speed) and self.speed > 0):
+            raise ValueError(f"speed must be a positive number, got {self.speed!r}")
+
+
+@dataclass(frozen=True)
+class Progress:
+    """Where a run is: ``phase``, ``time`` [s] into it of ``duration`` [s] (``inf`` for an
+    endless loop), the measured pose."""
+
+    phase: Phase
+    time: float
+    duration: float
+    measured: Pose
+
+
+@dataclass(frozen=True)
+class PlaybackReport:
+    """The outcome of a run: timing, stream counters, how long each phase lasted [s], whether
+    it was interrupted, and the fault that ended it (``None`` when it ended normally)."""
+
+    timing: TimingStats
+    stream: StreamReport
+    phases: tuple[tuple[Phase, float], ...]
+    interrupted: bool
+    fault: BusError | None
+
+    @property
+    def ok(self) -> bool:
+        return self.fault is None
+
+    def format(self, units: dict[str, str] | None = None) -> str:
+        s = self.stream
+        joint, worst = s.worst()
+        unit = (units or {}).get(joint, "")
+        lines = [
+            "phases: " + ", ".join(f"{p.value} {d:.2f} s" for p, d in self.phases),
+            "timing: " + self.timing.format(),
+            f"bus: {'fast sync read' if s.fast_read else 'sync read'}, {s.retries} retries, "
+            f"{s.missed_replies} missed replies",
+            s.clamps.format(),
+            f"worst tracking error: {worst:.4g} {unit} ({joint})".rstrip(),
+        ]
+        if self.interrupted:
+            lines.append("interrupted: stopped softly")
+        if self.fault is not None:
+            lines.append(f"fault: {self.fault}")
+        return "\n".join(lines)
+
+
+class _Run:
+    """One run's state: pacing, phase bookkeeping and stop handling."""
+
+    def __init__(self, streamer: Streamer, clock_rate: float,
+                 on_progress: Callable[[Progress], None] | None) -> None:
+        self.streamer = streamer
+        self.pacer = Pacer(streamer.clock, clock_rate)
+        self.on_progress = on_progress
+        self.phases: list[tuple[Phase, float]] = []
+        self.interrupted = False
+
+    def stopping(self) -> bool:
+        return self.streamer.stop_requested
+
+    def stream(self, phase: Phase, duration: float, target_at: Callable[[int], np.ndarray],
+               ticks: int | None, stoppable: bool = True) -> None:
+        """Stream ``target_at(k)`` for tick ``k`` of this phase until ``ticks`` ticks ran
+        (``None``: forever) or, when ``stoppable``, a stop is requested."""
+        first: float | None = None
+        k = 0
+        try:
+            while ticks is None or k < ticks:
+                if stoppable and self.stopping():
+                    break
+                deadline = self.pacer.wait()
+                if first is None:
+                    first = deadline
+                k = round((deadline - first) * self.pacer.rate_hz)
+                if ticks is not None and k >= ticks:
+                    k = ticks - 1
+                measured = self.streamer.command(target_at(k))
+                if self.on_progress is not None:
+                    self.on_progress(Progress(phase, k / self.pacer.rate_hz, duration, measured))
+                k += 1
+        except KeyboardInterrupt:
+            self.interrupted = True
+            self.streamer.request_stop()
+            if not stoppable:
+                raise
+        finally:
+            self.phases.append((phase, k / self.pacer.rate_hz))
+
+    def transition(self, phase: Phase, plan: Transition, stoppable: bool) -> None:
+        rate = self.pacer.rate_hz
+        ticks = max(1, math.ceil(plan.duration * rate - 1e-9) + 1)
+        times = np.arange(ticks) / rate
+        samples = plan.sample_many(times)
+        samples[-1] = plan.goal.q
+        self.stream(phase, plan.duration, lambda k: samples[k], ticks, stoppable)
+
+
+def _animation_targets(animation: Animation, rate: float, speed: float):
+    """``target(k)`` for animation tick ``k``, computed in chunks on the tick grid."""
+    cache: dict[str, object] = {"start": -1, "q": None}
+
+    def target(k: int) -> np.ndarray:
+        start = cache["start"]
+        if not (0 <= k - start < CHUNK_TICKS) or cache["q"] is None:
+            ks = np.arange(k, k + CHUNK_TICKS)
+            times = [animation.playback_time(v * speed / rate) for v in ks]
+            cache["q"], cache["start"] = animation.timeline.sample_many(times), k
+            start = k
+        return cache["q"][k - start]
+
+    return target
+
+
+def _finish(run: _Run, streamer: Streamer, options: PlayOptions, fault: BusError | None) -> PlaybackReport:
+    streamer.stop(options.end)
+    return PlaybackReport(run.pacer.stats(), streamer.report(), tuple(run.phases), run.interrupted, fault)
+
+
+def _soft_stop(run: _Run, streamer: Streamer, options: PlayOptions, rest: Pose | None) -> None:
+    if not options.soft_stop or rest is None:
+        return
+    streamer.clear_stop_request()  # the first request ended the animation; a second holds
+    plan = plan_transition(streamer.link.arm, streamer.commanded(), rest,
+                           speed_fraction=options.transition_speed)
+    try:
+        run.transition(Phase.SOFT_STOP, plan, stoppable=True)
+    except KeyboardInterrupt:
+        run.interrupted = True
+    if streamer.stop_requested:
+        streamer.hold()
+
+
+def play(streamer: Streamer, animation: Animation, options: PlayOptions | None = None,
+         on_progress: Callable[[Progress], None] | None = None) -> PlaybackReport:
+    """Play ``animation`` on the arm behind ``streamer``: start without moving, soft start to
+    the first frame, the animation, soft stop to the exit pose, then hold or release."""
+    options = options or PlayOptions()
+    arm = streamer.link.arm
+    if options.loop is not None:
+        animation = animation.with_loop(options.loop)
+    rest = options.exit_pose if options.exit_pose is not None else arm.named_pose("rest")
+    first = animation.first_pose
+    run = _Run(streamer, streamer.options.rate_hz, on_progress)
+    fault: BusError | None = None
+    try:
+        present = streamer.start(base=first)
+        start = plan_transition(arm, present, first, speed_fraction=options.transition_speed)
+        run.transition(Phase.SOFT_START, start, stoppable=True)
+        if not run.stopping():
+            duration = animation.playback_duration / options.speed
+            ticks = None if math.isinf(duration) else max(1, math.ceil(duration * run.pacer.rate_hz) + 1)
+            targets = _animation_targets(animation, run.pacer.rate_hz, options.speed)
+            run.stream(Phase.ANIMATION, duration, targets, ticks)
+        _soft_stop(run, streamer, options, rest)
+    except BusError as exc:
+        fault = exc
+    except BaseException:
+        streamer.stop(options.end)
+        raise
+    return _finish(run, streamer, options, fault)
+
+
+def move_to(streamer: Streamer, goal: Pose, options: PlayOptions | None = None,
+            on_progress: Callable[[Progress], None] | None = None) -> PlaybackReport:
+    """Go to ``goal`` safely: start without moving, one planned transition within the caps,
+    then hold or release. A stop request holds the arm where it is."""
+    options = options or PlayOptions()
+    arm = streamer.link.arm
+    run = _Run(streamer, streamer.options.rate_hz, on_progress)
+    fault: BusError | None = None
+    try:
+        present = streamer.start(base=goal)
+        plan = plan_transition(arm, present, goal, speed_fraction=options.transition_speed)
+        run.transition(Phase.SOFT_START, plan, stoppable=True)
+        if run.stopping():
+            streamer.hold()
+    except BusError as exc:
+        fault = exc
+    except BaseException:
+        streamer.stop(options.end)
+        raise
+    return _finish(run, streamer, options, fault)

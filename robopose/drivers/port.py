@@ -1,0 +1,112 @@
+"""The port seam: one string picks the transport under dynamixel-sdk.
+
+dynamixel-sdk's ``PortHandler`` opens ``serial.Serial`` itself; :class:`UrlPortHandler` opens
+``serial.serial_for_url`` instead, so a device path (``/dev/ttyUSB0``, a pty), a pyserial URL
+(``spy://``, ``loop://``) and ``sim://NAME`` all work. ``sim://`` resolves through pyserial's
+handler packages: pyserial imports ``robopose.sim.protocol_sim`` only when such a URL is opened,
+so nothing here depends on the simulator.
+
+On Linux, an FTDI adapter holds replies for up to its latency timer (16 ms by default), which
+caps a read loop near 60 Hz; :func:`tune_latency` lowers it where it can and otherwise says how.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import serial
+from dynamixel_sdk import PortHandler
+
+URL_HANDLER_PACKAGE = "robopose.sim"
+DEFAULT_LATENCY_MS = 16.0  # the FTDI default, and the SDK's assumption
+SYSFS_SERIAL = Path("/sys/bus/usb-serial/devices")
+
+
+def enable_url_handlers() -> None:
+    """Let ``serial_for_url`` resolve ``sim://`` (idempotent; imports nothing)."""
+    packages = serial.protocol_handler_packages
+    if URL_HANDLER_PACKAGE not in packages:
+        packages.append(URL_HANDLER_PACKAGE)
+
+
+class UrlPortHandler(PortHandler):
+    """A ``PortHandler`` that opens its port name as a pyserial URL.
+
+    ``latency_timer_ms`` [ms] replaces the SDK's global ``LATENCY_TIMER`` in the reply
+    timeout (2 × latency + 2 ms + the packet's wire time), so a port whose latency timer was
+    lowered, or a simulated one, does not wait 34 ms for a servo that will never answer.
+    """
+
+    def __init__(self, port_name: str, latency_timer_ms: float = DEFAULT_LATENCY_MS) -> None:
+        super().__init__(port_name)
+        self.latency_timer_ms = float(latency_timer_ms)
+
+    def setupPort(self, cflag_baud):
+        if self.is_open:
+            self.closePort()
+        enable_url_handlers()
+        # timeout=0: the SDK polls read() without blocking.
+        self.ser = serial.serial_for_url(self.port_name, baudrate=self.baudrate,
+                                         bytesize=serial.EIGHTBITS, timeout=0)
+        self.is_open = True
+        self.ser.reset_input_buffer()
+        self.tx_time_per_byte = (1000.0 / self.baudrate) * 10.0
+        return True
+
+    def setPacketTimeout(self, packet_length):
+        self.packet_start_time = self.getCurrentTime()
+        self.packet_timeout = self.tx_time_per_byte * packet_length + 2.0 * self.latency_timer_ms + 2.0
+
+
+@dataclass(frozen=True)
+class LatencyTuning:
+    """What :func:`tune_latency` found: the timer now in force [ms] (``None`` if unknown) and a
+    warning with the command to run when it could not be lowered."""
+
+    latency_ms: float | None
+    warning: str | None = None
+
+
+def _sysfs_timer(port_name: str) -> Path | None:
+    if not port_name.startswith("/dev/"):
+        return None
+    try:
+        device = Path(os.path.realpath(port_name)).name
+    except OSError:
+        return None
+    path = SYSFS_SERIAL / device / "latency_timer"
+    return path if path.exists() else None
+
+
+def tune_latency(ser, port_name: str, target_ms: int = 1) -> LatencyTuning:
+    """Lower the USB-serial latency timer of ``port_name`` to ``target_ms`` where possible.
+
+    Uses the Linux sysfs ``latency_timer`` of a usb-serial device and pyserial's low-latency
+    mode; transports without either (ptys, simulated ports) are left alone.
+    """
+    if hasattr(ser, "set_low_latency_mode"):
+        # A pty or other non-UART device refuses: then there is nothing to tune.
+        with contextlib.suppress(OSError, ValueError, AttributeError):
+            ser.set_low_latency_mode(True)
+    path = _sysfs_timer(port_name)
+    if path is None:
+        return LatencyTuning(None)
+    try:
+        current = int(path.read_text().strip())
+    except (OSError, ValueError):
+        return LatencyTuning(None)
+    if current <= target_ms:
+        return LatencyTuning(float(current))
+    try:
+        path.write_text(f"{target_ms}\n")
+        return LatencyTuning(float(int(path.read_text().strip())))
+    except (OSError, ValueError):
+        command = f"echo {target_ms} | sudo tee {path}"
+        return LatencyTuning(
+            float(current),
+            f"the USB latency timer of {port_name} is {current} ms, which caps the loop near "
+            f"{1000 / (2 * current + 2):.0f} Hz; lower it with: {command}",
+        )

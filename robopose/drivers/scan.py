@@ -1,0 +1,78 @@
+"""Bus discovery: which servos answer on a port, at which baud rate and protocol, and their state."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+from robopose.drivers.bus import DynamixelBus, Ping
+from robopose.drivers.registers import hardware_error_names, register_table
+from robopose.errors import BusError
+from robopose.model.servo_models import MODELS_BY_NUMBER
+
+MAX_ID = 252
+
+
+@dataclass(frozen=True)
+class FoundServo:
+    """One servo found by :func:`scan`. Position and limits are raw [ticks]; ``hardware_error``
+    lists decoded error names (empty when healthy); fields the model does not have are ``None``."""
+
+    id: int
+    model_number: int
+    model_name: str
+    firmware: int
+    baudrate: int
+    protocol: int
+    position: int | None
+    min_limit: int | None
+    max_limit: int | None
+    hardware_error: tuple[str, ...]
+
+    def format(self) -> str:
+        limits = "-" if self.min_limit is None else f"{self.min_limit}..{self.max_limit}"
+        position = "-" if self.position is None else str(self.position)
+        errors = ", ".join(self.hardware_error) or "none"
+        return (f"id {self.id:>3}  {self.model_name:<12} fw {self.firmware:<3} {self.baudrate:>8} bit/s  "
+                f"protocol {self.protocol}  position {position:>6}  limits {limits:<11}  "
+                f"hardware error: {errors}")
+
+
+def _details(bus: DynamixelBus, ping: Ping) -> FoundServo:
+    model = MODELS_BY_NUMBER.get(ping.model_number)
+    name = model.name if model else f"model {ping.model_number}"
+    position = low = high = None
+    errors: tuple[str, ...] = ()
+    if model is not None:
+        table = register_table(model)
+        try:
+            position, status = bus.read_status(ping.id, table.present_position)
+            low = bus.read(ping.id, table.min_position)
+            high = bus.read(ping.id, table.max_position)
+            if table.hardware_error is not None:
+                errors = hardware_error_names(2, bus.read(ping.id, table.hardware_error))
+            else:  # Protocol 1.0: the hardware bits ride in every status packet
+                errors = hardware_error_names(1, status.raw)
+        except BusError:
+            pass
+    return FoundServo(ping.id, ping.model_number, name, ping.firmware, bus.baudrate, bus.protocol,
+                      position, low, high, errors)
+
+
+def scan(port: str, baudrates: Sequence[int] = (1_000_000,), protocols: Iterable[int] = (2,),
+         ids: Iterable[int] | None = None, latency_timer_ms: float | None = None) -> list[FoundServo]:
+    """Every servo answering on ``port`` at each of ``baudrates`` and ``protocols``.
+
+    Protocol 2.0 uses one broadcast ping per baud rate (unless ``ids`` is given); Protocol 1.0
+    pings ``ids`` (default 0..252) one by one."""
+    found: list[FoundServo] = []
+    for protocol in protocols:
+        for baud in baudrates:
+            bus = DynamixelBus(port, baud, protocol, retries=0, latency_timer_ms=latency_timer_ms)
+            with bus:
+                if protocol == 2 and ids is None:
+                    pings = bus.broadcast_ping()
+                else:
+                    pings = [p for p in (bus.ping(i) for i in (ids or range(MAX_ID + 1))) if p]
+                found.extend(_details(bus, p) for p in pings)
+    return found

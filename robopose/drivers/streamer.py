@@ -1,0 +1,273 @@
+"""Streaming set points to an arm, one tick at a time, with every safety check on the way.
+
+A :class:`Streamer` is the session object both ``robopose play`` and the editor's live mode use:
+:meth:`Streamer.start` enables torque without moving (Goal := Present, then Torque Enable) and
+arms the Bus Watchdog; each :meth:`Streamer.command` clamps the wanted pose, sends one Sync Write
+of Goal Position and reads Present Position back in one (Fast) Sync Read; :meth:`Streamer.stop`
+holds the arm where it is and may release torque. A servo that stays silent past the budget or
+raises its Alert bit stops the whole arm in that same tick and raises an error that names it.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import threading
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+
+from robopose.drivers.link import ArmLink
+from robopose.drivers.pacing import Clock, MonotonicClock
+from robopose.drivers.registers import hardware_error_names, interpret_status
+from robopose.drivers.safety import ClampCounts, CommandLimiter
+from robopose.errors import BusError, HardwareFault, ServoSilent
+from robopose.model import Pose
+
+
+class StreamState(Enum):
+    IDLE = "idle"
+    STREAMING = "streaming"
+    STOPPED = "stopped"
+    FAULTED = "faulted"
+
+
+class EndAction(Enum):
+    """What the servos do once streaming stops: keep holding the last pose, or go limp."""
+
+    HOLD = "hold"
+    RELEASE = "release"
+
+
+@dataclass(frozen=True)
+class StreamOptions:
+    """``rate_hz`` [Hz] is the nominal tick rate (the step cap is ``cap / rate_hz`` per tick);
+    ``retries`` re-reads per tick for servos that did not answer; a servo silent for
+    ``silence_budget_s`` [s] of ticks stops the arm; ``watchdog_s`` [s] arms the servos' Bus
+    Watchdog while streaming (0 disables); ``fast_read`` uses Fast Sync Read where it works."""
+
+    rate_hz: float = 100.0
+    retries: int = 1
+    silence_budget_s: float = 0.05
+    watchdog_s: float = 0.1
+    fast_read: bool = True
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.rate_hz) and self.rate_hz > 0):
+            raise ValueError(f"rate must be a positive number of Hz, got {self.rate_hz!r}")
+
+    @property
+    def silence_ticks(self) -> int:
+        return max(1, math.ceil(self.silence_budget_s * self.rate_hz - 1e-9))
+
+
+@dataclass(frozen=True)
+class StreamReport:
+    """Counters of one streaming session: ticks, clamps, retries and missed replies, the worst
+    tracking error per joint [rad or m] (present position against the goal sent one tick
+    earlier) and whether Fast Sync Read was used."""
+
+    ticks: int
+    clamps: ClampCounts
+    retries: int
+    missed_replies: int
+    tracking_joints: tuple[str, ...]
+    worst_tracking: tuple[float, ...]
+    fast_read: bool
+
+    def worst(self) -> tuple[str, float]:
+        if not self.worst_tracking:
+            return ("-", 0.0)
+        k = int(np.argmax(self.worst_tracking))
+        return self.tracking_joints[k], self.worst_tracking[k]
+
+
+class Streamer:
+    """A streaming session on a connected :class:`ArmLink` (see the module docstring)."""
+
+    def __init__(self, link: ArmLink, options: StreamOptions | None = None,
+                 clock: Clock | None = None) -> None:
+        if link.ticks is None:
+            raise BusError("connect the arm link before streaming")
+        self.link = link
+        self.options = options or StreamOptions()
+        self.clock = clock or MonotonicClock()
+        self.state = StreamState.IDLE
+        self.limiter = CommandLimiter([s.joint for s in link.servos], link.lower(), link.upper(),
+                                      link.velocity_caps())
+        self._lock = threading.RLock()
+        self._stop_requested = threading.Event()
+        n = len(link.servos)
+        self._goal = np.zeros(n)
+        self._present = np.zeros(n)
+        self._silent = np.zeros(n, dtype=np.int64)
+        self._worst = np.zeros(n)
+        self._ticks = 0
+        self._missed = 0
+        self._retry_base = 0
+        self._last_time: float | None = None
+        self._fast = False
+        self._base: Pose = link.arm.tree.zero_pose()
+
+    # ------------------------------------------------------------------ session
+    def start(self, base: Pose | None = None) -> Pose:
+        """Enable torque without moving and arm the watchdog; returns the measured pose.
+
+        ``base`` supplies the joints without a servo (default: the zero pose)."""
+        with self._lock:
+            if self.state is StreamState.STREAMING:
+                return self.measured()
+            if base is not None:
+                self._base = base
+            self._stop_requested.clear()
+            self._retry_base = self.link.bus.retry_count
+            present = self.link.torque_on()
+            self._present = present.copy()
+            self._goal = present.copy()
+            self._fast = self.options.fast_read and self._probe_fast_read()
+            if self.options.watchdog_s > 0:
+                self.link.set_watchdog(0)  # a tripped watchdog only clears through 0
+                self.link.set_watchdog(self.options.watchdog_s)
+            self._last_time = None
+            self.state = StreamState.STREAMING
+            return self.measured()
+
+    def _probe_fast_read(self) -> bool:
+        if self.link.protocol != 2:
+            return False
+        reg = self.link.table.present_position
+        for _ in range(2):
+            result = self.link.bus.sync_read(reg, self.link.ids, fast=True)
+            if not result.missing:
+                return True
+        return False
+
+    @property
+    def period(self) -> float:
+        return 1.0 / self.options.rate_hz
+
+    @property
+    def stop_requested(self) -> bool:
+        return self._stop_requested.is_set()
+
+    def request_stop(self) -> None:
+        """Ask the loop driving this streamer to stop softly (safe from any thread)."""
+        self._stop_requested.set()
+
+    def clear_stop_request(self) -> None:
+        """Forget an earlier :meth:`request_stop` (the player does, once it began stopping)."""
+        self._stop_requested.clear()
+
+    def measured(self) -> Pose:
+        """The last measured pose (Present Position; joints without a servo from the base)."""
+        return self.link.pose_from(self._present, self._base)
+
+    def commanded(self) -> Pose:
+        """The last goal pose sent."""
+        return self.link.pose_from(self._goal, self._base)
+
+    # ------------------------------------------------------------------ one tick
+    def command(self, target: Pose | np.ndarray) -> Pose:
+        """One tick: clamp ``target`` (a full pose, or values in link order [rad or m]), send it
+        and read the arm back; returns the measured pose. Raises :class:`ServoSilent` or
+        :class:`HardwareFault` after stopping the arm."""
+        with self._lock:
+            if self.state is not StreamState.STREAMING:
+                raise BusError(f"the stream is {self.state.value}; start() it first")
+            wanted = target.q[self.link.indices] if isinstance(target, Pose) else np.asarray(target, float)
+            if isinstance(target, Pose):
+                self._base = target
+            now = self.clock.now()
+            dt = self.period if self._last_time is None else min(now - self._last_time, self.period)
+            self._last_time = now
+            goal = self.limiter.limit(wanted, self._goal, max(dt, 0.0))
+            previous = self._goal
+            self.link.send_goals(goal)
+            self._goal = goal
+            self._ticks += 1
+            self._read_back(previous)
+            return self.measured()
+
+    def _read_back(self, previous_goal: np.ndarray) -> None:
+        link = self.link
+        result = link.bus.read_group(link.table.present_position, link.ids, fast=self._fast,
+                                     retries=self.options.retries)
+        values, errors = result.values, result.errors
+        answered = np.array([servo.id in values for servo in link.servos])
+        if answered.any():
+            ticks = np.array([values.get(i, 0) for i in link.ids], dtype=float)
+            self._present = np.where(answered, link.ticks.to_joint(ticks), self._present)
+        self._missed += int(np.count_nonzero(~answered))
+        self._silent = np.where(answered, 0, self._silent + 1)
+        self._worst = np.maximum(self._worst, np.abs(self._present - previous_goal))
+        for k, servo in enumerate(link.servos):
+            error = errors.get(servo.id, 0)
+            if error and interpret_status(link.protocol, error).alert:
+                self._fault_hardware(k, error)
+        over = np.flatnonzero(self._silent >= self.options.silence_ticks)
+        if over.size:
+            k = int(over[0])
+            servo = link.servos[k]
+            self._emergency_hold()
+            raise ServoSilent(servo.id, servo.joint, "Present Position",
+                              int(self._silent[k]) * (1 + self.options.retries))
+
+    def _fault_hardware(self, k: int, status_error: int) -> None:
+        link = self.link
+        servo = link.servos[k]
+        self._emergency_hold()
+        bits = status_error
+        reg = servo.table.hardware_error
+        if reg is not None:
+            try:
+                bits = link.bus.read(servo.id, reg)
+            except BusError:
+                bits = 0
+        raise HardwareFault(servo.id, servo.joint, bits, hardware_error_names(link.protocol, bits)
+                            or ("unreported",))
+
+    def _emergency_hold(self) -> None:
+        """Stop every servo where it is now (Goal := last Present), then mark the stream faulted."""
+        self.state = StreamState.FAULTED
+        try:
+            self.link.send_goals(self._present)
+            self._goal = self._present.copy()
+        finally:
+            self._disarm_watchdog()
+
+    def _disarm_watchdog(self) -> None:
+        if self.options.watchdog_s > 0:
+            # A silent servo cannot be disarmed; its own watchdog stops it.
+            with contextlib.suppress(BusError):
+                self.link.set_watchdog(0)
+
+    # ------------------------------------------------------------------ stopping
+    def hold(self) -> None:
+        """Emergency stop: every servo holds its present position from this tick on."""
+        with self._lock:
+            if self.state is StreamState.STREAMING:
+                self.link.send_goals(self._present)
+                self._goal = self._present.copy()
+
+    def stop(self, end: EndAction = EndAction.HOLD) -> None:
+        """End the session (safe from any thread; waits for a running tick): hold the present
+        pose, disarm the watchdog, and release torque when ``end`` says so. Idempotent."""
+        self._stop_requested.set()
+        with self._lock:
+            if self.state is StreamState.STREAMING:
+                self.hold()
+            if self.state in (StreamState.STREAMING, StreamState.FAULTED):
+                self._disarm_watchdog()
+                if end is EndAction.RELEASE:
+                    self.link.torque_off()
+            if self.state is StreamState.STREAMING:
+                self.state = StreamState.STOPPED
+
+    def report(self) -> StreamReport:
+        return StreamReport(
+            ticks=self._ticks, clamps=self.limiter.counts(),
+            retries=self.link.bus.retry_count - self._retry_base, missed_replies=self._missed,
+            tracking_joints=tuple(s.joint for s in self.link.servos),
+            worst_tracking=tuple(float(v) for v in self._worst), fast_read=self._fast,
+        )

@@ -1,0 +1,82 @@
+"""Joint values [rad or m] ↔ servo positions [ticks]: pure functions and a vectorised map.
+
+A servo's angle [rad, 0 at the model's zero tick] is ``direction·ratio·q + offset`` for joint
+value ``q`` (see :class:`robopose.model.ServoSpec`); its position is
+``zero_tick + angle / rad_per_tick`` ticks.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from robopose.model import ServoModel, ServoSpec
+
+
+def joint_to_ticks_exact(value: float, spec: ServoSpec, model: ServoModel) -> float:
+    """The servo position [ticks, not rounded] for joint value ``value`` [rad or m]."""
+    angle = spec.direction * spec.ratio * value + spec.offset
+    return model.zero_tick + angle / model.rad_per_tick
+
+
+def joint_to_ticks(value: float, spec: ServoSpec, model: ServoModel) -> int:
+    """The nearest servo position [ticks] for joint value ``value`` [rad or m]."""
+    return round(joint_to_ticks_exact(value, spec, model))
+
+
+def ticks_to_joint(ticks: float, spec: ServoSpec, model: ServoModel) -> float:
+    """The joint value [rad or m] at servo position ``ticks``."""
+    angle = (ticks - model.zero_tick) * model.rad_per_tick
+    return (angle - spec.offset) / (spec.direction * spec.ratio)
+
+
+def ticks_range_to_joint(low: int, high: int, spec: ServoSpec, model: ServoModel) -> tuple[float, float]:
+    """The joint interval [rad or m] that servo positions ``low..high`` [ticks] cover."""
+    a, b = ticks_to_joint(low, spec, model), ticks_to_joint(high, spec, model)
+    return (min(a, b), max(a, b))
+
+
+def joint_range_to_ticks(lower: float, upper: float, spec: ServoSpec, model: ServoModel) -> tuple[int, int]:
+    """The whole-tick interval inside joint interval [lower, upper] [rad or m]."""
+    a = joint_to_ticks_exact(lower, spec, model)
+    b = joint_to_ticks_exact(upper, spec, model)
+    lo, hi = min(a, b), max(a, b)
+    return (math.ceil(lo - 1e-9), math.floor(hi + 1e-9))
+
+
+def intersect(a: tuple[float, float], b: tuple[float, float]) -> tuple[float, float] | None:
+    """The intersection of two closed intervals, or ``None`` when they do not overlap."""
+    lo, hi = max(a[0], b[0]), min(a[1], b[1])
+    return (lo, hi) if lo <= hi else None
+
+
+class TickMap:
+    """Joint values ↔ ticks for several servos at once (arrays in the given servo order).
+
+    ``tick_low``/``tick_high`` [ticks] bound every goal :meth:`to_ticks` produces.
+    """
+
+    def __init__(self, specs: Sequence[ServoSpec], models: Sequence[ServoModel],
+                 tick_low: Sequence[int], tick_high: Sequence[int]) -> None:
+        rad = np.array([m.rad_per_tick for m in models], dtype=float)
+        self._scale = np.array([s.direction * s.ratio for s in specs], dtype=float) / rad
+        self._bias = np.array([m.zero_tick for m in models], dtype=float) + \
+            np.array([s.offset for s in specs], dtype=float) / rad
+        self.tick_low = np.array(tick_low, dtype=np.int64)
+        self.tick_high = np.array(tick_high, dtype=np.int64)
+
+    def to_ticks(self, q: np.ndarray) -> np.ndarray:
+        """Goal positions [ticks, int64] for joint values ``q`` [rad or m], kept in range."""
+        ticks = np.rint(self._bias + self._scale * q).astype(np.int64)
+        return np.clip(ticks, self.tick_low, self.tick_high)
+
+    def to_joint(self, ticks: np.ndarray) -> np.ndarray:
+        """Joint values [rad or m] at positions ``ticks``."""
+        return (np.asarray(ticks, dtype=float) - self._bias) / self._scale
+
+    @property
+    def joint_per_tick(self) -> np.ndarray:
+        """The size of one tick in joint units [rad or m], per servo."""
+        return 1.0 / np.abs(self._scale)
