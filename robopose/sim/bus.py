@@ -188,8 +188,12 @@ class SimBus:
         now = self.clock.now()
         cursor = wire_time(len(data), baudrate)
         replies: list[Reply] = []
-        for protocol in sorted({s.protocol for s in self._servos}):
-            listeners = [s for s in self._servos if s.protocol == protocol and s.hears(baudrate)]
+        groups: dict[int, list[SimServo]] = {}
+        for servo in self._servos:
+            group = groups.setdefault(servo.protocol, [])
+            if servo.hears(baudrate):
+                group.append(servo)
+        for protocol, listeners in sorted(groups.items()):
             handler = dispatch2.handle if protocol == 2 else dispatch1.handle
             for packet in self._parsers[protocol].feed(data):
                 if not listeners:

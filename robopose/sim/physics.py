@@ -7,10 +7,12 @@ physical model stay in separate modules. Units: ticks, seconds, °C, volts.
 from __future__ import annotations
 
 import math
+import struct
 from typing import TYPE_CHECKING
 
 from robopose.sim import motion
 from robopose.sim.status import HardwareError
+from robopose.sim.tables import ControlTable
 
 if TYPE_CHECKING:
     from robopose.sim.servo import SimServo
@@ -59,72 +61,87 @@ def _mode(servo: SimServo) -> int:
     return servo.get("Operating Mode")
 
 
-def _step(servo: SimServo, dt: float) -> None:
+def _driver(servo: SimServo) -> tuple[int, float, motion.Limits] | None:
+    """What moves the shaft until the registers change: (mode, target or speed, caps)."""
     if not servo.torque:
-        servo.state = motion.State(servo.shaft)
-        return
+        return None
     mode = _mode(servo)
     limits = servo._move_limits or velocity_limits(servo)
     if mode in (3, 4, 5):
-        target = servo._shaft_from_present(servo.get("Goal Position"))
-        servo.state = motion.step_position(servo.state, target, limits, dt)
-    elif mode == 1:
+        return mode, servo._shaft_from_present(servo.get("Goal Position")), limits
+    if mode == 1:
         if servo.is_ax:
             raw = servo.get("Moving Speed")
             speed = (raw & 0x3FF) * AX_SPEED_UNIT * (-1 if raw & 0x400 else 1)
         else:
             speed = servo.get("Goal Velocity") * VELOCITY_UNIT * servo._direction()
-        servo.state = motion.step_velocity(servo.state, speed, limits, dt)
-    elif mode == 16:
+        return mode, speed, limits
+    if mode == 16:
         share = servo.get("Goal PWM") / max(1, servo.get("PWM Limit"))
-        speed = share * rated_speed(servo) * servo._direction()
-        servo.state = motion.step_velocity(servo.state, speed, motion.Limits(rated_speed(servo)), dt)
-    else:  # current control: no load model to act against, so the shaft holds
-        servo.state = motion.State(servo.shaft)
-    servo.shaft = servo.state.position
+        return mode, share * rated_speed(servo) * servo._direction(), motion.Limits(rated_speed(servo))
+    return None  # current control: no load model to act against, so the shaft holds
 
 
-def _watchdog_deadline(servo: SimServo) -> float | None:
-    if servo.is_ax or not servo.torque:
-        return None
-    units = servo.get("Bus Watchdog")
-    return servo.last_contact + units * 0.020 if units > 0 else None
+def _settled(servo: SimServo, driver: tuple[int, float, motion.Limits] | None) -> bool:
+    if driver is None:
+        return servo.state.at_rest
+    mode, goal, _ = driver
+    if mode in (3, 4, 5):
+        return servo.state.at_rest and servo.shaft == goal
+    return servo.state.velocity == goal and goal == 0.0
+
+
+def _inputs(servo: SimServo) -> tuple[tuple[int, float, motion.Limits] | None, int, int, range]:
+    """(driver, Bus Watchdog, Temperature Limit, voltage range), recomputed only when the
+    host-written items or the planned move changed."""
+    key = (servo.version, servo._move_limits)
+    cached = servo._inputs_cache
+    if cached is not None and cached[0] == key:
+        return cached[1]
+    watchdog = 0 if servo.is_ax or not servo.torque else servo.get("Bus Watchdog")
+    volts = range(servo.get("Min Voltage Limit"), servo.get("Max Voltage Limit") + 1)
+    value = (_driver(servo), watchdog, servo.get("Temperature Limit"), volts)
+    servo._inputs_cache = (key, value)
+    return value
 
 
 def advance(servo: SimServo, t: float) -> None:
     """Integrate ``servo`` from its own time up to ``t`` [s]."""
+    if servo.time >= t:
+        return
+    driver, watchdog, heat_limit, volts = _inputs(servo)
+    if driver is None and not servo.state.at_rest:
+        servo.state = motion.State(servo.shaft)
+    deadline = servo.last_contact + watchdog * 0.020 if watchdog > 0 else None
     while servo.time < t:
-        deadline = _watchdog_deadline(servo)
         if deadline is not None and deadline <= servo.time:
             # the host went quiet: stop where it is and refuse goals until Bus Watchdog := 0
             servo.set("Bus Watchdog", -1)
             servo.set("Goal Position", servo._present_from_shaft(servo.shaft))
             servo._move_limits = None
             servo.state = motion.State(servo.shaft)
+            driver, deadline = _driver(servo), None
             continue
         end = t if deadline is None else min(t, deadline)
-        idle = servo.state.at_rest and _at_goal(servo)
-        dt = end - servo.time if idle else min(motion.SUBSTEP, end - servo.time)
-        if not idle:
-            _step(servo, dt)
-        _heat(servo, dt)
+        if _settled(servo, driver):
+            dt = end - servo.time
+        else:
+            dt = min(motion.SUBSTEP, end - servo.time)
+            mode, goal, limits = driver  # type: ignore[misc]
+            if mode in (3, 4, 5):
+                servo.state = motion.step_position(servo.state, goal, limits, dt)
+            else:
+                servo.state = motion.step_velocity(servo.state, goal, limits, dt)
+            servo.shaft = servo.state.position
+        _heat(servo, dt, heat_limit)
         servo.time += dt
-    _check_supply(servo)
-    publish(servo)
+    if round(servo.supply_voltage * 10) not in volts:
+        servo.trip(HardwareError.INPUT_VOLTAGE)
+    servo._stale = True
 
 
 def _at_goal(servo: SimServo) -> bool:
-    if not servo.torque:
-        return True
-    mode = _mode(servo)
-    if mode in (3, 4, 5):
-        return servo._shaft_from_present(servo.get("Goal Position")) == servo.shaft
-    if mode == 1:
-        key = "Moving Speed" if servo.is_ax else "Goal Velocity"
-        return servo.get(key) & (0x3FF if servo.is_ax else 0xFFFFFFFF) == 0
-    if mode == 16:
-        return servo.get("Goal PWM") == 0
-    return True
+    return _settled(servo, _driver(servo))
 
 
 def effort(servo: SimServo) -> float:
@@ -137,50 +154,79 @@ def effort(servo: SimServo) -> float:
     return max(-1.0, min(1.0, 0.02 + moving + accel))
 
 
-def _heat(servo: SimServo, dt: float) -> None:
+def _heat(servo: SimServo, dt: float, limit: int) -> None:
     rise = 45.0 * abs(effort(servo)) + (3.0 if servo.torque else 0.0)
     target = AMBIENT + rise
     servo.temperature += (target - servo.temperature) * (1.0 - math.exp(-dt / HEAT_TIME))
-    if servo.temperature > servo.get("Temperature Limit"):
+    if servo.temperature > limit:
         servo.trip(HardwareError.OVERHEATING)
 
 
-def _check_supply(servo: SimServo) -> None:
-    volts = round(servo.supply_voltage * 10)
-    if not servo.get("Min Voltage Limit") <= volts <= servo.get("Max Voltage Limit"):
-        servo.trip(HardwareError.INPUT_VOLTAGE)
+PUBLISHED = ("Realtime Tick", "Moving", "Moving Status", "Present PWM", "Present Load",
+             "Present Current", "Present Speed", "Present Velocity", "Present Position",
+             "Velocity Trajectory", "Position Trajectory", "Present Input Voltage",
+             "Present Voltage", "Present Temperature")
+_CODES = {1: "B", 2: "H", 4: "I"}
+
+
+def writer(table: ControlTable) -> tuple[int, struct.Struct, tuple[str, ...], tuple[int, ...]]:
+    """One struct that writes every published item of ``table`` in a single pass: start address,
+    the struct (pad bytes over unused addresses), item names and masks in address order."""
+    items = sorted((table[n] for n in PUBLISHED if n in table), key=lambda i: i.address)
+    fmt, at = "<", items[0].address
+    for item in items:
+        fmt += "x" * (item.address - at) + _CODES[item.size]
+        at = item.end
+    masks = tuple((1 << (8 * i.size)) - 1 for i in items)
+    return items[0].address, struct.Struct(fmt), tuple(i.name for i in items), masks
 
 
 def publish(servo: SimServo) -> None:
     """Write the servo-produced items from the physical state into the register image."""
+    servo._stale = False
+    if servo._writer is None:
+        servo._writer = writer(servo.table)
+    start, packer, names, masks = servo._writer
+    # the published items depend on the physical state and the host-written items; when
+    # none changed only the tick moves on
+    key = (servo.shaft, servo.state, round(servo.temperature), servo.supply_voltage,
+           servo.version)
+    values = servo._published_values
+    tick = round(servo.time * 1000) % 32768
+    if key != servo._published or values is None:
+        servo._published = key
+        values = _published(servo)
+        servo._published_values = values
+    values["Realtime Tick"] = tick
+    packer.pack_into(servo.image, start, *(values[n] & m for n, m in zip(names, masks)))
+
+
+def _published(servo: SimServo) -> dict[str, int]:
     present = servo._present_from_shaft(servo.shaft)
     push = effort(servo)
     velocity = servo.state.velocity * servo._direction()
     moving = not (servo.state.at_rest and _at_goal(servo))
     volts = max(0, round(servo.supply_voltage * 10 - 3 * abs(push)))
-    servo.set("Present Position", present)
-    servo.set("Present Temperature", round(servo.temperature))
-    servo.set("Moving", int(moving))
+    values = {"Present Position": present, "Present Temperature": round(servo.temperature),
+              "Moving": int(moving), "Realtime Tick": 0}
     if servo.is_ax:
-        servo.set("Present Speed", _ax_signed(velocity / AX_SPEED_UNIT))
-        servo.set("Present Load", _ax_signed(push * 1023))
-        servo.set("Present Voltage", volts)
-        return
-    servo.set("Realtime Tick", round(servo.time * 1000) % 32768)
-    servo.set("Present Velocity", round(velocity / VELOCITY_UNIT))
-    servo.set("Present Input Voltage", volts)
-    servo.set("Present PWM", round(push * servo.get("PWM Limit")))
-    if servo.has("Present Current"):
-        servo.set("Present Current", round(push * 0.7 * servo.get("Current Limit")))
-    else:
-        servo.set("Present Load", round(push * 1000))
-    servo.set("Velocity Trajectory", round(velocity / VELOCITY_UNIT))
-    servo.set("Position Trajectory", servo.get("Goal Position") if moving else present)
+        values.update({"Present Speed": _ax_signed(velocity / AX_SPEED_UNIT),
+                       "Present Load": _ax_signed(push * 1023), "Present Voltage": volts})
+        return values
+    goal = servo.get("Goal Position")
     threshold = servo.get("Moving Threshold") * VELOCITY_UNIT
-    in_position = abs(servo.get("Goal Position") - present) <= max(1, threshold / 100)
+    in_position = abs(goal - present) <= max(1, threshold / 100)
     profile = 0b11 if servo._move_limits or servo.get("Profile Acceleration") else 0b01
     status = (int(in_position) | (int(moving) << 1) | (profile << 4)) if servo.torque else 0
-    servo.set("Moving Status", status)
+    load = (round(push * 0.7 * servo.get("Current Limit")) if servo.has("Present Current")
+            else round(push * 1000))
+    values.update({
+        "Present Velocity": round(velocity / VELOCITY_UNIT), "Present Input Voltage": volts,
+        "Present PWM": round(push * servo.get("PWM Limit")), "Present Load": load,
+        "Present Current": load, "Velocity Trajectory": round(velocity / VELOCITY_UNIT),
+        "Position Trajectory": goal if moving else present, "Moving Status": status,
+    })
+    return values
 
 
 def _ax_signed(value: float) -> int:

@@ -43,6 +43,20 @@ class SimServo:
         self.model: ServoModel = self.table.model
         self.is_ax = self.model.protocol == 1
         self.image = self.table.initial_image()
+        # name → (start, end, signed, mask): the hot path of every register access
+        self._slots = {i.name: (i.address, i.end, i.signed, (1 << (8 * i.size)) - 1)
+                       for i in self.table.items}
+        # one-byte items read on every packet, by address
+        self._at = {i.name: i.address for i in self.table.items if i.size == 1}
+        # items below this address are written by the host; ``version`` counts their changes
+        self.inputs_end = 36 if self.is_ax else 120
+        self.version = 0
+        self._stale = False  # published items lag the physical state until the next read
+        self._published: object = None  # what the published items were computed from
+        self._published_values: dict[str, int] | None = None
+        self._writer: tuple | None = None  # see physics.writer
+        self._frame_cache: tuple[int, tuple[int, int]] | None = None
+        self._inputs_cache: tuple | None = None  # see physics._inputs
         self._eeprom_defaults = bytes(self.image)
         self.set("ID", id)
         if baudrate is not None:
@@ -64,24 +78,36 @@ class SimServo:
     # ----------------------------------------------------------------- plain register access
     def get(self, name: str) -> int:
         """The value of item ``name`` (no checks, no side effects)."""
-        item = self.table[name]
-        return item.decode(bytes(self.image[item.address:item.end]))
+        try:
+            start, end, signed, _ = self._slots[name]
+        except KeyError:
+            self.table[name]  # raises UnknownNameError listing the items
+            raise
+        if self._stale and start >= self.inputs_end:
+            self._publish()
+        return int.from_bytes(self.image[start:end], "little", signed=signed)
 
     def set(self, name: str, value: int) -> None:
         """Store ``value`` in item ``name`` without any checks (tests, power-up, the servo)."""
-        item = self.table[name]
-        self.image[item.address:item.end] = item.encode(int(value))
+        try:
+            start, end, _, mask = self._slots[name]
+        except KeyError:
+            self.table[name]
+            raise
+        self.image[start:end] = (int(value) & mask).to_bytes(end - start, "little")
+        if start < self.inputs_end:
+            self.version += 1
 
     def has(self, name: str) -> bool:
         return name in self.table
 
     @property
     def id(self) -> int:
-        return self.get("ID")
+        return self.image[self._at["ID"]]
 
     @property
     def baudrate(self) -> int:
-        code = self.get("Baud Rate")
+        code = self.image[self._at["Baud Rate"]]
         return round(2_000_000 / (code + 1)) if self.is_ax else X_BAUD[code]
 
     def hears(self, baudrate: float) -> bool:
@@ -90,20 +116,21 @@ class SimServo:
 
     @property
     def protocol(self) -> int:
-        return self.get("Protocol Type") if self.has("Protocol Type") else self.model.protocol
+        at = self._at.get("Protocol Type")
+        return self.model.protocol if at is None else self.image[at]
 
     @property
     def return_delay(self) -> float:
         """Return Delay Time [s] (2 µs per unit)."""
-        return self.get("Return Delay Time") * 2e-6
+        return self.image[self._at["Return Delay Time"]] * 2e-6
 
     @property
     def status_return_level(self) -> int:
-        return self.get("Status Return Level")
+        return self.image[self._at["Status Return Level"]]
 
     @property
     def torque(self) -> bool:
-        return self.get("Torque Enable") == 1
+        return self.image[self._at["Torque Enable"]] == 1
 
     @property
     def present_position(self) -> int:
@@ -115,6 +142,8 @@ class SimServo:
             return Result.DATA_LENGTH, b""
         if address + length > self.table.size:
             return Result.ACCESS, b""
+        if self._stale:
+            self._publish()
         return Result.OK, bytes(self.image[address:address + length])
 
     def check_write(self, address: int, data: bytes) -> tuple[Result, list[tuple[Item, int]]]:
@@ -173,6 +202,7 @@ class SimServo:
         for item in self.table.items:
             if not item.eeprom:
                 self.image[item.address:item.end] = defaults[item.address:item.end]
+        self.version += 1
         self.registered = None
         self._move_limits = None
         self._place(present % self.model.ticks if not self.is_ax else present)
@@ -188,6 +218,7 @@ class SimServo:
         kept = {name: self.get(name) for name in keep}
         self.image[:] = self._eeprom_defaults
         self.image[self.table["ID"].address] = 1
+        self.version += 1
         for name, value in kept.items():
             self.set(name, value)
         self.reboot()
@@ -223,6 +254,10 @@ class SimServo:
         return self.has("Bus Watchdog") and self.get("Bus Watchdog") < 0
 
     def _goal_allowed(self, goal: int, values: list[tuple[Item, int]]) -> bool:
+        if len(values) == 1 and not self.is_ax:  # the usual case: a Goal Position alone
+            if self.image[self._at["Operating Mode"]] != 3:
+                return True
+            return self.get("Min Position Limit") <= goal <= self.get("Max Position Limit")
         pending = {item.name: value for item, value in values}
         if self.is_ax:
             low = pending.get("CW Angle Limit", self.get("CW Angle Limit"))
@@ -237,6 +272,7 @@ class SimServo:
     def _apply(self, address: int, data: bytes, values: list[tuple[Item, int]]) -> None:
         shutdown = self.shut_down
         self.image[address:address + len(data)] = data
+        self.version += 1
         names = {item.name for item, _ in values}
         if "Torque Enable" in names and shutdown:
             self.set("Torque Enable", 0)  # only a reboot brings torque back
@@ -247,20 +283,30 @@ class SimServo:
         if "Homing Offset" in names or "Drive Mode" in names:
             self._publish()
 
+    def _frame(self) -> tuple[int, int]:
+        """(direction, shift): Present Position = direction * shaft + shift [ticks]."""
+        cached = self._frame_cache
+        if cached is not None and cached[0] == self.version:
+            return cached[1]
+        if self.is_ax:
+            frame = (1, 0)
+        elif self.get("Drive Mode") & 1:  # reverse: mirrored around the turn
+            frame = (-1, self.model.ticks + self.get("Homing Offset"))
+        else:
+            frame = (1, self.get("Homing Offset"))
+        self._frame_cache = (self.version, frame)
+        return frame
+
     def _direction(self) -> int:
-        return -1 if (not self.is_ax and self.get("Drive Mode") & 1) else 1
+        return self._frame()[0]
 
     def _present_from_shaft(self, shaft: float) -> int:
-        if self.is_ax:
-            return round(shaft)
-        mirror = self.model.ticks if self._direction() < 0 else 0
-        return round(self._direction() * shaft + mirror + self.get("Homing Offset"))
+        direction, shift = self._frame()
+        return round(direction * shaft + shift)
 
     def _shaft_from_present(self, present: float) -> float:
-        if self.is_ax:
-            return float(present)
-        mirror = self.model.ticks if self._direction() < 0 else 0
-        return self._direction() * (present - mirror - self.get("Homing Offset"))
+        direction, shift = self._frame()
+        return direction * (present - shift)
 
     def _place(self, present: int) -> None:
         self.shaft = self._shaft_from_present(present)
