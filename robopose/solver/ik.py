@@ -20,6 +20,8 @@ ArrayLike3 = Sequence[float]
 DEFAULT_RELATIVE_TOL = 1e-5
 #: Start errors below this fraction of the reach count as a drag: polish without CCD first.
 WARM_RADIUS = 0.05
+#: Attempts ending on the best error found so far again that make solve stop looking.
+REPEATS_TO_GIVE_UP = 4
 
 
 class Ordering(Enum):
@@ -146,8 +148,8 @@ def solve(
         raise ValueError("max_iterations must be ≥ 1, restarts and ccd_sweeps ≥ 0")
     kernel, problem, start = _prepare(tree, start_pose, targets, weights)
     tol = DEFAULT_RELATIVE_TOL * tree.reach if tol is None else float(tol)
-    rots, pos, _ = kernel.frames(start)
-    e = problem.positions(kernel, rots, pos)
+    frames = kernel.frames(start)
+    e = problem.positions(kernel, frames[0], frames[1])
     worst = problem.worst(e)
     if worst <= tol:
         return _result(tree, problem, start, e, tol, 0, 0)
@@ -158,12 +160,16 @@ def solve(
         plan.insert(0, (True, -1))  # -1: polish only
     if not problem.unreachable(kernel):
         plan += [(False, n) for n in range(len(plan), len(plan) + restarts)]
-    rng = random.Random(seed) if any(not from_start for from_start, _ in plan) else None
-    best_q, best_cost, best_e, iterations = start, math.inf, e, 0
+    rng: random.Random | None = None
+    best_q, best_cost, best_e, iterations, repeats = start, math.inf, e, 0, 0
     tried = 0
     for from_start, number in plan:
         tried += 1
-        q = list(start) if from_start else _random_pose(kernel, rng)  # type: ignore[arg-type]
+        if from_start:
+            q = list(start)
+        else:
+            rng = rng or random.Random(seed)
+            q = _random_pose(kernel, rng)
         used = 0
         if polish_steps is None:
             used, e = _ccd(kernel, problem, q, _sweep(ordering, number), tol, max_iterations, 1e-12)
@@ -171,14 +177,20 @@ def solve(
             if number >= 0:
                 budget = min(ccd_sweeps, max_iterations)
                 used, _ = _ccd(kernel, problem, q, _sweep(ordering, number), tol, budget, 0.05)
-            _, _, steps, e = polish(kernel, problem, q, tol, min(polish_steps, max_iterations - used))
+            budget = min(polish_steps, max_iterations - used)
+            _, _, steps, e = polish(kernel, problem, q, tol, budget, frames if number < 0 else None)
             used += steps
         iterations += used
         cost = problem.cost(e)
-        if cost < best_cost:
-            best_q, best_cost, best_e = q, cost, e
         if problem.worst(e) <= tol:
+            best_q, best_e = q, e
             break
+        if cost < best_cost * (1.0 - 1e-6):
+            best_q, best_cost, best_e, repeats = q, cost, e, 0
+        elif cost <= best_cost * (1.0 + 1e-6):
+            repeats += 1  # the same closest pose again: most likely the target is out of reach
+            if repeats >= REPEATS_TO_GIVE_UP:
+                break
     return _result(tree, problem, best_q, best_e, tol, iterations, tried - 1)
 
 

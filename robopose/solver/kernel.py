@@ -35,16 +35,31 @@ def _apply(r: Mat3, v: Vec3) -> Vec3:
     return (r[0] * x + r[1] * y + r[2] * z, r[3] * x + r[4] * y + r[5] * z, r[6] * x + r[7] * y + r[8] * z)
 
 
+_IDENTITY = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
+
+
+def _axial(r0: Mat3, axis: Vec3) -> tuple[int, float] | None:
+    """``(column, sign)`` when ``r0`` is the identity and ``axis`` is ``sign`` × a coordinate axis."""
+    if r0 != _IDENTITY:
+        return None
+    for column in range(3):
+        if abs(axis[column]) == 1.0:
+            return column, axis[column]
+    return None
+
+
 class Kernel:
     """Per-tree constants of the solver, built once per :class:`JointTree` (see :func:`kernel_for`).
 
     For a revolute joint with fixed rotation ``R0`` and unit axis ``a`` the local rotation
     ``R0·Rot(a, q)`` equals ``K + cos q·D + sin q·S`` with ``K = (R0 a) aᵀ``, ``D = R0 − K`` and
-    ``S = R0 [a]×`` (Rodrigues), so a joint costs one 9-term blend and one 3×3 product.
+    ``S = R0 [a]×`` (Rodrigues), so a joint costs one 9-term blend and one 3×3 product. The
+    common case of no fixed rotation and an axis along ±x, ±y or ±z (``axial``) only mixes two
+    columns of the parent's rotation.
     """
 
     __slots__ = (
-        "chain_reach", "consts", "effector_joint", "effector_point", "kind", "lower", "n",
+        "axial", "chain_reach", "consts", "effector_joint", "effector_point", "kind", "lower", "n",
         "parent", "subtree_end", "upper",
     )  # fmt: skip
 
@@ -55,13 +70,14 @@ class Kernel:
         self.subtree_end = tuple(int(e) for e in tree.subtree_end)
         self.lower = tuple(float(v) for v in tree.lower)
         self.upper = tuple(float(v) for v in tree.upper)
-        consts = []
+        consts, axial = [], []
         for i in range(self.n):
             o = tree.origins[i]
             r0 = tuple(float(v) for v in o[:3, :3].reshape(9))
             t0 = (float(o[0, 3]), float(o[1, 3]), float(o[2, 3]))
             ax, ay, az = (float(v) for v in tree.axes[i])
             u = _apply(r0, (ax, ay, az))
+            axial.append(_axial(r0, (ax, ay, az)) if self.kind[i] == REVOLUTE else None)
             if self.kind[i] == REVOLUTE:
                 k = (u[0] * ax, u[0] * ay, u[0] * az, u[1] * ax, u[1] * ay, u[1] * az,
                      u[2] * ax, u[2] * ay, u[2] * az)  # fmt: skip
@@ -71,6 +87,7 @@ class Kernel:
             else:
                 consts.append((r0, t0, u))
         self.consts = tuple(consts)
+        self.axial = tuple(axial)
         self.effector_joint = tuple(int(j) for j in tree.effector_joints)
         self.effector_point = tuple(tuple(float(v) for v in p) for p in tree.effector_points)
         self.chain_reach = tuple(self._chain_reach(e) for e in range(len(self.effector_joint)))
@@ -94,8 +111,34 @@ class Kernel:
         pos: list = [None] * n
         axes: list = [None] * n
         kind, parent, consts = self.kind, self.parent, self.consts
-        for i in range(n):
+        for i, aligned in enumerate(self.axial):
             c = consts[i]
+            if aligned is not None:
+                p = parent[i]
+                if p < 0:
+                    a0, a1, a2, a3, a4, a5, a6, a7, a8 = _IDENTITY
+                    tp = (0.0, 0.0, 0.0)
+                else:
+                    a0, a1, a2, a3, a4, a5, a6, a7, a8 = rots[p]
+                    tp = pos[p]
+                x, y, z = c[3]
+                pos[i] = (tp[0] + a0 * x + a1 * y + a2 * z, tp[1] + a3 * x + a4 * y + a5 * z,
+                          tp[2] + a6 * x + a7 * y + a8 * z)  # fmt: skip
+                column, sign = aligned
+                cq, sq = cos(q[i]), sign * sin(q[i])
+                if column == 2:
+                    rots[i] = (cq * a0 + sq * a1, cq * a1 - sq * a0, a2, cq * a3 + sq * a4, cq * a4 - sq * a3,
+                               a5, cq * a6 + sq * a7, cq * a7 - sq * a6, a8)  # fmt: skip
+                    axes[i] = (sign * a2, sign * a5, sign * a8)
+                elif column == 1:
+                    rots[i] = (cq * a0 - sq * a2, a1, sq * a0 + cq * a2, cq * a3 - sq * a5, a4,
+                               sq * a3 + cq * a5, cq * a6 - sq * a8, a7, sq * a6 + cq * a8)  # fmt: skip
+                    axes[i] = (sign * a1, sign * a4, sign * a7)
+                else:
+                    rots[i] = (a0, cq * a1 + sq * a2, cq * a2 - sq * a1, a3, cq * a4 + sq * a5,
+                               cq * a5 - sq * a4, a6, cq * a7 + sq * a8, cq * a8 - sq * a7)  # fmt: skip
+                    axes[i] = (sign * a0, sign * a3, sign * a6)
+                continue
             if kind[i] == REVOLUTE:
                 k, d, s, t, u = c
                 cq, sq = cos(q[i]), sin(q[i])
@@ -112,12 +155,21 @@ class Kernel:
             p = parent[i]
             if p < 0:
                 rots[i], pos[i], axes[i] = local, t, u
-            else:
-                rp, tp = rots[p], pos[p]
-                rots[i] = _mul(rp, local)
-                x, y, z = _apply(rp, t)
-                pos[i] = (tp[0] + x, tp[1] + y, tp[2] + z)
-                axes[i] = _apply(rp, u)
+                continue
+            # inlined 3×3 products: this loop is the solver's hottest code
+            a0, a1, a2, a3, a4, a5, a6, a7, a8 = rots[p]
+            b0, b1, b2, b3, b4, b5, b6, b7, b8 = local
+            rots[i] = (
+                a0 * b0 + a1 * b3 + a2 * b6, a0 * b1 + a1 * b4 + a2 * b7, a0 * b2 + a1 * b5 + a2 * b8,
+                a3 * b0 + a4 * b3 + a5 * b6, a3 * b1 + a4 * b4 + a5 * b7, a3 * b2 + a4 * b5 + a5 * b8,
+                a6 * b0 + a7 * b3 + a8 * b6, a6 * b1 + a7 * b4 + a8 * b7, a6 * b2 + a7 * b5 + a8 * b8,
+            )  # fmt: skip
+            x, y, z = t
+            tp = pos[p]
+            pos[i] = (tp[0] + a0 * x + a1 * y + a2 * z, tp[1] + a3 * x + a4 * y + a5 * z,
+                      tp[2] + a6 * x + a7 * y + a8 * z)  # fmt: skip
+            x, y, z = u
+            axes[i] = (a0 * x + a1 * y + a2 * z, a3 * x + a4 * y + a5 * z, a6 * x + a7 * y + a8 * z)
         return rots, pos, axes
 
     def effector(self, rots: list[Mat3], pos: list[Vec3], effector: int) -> Vec3:

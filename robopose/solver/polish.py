@@ -46,9 +46,34 @@ def _cholesky_solve(m: list[list[float]], b: list[float]) -> list[float] | None:
     return y
 
 
+def _damped_step3(cols: list[list[float]], r: list[float], lam: float) -> list[float] | None:
+    """:func:`_damped_step` for one target, with the 3×3 system solved by cofactors."""
+    xx = yy = zz = lam
+    xy = xz = yz = 0.0
+    for cx, cy, cz in cols:
+        xx += cx * cx
+        yy += cy * cy
+        zz += cz * cz
+        xy += cx * cy
+        xz += cx * cz
+        yz += cy * cz
+    c00, c01, c02 = yy * zz - yz * yz, xz * yz - xy * zz, xy * yz - xz * yy
+    det = xx * c00 + xy * c01 + xz * c02
+    if not det > 0.0:
+        return None
+    c11, c12, c22 = xx * zz - xz * xz, xy * xz - xx * yz, xx * yy - xy * xy
+    rx, ry, rz = r
+    yx = (c00 * rx + c01 * ry + c02 * rz) / det
+    yy_ = (c01 * rx + c11 * ry + c12 * rz) / det
+    yz_ = (c02 * rx + c12 * ry + c22 * rz) / det
+    return [cx * yx + cy * yy_ + cz * yz_ for cx, cy, cz in cols]
+
+
 def _damped_step(cols: list[list[float]], r: list[float], lam: float) -> list[float] | None:
     """``dq`` minimising ``|r − J dq|² + lam |dq|²`` for ``J`` given by its columns."""
     m, n = len(r), len(cols)
+    if m == 3:
+        return _damped_step3(cols, r, lam)
     if m <= n:  # task space: dq = Jᵀ (J Jᵀ + lam I)⁻¹ r
         mat = [[0.0] * m for _ in range(m)]
         for c in cols:
@@ -72,8 +97,10 @@ def _damped_step(cols: list[list[float]], r: list[float], lam: float) -> list[fl
     return _cholesky_solve(mat, [sum(x * y for x, y in zip(c, r)) for c in cols])
 
 
-def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_steps: int):
+def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_steps: int, frames=None):
     """Damped Gauss–Newton steps on ``q`` (in place) until every target is within ``tol`` [m].
+
+    ``frames`` may pass in :meth:`Kernel.frames` of ``q`` when the caller already has them.
 
     Returns ``(cost, worst, steps, positions)``: the weighted squared error [m²], the largest
     distance [m], the number of steps taken and the effector positions [m]. Stops early when
@@ -83,10 +110,12 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
     active, reaches = problem.active, problem.reaches
     points, roots = problem.points, problem.roots
     ntargets = len(points)
-    rots, pos, axes = kernel.frames(q)
+    rots, pos, axes = frames or kernel.frames(q)
     e = problem.positions(kernel, rots, pos)
     cost = problem.cost(e)
     worst = problem.worst(e)
+    if not active:
+        return cost, worst, 0, e
     mu = 1e-4
     steps = 0
     slow = 0
@@ -116,7 +145,11 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                     w = roots[k]
                     col[3 * k], col[3 * k + 1], col[3 * k + 2] = w * ax, w * ay, w * az
             cols.append(col)
-        scale = sum(sum(x * x for x in c) for c in cols) / max(len(cols), 1) or 1.0
+        scale = 0.0
+        for c in cols:
+            for x in c:
+                scale += x * x
+        scale = scale / len(cols) or 1.0
         accepted = False
         while mu < 1e6:
             free = list(range(len(active)))

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 import robopose
 from robopose.errors import ModelError, UnknownNameError
-from robopose.model import Effector, Joint, JointTree, Pose, forward
+from robopose.model import Effector, Joint, JointKind, JointTree, Pose, forward
 from robopose.solver import IKResult, Ordering, solve, step
 
 # Reachable by construction; the benchmark shows no misses in thousands of such targets, so a
@@ -186,3 +186,11 @@ def test_continuous_joint_takes_the_short_way(arms):
 def test_bad_options_are_rejected(arms, bad):
     with pytest.raises(ValueError):
         solve(arms["planar3"], arms["planar3"].zero_pose(), {"tip": (0.2, 0.2, 0)}, **bad)
+
+
+def test_an_effector_nothing_can_move_is_reported_not_raised():
+    post = Joint("post", None, JointKind.FIXED, origin_xyz=(0, 0, 0.2))
+    tree = JointTree([post], [Effector("top", "post")])
+    result = solve(tree, tree.zero_pose(), {"top": (0.0, 0.0, 0.5)})
+    assert not result.converged
+    assert result.errors["top"] == pytest.approx(0.3)
