@@ -1,10 +1,13 @@
 """Segment interpolation: the curve a joint follows between two key values.
 
-Every segment is evaluated as one of three shapes over the normalised time ``u`` in [0, 1]:
-a constant (hold, or a step that jumps at the segment's end), a straight line, or a cubic
-Hermite curve with given end slopes. ``SMOOTH`` is the Hermite curve with monotone
-(Fritsch–Carlson / PCHIP) slopes, ``EASE`` the Hermite curve with zero end slopes
-(smoothstep: eased linear in and out).
+Every segment becomes a cubic polynomial in the time since the segment started,
+``q(τ) = a + b·τ + c·τ² + d·τ³`` for τ ∈ [0, h] [s], so sampling is a gather and a Horner
+step whatever the interpolation:
+
+* ``STEP`` — a constant (the jump to the next value happens at the next knot);
+* ``LINEAR`` — a straight line;
+* ``SMOOTH`` — a cubic Hermite curve with monotone (Fritsch–Carlson / PCHIP) knot slopes;
+* ``EASE`` — a cubic Hermite curve with zero end slopes (smoothstep: ease in and out).
 """
 
 from __future__ import annotations
@@ -51,48 +54,33 @@ def pchip_slope(left: float, right: float, h_left: float, h_right: float) -> flo
     return (w1 + w2) / (w1 / left + w2 / right)
 
 
-def evaluate(shape, u, v0, v1, h, m0, m1):
-    """Values of segments at normalised times ``u`` (arrays broadcast together).
+def coefficients(shape, v0, v1, h, m0, m1) -> np.ndarray:
+    """Polynomial coefficients ``(a, b, c, d)`` of segments, shape (..., 4).
 
-    ``v0``/``v1`` are the end values, ``h`` the durations [s] and ``m0``/``m1`` the end
-    slopes [unit/s] (used by Hermite segments only). The basis is written so that ``u = 0``
-    gives exactly ``v0`` and ``u = 1`` exactly ``v1``.
+    ``v0``/``v1`` are the end values, ``h`` the durations [s], ``m0``/``m1`` the end slopes
+    [unit/s] of Hermite segments (ignored by the others). Arguments broadcast together.
     """
-    u2 = u * u
-    u3 = u2 * u
-    h00 = 2.0 * u3 - 3.0 * u2 + 1.0
-    h01 = 3.0 * u2 - 2.0 * u3
-    out = h00 * v0 + h01 * v1 + h * (m0 * (u3 - 2.0 * u2 + u) + m1 * (u3 - u2))
+    shape, v0, v1, h, m0, m1 = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in
+                                                     (shape, v0, v1, h, m0, m1)))
+    out = np.zeros((*shape.shape, 4))
+    out[..., 0] = v0
+    secant = (v1 - v0) / h
     line = shape == LINE
-    if np.any(line):
-        out = np.where(line, (1.0 - u) * v0 + u * v1, out)
-    const = shape == CONST
-    if np.any(const):
-        out = np.where(const, np.where(u >= 1.0, v1, v0), out)
+    out[..., 1] = np.where(line, secant, 0.0)
+    herm = shape == HERMITE
+    out[..., 1] = np.where(herm, m0, out[..., 1])
+    out[..., 2] = np.where(herm, (3.0 * secant - 2.0 * m0 - m1) / h, 0.0)
+    out[..., 3] = np.where(herm, (m0 + m1 - 2.0 * secant) / (h * h), 0.0)
     return out
 
 
-def evaluate_one(shape: int, u: float, v0: float, v1: float, h: float, m0: float, m1: float) -> float:
-    """:func:`evaluate` for one segment and one time, in plain floats."""
-    if shape == CONST:
-        return v1 if u >= 1.0 else v0
-    if shape == LINE:
-        return (1.0 - u) * v0 + u * v1
-    u2 = u * u
-    u3 = u2 * u
-    return ((2.0 * u3 - 3.0 * u2 + 1.0) * v0 + (3.0 * u2 - 2.0 * u3) * v1
-            + h * (m0 * (u3 - 2.0 * u2 + u) + m1 * (u3 - u2)))
+def polynomial(coeffs: np.ndarray, tau) -> np.ndarray:
+    """Values of the polynomials ``coeffs`` (..., 4) at local times ``tau`` [s]."""
+    a, b, c, d = np.moveaxis(np.asarray(coeffs), -1, 0)
+    return ((d * tau + c) * tau + b) * tau + a
 
 
-def derivatives_one(shape: int, u: float, v0: float, v1: float, h: float, m0: float,
-                    m1: float) -> tuple[float, float]:
-    """Velocity [unit/s] and acceleration [unit/s²] of one segment at normalised time ``u``
-    (inside the segment: a step's jump and a line's corners are not seen here)."""
-    if shape == CONST:
-        return 0.0, 0.0
-    if shape == LINE:
-        return (v1 - v0) / h, 0.0
-    d = v1 - v0
-    velocity = 6.0 * (u - u * u) * d / h + (3.0 * u * u - 4.0 * u + 1.0) * m0 + (3.0 * u * u - 2.0 * u) * m1
-    acceleration = (6.0 - 12.0 * u) * d / (h * h) + ((6.0 * u - 4.0) * m0 + (6.0 * u - 2.0) * m1) / h
-    return velocity, acceleration
+def derivatives(coeffs: np.ndarray, tau) -> tuple[np.ndarray, np.ndarray]:
+    """Velocity [unit/s] and acceleration [unit/s²] of the polynomials at ``tau`` [s]."""
+    _, b, c, d = np.moveaxis(np.asarray(coeffs), -1, 0)
+    return (3.0 * d * tau + 2.0 * c) * tau + b, 6.0 * d * tau + 2.0 * c

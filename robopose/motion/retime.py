@@ -9,7 +9,7 @@ import numpy as np
 
 from robopose.model import Arm
 from robopose.motion.animation import Animation
-from robopose.motion.interpolation import CONST, derivatives_one
+from robopose.motion.interpolation import CONST, derivatives
 from robopose.motion.preflight import DEFAULT_RATE_HZ, Excess, PreflightReport, Quantity, check
 from robopose.motion.timeline import Timeline
 
@@ -67,13 +67,8 @@ def segments_for(timeline: Timeline, excess: Excess, step: float) -> set[int]:
     own = []
     for s in candidates:
         t0, t1 = float(track.times[s]), float(track.times[s + 1])
-        h = t1 - t0
-        peak = 0.0
-        for t in np.linspace(max(lo, t0), min(hi, t1), 9):
-            d = derivatives_one(int(track.shapes[s]), (t - t0) / h, float(track.values[s]),
-                                float(track.values[s + 1]), h, float(track.slopes0[s]),
-                                float(track.slopes1[s]))
-            peak = max(peak, abs(d[which]))
+        tau = np.linspace(max(lo, t0), min(hi, t1), 9) - t0
+        peak = float(np.max(np.abs(derivatives(track.coeffs[s], tau)[which])))
         if peak >= OWN_SHARE * excess.limit:
             own.append(s)
     out: set[int] = set()

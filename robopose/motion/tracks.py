@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import bisect
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -22,8 +22,7 @@ from robopose.motion.interpolation import (
     LINE,
     SHAPE_OF,
     Interpolation,
-    evaluate,
-    evaluate_one,
+    coefficients,
     pchip_slope,
 )
 from robopose.motion.poses import PartialPose
@@ -39,81 +38,50 @@ class KeySpec:
     pose: PartialPose
 
 
+def _readonly(*arrays: np.ndarray) -> None:
+    for a in arrays:
+        a.setflags(write=False)
+
+
 @dataclass(frozen=True)
 class Track:
-    """One joint's curve. Arrays have one entry per knot (``times``, ``values``) or per segment.
+    """One joint's curve: ``times``/``values`` per knot, ``shapes`` and ``coeffs`` (a, b, c,
+    d of ``a + bτ + cτ² + dτ³``, τ in s since the segment's start) per segment.
 
     ``first_key``/``last_key`` give, for each segment, the indices of the timeline key frames
-    it runs between (equal for a hold segment); the retime uses them to find which timeline
-    segments to stretch.
+    it runs between (equal for a hold); the retime uses them to find what to stretch.
     """
 
     times: np.ndarray
     values: np.ndarray
     shapes: np.ndarray
-    slopes0: np.ndarray
-    slopes1: np.ndarray
+    coeffs: np.ndarray
     first_key: np.ndarray
     last_key: np.ndarray
-    interpolations: tuple[Interpolation | None, ...]
 
     @property
     def knots(self) -> int:
         return len(self.times)
 
-    def sample(self, t: np.ndarray) -> np.ndarray:
-        """Values at times ``t`` [s] (any shape)."""
-        n = len(self.times)
-        if n == 1:
-            return np.full(np.shape(t), self.values[0])
-        i = np.searchsorted(self.times, t, side="right") - 1
-        np.clip(i, 0, n - 2, out=i)
-        t0 = self.times[i]
-        h = self.times[i + 1] - t0
-        u = np.clip((t - t0) / h, 0.0, 1.0)
-        return evaluate(self.shapes[i], u, self.values[i], self.values[i + 1], h,
-                        self.slopes0[i], self.slopes1[i])
-
-    def sample_one(self, t: float, times: list[float], values: list[float]) -> float:
-        """The value at one time ``t`` [s]; ``times``/``values`` are this track as lists."""
-        n = len(times)
-        if n == 1:
-            return values[0]
-        i = min(max(bisect.bisect_right(times, t) - 1, 0), n - 2)
-        t0 = times[i]
-        h = times[i + 1] - t0
-        u = min(max((t - t0) / h, 0.0), 1.0)
-        return evaluate_one(int(self.shapes[i]), u, values[i], values[i + 1], h,
-                            float(self.slopes0[i]), float(self.slopes1[i]))
-
-    def segment_index(self, t: float) -> int:
-        """The segment that ``t`` [s] falls in, or −1 before the first / after the last knot."""
-        if len(self.times) == 1 or t < self.times[0] or t > self.times[-1]:
-            return -1
-        return int(min(np.searchsorted(self.times, t, side="right") - 1, len(self.times) - 2))
-
 
 def _track(keys: Sequence[KeySpec], name: str, default: float) -> Track:
     times: list[float] = []
     values: list[float] = []
-    shapes: list[int] = []
+    kinds: list[Interpolation | None] = []  # None: a hold
     first: list[int] = []
     last: list[int] = []
-    kinds: list[Interpolation | None] = []
     previous: int | None = None
     for k, key in enumerate(keys):
         if name not in key.pose:
             continue
         value = key.pose[name]
         if previous is not None:
-            shapes.append(SHAPE_OF[keys[previous].interpolation])
             kinds.append(keys[previous].interpolation)
             first.append(previous)
             last.append(k)
         times.append(key.time)
         values.append(value)
         if key.hold > 0.0:
-            shapes.append(CONST)
             kinds.append(None)
             first.append(k)
             last.append(k)
@@ -122,28 +90,28 @@ def _track(keys: Sequence[KeySpec], name: str, default: float) -> Track:
         previous = k
     if not times:
         times, values = [0.0], [default]
-    t = np.array(times)
-    v = np.array(values)
-    shape = np.array(shapes, dtype=np.int8)
-    m0, m1 = _slopes(t, v, shape, kinds)
-    arrays = [t, v, shape, m0, m1, np.array(first, dtype=int), np.array(last, dtype=int)]
-    for a in arrays:
-        a.setflags(write=False)
-    return Track(*arrays, interpolations=tuple(kinds))
+    t, v = np.array(times), np.array(values)
+    shapes = np.array([CONST if k is None else SHAPE_OF[k] for k in kinds], dtype=np.int8)
+    m0, m1 = _slopes(t, v, shapes, kinds)
+    h = np.diff(t)
+    coeffs = coefficients(shapes, v[:-1], v[1:], h, m0, m1) if len(h) else np.zeros((0, 4))
+    arrays = (t, v, shapes, coeffs, np.array(first, dtype=int), np.array(last, dtype=int))
+    _readonly(*arrays)
+    return Track(*arrays)
 
 
-def _slopes(t: np.ndarray, v: np.ndarray, shape: np.ndarray, kinds: list) -> tuple[np.ndarray, np.ndarray]:
-    """End slopes of each segment [unit/s].
+def _slopes(t: np.ndarray, v: np.ndarray, shapes: np.ndarray, kinds: list) -> tuple[np.ndarray, np.ndarray]:
+    """End slopes of each segment [unit/s] (used by Hermite segments).
 
     Smooth segments take the PCHIP slope at each knot from the secants either side; a side
     that is a hold, a step, an eased segment or the end of the track counts as a zero
-    secant (it is at rest there), so a smooth curve meets them with zero velocity. Linear
-    segments keep their own secant. Eased segments have zero end slopes.
+    secant (it is at rest there), so a smooth curve meets it with zero velocity. Eased
+    segments have zero end slopes.
     """
-    segments = len(shape)
+    segments = len(shapes)
     h = np.diff(t)
+    moving = (shapes == LINE) | np.array([k is Interpolation.SMOOTH for k in kinds], dtype=bool)
     secant = np.zeros(segments)
-    moving = (shape == LINE) | np.array([k is Interpolation.SMOOTH for k in kinds], dtype=bool)
     secant[moving] = np.diff(v)[moving] / h[moving]
     knot = np.zeros(len(t))
     for i in range(1, len(t) - 1):
@@ -151,49 +119,79 @@ def _slopes(t: np.ndarray, v: np.ndarray, shape: np.ndarray, kinds: list) -> tup
     m0 = np.zeros(segments)
     m1 = np.zeros(segments)
     for s in range(segments):
-        if shape[s] == LINE:
-            m0[s] = m1[s] = secant[s]
-        elif shape[s] == HERMITE and kinds[s] is Interpolation.SMOOTH:
+        if shapes[s] == HERMITE and kinds[s] is Interpolation.SMOOTH:
             m0[s], m1[s] = knot[s], knot[s + 1]
     return m0, m1
 
 
 @dataclass(frozen=True)
 class Tracks:
-    """All joints' tracks of a timeline, in tree order, with fast sampling."""
+    """All joints' tracks of a timeline, in tree order, with fast sampling.
+
+    For vectorised sampling every joint's knots are laid end to end on one time axis, each
+    joint's block shifted clear of the previous one, so a single ``searchsorted`` finds the
+    segment of every (joint, time) pair; a sentinel constant segment after each joint's last
+    knot holds its final value.
+    """
 
     names: tuple[str, ...]
     tracks: tuple[Track, ...]
+    _knots: np.ndarray = field(repr=False)  # shifted knot times, all joints
+    _starts: np.ndarray = field(repr=False)  # unshifted segment start times
+    _coeffs: np.ndarray = field(repr=False)  # (K, 4), one sentinel per joint
+    _offsets: np.ndarray = field(repr=False)  # shift of each joint's block [s]
+    _first: np.ndarray = field(repr=False)  # first knot time of each joint
+    _last: np.ndarray = field(repr=False)  # last knot time of each joint
+    _lists: tuple = field(repr=False)  # per joint (times, coeff rows) as lists, for one sample
+    _columns: tuple = field(repr=False)  # the coefficient columns a, b, c, d, contiguous
 
     @classmethod
     def build(cls, tree: JointTree, keys: Sequence[KeySpec]) -> Tracks:
         default = tree.zero_pose().q
-        return cls(tree.names, tuple(_track(keys, n, float(default[i])) for i, n in enumerate(tree.names)))
+        tracks = tuple(_track(keys, n, float(default[i])) for i, n in enumerate(tree.names))
+        lo = min(float(tr.times[0]) for tr in tracks)
+        hi = max(float(tr.times[-1]) for tr in tracks)
+        span = hi - lo + 1.0
+        offsets = np.arange(len(tracks)) * span - lo
+        knots, starts, coeffs, lists = [], [], [], []
+        for track, offset in zip(tracks, offsets):
+            sentinel = np.array([[track.values[-1], 0.0, 0.0, 0.0]])
+            rows = np.vstack([track.coeffs, sentinel])
+            knots.append(track.times + offset)
+            starts.append(track.times)
+            coeffs.append(rows)
+            lists.append((track.times.tolist(), rows.tolist()))
+        first = np.array([tr.times[0] for tr in tracks])
+        last = np.array([tr.times[-1] for tr in tracks])
+        arrays = (np.concatenate(knots), np.concatenate(starts), np.vstack(coeffs), offsets, first, last)
+        columns = tuple(np.ascontiguousarray(arrays[2][:, k]) for k in range(4))
+        _readonly(*arrays, *columns)
+        return cls(tree.names, tracks, *arrays, tuple(lists), columns)
 
     def sample(self, times: np.ndarray) -> np.ndarray:
         """Joint values at ``times`` [s], shape (T, N)."""
-        t = np.asarray(times, dtype=float).reshape(-1)
-        out = np.empty((t.size, len(self.tracks)))
-        for j, track in enumerate(self.tracks):
-            out[:, j] = track.sample(t)
-        return out
+        t = np.asarray(times, dtype=float).reshape(1, -1)
+        clipped = np.clip(t, self._first[:, None], self._last[:, None])  # (N, T)
+        shifted = (clipped + self._offsets[:, None]).ravel()
+        if t.size > 1 and np.all(t[0, 1:] >= t[0, :-1]):
+            # Sorted queries (the usual case): count the knots at or before each query by
+            # placing the few knots among the many queries, instead of a search per query.
+            where = np.searchsorted(shifted, self._knots, side="left")
+            index = np.cumsum(np.bincount(where, minlength=shifted.size + 1)[:-1]) - 1
+        else:
+            index = np.searchsorted(self._knots, shifted, side="right") - 1
+        tau = clipped.ravel() - self._starts[index]
+        a, b, c, d = self._columns
+        q = ((d[index] * tau + c[index]) * tau + b[index]) * tau + a[index]
+        return np.ascontiguousarray(q.reshape(clipped.shape).T)
 
     def sample_one(self, t: float) -> list[float]:
         """Joint values at one time [s], in plain floats (the per-sample path)."""
-        return [tr.sample_one(t, ts, vs) for tr, ts, vs in zip(self.tracks, self._times, self._values)]
-
-    @property
-    def _times(self) -> tuple[list[float], ...]:
-        cached = self.__dict__.get("_times_cache")
-        if cached is None:
-            cached = tuple(tr.times.tolist() for tr in self.tracks)
-            object.__setattr__(self, "_times_cache", cached)
-        return cached
-
-    @property
-    def _values(self) -> tuple[list[float], ...]:
-        cached = self.__dict__.get("_values_cache")
-        if cached is None:
-            cached = tuple(tr.values.tolist() for tr in self.tracks)
-            object.__setattr__(self, "_values_cache", cached)
-        return cached
+        out = []
+        for (times, rows), lo, hi in zip(self._lists, self._first.tolist(), self._last.tolist()):
+            tc = lo if t < lo else (hi if t > hi else t)
+            i = bisect.bisect_right(times, tc) - 1
+            a, b, c, d = rows[i]
+            tau = tc - times[i]
+            out.append(((d * tau + c) * tau + b) * tau + a)
+        return out

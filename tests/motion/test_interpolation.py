@@ -6,9 +6,10 @@ from robopose.motion.interpolation import (
     CONST,
     HERMITE,
     LINE,
-    evaluate,
-    evaluate_one,
+    coefficients,
+    derivatives,
     pchip_slope,
+    polynomial,
 )
 
 finite = st.floats(-10, 10, allow_nan=False)
@@ -30,27 +31,32 @@ def test_monotone_hermite_stays_between_its_end_values(v0, v1, h, left, right, h
     secant = (v1 - v0) / h
     m0 = pchip_slope(left, secant, h_out, h)
     m1 = pchip_slope(secant, right, h, h_out)
-    u = np.linspace(0, 1, 201)
-    q = evaluate(np.full(u.shape, HERMITE), u, v0, v1, h, m0, m1)
+    q = polynomial(coefficients(HERMITE, v0, v1, h, m0, m1), np.linspace(0, h, 201))
     tol = 1e-12 * (1 + abs(v0) + abs(v1))
     assert q.min() >= min(v0, v1) - tol and q.max() <= max(v0, v1) + tol
 
 
-@given(finite, finite, positive, st.floats(0, 1))
-def test_ends_are_exact_and_scalar_matches_vector(v0, v1, h, u):
+@given(finite, finite, positive, finite, finite)
+def test_segments_start_at_v0_and_moving_ones_end_at_v1(v0, v1, h, m0, m1):
     for shape in (CONST, LINE, HERMITE):
-        arr = evaluate(np.array([shape] * 3), np.array([0.0, 1.0, u]), v0, v1, h, 0.3, -0.2)
-        assert arr[0] == v0 and arr[1] == v1
-        assert evaluate_one(shape, u, v0, v1, h, 0.3, -0.2) == float(arr[2])
+        c = coefficients(shape, v0, v1, h, m0, m1)
+        assert polynomial(c, 0.0) == v0
+        end = polynomial(c, h)
+        expected = v0 if shape == CONST else v1
+        assert abs(end - expected) <= 1e-12 * (1 + abs(v0) + abs(v1) + h * (abs(m0) + abs(m1)))
+    velocity, _ = derivatives(coefficients(HERMITE, v0, v1, h, m0, m1), np.array([0.0, h]))
+    assert np.allclose(velocity, [m0, m1], rtol=1e-9, atol=1e-9 * (1 + abs(v1 - v0) / h))
 
 
-def test_linear_is_exact_and_step_jumps_at_the_end():
-    u = np.array([0.0, 0.25, 0.5, 0.999, 1.0])
-    assert np.allclose(evaluate(np.full(5, LINE), u, 1.0, 3.0, 2.0, 0, 0), 1.0 + 2.0 * u, atol=1e-15)
-    assert list(evaluate(np.full(5, CONST), u, 1.0, 3.0, 2.0, 0, 0)) == [1, 1, 1, 1, 3]
+def test_linear_is_exact_with_constant_velocity():
+    tau = np.array([0.0, 0.5, 1.0, 1.999])
+    c = coefficients(LINE, 1.0, 3.0, 2.0, 0, 0)
+    assert np.array_equal(polynomial(c, tau), 1.0 + tau)
+    velocity, acceleration = derivatives(c, tau)
+    assert np.all(velocity == 1.0) and np.all(acceleration == 0.0)
 
 
 def test_zero_slopes_give_the_eased_smoothstep():
     u = np.linspace(0, 1, 11)
-    q = evaluate(np.full(11, HERMITE), u, 0.0, 1.0, 1.0, 0.0, 0.0)
-    assert np.allclose(q, 3 * u**2 - 2 * u**3)
+    q = polynomial(coefficients(HERMITE, 0.0, 1.0, 2.0, 0.0, 0.0), 2.0 * u)
+    assert np.allclose(q, 3 * u**2 - 2 * u**3, atol=1e-15)

@@ -144,3 +144,10 @@ def test_empty_timeline_samples_the_zero_pose():
     assert tl.duration == 0.0 and tl.sample(1.0) == TREE.zero_pose()
     times, q = tl.sample_uniform(10.0)
     assert times.tolist() == [0.0] and q.shape == (1, len(TREE))
+
+
+@given(timelines(), st.integers(0, 1000))
+def test_unsorted_times_sample_like_sorted_ones(tl, seed):
+    times = np.random.default_rng(seed).uniform(-0.5, tl.duration + 0.5, 200)
+    order = np.argsort(times)
+    assert np.array_equal(tl.sample_many(times)[order], tl.sample_many(times[order]))
