@@ -75,6 +75,7 @@ class SimBus:
         self.stats = BusStats()
         self.listeners: list[Callable[[Transaction], None]] = []
         self._servos: list[SimServo] = []
+        self._scheduled: list[tuple[float, int, HardwareError]] = []
         self._parsers: dict[int, codec1.Parser | codec2.Parser] = {1: codec1.Parser(), 2: codec2.Parser()}
         for servo in servos:
             self.add(servo)
@@ -156,9 +157,16 @@ class SimBus:
 
     def _sync(self) -> None:
         now = self.clock.now()
+        while self._scheduled and self._scheduled[0][0] <= now:
+            at, servo_id, flag = self._scheduled.pop(0)
+            self._advance_servos(at)
+            self[servo_id].trip(flag)
+        self._advance_servos(now)
+
+    def _advance_servos(self, t: float) -> None:
         for servo in self._servos:
-            if servo.time < now:
-                servo.advance(now)
+            if servo.time < t:
+                servo.advance(t)
 
     # ------------------------------------------------------------------ faults
     def mute(self, servo_id: int, at: float | None = None) -> None:
@@ -168,12 +176,16 @@ class SimBus:
     def unmute(self, servo_id: int) -> None:
         self.faults.muted.pop(servo_id, None)
 
-    def raise_hardware_error(self, servo_id: int, error: HardwareError | str) -> None:
-        """Servo ``servo_id`` detects ``error``: Alert in every status, torque off if Shutdown
-        masks it (the default mask covers overload and overheating), until a reboot."""
+    def raise_hardware_error(self, servo_id: int, error: HardwareError | str,
+                             at: float | None = None) -> None:
+        """Servo ``servo_id`` detects ``error`` now or at bus time ``at`` [s]: Alert in every
+        status, torque off if Shutdown masks it (by default overload and overheating), until a
+        reboot."""
         flag = HardwareError.parse(error) if isinstance(error, str) else error
+        self[servo_id]  # fail now on an unknown ID, not when the time comes
+        self._scheduled.append((self.clock.now() if at is None else at, servo_id, flag))
+        self._scheduled.sort(key=lambda event: event[0])
         self._sync()
-        self[servo_id].trip(flag)
 
     def power_cycle(self) -> None:
         """Every servo restarts (what clears a Protocol 1.0 servo's shutdown)."""
