@@ -1,0 +1,99 @@
+"""``robopose edit [CONFIG]``: pose an arm in the pygame editor."""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+BUNDLED = Path(__file__).resolve().parents[2] / "configs" / "openmanipulator_x.yaml"
+VIEWS = ("front", "side", "top", "iso", "perspective")
+
+
+def register(subparsers) -> argparse.ArgumentParser:
+    parser = subparsers.add_parser(
+        "edit",
+        help="pose an arm with the mouse: joints, targets and the IK solver",
+        description="Open the editor on CONFIG (default: the bundled OpenMANIPULATOR-X). Drag "
+        "joints, double-click to place targets the solver follows, keep poses in the arm's pose "
+        "library, edit the structure, save the config (Ctrl+S). Press H in the window for every "
+        "key. With --frames N it runs N frames without a visible window (unless --window) and "
+        "--screenshot saves the last one.",
+    )
+    parser.add_argument("config", nargs="?", default=None, help="arm config (.yaml or .urdf)")
+    parser.add_argument("--size", default="1280x800", help="window size WxH (default 1280x800)")
+    parser.add_argument("--view", choices=VIEWS, default=None, help="initial view")
+    parser.add_argument("--frames", type=int, default=None, metavar="N",
+                        help="run N frames, then exit")
+    parser.add_argument("--screenshot", type=Path, default=None, metavar="PNG",
+                        help="save the last frame to this file")
+    parser.add_argument("--window", action="store_true",
+                        help="with --frames: use the real display instead of a hidden one")
+    parser.add_argument("--save-as", type=Path, default=None, metavar="YAML",
+                        help="where Ctrl+S writes (default: the config, or ./NAME.yaml for the "
+                        "bundled arm or a URDF)")
+    return parser
+
+
+class ConfigStorage:
+    """The editor's file access, through the config layer."""
+
+    def save_arm(self, arm, path):
+        from robopose.config import save_arm
+
+        return save_arm(arm, path)
+
+    def dump_arm(self, arm) -> str:
+        from robopose.config import dump_arm
+
+        return dump_arm(arm)
+
+    def parse_arm(self, text: str):
+        from robopose.config import parse_arm
+        from robopose.config.source import Document
+
+        return parse_arm(Document(text, "<recovery>"))
+
+
+def save_path(config: Path | None, explicit: Path | None) -> Path:
+    """Where Ctrl+S writes: never over the bundled config or a URDF file."""
+    if explicit is not None:
+        return explicit
+    if config is None:
+        return Path.cwd() / BUNDLED.name
+    if config.suffix.lower() == ".urdf":
+        return Path.cwd() / f"{config.stem}.yaml"
+    return config
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.frames is not None and not args.window:
+        os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+    os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+
+    from robopose.config import load_arm
+    from robopose.errors import RoboposeError
+    from robopose.ui.app import run as run_editor
+    from robopose.ui.camera import ViewPreset
+    from robopose.ui.recovery import recovery_path
+    from robopose.ui.render import parse_size
+    from robopose.ui.state import Layout, initial_state
+
+    if args.frames is not None and args.frames < 1:
+        raise RoboposeError(f"--frames must be at least 1, got {args.frames}")
+    config = Path(args.config) if args.config else None
+    arm = load_arm(config or BUNDLED)
+    width, height = parse_size(args.size)
+    if width < 640 or height < 400:
+        raise RoboposeError(f"the editor needs at least 640x400, got {width}x{height}")
+    target = save_path(config, args.save_as)
+    state = initial_state(arm, target, Layout(width, height),
+                          ViewPreset.parse(args.view) if args.view else None)
+    from dataclasses import replace
+
+    state = replace(state, recovery=recovery_path(target, arm.name))
+    result = run_editor(state, storage=ConfigStorage(), max_frames=args.frames,
+                        screenshot=args.screenshot)
+    if args.screenshot is not None:
+        print(f"wrote {args.screenshot} after {result.frames} frames")
+    return 0

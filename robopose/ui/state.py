@@ -1,0 +1,249 @@
+"""The editor's state: plain frozen data, no pygame. Commands turn one state into the next.
+
+:class:`Document` is what undo and redo restore and what is saved: the arm (structure, servos,
+named poses), the current pose and the targets. :class:`EditorState` adds everything about the
+session: camera, selection, the drag in progress, the solver's last answer, prompts, history.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from enum import Enum
+from pathlib import Path
+
+from robopose.model import Arm, JointTree, Pose
+from robopose.ui.camera import Camera
+from robopose.ui.geometry import default_camera, reach_points
+
+PANEL_WIDTH = 300  # [px] the side panel on the right
+STATUS_HEIGHT = 28  # [px] the status bar at the bottom
+HISTORY_LIMIT = 200  # undo steps kept
+
+
+@dataclass(frozen=True)
+class Target:
+    """A point [m] that effector ``effector`` should reach, with a solver ``weight`` (> 0)."""
+
+    effector: str
+    position: tuple[float, float, float]
+    weight: float = 1.0
+
+
+@dataclass(frozen=True)
+class Document:
+    """The undoable content: the arm, its current pose and the targets (one per effector)."""
+
+    arm: Arm
+    pose: Pose
+    targets: tuple[Target, ...] = ()
+
+    @property
+    def tree(self) -> JointTree:
+        return self.arm.tree
+
+    def target(self, effector: str) -> Target | None:
+        for t in self.targets:
+            if t.effector == effector:
+                return t
+        return None
+
+    def with_target(self, target: Target) -> Document:
+        """This document with ``target`` added, or replacing the one on the same effector."""
+        others = tuple(t for t in self.targets if t.effector != target.effector)
+        return replace(self, targets=(*others, target))
+
+    def without_target(self, effector: str) -> Document:
+        return replace(self, targets=tuple(t for t in self.targets if t.effector != effector))
+
+    @property
+    def target_points(self) -> dict[str, tuple[float, float, float]]:
+        return {t.effector: t.position for t in self.targets}
+
+    @property
+    def target_weights(self) -> dict[str, float]:
+        return {t.effector: t.weight for t in self.targets}
+
+
+@dataclass(frozen=True)
+class History:
+    """Undo and redo stacks of documents (most recent last)."""
+
+    undo: tuple[Document, ...] = ()
+    redo: tuple[Document, ...] = ()
+
+    def push(self, before: Document) -> History:
+        return History((*self.undo, before)[-HISTORY_LIMIT:], ())
+
+
+class DragKind(Enum):
+    JOINT = "joint"
+    TARGET = "target"
+    ORBIT = "orbit"
+    PAN = "pan"
+
+
+@dataclass(frozen=True)
+class Drag:
+    """A mouse drag in progress: what is dragged, where it started [px], the document before it.
+
+    ``anchor`` is a reference angle [rad] or position the drag measures from (None until set);
+    ``value`` is the dragged joint's value at the start [rad or m].
+    """
+
+    kind: DragKind
+    start: tuple[float, float]
+    last: tuple[float, float]
+    before: Document
+    name: str | None = None
+    value: float = 0.0
+    anchor: float | None = None
+
+
+@dataclass(frozen=True)
+class SolverStatus:
+    """The last solver answer: residual per target [m], whether all were reached, sweeps used."""
+
+    errors: tuple[tuple[str, float], ...] = ()
+    converged: bool = True
+    iterations: int = 0
+    note: str = "idle"
+
+
+class EntryPurpose(Enum):
+    """What a line of typed text is for."""
+
+    JOINT_VALUE = "value of the selected joint"
+    POSE_NAME = "name for the current pose"
+    POSE_RENAME = "new name of the library pose"
+    JOINT_RENAME = "new name of the selected joint"
+    JOINT_AXIS = "axis x y z of the selected joint"
+    JOINT_ORIGIN = "origin x y z [m] of the selected joint"
+    JOINT_LIMITS = "limits lower upper of the selected joint"
+    EFFECTOR = "effector name x y z [m] on the selected joint"
+    TARGET_WEIGHT = "weight of the selected target"
+
+
+@dataclass(frozen=True)
+class Entry:
+    purpose: EntryPurpose
+    text: str = ""
+
+
+class Question(Enum):
+    """What a yes/no prompt asks."""
+
+    QUIT = "Quit without saving the changes?"
+    REMOVE_JOINT = "Remove the selected joint and everything below it?"
+    RESTORE = "Restore the unsaved work found in the recovery file?"
+    DELETE_POSE = "Delete the selected library pose?"
+
+
+class EffectKind(Enum):
+    SAVE = "save"  # write ``arm`` to ``path`` as an arm config
+    AUTOSAVE = "autosave"  # write ``doc`` to the recovery file ``path``
+    DISCARD = "discard"  # delete the recovery file ``path``
+
+
+@dataclass(frozen=True)
+class Effect:
+    """Something the app must do outside the state (file I/O), reported back as a command."""
+
+    kind: EffectKind
+    path: Path
+    arm: Arm | None = None
+    doc: Document | None = None
+
+
+@dataclass(frozen=True)
+class Layout:
+    """Window size [px]; the viewport is what the panel and status bar leave."""
+
+    width: int = 1280
+    height: int = 800
+
+    @property
+    def viewport(self) -> tuple[int, int, int, int]:
+        """(x, y, width, height) of the 3D view [px]."""
+        return (0, 0, max(self.width - PANEL_WIDTH, 16), max(self.height - STATUS_HEIGHT, 16))
+
+    def in_viewport(self, x: float, y: float) -> bool:
+        vx, vy, vw, vh = self.viewport
+        return vx <= x < vx + vw and vy <= y < vy + vh
+
+
+@dataclass(frozen=True)
+class EditorState:
+    """Everything the editor knows at one moment."""
+
+    doc: Document
+    saved: Document
+    camera: Camera
+    layout: Layout = field(default_factory=Layout)
+    path: Path | None = None
+    history: History = field(default_factory=History)
+    selected: str | None = None
+    selected_target: str | None = None
+    hovered: str | None = None
+    library_index: int = 0
+    drag: Drag | None = None
+    solver: SolverStatus = field(default_factory=SolverStatus)
+    entry: Entry | None = None
+    question: Question | None = None
+    help: bool = False
+    message: str = ""
+    effects: tuple[Effect, ...] = ()
+    quit: bool = False
+    recovery: Path | None = None
+    last_autosave: float = 0.0  # [s] clock time of the last autosave
+    pending_restore: Document | None = None
+
+    @property
+    def tree(self) -> JointTree:
+        return self.doc.arm.tree
+
+    @property
+    def dirty(self) -> bool:
+        """True when the arm (structure or pose library) differs from the saved one."""
+        return self.doc.arm != self.saved.arm
+
+    @property
+    def library(self) -> tuple[tuple[str, Pose], ...]:
+        return self.doc.arm.poses
+
+    @property
+    def unreachable(self) -> frozenset[str]:
+        """Targets left farther than 1 % of the arm's reach from their effector."""
+        limit = 0.01 * max(self.tree.reach, 1e-6)
+        return frozenset(n for n, e in self.solver.errors if e > limit)
+
+
+def framed(camera: Camera, tree: JointTree, poses: list[Pose], extra=()) -> Camera:
+    """``camera`` zoomed to show the arm at ``poses`` and the ``extra`` points [m]."""
+    import numpy as np
+
+    points = [reach_points(tree, poses)]
+    points += [np.reshape(p, (1, 3)) for p in extra]
+    # Half the reach around the base, so a folded arm still has room to move in view.
+    r = 0.5 * max(tree.reach, 1e-3)
+    points.append(np.array([[r, 0, 0], [-r, 0, 0], [0, r, 0], [0, -r, 0], [0, 0, r]]))
+    return camera.fit(np.vstack(points), margin=0.1)
+
+
+def initial_state(
+    arm: Arm, path: Path | None = None, layout: Layout | None = None, view=None
+) -> EditorState:
+    """A fresh editor on ``arm`` at its home pose, the camera framing its reach."""
+    layout = layout or Layout()
+    _, _, vw, vh = layout.viewport
+    pose = arm.named_pose("home")
+    camera = framed(default_camera(arm.tree, vw, vh, view), arm.tree, [pose])
+    doc = Document(arm, pose)
+    first = next((j.name for j in arm.tree.joints if j.movable), None)
+    return EditorState(doc=doc, saved=doc, camera=camera, layout=layout, path=path,
+                       selected=first, message=f"{arm.name}: {len(arm.tree)} joints")
+
+
+def angle_wrap(a: float) -> float:
+    """``a`` [rad] wrapped into (−π, π]."""
+    return math.atan2(math.sin(a), math.cos(a))

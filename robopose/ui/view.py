@@ -1,0 +1,91 @@
+"""Draw the whole editor window from a state: viewport, panel, status bar, dialogs, help.
+
+Reads the state, never changes it.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import pygame
+
+from robopose.ui import primitives as pr
+from robopose.ui.draw import draw_scene
+from robopose.ui.geometry import Scene
+from robopose.ui.input import HELP
+from robopose.ui.panel import draw_panel, draw_status
+from robopose.ui.state import EditorState
+from robopose.ui.style import DEFAULT_OPTIONS, DEFAULT_THEME, DrawOptions, Theme
+
+VIEW_OPTIONS = DrawOptions(unit=1.0)  # the window keeps one size of lines and text
+
+
+def scene_of(state: EditorState) -> Scene:
+    doc = state.doc
+    return Scene(
+        doc.arm.tree,
+        doc.pose,
+        targets=doc.target_points,
+        unreachable=state.unreachable,
+        selected=state.selected,
+        hovered=state.hovered,
+        selected_target=state.selected_target,
+    )
+
+
+@lru_cache(maxsize=2)
+def _shade(size: tuple[int, int], alpha: int) -> pygame.Surface:
+    shade = pygame.Surface(size, pygame.SRCALPHA)
+    shade.fill((0, 0, 0, alpha))
+    return shade
+
+
+def _box(surface: pygame.Surface, lines: list[tuple[str, tuple]], theme: Theme,
+         width: int) -> None:
+    """A centred dialog with ``lines`` of (text, colour)."""
+    w, h = surface.get_size()
+    height = 28 * len(lines) + 24
+    rect = pygame.Rect((w - width) // 2, (h - height) // 2, width, height)
+    pygame.draw.rect(surface, theme.panel, rect, border_radius=8)
+    pygame.draw.rect(surface, theme.selected, rect, 2, border_radius=8)
+    for k, (text, colour) in enumerate(lines):
+        pr.text(surface, text, (rect.x + 18, rect.y + 14 + 28 * k), 22, colour)
+
+
+def _help(surface: pygame.Surface, theme: Theme) -> None:
+    w, h = surface.get_size()
+    surface.blit(_shade((w, h), 200), (0, 0))
+    x, y = 40, 30
+    pr.text(surface, "robopose edit: keys and mouse", (x, y), 28, theme.selected)
+    y += 40
+    for keys, action in HELP:
+        pr.text(surface, keys, (x, y), 20, theme.label)
+        pr.text(surface, action, (x + 330, y), 20, theme.text_dim)
+        y += 23
+    pr.text(surface, "H or Esc closes this help", (x, y + 10), 20, theme.selected)
+
+
+def draw_editor(
+    surface: pygame.Surface,
+    state: EditorState,
+    theme: Theme = DEFAULT_THEME,
+    options: DrawOptions = VIEW_OPTIONS,
+) -> None:
+    """Draw the editor window for ``state`` onto ``surface`` (the window, or any Surface)."""
+    vx, vy, vw, vh = state.layout.viewport
+    width, height = surface.get_size()
+    vw, vh = min(vw, width - vx), min(vh, height - vy)
+    viewport = surface.subsurface(pygame.Rect(vx, vy, vw, vh))
+    draw_scene(viewport, state.camera, scene_of(state), theme, options or DEFAULT_OPTIONS)
+    pr.text(viewport, "H: help", (vw - 10, 8), 18, theme.text_dim, anchor="topright")
+    draw_panel(surface, state, theme)
+    draw_status(surface, state, theme)
+    if state.help:
+        _help(surface, theme)
+    if state.question is not None:
+        _box(surface, [(state.question.value, theme.label),
+                       ("Y / Enter: yes      N / Esc: no", theme.text_dim)], theme, 620)
+    elif state.entry is not None:
+        _box(surface, [(f"Type the {state.entry.purpose.value}:", theme.label),
+                       (state.entry.text + "_", theme.selected),
+                       ("Enter: apply      Esc: cancel", theme.text_dim)], theme, 620)
