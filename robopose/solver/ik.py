@@ -61,9 +61,8 @@ def _result(tree, problem, q, e, tol, iterations, restarts) -> IKResult:
     errors = {}
     for name, (x, y, z), (tx, ty, tz) in zip(problem.names, e, problem.points):
         errors[name] = math.sqrt((x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2)
-    return IKResult(
-        Pose(tree.names, q), errors, iterations, problem.worst(e) <= tol, problem.cost(e), restarts
-    )
+    cost, worst = problem.measure(e)
+    return IKResult(Pose(tree.names, q), errors, iterations, worst <= tol, cost, restarts)
 
 
 def _prepare(tree: JointTree, start_pose, targets, weights):
@@ -105,8 +104,8 @@ def _ccd(kernel: Kernel, problem: Problem, q, sweep, tol: float, budget: int, st
     while sweeps < budget:
         e = sweep(kernel, problem, q)
         sweeps += 1
-        new = problem.cost(e)
-        if problem.worst(e) <= tol or new > cost * (1.0 - stall):
+        new, worst = problem.measure(e)
+        if worst <= tol or new > cost * (1.0 - stall):
             break
         cost = new
     return sweeps, e
@@ -150,7 +149,7 @@ def solve(
     tol = DEFAULT_RELATIVE_TOL * tree.reach if tol is None else float(tol)
     frames = kernel.frames(start)
     e = problem.positions(kernel, frames[0], frames[1])
-    worst = problem.worst(e)
+    _, worst = problem.measure(e)
     if worst <= tol:
         return _result(tree, problem, start, e, tol, 0, 0)
     plan = [(True, 0)]  # (from the start pose?, attempt number for the ordering)
@@ -173,16 +172,16 @@ def solve(
         used = 0
         if polish_steps is None:
             used, e = _ccd(kernel, problem, q, _sweep(ordering, number), tol, max_iterations, 1e-12)
+            cost, worst = problem.measure(e)
         else:
             if number >= 0:
                 budget = min(ccd_sweeps, max_iterations)
                 used, _ = _ccd(kernel, problem, q, _sweep(ordering, number), tol, budget, 0.05)
             budget = min(polish_steps, max_iterations - used)
-            _, _, steps, e = polish(kernel, problem, q, tol, budget, frames if number < 0 else None)
+            cost, worst, steps, e = polish(kernel, problem, q, tol, budget, frames if number < 0 else None)
             used += steps
         iterations += used
-        cost = problem.cost(e)
-        if problem.worst(e) <= tol:
+        if worst <= tol:
             best_q, best_e = q, e
             break
         if cost < best_cost * (1.0 - 1e-6):

@@ -59,7 +59,7 @@ class Kernel:
     """
 
     __slots__ = (
-        "axial", "chain_reach", "consts", "effector_joint", "effector_point", "kind", "lower", "n",
+        "axial", "chain_reach", "consts", "effector_joint", "effector_point", "kind", "layouts", "lower", "n",
         "parent", "subtree_end", "upper",
     )  # fmt: skip
 
@@ -91,6 +91,7 @@ class Kernel:
         self.effector_joint = tuple(int(j) for j in tree.effector_joints)
         self.effector_point = tuple(tuple(float(v) for v in p) for p in tree.effector_points)
         self.chain_reach = tuple(self._chain_reach(e) for e in range(len(self.effector_joint)))
+        self.layouts: dict = {}  # Problem structure by targeted effectors, see problem.py
 
     def _chain_reach(self, effector: int) -> float:
         """An upper bound of the effector's distance from the world origin [m]."""

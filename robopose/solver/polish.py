@@ -112,8 +112,7 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
     ntargets = len(points)
     rots, pos, axes = frames or kernel.frames(q)
     e = problem.positions(kernel, rots, pos)
-    cost = problem.cost(e)
-    worst = problem.worst(e)
+    cost, worst = problem.measure(e)
     if not active:
         return cost, worst, 0, e
     mu = 1e-4
@@ -177,12 +176,11 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                 trial[j] = min(max(q[j] + d, lower[j]), upper[j])
             rots, pos2, axes2 = kernel.frames(trial)
             e2 = problem.positions(kernel, rots, pos2)
-            cost2 = problem.cost(e2)
+            cost2, worst2 = problem.measure(e2)
             if cost2 < cost:
                 slow = slow + 1 if cost2 > 0.5 * cost else 0
                 q[:] = trial
-                pos, axes, e, cost = pos2, axes2, e2, cost2
-                worst = problem.worst(e)
+                pos, axes, e, cost, worst = pos2, axes2, e2, cost2, worst2
                 mu = max(mu * 0.1, 1e-9)
                 accepted = True
                 break

@@ -47,23 +47,25 @@ class Problem:
         self.points = tuple(points)
         self.weights = tuple(ws)
         self.roots = tuple(math.sqrt(w) for w in ws)
-        active, reaches = [], []
-        for j in range(kernel.n):
-            if kernel.kind[j] == FIXED:
-                continue
-            end = kernel.subtree_end[j]
-            mine = tuple(
-                k for k, e in enumerate(effs) if ws[k] > 0.0 and j <= kernel.effector_joint[e] < end
-            )
-            if mine:
-                active.append(j)
-                reaches.append(mine)
-        self.active = tuple(active)
-        self.reaches = tuple(reaches)
+        key = (self.effectors, tuple(w > 0.0 for w in ws))
+        layout = kernel.layouts.get(key)
+        if layout is None:
+            layout = kernel.layouts[key] = _layout(kernel, self.effectors, ws)
+        self.active, self.reaches = layout
 
     def positions(self, kernel: Kernel, rots, pos) -> list[Vec3]:
         """World position [m] of each target's effector, from :meth:`Kernel.frames`."""
         return [kernel.effector(rots, pos, e) for e in self.effectors]
+
+    def measure(self, positions: list[Vec3]) -> tuple[float, float]:
+        """``(cost, worst)``: :meth:`cost` [m²] and :meth:`worst` [m] in one pass."""
+        total = out = 0.0
+        for (x, y, z), (tx, ty, tz), w in zip(positions, self.points, self.weights):
+            d = (x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2
+            total += w * d
+            if w > 0.0 and d > out:
+                out = d
+        return total, math.sqrt(out)
 
     def cost(self, positions: list[Vec3]) -> float:
         """The weighted sum of squared distances to the targets [m²]."""
@@ -88,6 +90,22 @@ class Problem:
             if w > 0.0 and math.hypot(*p) > kernel.chain_reach[e] * (1.0 + 1e-9):
                 return True
         return False
+
+
+def _layout(kernel: Kernel, effectors: tuple[int, ...], weights: list[float]):
+    """The active joints and the targets each moves, for targets on ``effectors``."""
+    active, reaches = [], []
+    for j in range(kernel.n):
+        if kernel.kind[j] == FIXED:
+            continue
+        end = kernel.subtree_end[j]
+        mine = tuple(
+            k for k, e in enumerate(effectors) if weights[k] > 0.0 and j <= kernel.effector_joint[e] < end
+        )
+        if mine:
+            active.append(j)
+            reaches.append(mine)
+    return tuple(active), tuple(reaches)
 
 
 def _point(name: str, value: object) -> Vec3:
