@@ -44,3 +44,46 @@ def omx() -> JointTree:
 @pytest.fixture
 def planar() -> JointTree:
     return planar_tree()
+
+
+def figure_arm():
+    """A planar figure with two mirrored arms: l_* and r_* with sign −1, one pose in its library."""
+    from robopose.model import Arm, MirrorPair
+
+    joints = [Joint("waist", None, JointKind.REVOLUTE, (0, 0, 1), lower=-1.5, upper=1.5)]
+    for side, y in (("l", 1), ("r", -1)):
+        joints.append(Joint(f"{side}_shoulder", "waist", JointKind.REVOLUTE, (0, 0, 1),
+                            (0, 0.1 * y, 0), lower=-2, upper=2))
+        joints.append(Joint(f"{side}_elbow", f"{side}_shoulder", JointKind.REVOLUTE, (0, 0, 1),
+                            (0.1, 0, 0), lower=-2, upper=2))
+    effectors = [Effector(f"{s}_hand", f"{s}_elbow", (0.1, 0, 0)) for s in ("l", "r")]
+    tree = JointTree(joints, effectors)
+    mirror = (MirrorPair("l_shoulder", "r_shoulder", -1), MirrorPair("l_elbow", "r_elbow", -1))
+    return Arm("figure", tree, mirror=mirror, poses=(("wave", tree.pose(l_shoulder=1.0)),))
+
+
+def arm_of(tree):
+    from robopose.model import Arm
+
+    return Arm("test arm", tree)
+
+
+@pytest.fixture
+def omx_state():
+    from robopose.ui.state import Layout, initial_state
+
+    return initial_state(arm_of(omx_tree()), layout=Layout(1280, 800))
+
+
+@pytest.fixture
+def planar_state():
+    from robopose.ui.state import Layout, initial_state
+
+    return initial_state(arm_of(planar_tree()), layout=Layout(1280, 800))
+
+
+@pytest.fixture
+def figure_state():
+    from robopose.ui.state import Layout, initial_state
+
+    return initial_state(figure_arm(), layout=Layout(1280, 800))

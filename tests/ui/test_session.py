@@ -1,0 +1,118 @@
+"""Session logic: views, undo/redo, saving, autosave, questions and quitting."""
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from robopose.ui import posing, session
+from robopose.ui.camera import ViewPreset
+from robopose.ui.state import EffectKind, Question
+
+
+def test_set_view_and_fit(omx_state):
+    s = session.set_view(omx_state, ViewPreset.TOP)
+    assert s.camera.elevation == pytest.approx(np.pi / 2)
+    zoomed = replace(s, camera=s.camera.zoom(5.0))
+    assert session.fit_view(zoomed).camera.scale == pytest.approx(s.camera.scale)
+
+
+def test_zoom_only_inside_the_viewport(omx_state):
+    assert session.zoom(omx_state, 100, 100, 1).camera.scale > omx_state.camera.scale
+    assert session.zoom(omx_state, 1250, 100, 1) is omx_state  # over the panel
+
+
+def test_resize_changes_layout_and_camera(omx_state):
+    s = session.resize(omx_state, 1600, 1000)
+    assert s.layout.width == 1600
+    assert (s.camera.width, s.camera.height) == s.layout.viewport[2:]
+
+
+def test_undo_redo_walks_the_history(planar_state):
+    s = replace(planar_state, selected="j1")
+    a = posing.nudge(s, 1, False)
+    b = posing.nudge(a, 1, False)
+    u = session.undo(b)
+    assert u.doc == a.doc
+    u2 = session.undo(u)
+    assert u2.doc == s.doc
+    assert "nothing to undo" in session.undo(u2).message
+    r = session.redo(session.redo(u2))
+    assert r.doc == b.doc
+    assert "nothing to redo" in session.redo(r).message
+    # a new edit clears the redo stack
+    assert posing.nudge(u, 5, False).history.redo == ()
+
+
+def test_undo_drops_selections_that_no_longer_exist(planar_state):
+    from robopose.ui import editing
+
+    s = editing.add_child_joint(replace(planar_state, selected="j3"))
+    assert s.selected == "j3_child"
+    assert session.undo(s).selected is None
+
+
+def test_save_asks_the_app_and_saved_clears_dirty(figure_state, tmp_path):
+    from robopose.ui import editing
+
+    s = replace(figure_state, path=tmp_path / "fig.yaml", recovery=tmp_path / ".fig.rec")
+    s = editing.save_pose(s, "pose2")
+    assert s.dirty
+    s = session.save(s)
+    (effect,) = s.effects
+    assert effect.kind is EffectKind.SAVE and effect.path == tmp_path / "fig.yaml"
+    written = replace(effect.arm, source=effect.path)
+    s = session.saved(replace(s, effects=()), replace(s.doc, arm=written))
+    assert not s.dirty and "saved" in s.message
+    assert [e.kind for e in s.effects] == [EffectKind.DISCARD]
+
+
+def test_save_without_a_path(figure_state):
+    assert "no file" in session.save(replace(figure_state, path=None)).message
+
+
+def test_autosave_only_with_unsaved_work_and_after_the_period(planar_state, tmp_path):
+    s = replace(planar_state, recovery=tmp_path / "r.yaml", selected="j1")
+    assert session.tick(s, 100.0).effects == ()  # nothing unsaved
+    s = posing.nudge(s, 1, False)
+    ticked = session.tick(replace(s, last_autosave=95.0), 100.0)
+    assert ticked.effects == ()  # too soon
+    ticked = session.tick(replace(s, last_autosave=80.0), 100.0)
+    assert ticked.effects[0].kind is EffectKind.AUTOSAVE
+    assert ticked.effects[0].doc == s.doc and ticked.last_autosave == 100.0
+
+
+def test_quit_asks_when_dirty(figure_state):
+    from robopose.ui import editing
+
+    assert session.request_quit(figure_state).quit
+    dirty = editing.save_pose(figure_state, "x")
+    asked = session.request_quit(dirty)
+    assert asked.question is Question.QUIT and not asked.quit
+    assert not session.answer(asked, False).quit
+    assert session.answer(asked, True).quit
+
+
+def test_restore_offer(planar_state, tmp_path):
+    other = replace(planar_state.doc, pose=planar_state.tree.pose(j1=0.7))
+    s = replace(planar_state, recovery=Path(tmp_path / "r.yaml"))
+    s = session.offer_restore(s, other)
+    assert s.question is Question.RESTORE
+    yes = session.answer(s, True)
+    assert yes.doc == other and yes.question is None
+    assert session.undo(yes).doc == planar_state.doc
+    no = session.answer(s, False)
+    assert no.doc == planar_state.doc
+    assert [e.kind for e in no.effects] == [EffectKind.DISCARD]
+
+
+def test_cancel_closes_things_in_order(planar_state):
+    from robopose.ui.state import Entry, EntryPurpose
+
+    s = replace(planar_state, help=True, entry=Entry(EntryPurpose.JOINT_VALUE, "1"))
+    s = session.cancel(s)
+    assert s.entry is None and s.help
+    s = session.cancel(s)
+    assert not s.help
+    assert session.toggle_help(s).help
