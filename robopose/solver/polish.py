@@ -12,6 +12,9 @@ from __future__ import annotations
 from robopose.solver.kernel import REVOLUTE, Kernel
 from robopose.solver.problem import Problem
 
+#: A step whose linear model gains less than this fraction of the error ends the polish.
+STATIONARY = 1e-8
+
 
 def _cholesky_solve(m: list[list[float]], b: list[float]) -> list[float] | None:
     """Solve ``m x = b`` for a small symmetric positive definite ``m``; None if it is not."""
@@ -149,8 +152,8 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
             for x in c:
                 scale += x * x
         scale = scale / len(cols) or 1.0
-        accepted = False
-        while mu < 1e6:
+        accepted = stationary = False
+        while mu < 1e6 and not stationary:
             free = list(range(len(active)))
             while True:
                 dq = _damped_step([cols[f] for f in free], r, mu * scale)
@@ -164,16 +167,23 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                 if not pinned:
                     break
                 free = [f for f in free if f not in pinned]
-                if not free:
+                if not free:  # all held by limits; more damping turns the step towards the gradient
                     dq = None
                     break
             if dq is None:
                 mu *= 10.0
                 continue
             trial = list(q)
+            left = list(r)  # the residual the linear model predicts after the step
             for f, d in zip(free, dq):
                 j = active[f]
                 trial[j] = min(max(q[j] + d, lower[j]), upper[j])
+                for i, c in enumerate(cols[f]):
+                    left[i] -= c * d
+            if mu <= 1e-2 and cost - sum(x * x for x in left) <= STATIONARY * cost:
+                # Even the linear model sees no way down: a saddle, a limit or the closest point.
+                stationary = True
+                break
             rots, pos2, axes2 = kernel.frames(trial)
             e2 = problem.positions(kernel, rots, pos2)
             cost2, worst2 = problem.measure(e2)
