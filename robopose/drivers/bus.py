@@ -317,7 +317,13 @@ class DynamixelBus:
         while out.missing and budget > 0:
             budget -= 1
             self.retry_count += 1
-            again = self.sync_read(reg, out.missing)  # plain sync read names the silent servo
+            if budget == 0 and len(out.missing) > 1:
+                # Last try: servo by servo, so a silent servo cannot hide the ones after it.
+                again = SyncResult()
+                for servo_id in out.missing:
+                    self._read_one_into(reg, servo_id, again)
+            else:
+                again = self.sync_read(reg, out.missing)
             out.values.update(again.values)
             out.errors.update(again.errors)
             out.missing = again.missing

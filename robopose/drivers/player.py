@@ -65,13 +65,15 @@ class Progress:
 @dataclass(frozen=True)
 class PlaybackReport:
     """The outcome of a run: timing, stream counters, how long each phase lasted [s], whether
-    it was interrupted, and the fault that ended it (``None`` when it ended normally)."""
+    it was interrupted (a soft stop), ``halted`` (an emergency stop from another thread), and
+    the fault that ended it (``None`` when it ended normally)."""
 
     timing: TimingStats
     stream: StreamReport
     phases: tuple[tuple[Phase, float], ...]
     interrupted: bool
     fault: BusError | None
+    halted: bool = False
 
     @property
     def ok(self) -> bool:
@@ -91,6 +93,8 @@ class PlaybackReport:
         ]
         if self.interrupted:
             lines.append("interrupted: stopped softly")
+        if self.halted:
+            lines.append("halted: emergency stop, the arm holds where it was")
         if self.fault is not None:
             lines.append(f"fault: {self.fault}")
         return "\n".join(lines)
@@ -106,6 +110,7 @@ class _Run:
         self.on_progress = on_progress
         self.phases: list[tuple[Phase, float]] = []
         self.interrupted = False
+        self.halted = False
 
     def stopping(self) -> bool:
         return self.streamer.stop_requested
@@ -126,7 +131,10 @@ class _Run:
                 k = round((deadline - first) * self.pacer.rate_hz)
                 if ticks is not None and k >= ticks:
                     k = ticks - 1
-                measured = self.streamer.command(target_at(k))
+                measured = self.streamer.try_command(target_at(k))
+                if measured is None:  # stopped from another thread: the arm already holds
+                    self.halted = True
+                    break
                 if self.on_progress is not None:
                     self.on_progress(Progress(phase, k / self.pacer.rate_hz, duration, measured))
                 k += 1
@@ -165,11 +173,12 @@ def _animation_targets(animation: Animation, rate: float, speed: float):
 
 def _finish(run: _Run, streamer: Streamer, options: PlayOptions, fault: BusError | None) -> PlaybackReport:
     streamer.stop(options.end)
-    return PlaybackReport(run.pacer.stats(), streamer.report(), tuple(run.phases), run.interrupted, fault)
+    return PlaybackReport(run.pacer.stats(), streamer.report(), tuple(run.phases), run.interrupted,
+                          fault, run.halted)
 
 
 def _soft_stop(run: _Run, streamer: Streamer, options: PlayOptions, rest: Pose | None) -> None:
-    if not options.soft_stop or rest is None:
+    if not options.soft_stop or rest is None or run.halted:
         return
     streamer.clear_stop_request()  # the first request ended the animation; a second holds
     plan = plan_transition(streamer.link.arm, streamer.commanded(), rest,
@@ -191,14 +200,16 @@ def play(streamer: Streamer, animation: Animation, options: PlayOptions | None =
     if options.loop is not None:
         animation = animation.with_loop(options.loop)
     rest = options.exit_pose if options.exit_pose is not None else arm.named_pose("rest")
-    first = animation.first_pose
+    rest = rest.clip(arm.tree)
+    # Soft start into the limits: a first frame outside them is clamped on the way anyway.
+    first = animation.first_pose.clip(arm.tree)
     run = _Run(streamer, streamer.options.rate_hz, on_progress)
     fault: BusError | None = None
     try:
         present = streamer.start(base=first)
         start = plan_transition(arm, present, first, speed_fraction=options.transition_speed)
         run.transition(Phase.SOFT_START, start, stoppable=True)
-        if not run.stopping():
+        if not run.stopping() and not run.halted:
             duration = animation.playback_duration / options.speed
             ticks = None if math.isinf(duration) else max(1, math.ceil(duration * run.pacer.rate_hz) + 1)
             targets = _animation_targets(animation, run.pacer.rate_hz, options.speed)
@@ -221,6 +232,7 @@ def move_to(streamer: Streamer, goal: Pose, options: PlayOptions | None = None,
     run = _Run(streamer, streamer.options.rate_hz, on_progress)
     fault: BusError | None = None
     try:
+        goal = goal.clip(arm.tree)
         present = streamer.start(base=goal)
         plan = plan_transition(arm, present, goal, speed_fraction=options.transition_speed)
         run.transition(Phase.SOFT_START, plan, stoppable=True)

@@ -189,6 +189,14 @@ class Streamer:
             self._read_back(previous)
             return self.measured()
 
+    def try_command(self, target: Pose | np.ndarray) -> Pose | None:
+        """:meth:`command`, or ``None`` when the stream was stopped meanwhile (another thread
+        called :meth:`stop`): the loop that drives the stream ends there."""
+        with self._lock:
+            if self.state is StreamState.STOPPED:
+                return None
+            return self.command(target)
+
     def _read_back(self, previous_goal: np.ndarray) -> None:
         link = self.link
         result = link.bus.read_group(link.table.present_position, link.ids, fast=self._fast,

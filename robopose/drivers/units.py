@@ -39,11 +39,14 @@ def ticks_range_to_joint(low: int, high: int, spec: ServoSpec, model: ServoModel
 
 
 def joint_range_to_ticks(lower: float, upper: float, spec: ServoSpec, model: ServoModel) -> tuple[int, int]:
-    """The whole-tick interval inside joint interval [lower, upper] [rad or m]."""
+    """The whole-tick interval inside joint interval [lower, upper] [rad or m]; an interval
+    narrower than a tick that holds no whole tick gives the tick nearest its middle."""
     a = joint_to_ticks_exact(lower, spec, model)
     b = joint_to_ticks_exact(upper, spec, model)
-    lo, hi = min(a, b), max(a, b)
-    return (math.ceil(lo - 1e-9), math.floor(hi + 1e-9))
+    lo, hi = math.ceil(min(a, b) - 1e-9), math.floor(max(a, b) + 1e-9)
+    if lo > hi:
+        lo = hi = round((a + b) / 2)
+    return (lo, hi)
 
 
 def intersect(a: tuple[float, float], b: tuple[float, float]) -> tuple[float, float] | None:

@@ -1,0 +1,117 @@
+"""DynamixelBus against the simulated bus: transactions, typed errors, retries, the lock."""
+
+import threading
+
+import pytest
+
+from robopose.drivers import DynamixelBus
+from robopose.drivers.registers import X_SERIES
+from robopose.errors import BusError, ServoFault, ServoTimeout
+
+IDS = [11, 12, 13, 14, 15]
+
+
+@pytest.fixture
+def bus(omx, simbus):
+    sim_bus, url = simbus(omx)
+    dyn = DynamixelBus(url, latency_timer_ms=0.5, retries=2).connect()
+    yield dyn, sim_bus
+    dyn.close()
+
+
+def test_constructor_does_no_io():
+    bus = DynamixelBus("/dev/does-not-exist")
+    assert not bus.connected
+    with pytest.raises(BusError, match="cannot open port '/dev/does-not-exist'"):
+        bus.connect()
+    with pytest.raises(BusError, match="not connected"):
+        bus.ping(1)
+
+
+def test_bad_settings_are_refused_with_the_valid_ones():
+    with pytest.raises(BusError, match=r"4500000 bit/s cannot be set.*1000000"):
+        DynamixelBus("sim://x", 4_500_000)
+    with pytest.raises(BusError, match="protocol must be 1 or 2"):
+        DynamixelBus("sim://x", protocol=3)
+
+
+def test_ping_read_write(bus):
+    dyn, sim_bus = bus
+    ping = dyn.ping(11)
+    assert ping.model_number == 1020 and ping.firmware > 0
+    assert dyn.ping(99) is None
+    assert dyn.retry_count == 2  # the silent ID was retried
+    dyn.write(12, X_SERIES.goal_position, 2100)
+    assert sim_bus[12].get("Goal Position") == 2100
+    assert dyn.read(12, X_SERIES.present_position) == sim_bus[12].get("Present Position")
+
+
+def test_rejected_write_names_servo_register_and_reason(bus):
+    dyn, _sim_bus = bus
+    dyn.write(11, X_SERIES.torque_enable, 1)
+    with pytest.raises(ServoFault, match=r"servo 11: .*writing Operating Mode = 4: Access Error"):
+        dyn.write(11, X_SERIES.operating_mode, 4)  # EEPROM is locked while torque is on
+
+
+def test_silent_servo_raises_a_timeout_naming_it(bus):
+    dyn, sim_bus = bus
+    sim_bus.mute(13)
+    with pytest.raises(ServoTimeout, match="servo 13: reading Present Position"):
+        dyn.read(13, X_SERIES.present_position)
+
+
+@pytest.mark.parametrize("fast", [False, True])
+def test_group_read_and_sync_write(bus, fast):
+    dyn, sim_bus = bus
+    dyn.sync_write(X_SERIES.goal_position, [(i, 2000 + i) for i in IDS])
+    assert [sim_bus[i].get("Goal Position") for i in IDS] == [2000 + i for i in IDS]
+    result = dyn.read_group(X_SERIES.present_position, IDS, fast=fast)
+    assert result.values == {i: sim_bus[i].get("Present Position") for i in IDS}
+    assert not result.missing and set(result.errors) == set(IDS)
+
+
+def test_group_read_retries_past_drops_and_counts(bus):
+    dyn, sim_bus = bus
+    sim_bus.faults.drop = 0.2
+    reads = [dyn.read_group(X_SERIES.present_position, IDS, retries=4) for _ in range(30)]
+    assert dyn.retry_count > 0
+    assert sum(len(r.missing) for r in reads) <= 2
+
+
+def test_a_silent_servo_does_not_hide_the_ones_after_it(bus):
+    dyn, sim_bus = bus
+    sim_bus.mute(12)
+    result = dyn.read_group(X_SERIES.present_position, IDS, retries=1)
+    assert result.missing == [12]
+    assert set(result.values) == {11, 13, 14, 15}
+
+
+def test_threads_sharing_the_bus_never_collide(bus):
+    dyn, _ = bus
+    failures = []
+
+    def worker():
+        for _ in range(40):
+            try:
+                dyn.read_group(X_SERIES.present_position, IDS, retries=0)
+            except BusError as exc:  # "Port is in use" would land here
+                failures.append(exc)
+
+    threads = [threading.Thread(target=worker) for _ in range(3)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not failures
+
+
+def test_broadcast_ping_finds_every_servo(bus):
+    dyn, _ = bus
+    assert [p.id for p in dyn.broadcast_ping()] == IDS
+
+
+def test_close_is_idempotent(bus):
+    dyn, _ = bus
+    dyn.close()
+    dyn.close()
+    assert not dyn.connected

@@ -1,0 +1,198 @@
+"""play() and move_to() on sim:// in virtual time: the invariants over generated animations,
+soft start and stop, Ctrl-C, faults and statistics."""
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from robopose.drivers import EndAction, Phase, PlayOptions, Streamer, StreamOptions, move_to, play
+from robopose.errors import HardwareFault, ServoSilent
+from robopose.motion import Animation, Interpolation, Keyframe, Loop, PartialPose, Timeline
+
+RATE = 100.0
+
+
+def _animation(arm, keys, loop=1):
+    tree = arm.tree
+    frames = [Keyframe(t, PartialPose(tree, dict(zip(tree.names, q))), interp) for t, q, interp in keys]
+    return Animation("arm.yaml", Timeline(tree, frames), Loop(count=loop))
+
+
+@st.composite
+def animations(draw, tree):
+    n = draw(st.integers(1, 4))
+    t = 0.0
+    keys = []
+    lower, upper = np.asarray(tree.lower), np.asarray(tree.upper)
+    span = upper - lower
+    for _ in range(n):
+        fractions = draw(st.lists(st.floats(-0.3, 1.3), min_size=len(tree), max_size=len(tree)))
+        q = lower + span * np.array(fractions)  # up to 30 % of the range past either limit
+        interp = draw(st.sampled_from(list(Interpolation)))
+        keys.append((t, q, interp))
+        t += draw(st.floats(0.05, 0.3))
+    return keys
+
+
+class Recorder:
+    """Goal Position of every servo after each tick, read from the simulated servos."""
+
+    def __init__(self, sim_bus, link) -> None:
+        self.sim_bus, self.link = sim_bus, link
+        self.goals = [[sim_bus[i].get("Goal Position") for i in link.ids]]
+        self.presents = [[sim_bus[i].get("Present Position") for i in link.ids]]
+        self.phases = []
+
+    def __call__(self, progress) -> None:
+        self.goals.append([self.sim_bus[i].get("Goal Position") for i in self.link.ids])
+        self.presents.append([self.sim_bus[i].get("Present Position") for i in self.link.ids])
+        self.phases.append(progress.phase)
+
+
+@settings(max_examples=12, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_generated_animations_never_leave_limits_or_exceed_the_caps(omx, connect, data):
+    tree = omx.tree
+    start = {n: data.draw(st.floats(float(lo), float(hi)), label=n)
+             for n, lo, hi in zip(tree.names, tree.lower, tree.upper)}
+    stale = {i: data.draw(st.integers(0, 4095), label=f"goal {i}") for i in (11, 13)}
+    link, sim_bus, clock = connect(omx, joint_values=start, goals=stale)
+    animation = _animation(omx, data.draw(animations(tree)))
+    rec = Recorder(sim_bus, link)
+    report = play(Streamer(link, StreamOptions(rate_hz=RATE), clock), animation,
+                  PlayOptions(transition_speed=1.0), on_progress=rec)
+    assert report.ok, report.fault
+    goals = np.array(rec.goals, dtype=float)
+    low = np.array([s.tick_low for s in link.servos])
+    high = np.array([s.tick_high for s in link.servos])
+    assert np.all(goals[1:] >= low) and np.all(goals[1:] <= high)
+    # Step cap in ticks: cap [unit/s] / rate, one tick of rounding on either side.
+    cap_ticks = link.velocity_caps() / RATE / link.ticks.joint_per_tick
+    steps = np.abs(np.diff(goals[1:], axis=0))
+    assert np.all(steps <= cap_ticks + 1.0)
+    # Torque on with a stale goal: the first goal sent is where the servo stood.
+    presents = np.array(rec.presents, dtype=float)
+    assert np.all(np.abs(goals[1] - presents[0]) <= cap_ticks + 1.0)
+    assert report.timing.ticks == len(rec.phases)
+
+
+def test_play_runs_soft_start_animation_and_soft_stop_to_rest(omx, connect):
+    link, sim_bus, clock = connect(omx)
+    first = {"joint1": 0.3, "joint2": -0.5, "joint3": 0.4, "joint4": 0.2, "gripper": 0.01}
+    last = {"joint1": -0.3, "joint2": -0.6, "joint3": 0.5, "joint4": 0.1, "gripper": 0.0}
+    tree = omx.tree
+    animation = _animation(omx, [(0.0, [first[n] for n in tree.names], "smooth"),
+                                 (1.0, [last[n] for n in tree.names], "smooth"),
+                                 (2.0, [first[n] for n in tree.names], "smooth")], loop=2)
+    rec = Recorder(sim_bus, link)
+    report = play(Streamer(link, StreamOptions(), clock), animation, on_progress=rec)
+    assert report.ok and not report.interrupted
+    names = [p for p, _ in report.phases]
+    assert names == [Phase.SOFT_START, Phase.ANIMATION, Phase.SOFT_STOP]
+    assert dict(report.phases)[Phase.ANIMATION] == pytest.approx(4.0, abs=0.02)
+    rest = omx.named_pose("rest")
+    final = link.read_pose()
+    assert np.allclose(final.q, rest.q, atol=0.01)
+    assert report.timing.achieved_hz == pytest.approx(100.0, rel=0.01)
+    assert report.stream.retries == 0 and report.stream.clamps.total == 0
+    assert "worst tracking error" in report.format()
+
+
+def test_a_loop_seam_jump_is_clamped_and_counted(omx, connect):
+    link, _, clock = connect(omx)
+    tree = omx.tree
+    animation = _animation(omx, [(0.0, [0.0] * len(tree), "smooth"), (1.0, [0.3, 0, 0, 0, 0], "smooth")],
+                           loop=2)
+    report = play(Streamer(link, StreamOptions(), clock), animation, PlayOptions(soft_stop=False))
+    clamps = report.stream.clamps
+    # Jumping 0.3 rad back at 2 rad/s takes at most 15 ticks at 100 Hz (fewer: the target
+    # rises again meanwhile).
+    assert 0 < clamps.velocity[0] <= 15 and sum(clamps.velocity[1:]) == 0
+    assert f"joint1 (limit 0, speed {clamps.velocity[0]})" in clamps.format()
+
+
+def test_ctrl_c_stops_softly_at_the_rest_pose(omx, connect):
+    link, sim_bus, clock = connect(omx)
+    tree = omx.tree
+    animation = _animation(omx, [(0.0, [0.0] * len(tree), "smooth"),
+                                 (2.0, [0.5, -0.5, 0.5, 0.5, 0.01], "smooth")])
+    ticks = {"n": 0}
+
+    def interrupt(progress):
+        if progress.phase is Phase.ANIMATION:
+            ticks["n"] += 1
+            if ticks["n"] == 50:
+                raise KeyboardInterrupt
+
+    report = play(Streamer(link, StreamOptions(), clock), animation, on_progress=interrupt)
+    assert report.interrupted and report.ok
+    assert [p for p, _ in report.phases][-1] is Phase.SOFT_STOP
+    assert dict(report.phases)[Phase.ANIMATION] == pytest.approx(0.5, abs=0.02)
+    assert np.allclose(link.read_pose().q, omx.named_pose("rest").q, atol=0.01)
+    assert all(sim_bus[i].get("Torque Enable") == 1 for i in link.ids)
+
+
+def test_a_second_ctrl_c_holds_where_the_arm_is(omx, connect):
+    link, _sim_bus, clock = connect(omx)
+    tree = omx.tree
+    animation = _animation(omx, [(0.0, [0.0] * len(tree), "smooth"), (2.0, [0.5] * 4 + [0.01], "smooth")])
+    seen = {"anim": 0, "stop": 0}
+
+    def interrupt(progress):
+        key = {Phase.ANIMATION: "anim", Phase.SOFT_STOP: "stop"}.get(progress.phase)
+        if key:
+            seen[key] += 1
+            if seen[key] == 10:
+                raise KeyboardInterrupt
+
+    report = play(Streamer(link, StreamOptions(), clock), animation, on_progress=interrupt)
+    assert report.interrupted
+    assert dict(report.phases)[Phase.SOFT_STOP] == pytest.approx(0.1, abs=0.02)
+    assert not np.allclose(link.read_pose().q, omx.named_pose("rest").q, atol=0.05)
+
+
+def test_a_fault_mid_animation_ends_the_run_with_the_error(omx, connect):
+    link, sim_bus, clock = connect(omx)
+    tree = omx.tree
+    animation = _animation(omx, [(0.0, [0.0] * len(tree), "smooth"), (2.0, [0.5] * 4 + [0.01], "smooth")])
+
+    def fault(progress):
+        if progress.phase is Phase.ANIMATION and progress.time >= 0.5:
+            sim_bus.raise_hardware_error(14, "overheating")
+
+    report = play(Streamer(link, StreamOptions(), clock), animation, on_progress=fault)
+    assert isinstance(report.fault, HardwareFault)
+    assert report.fault.joint == "joint4" and report.fault.flags == ("overheating",)
+    assert "fault: servo 14" in report.format()
+    assert dict(report.phases)[Phase.ANIMATION] == pytest.approx(0.51, abs=0.02)
+    assert Phase.SOFT_STOP not in dict(report.phases)
+
+
+def test_a_muted_servo_ends_the_run_naming_it(omx, connect):
+    link, sim_bus, clock = connect(omx)
+    tree = omx.tree
+    animation = _animation(omx, [(0.0, [0.0] * len(tree), "linear"), (1.0, [0.3] * 4 + [0.0], "linear")])
+    sim_bus.mute(15, at=sim_bus.time + 0.5)
+    report = play(Streamer(link, StreamOptions(), clock), animation)
+    assert isinstance(report.fault, ServoSilent) and report.fault.joint == "gripper"
+
+
+def test_move_to_a_named_pose_and_release(omx, connect):
+    link, sim_bus, clock = connect(omx)
+    home = omx.named_pose("home")
+    report = move_to(Streamer(link, StreamOptions(), clock), home, PlayOptions(end=EndAction.RELEASE))
+    assert report.ok and report.stream.clamps.total == 0
+    assert np.allclose(link.read_pose().q, home.q, atol=0.01)
+    assert all(sim_bus[i].get("Torque Enable") == 0 for i in link.ids)
+
+
+def test_speed_and_loop_options(omx, connect):
+    link, _, clock = connect(omx)
+    tree = omx.tree
+    animation = _animation(omx, [(0.0, [0.0] * len(tree), "smooth"), (1.0, [0.2] * 4 + [0.0], "smooth")])
+    report = play(Streamer(link, StreamOptions(), clock), animation,
+                  PlayOptions(speed=2.0, loop=Loop(count=3), soft_stop=False))
+    assert dict(report.phases)[Phase.ANIMATION] == pytest.approx(1.5, abs=0.02)
+    with pytest.raises(ValueError, match="speed"):
+        PlayOptions(speed=0.0)

@@ -1,0 +1,78 @@
+"""The port seam: URL-opened ports, the sim:// handler, reply timeouts, latency tuning."""
+
+import serial
+from dynamixel_sdk import PacketHandler
+
+from robopose.drivers import port as port_module
+from robopose.drivers.port import (
+    URL_HANDLER_PACKAGE,
+    UrlPortHandler,
+    enable_url_handlers,
+    tune_latency,
+)
+
+
+def test_enabling_url_handlers_is_idempotent():
+    enable_url_handlers()
+    enable_url_handlers()
+    assert serial.protocol_handler_packages.count(URL_HANDLER_PACKAGE) == 1
+
+
+def test_a_pyserial_url_opens_through_the_sdk():
+    handler = UrlPortHandler("loop://", latency_timer_ms=1)
+    assert handler.openPort()
+    ping = bytes([0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x03, 0x00, 0x01, 0x19, 0x4E])
+    handler.writePort(ping)
+    assert handler.readPort(32) == ping  # loop:// echoes what was written
+    handler.closePort()
+
+
+def test_sim_urls_reach_the_simulated_bus(omx, simbus):
+    _, url = simbus(omx)
+    handler = UrlPortHandler(url, latency_timer_ms=1)
+    assert handler.openPort()
+    model, result, _ = PacketHandler(2.0).ping(handler, 11)
+    assert (model, result) == (1020, 0)
+    handler.closePort()
+
+
+def test_reply_timeout_uses_the_ports_latency_timer():
+    handler = UrlPortHandler("loop://", latency_timer_ms=1)
+    handler.openPort()
+    handler.setPacketTimeout(100)
+    assert handler.packet_timeout == 100 * 0.01 + 2 * 1 + 2  # 10 µs per byte at 1 Mbps
+    handler.closePort()
+
+
+def test_latency_left_alone_without_a_usb_serial_device():
+    assert tune_latency(object(), "sim://x").latency_ms is None
+    assert tune_latency(object(), "/dev/pts/99").latency_ms is None
+
+
+def test_latency_timer_lowered_through_sysfs(tmp_path, monkeypatch):
+    device = tmp_path / "ttyUSB7"
+    device.mkdir()
+    (device / "latency_timer").write_text("16\n")
+    monkeypatch.setattr(port_module, "SYSFS_SERIAL", tmp_path)
+    tuning = tune_latency(object(), "/dev/ttyUSB7")
+    assert tuning.latency_ms == 1.0 and tuning.warning is None
+    assert (device / "latency_timer").read_text().strip() == "1"
+
+
+def test_latency_warning_names_the_command_when_not_allowed(tmp_path, monkeypatch):
+    device = tmp_path / "ttyUSB8"
+    device.mkdir()
+    timer = device / "latency_timer"
+    timer.write_text("16\n")
+    monkeypatch.setattr(port_module, "SYSFS_SERIAL", tmp_path)
+    real_write = type(timer).write_text
+
+    def refuse(self, *args, **kwargs):
+        if self.name == "latency_timer":
+            raise PermissionError("read-only")
+        return real_write(self, *args, **kwargs)
+
+    monkeypatch.setattr(type(timer), "write_text", refuse)
+    tuning = tune_latency(object(), "/dev/ttyUSB8")
+    assert tuning.latency_ms == 16.0
+    assert f"echo 1 | sudo tee {timer}" in tuning.warning

@@ -1,0 +1,100 @@
+"""Joint value ↔ tick conversions: round trips, direction, offset, ratio, ranges."""
+
+import math
+
+import numpy as np
+from hypothesis import given
+from hypothesis import strategies as st
+
+from robopose.drivers.units import (
+    TickMap,
+    intersect,
+    joint_range_to_ticks,
+    joint_to_ticks,
+    joint_to_ticks_exact,
+    ticks_range_to_joint,
+    ticks_to_joint,
+)
+from robopose.model import ServoSpec, servo_model
+
+X = servo_model("XM430-W350")
+AX = servo_model("AX-12A")
+specs = st.builds(
+    ServoSpec,
+    joint=st.just("j"),
+    id=st.just(1),
+    model=st.just("XM430-W350"),
+    direction=st.sampled_from([1, -1]),
+    offset=st.floats(-0.5, 0.5),
+    ratio=st.sampled_from([1.0, 2.5, 100.0]),
+)
+
+
+def test_zero_is_the_models_zero_tick():
+    assert joint_to_ticks(0.0, ServoSpec("j", 1, "XM430-W350"), X) == 2048
+    assert joint_to_ticks(0.0, ServoSpec("j", 1, "AX-12A"), AX) == 512
+
+
+def test_a_quarter_turn_on_the_x_series_is_1024_ticks_and_direction_flips_it():
+    plain = ServoSpec("j", 1, "XM430-W350")
+    reverse = ServoSpec("j", 1, "XM430-W350", direction=-1)
+    assert joint_to_ticks(math.pi / 2, plain, X) == 2048 + 1024
+    assert joint_to_ticks(math.pi / 2, reverse, X) == 2048 - 1024
+
+
+def test_ax12_covers_300_degrees_over_1023_steps():
+    spec = ServoSpec("j", 1, "AX-12A")
+    assert math.isclose(ticks_to_joint(1023, spec, AX) - ticks_to_joint(0, spec, AX), math.radians(300))
+
+
+def test_offset_shifts_the_servo_angle():
+    spec = ServoSpec("j", 1, "XM430-W350", offset=X.rad_per_tick * 100)
+    assert joint_to_ticks(0.0, spec, X) == 2148
+
+
+@given(specs, st.floats(-1.0, 1.0))
+def test_ticks_round_trip_within_half_a_tick(spec, q):
+    ticks = joint_to_ticks(q, spec, X)
+    back = ticks_to_joint(ticks, spec, X)
+    per_tick = X.rad_per_tick / spec.ratio
+    assert abs(back - q) <= per_tick / 2 + 1e-12
+    assert joint_to_ticks(back, spec, X) == ticks
+
+
+@given(specs, st.integers(0, 4095))
+def test_joint_round_trip_is_exact_on_ticks(spec, ticks):
+    assert joint_to_ticks(ticks_to_joint(ticks, spec, X), spec, X) == ticks
+
+
+@given(specs, st.floats(-0.6, 0.0), st.floats(0.0, 0.6))
+def test_tick_range_stays_inside_the_joint_range(spec, lower, upper):
+    lo, hi = joint_range_to_ticks(lower, upper, spec, X)
+    a, b = ticks_range_to_joint(lo, hi, spec, X)
+    half = X.rad_per_tick / spec.ratio / 2 + 1e-9
+    if hi - lo >= 1:
+        assert lower - 1e-9 <= a <= b <= upper + 1e-9
+    else:  # narrower than a tick: the nearest tick
+        assert lower - half <= a <= b <= upper + half
+
+
+def test_intersect():
+    assert intersect((-1.0, 1.0), (0.0, 2.0)) == (0.0, 1.0)
+    assert intersect((-1.0, 0.0), (0.5, 2.0)) is None
+
+
+@given(st.lists(specs, min_size=1, max_size=5), st.data())
+def test_tick_map_matches_the_scalar_functions_and_clips(spec_list, data):
+    n = len(spec_list)
+    q = np.array(data.draw(st.lists(st.floats(-0.01, 0.01), min_size=n, max_size=n)))
+    tmap = TickMap(spec_list, [X] * n, [0] * n, [4095] * n)
+    ticks = tmap.to_ticks(q)
+    for k, spec in enumerate(spec_list):
+        assert ticks[k] == joint_to_ticks(q[k], spec, X)
+        assert math.isclose(tmap.to_joint(ticks)[k], ticks_to_joint(ticks[k], spec, X), abs_tol=1e-12)
+    narrow = TickMap(spec_list, [X] * n, [2040] * n, [2050] * n)
+    assert np.all((narrow.to_ticks(q * 1000) >= 2040) & (narrow.to_ticks(q * 1000) <= 2050))
+
+
+def test_exact_ticks_are_not_rounded():
+    spec = ServoSpec("j", 1, "XM430-W350")
+    assert joint_to_ticks_exact(X.rad_per_tick / 4, spec, X) == 2048.25
