@@ -16,6 +16,7 @@ from robopose.solver.kernel import REVOLUTE, Kernel, Vec3
 from robopose.solver.problem import Problem
 
 TAU = 2.0 * math.pi
+_ORIGIN = (0.0, 0.0, 0.0)
 
 
 def best_angle(q: float, c: float, s: float, lower: float, upper: float) -> float:
@@ -38,16 +39,15 @@ def best_angle(q: float, c: float, s: float, lower: float, upper: float) -> floa
     return lower if math.cos(lower - best) >= math.cos(upper - best) else upper
 
 
-def _rotate(v: Vec3, a: Vec3, c: float, s: float) -> Vec3:
-    """``v`` turned about the unit vector ``a`` by the angle with cosine ``c`` and sine ``s``."""
-    x, y, z = v
+def _rotation(a: Vec3, c: float, s: float):
+    """The rotation matrix (row-major) about unit ``a`` by the angle with cosine ``c``, sine ``s``."""
     ax, ay, az = a
-    k = (ax * x + ay * y + az * z) * (1.0 - c)
+    t = 1.0 - c
     return (
-        x * c + (ay * z - az * y) * s + ax * k,
-        y * c + (az * x - ax * z) * s + ay * k,
-        z * c + (ax * y - ay * x) * s + az * k,
-    )
+        t * ax * ax + c, t * ax * ay - s * az, t * ax * az + s * ay,
+        t * ax * ay + s * az, t * ay * ay + c, t * ay * az - s * ax,
+        t * ax * az - s * ay, t * ay * az + s * ax, t * az * az + c,
+    )  # fmt: skip
 
 
 def _update(kernel: Kernel, problem: Problem, q: list[float], j: int, targets, e: list[Vec3], p, a):
@@ -84,11 +84,21 @@ def _update(kernel: Kernel, problem: Problem, q: list[float], j: int, targets, e
     return False, new - old, 0.0
 
 
-def _move(v: Vec3, p: Vec3, a: Vec3, revolute: bool, c: float, s: float) -> Vec3:
+def _carry(points: list[Vec3], which, p: Vec3, a: Vec3, revolute: bool, c: float, s: float) -> None:
+    """Move ``points[k]`` for ``k`` in ``which`` with the joint: turned about (p, a) or slid along a."""
     if revolute:
-        x, y, z = _rotate((v[0] - p[0], v[1] - p[1], v[2] - p[2]), a, c, s)
-        return (x + p[0], y + p[1], z + p[2])
-    return (v[0] + a[0] * c, v[1] + a[1] * c, v[2] + a[2] * c)
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = _rotation(a, c, s)
+        px, py, pz = p
+        for k in which:
+            x, y, z = points[k]
+            x, y, z = x - px, y - py, z - pz
+            points[k] = (px + r0 * x + r1 * y + r2 * z, py + r3 * x + r4 * y + r5 * z,
+                         pz + r6 * x + r7 * y + r8 * z)  # fmt: skip
+    else:
+        dx, dy, dz = a[0] * c, a[1] * c, a[2] * c
+        for k in which:
+            x, y, z = points[k]
+            points[k] = (x + dx, y + dy, z + dz)
 
 
 def sweep_tip_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[Vec3]:
@@ -106,8 +116,7 @@ def sweep_tip_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[Ve
         p, a = pos[j], axes[j]
         revolute, c, s = _update(kernel, problem, q, j, targets, e, p, a)
         if c != 1.0 or s != 0.0 or not revolute:
-            for k in targets:
-                e[k] = _move(e[k], p, a, revolute, c, s)
+            _carry(e, targets, p, a, revolute, c, s)
     return e
 
 
@@ -120,22 +129,17 @@ def sweep_root_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[V
     rots, pos, axes = kernel.frames(q)
     e = problem.positions(kernel, rots, pos)
     active, reaches = problem.active, problem.reaches
-    pos = list(pos)
-    axes = list(axes)
+    below_of = problem.below
     for n, j in enumerate(active):
         targets = reaches[n]
         p, a = pos[j], axes[j]
         revolute, c, s = _update(kernel, problem, q, j, targets, e, p, a)
         if revolute and c == 1.0 and s == 0.0:
             continue
-        for k in targets:
-            e[k] = _move(e[k], p, a, revolute, c, s)
-        end = kernel.subtree_end[j]
-        for m in range(n + 1, len(active)):
-            i = active[m]
-            if i >= end:
-                break
-            pos[i] = _move(pos[i], p, a, revolute, c, s)
+        _carry(e, targets, p, a, revolute, c, s)
+        below = below_of[n]
+        if below:
+            _carry(pos, below, p, a, revolute, c, s)
             if revolute:
-                axes[i] = _rotate(axes[i], a, c, s)
+                _carry(axes, below, _ORIGIN, a, True, c, s)
     return e

@@ -121,7 +121,7 @@ def solve(
     max_iterations: int = 100,
     ordering: Ordering = Ordering.ALTERNATE,
     polish_steps: int | None = 30,
-    ccd_sweeps: int = 3,
+    ccd_sweeps: int = 2,
     restarts: int = 20,
     warm_radius: float = WARM_RADIUS,
     seed: int = 0,

@@ -15,10 +15,11 @@ class Problem:
 
     ``effectors[k]``, ``points[k]`` [m] and ``weights[k]`` describe target ``k``. Only joints that
     move and carry at least one targeted effector in their subtree are ``active``;
-    ``reaches[j]`` lists the targets joint ``j`` moves (in the order of ``active``).
+    ``reaches[n]`` lists the targets the ``n``-th active joint moves and ``below[n]`` the joint
+    indices of the active joints in its subtree.
     """
 
-    __slots__ = ("active", "effectors", "names", "points", "reaches", "roots", "weights")
+    __slots__ = ("active", "below", "effectors", "names", "points", "reaches", "roots", "weights")
 
     def __init__(
         self,
@@ -51,7 +52,7 @@ class Problem:
         layout = kernel.layouts.get(key)
         if layout is None:
             layout = kernel.layouts[key] = _layout(kernel, self.effectors, ws)
-        self.active, self.reaches = layout
+        self.active, self.reaches, self.below = layout
 
     def positions(self, kernel: Kernel, rots, pos) -> list[Vec3]:
         """World position [m] of each target's effector, from :meth:`Kernel.frames`."""
@@ -105,7 +106,10 @@ def _layout(kernel: Kernel, effectors: tuple[int, ...], weights: list[float]):
         if mine:
             active.append(j)
             reaches.append(mine)
-    return tuple(active), tuple(reaches)
+    below = tuple(
+        tuple(i for i in active if j < i < kernel.subtree_end[j]) for j in active
+    )
+    return tuple(active), tuple(reaches), below
 
 
 def _point(name: str, value: object) -> Vec3:
