@@ -145,6 +145,14 @@ class Camera:
         v = self.view_coords(point)[0]
         return self.scale * self.distance / max(self.distance - v[2], _MIN_DEPTH)
 
+    def pixels_per_metres(self, points) -> np.ndarray:
+        """Local scale [px/m] at each of several world points, shape (N,)."""
+        p = np.asarray(points, dtype=float).reshape(-1, 3)
+        if self.projection is Projection.ORTHOGRAPHIC:
+            return np.full(len(p), self.scale)
+        v = self.view_coords(p)
+        return self.scale * self.distance / np.maximum(self.distance - v[:, 2], _MIN_DEPTH)
+
     def unproject(self, x: float, y: float, through) -> np.ndarray:
         """The world point [m] under pixel (x, y) in the view plane through ``through``.
 

@@ -20,6 +20,7 @@ from robopose.ui.geometry import ArmGeometry, LimitSide, Scene, arm_geometry
 from robopose.ui.style import DEFAULT_OPTIONS, DEFAULT_THEME, Colour, DrawOptions, Theme, mix
 
 ARC_RADIUS = 28.0  # [unit px] on-screen radius of a revolute joint's limit arc
+ARC_SEGMENTS = 32  # segments of a full circle of limit arc
 
 
 def nice_step(minimum: float) -> float:
@@ -103,34 +104,55 @@ def _draw_annotations(
     aa: bool,
 ) -> None:
     """Limit arcs of revolute joints and travel rails of prismatic joints (under the links)."""
-    for i, joint in enumerate(geo.tree.joints):
+    tree = geo.tree
+    revolute = [i for i, j in enumerate(tree.joints)
+                if j.kind is JointKind.REVOLUTE and np.any(geo.zero_dirs[i])]
+    # Every 3D point of every arc, tick and needle, projected in one call.
+    ppm = camera.pixels_per_metres(geo.positions)
+    chunks, spans = [], []
+    for i in revolute:
+        joint = tree.joints[i]
+        radius = ARC_RADIUS * unit / ppm[i]
+        arc = geo.arc_angles(i, ARC_SEGMENTS)
+        if joint.continuous:
+            ends = np.zeros(0)
+        else:
+            q = float(geo.pose.q[i])
+            ends = np.array([joint.lower - q, joint.upper - q])
+        phi = np.concatenate([arc, ends, ends, [0.0]])
+        radii = np.concatenate([np.full(len(arc), radius), np.full(len(ends), 0.6 * radius),
+                                np.full(len(ends), 1.35 * radius), [radius]])
+        spans.append((i, len(arc), 2 * len(ends)))
+        chunks.append(geo.arc_points(i, phi, radii))
+    screen = pr.pixels(camera.project(np.vstack(chunks))) if chunks else []
+    k = 0
+    for i, n_arc, n_ticks in spans:
         side = geo.limit_sides[i]
-        if joint.kind is JointKind.REVOLUTE and np.any(geo.zero_dirs[i]):
-            radius = ARC_RADIUS * unit / camera.pixels_per_metre(geo.positions[i])
-            arc = camera.project(geo.revolute_arc(i, radius))
-            pr.polyline(surface, theme.limit_arc, [tuple(p) for p in arc], 2.0 * unit, aa)
-            if not joint.continuous:
-                q = float(geo.pose.q[i])
-                for limit, which in ((joint.lower, LimitSide.LOWER), (joint.upper, LimitSide.UPPER)):
-                    tick = geo.arc_points(i, np.array([limit - q, limit - q]), 1.0)
-                    inner = geo.positions[i] + (tick[0] - geo.positions[i]) * radius * 0.6
-                    outer = geo.positions[i] + (tick[1] - geo.positions[i]) * radius * 1.35
-                    a, b = camera.project(np.array([inner, outer]))
-                    colour = theme.at_limit if side is which else theme.limit_arc
-                    width = (3.5 if side is which else 2.0) * unit
-                    pr.line(surface, colour, tuple(a), tuple(b), width, aa)
-            needle = camera.project(geo.arc_points(i, np.zeros(1), radius))[0]
-            pr.disc(surface, theme.revolute, tuple(needle), 3.0 * unit, aa)
-        elif joint.kind is JointKind.PRISMATIC:
-            lo, hi = geo.prismatic_rail(i)
-            a, b = camera.project(np.array([lo, hi]))
-            rail = mix(theme.prismatic, theme.background, 0.45)
-            pr.line(surface, rail, tuple(a), tuple(b), 4.0 * unit, aa)
-            d = b - a
-            n = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-9) * 7.0 * unit
-            for end, which in ((a, LimitSide.LOWER), (b, LimitSide.UPPER)):
-                colour = theme.at_limit if side is which else theme.prismatic
-                pr.line(surface, colour, tuple(end - n), tuple(end + n), 2.5 * unit, aa)
+        pr.polyline(surface, theme.limit_arc, screen[k : k + n_arc], 2.0 * unit, aa)
+        k += n_arc
+        if n_ticks:
+            lo_in, hi_in, lo_out, hi_out = screen[k : k + 4]
+            for a, b, which in ((lo_in, lo_out, LimitSide.LOWER), (hi_in, hi_out, LimitSide.UPPER)):
+                hit = side is which
+                pr.line(surface, theme.at_limit if hit else theme.limit_arc, a, b,
+                        (3.5 if hit else 2.0) * unit, aa, caps=False)
+            k += 4
+        pr.disc(surface, theme.revolute, screen[k], 3.0 * unit, aa)
+        k += 1
+    for i, joint in enumerate(tree.joints):
+        if joint.kind is not JointKind.PRISMATIC:
+            continue
+        side = geo.limit_sides[i]
+        lo, hi = geo.prismatic_rail(i)
+        a, b = camera.project(np.array([lo, hi]))
+        rail = mix(theme.prismatic, theme.background, 0.45)
+        pr.line(surface, rail, a.tolist(), b.tolist(), 4.0 * unit, aa)
+        d = b - a
+        n = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-9) * 7.0 * unit
+        for end, which in ((a, LimitSide.LOWER), (b, LimitSide.UPPER)):
+            colour = theme.at_limit if side is which else theme.prismatic
+            pr.line(surface, colour, (end - n).tolist(), (end + n).tolist(), 2.5 * unit, aa,
+                    caps=False)
 
 
 def _draw_arm(
@@ -146,41 +168,48 @@ def _draw_arm(
     """Links and joints, far to near; returns the joints' screen positions, shape (N, 2)."""
     colours = _arm_colours(theme, ghost)
     tree = geo.tree
-    joint_px, joint_depth = camera.project_depth(geo.positions)
-    mount_px = camera.project(geo.mounts)
-    items: list[tuple[float, int, int]] = []  # (depth, 0 link / 1 joint, index)
-    link_ends = [camera.project_depth(np.array([lk.start, lk.end])) for lk in geo.links]
-    for k, (_, depth) in enumerate(link_ends):
-        items.append((float(depth.mean()), 0, k))
+    n_links = len(geo.links)
+    # One projection for everything: joints, mounts, link ends and axis tips.
+    stacked = [geo.positions, geo.mounts, geo.positions + geo.axes]
+    if n_links:
+        stacked += [np.array([lk.start for lk in geo.links]), np.array([lk.end for lk in geo.links])]
+    px, depth = camera.project_depth(np.vstack(stacked))
+    n = len(tree)
+    joint_px, joint_depth = px[:n], depth[:n]
+    mount_px, tip_px = px[n : 2 * n].tolist(), px[2 * n : 3 * n]
+    starts, ends = px[3 * n : 3 * n + n_links].tolist(), px[3 * n + n_links :].tolist()
+    link_depth = ((depth[3 * n : 3 * n + n_links] + depth[3 * n + n_links :]) / 2).tolist()
+    items: list[tuple[float, int, int]] = [(d, 0, k) for k, d in enumerate(link_depth)]
     # A joint goes on top of the links it joins, so it sorts as near as the nearest of them.
-    joint_key = [float(d) for d in joint_depth]
+    joint_key = joint_depth.tolist()
     for k, lk in enumerate(geo.links):
-        mean = float(link_ends[k][1].mean())
         for i in {lk.joint, lk.source} - {-1}:
-            joint_key[i] = min(joint_key[i], mean)
-    for i in range(len(tree)):
-        items.append((joint_key[i] - 1e-6, 1, i))
+            joint_key[i] = min(joint_key[i], link_depth[k])
+    items += [(joint_key[i] - 1e-6, 1, i) for i in range(n)]
     items.sort(key=lambda item: (-item[0], item[1]))
 
     width = 8.0 * unit
     if ghost:  # a ghost is only its links, thin and faded, so several stay legible together
-        for lk_ends, _ in link_ends:
-            pr.line(surface, colours["link"], tuple(lk_ends[0]), tuple(lk_ends[1]), 0.5 * width,
-                    aa)
+        for a, b in zip(starts, ends):
+            pr.line(surface, colours["link"], a, b, 0.5 * width, aa)
         return joint_px
+    centres = joint_px.tolist()
+    axis_d = tip_px - joint_px
+    axis_len = np.hypot(axis_d[:, 0], axis_d[:, 1])
+    ppm = camera.pixels_per_metres(geo.positions)
     for _, what, k in items:
         if what == 0:
-            (a, b), _ = link_ends[k]
-            pr.line(surface, colours["link_edge"], tuple(a), tuple(b), width + 3.0 * unit, aa)
-            pr.line(surface, colours["link"], tuple(a), tuple(b), width, aa)
+            a, b = starts[k], ends[k]
+            pr.line(surface, colours["link_edge"], a, b, width + 3.0 * unit, aa)
+            pr.line(surface, colours["link"], a, b, width, aa)
             continue
         joint = tree.joints[k]
-        centre = tuple(joint_px[k])
+        centre = centres[k]
         at_limit = geo.limit_sides[k] is not LimitSide.NONE and not ghost
         kind_colour = colours[joint.kind.value]
         colour = theme.at_limit if at_limit else kind_colour
         if joint.kind is JointKind.PRISMATIC:
-            mount = tuple(mount_px[k])
+            mount = mount_px[k]
             pr.disc(surface, colours["link_edge"], mount, 4.0 * unit, aa)
             s = 7.0 * unit
             square = [(centre[0] - s, centre[1] - s), (centre[0] + s, centre[1] - s),
@@ -189,15 +218,10 @@ def _draw_arm(
                        y + (1 if y > centre[1] else -1) * unit) for x, y in square], aa)
             pr.polygon(surface, colour, square, aa)
         elif joint.kind is JointKind.REVOLUTE:
-            if not ghost:
-                axis_tip = camera.project(np.array([geo.positions[k], geo.positions[k] + geo.axes[k]]))
-                d = axis_tip[1] - axis_tip[0]
-                norm = float(np.hypot(*d))
-                if norm > 1e-9:
-                    d = d / norm * 13.0 * unit * min(1.0, norm / camera.pixels_per_metre(
-                        geo.positions[k]))
-                    pr.line(surface, colour, tuple(joint_px[k] - d), tuple(joint_px[k] + d),
-                            3.0 * unit, aa)
+            if axis_len[k] > 1e-9:  # a short bar along the axis, shorter as it turns away
+                d = axis_d[k] / axis_len[k] * 13.0 * unit * min(1.0, axis_len[k] / ppm[k])
+                pr.line(surface, colour, (joint_px[k] - d).tolist(), (joint_px[k] + d).tolist(),
+                        3.0 * unit, aa, caps=False)
             pr.disc(surface, colours["link_edge"], centre, 9.0 * unit, aa)
             pr.disc(surface, colour, centre, 7.5 * unit, aa)
             pr.disc(surface, colours["joint_core"], centre, 3.0 * unit, aa)
@@ -225,7 +249,7 @@ def _draw_targets(
         target = camera.project(np.asarray(xyz, dtype=float).reshape(1, 3))[0]
         effector = camera.project(geo.effectors[tree.effector_index(name)].reshape(1, 3))[0]
         colour = theme.unreachable if name in scene.unreachable else theme.target
-        pr.dashed(surface, theme.residual, tuple(effector), tuple(target), 2.0 * unit,
+        pr.dashed(surface, theme.residual, effector.tolist(), target.tolist(), 2.0 * unit,
                   6.0 * unit, aa)
         r = 11.0 * unit
         pr.ring(surface, colour, tuple(target), r, 2.5 * unit, aa)

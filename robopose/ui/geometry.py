@@ -11,6 +11,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from enum import Enum
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -65,6 +66,11 @@ class ArmGeometry:
     links: tuple[Link, ...]
     limit_sides: tuple[LimitSide, ...]
 
+    @cached_property
+    def binormals(self) -> np.ndarray:
+        """``axes × zero_dirs``: with the needle, the plane a revolute joint turns in, (N, 3)."""
+        return np.cross(self.axes, self.zero_dirs)
+
     def points(self) -> np.ndarray:
         """Every characteristic point (base, joints, mounts, effectors), for framing, shape (M, 3)."""
         return np.vstack([np.zeros((1, 3)), self.positions, self.mounts, self.effectors])
@@ -75,6 +81,10 @@ class ArmGeometry:
         Runs from the lower to the upper limit (a full circle for a continuous joint), shape
         (K, 3); the needle direction ``zero_dirs[index]`` is at the current value.
         """
+        return self.arc_points(index, self.arc_angles(index, segments), radius)
+
+    def arc_angles(self, index: int, segments: int = 48) -> np.ndarray:
+        """Angles [rad] from the needle of joint ``index``'s limit arc, lower to upper limit."""
         joint = self.tree.joints[index]
         q = float(self.pose.q[index])
         if joint.continuous:
@@ -82,15 +92,17 @@ class ArmGeometry:
         else:
             lo, hi = joint.lower, joint.upper
         count = max(6, math.ceil(segments * (hi - lo) / (2 * math.pi)) + 1)
-        phi = np.linspace(lo, hi, count) - q
-        return self.arc_points(index, phi, radius)
+        return np.linspace(lo, hi, count) - q
 
     def arc_points(self, index: int, phi: np.ndarray, radius: float) -> np.ndarray:
-        """Points at angles ``phi`` [rad] from joint ``index``'s needle, ``radius`` [m] from it."""
-        a, v = self.axes[index], self.zero_dirs[index]
-        w = np.cross(a, v)
+        """Points at angles ``phi`` [rad] from joint ``index``'s needle, ``radius`` [m] from it.
+
+        ``radius`` may be one number or one per angle.
+        """
+        v, w = self.zero_dirs[index], self.binormals[index]
         phi = np.asarray(phi, dtype=float).reshape(-1, 1)
-        return self.positions[index] + radius * (np.cos(phi) * v + np.sin(phi) * w)
+        r = np.asarray(radius, dtype=float).reshape(-1, 1)
+        return self.positions[index] + r * (np.cos(phi) * v + np.sin(phi) * w)
 
     def prismatic_rail(self, index: int) -> tuple[np.ndarray, np.ndarray]:
         """The ends [m] of a prismatic joint's travel, at its lower and upper limit."""
@@ -121,7 +133,22 @@ def _perpendicular(axis: np.ndarray, candidates: list[np.ndarray]) -> np.ndarray
 
 
 def arm_geometry(tree: JointTree, pose: Pose, base: np.ndarray | None = None) -> ArmGeometry:
-    """The geometry of ``tree`` at ``pose`` (optionally placed by a 4×4 ``base`` transform)."""
+    """The geometry of ``tree`` at ``pose`` (optionally placed by a 4×4 ``base`` transform).
+
+    The last few results at the base are cached: the view, the panel and picking ask for the
+    same pose in one frame.
+    """
+    if base is None:
+        return _cached_geometry(tree, pose)
+    return _arm_geometry(tree, pose, base)
+
+
+@lru_cache(maxsize=16)
+def _cached_geometry(tree: JointTree, pose: Pose) -> ArmGeometry:
+    return _arm_geometry(tree, pose, None)
+
+
+def _arm_geometry(tree: JointTree, pose: Pose, base: np.ndarray | None) -> ArmGeometry:
     frames = joint_frames(tree, pose, base)
     q = tree.check_pose(pose)
     positions = frames[:, :3, 3].copy()

@@ -11,6 +11,7 @@ import math
 from collections.abc import Sequence
 from functools import lru_cache
 
+import numpy as np
 import pygame
 import pygame.gfxdraw
 
@@ -20,14 +21,31 @@ Point = tuple[float, float]
 
 # gfxdraw takes 16-bit coordinates; anything projected far outside the surface is clamped.
 _LIMIT = 30000
+MAX_DASHES = 40  # per dashed line, however long it is
 
 
 def _i(v: float) -> int:
-    return round(max(-_LIMIT, min(_LIMIT, v)))
+    v = float(v)  # numpy scalars round far slower than floats
+    if v >= 0.0:
+        return int(v + 0.5) if v < _LIMIT else _LIMIT
+    return -int(0.5 - v) if v > -_LIMIT else -_LIMIT
 
 
-def line(surface: pygame.Surface, colour: Colour, a: Point, b: Point, width: float, aa: bool) -> None:
-    """A line of ``width`` [px] from ``a`` to ``b`` with round ends."""
+def pixels(points: np.ndarray) -> list[list[int]]:
+    """Screen points (N, 2) as integer pixel pairs, clamped to what gfxdraw accepts."""
+    return np.clip(np.rint(points), -_LIMIT, _LIMIT).astype(int).tolist()
+
+
+def line(
+    surface: pygame.Surface,
+    colour: Colour,
+    a: Point,
+    b: Point,
+    width: float,
+    aa: bool,
+    caps: bool = True,
+) -> None:
+    """A line of ``width`` [px] from ``a`` to ``b``, with round ends unless ``caps`` is False."""
     if width <= 1.5:
         if aa:
             pygame.draw.aaline(surface, colour, a, b)
@@ -50,8 +68,9 @@ def line(surface: pygame.Surface, colour: Colour, a: Point, b: Point, width: flo
             pygame.gfxdraw.filled_polygon(surface, quad, colour)
         else:
             pygame.draw.polygon(surface, colour, quad)
-    disc(surface, colour, a, half, aa)
-    disc(surface, colour, b, half, aa)
+    if caps:
+        disc(surface, colour, a, half, aa)
+        disc(surface, colour, b, half, aa)
 
 
 def polyline(
@@ -84,16 +103,18 @@ def dashed(
     dash: float,
     aa: bool,
 ) -> None:
-    """A dashed line: ``dash`` [px] on, ``dash`` off."""
+    """A dashed line: ``dash`` [px] on, ``dash`` off (longer dashes on very long lines)."""
     dx, dy = b[0] - a[0], b[1] - a[1]
     length = math.hypot(dx, dy)
     if length < 1e-6:
         return
+    dash = max(dash, length / (2 * MAX_DASHES))
     ux, uy = dx / length, dy / length
     s = 0.0
     while s < length:
         e = min(s + dash, length)
-        line(surface, colour, (a[0] + ux * s, a[1] + uy * s), (a[0] + ux * e, a[1] + uy * e), width, aa)
+        line(surface, colour, (a[0] + ux * s, a[1] + uy * s), (a[0] + ux * e, a[1] + uy * e),
+             width, aa, caps=False)
         s += 2 * dash
 
 
@@ -156,11 +177,24 @@ def text(
 
     ``halo`` draws a one-pixel rim of that colour around the letters. Returns the text's rect.
     """
-    rendered = _text_surface(message, int(size), tuple(colour), aa)
+    if halo is None:
+        rendered = _text_surface(message, int(size), tuple(colour), aa)
+        rect = rendered.get_rect(**{anchor: (int(at[0]), int(at[1]))})
+        surface.blit(rendered, rect)
+        return rect
+    rendered = _halo_surface(message, int(size), tuple(colour), tuple(halo), aa)
     rect = rendered.get_rect(**{anchor: (int(at[0]), int(at[1]))})
-    if halo is not None:  # a dark rim keeps text readable over links of the same colour
-        rim = _text_surface(message, int(size), tuple(halo), aa)
-        for dx, dy in ((-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (1, 1), (-1, 1), (1, -1)):
-            surface.blit(rim, rect.move(dx, dy))
     surface.blit(rendered, rect)
-    return rect
+    return rect.inflate(-2, -2)
+
+
+@lru_cache(maxsize=512)
+def _halo_surface(text: str, size: int, colour: Colour, halo: Colour, aa: bool) -> pygame.Surface:
+    """Text with a one-pixel rim of ``halo``, which keeps it readable over same-coloured links."""
+    rim = _text_surface(text, size, halo, aa)
+    w, h = rim.get_size()
+    out = pygame.Surface((w + 2, h + 2), pygame.SRCALPHA)
+    for dx, dy in ((0, 1), (2, 1), (1, 0), (1, 2), (0, 0), (2, 2), (0, 2), (2, 0)):
+        out.blit(rim, (dx, dy))
+    out.blit(_text_surface(text, size, colour, aa), (1, 1))
+    return out

@@ -1,0 +1,131 @@
+"""Editor benchmark: frame time at 1280×800 while a target is dragged (events → solve → draw → flip).
+
+Runs the real editor loop (SDL dummy driver, no frame cap) with mouse events posted before each
+frame: a press on a target, then a motion every frame along a circle, so every frame re-solves
+warm-started and redraws. Two arms: the OpenMANIPULATOR-X with one target, and a generated
+30-joint branching tree with 4 targets. The peer is the same loop with no events (draw and flip
+only), in the same run. Goals: median ≤ 8 ms (OMX) and ≤ 16 ms (30 joints).
+
+    python benchmarks/editor_bench.py            # 400 frames per case
+    python benchmarks/editor_bench.py --quick    # 80
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import statistics
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+
+import numpy as np
+import pygame
+
+from robopose.config import load_arm
+from robopose.model import Arm, Effector, Joint, JointKind, JointTree, forward
+from robopose.ui.app import run
+from robopose.ui.state import Layout, Target, framed, initial_state
+
+ROOT = Path(__file__).resolve().parents[1]
+LAYOUT = Layout(1280, 800)
+
+
+def branching_tree(joints: int = 30, branches: int = 4, seed: int = 7) -> JointTree:
+    """A trunk and ``branches`` limbs, ``joints`` joints in all, axes alternating y/z/x."""
+    rng = np.random.default_rng(seed)
+    axes = [(0, 1, 0), (0, 0, 1), (1, 0, 0)]
+    trunk = joints - branches * ((joints - 2) // branches)
+    out = []
+    for k in range(trunk):
+        parent = out[-1].name if out else None
+        out.append(Joint(f"t{k}", parent, JointKind.REVOLUTE, axes[k % 3], (0, 0, 0.08),
+                         lower=-2.0, upper=2.0))
+    per = (joints - trunk) // branches
+    effectors = []
+    for b in range(branches):
+        parent = out[trunk - 1].name
+        angle = 2 * math.pi * b / branches
+        for k in range(per):
+            xyz = (0.06 * math.cos(angle), 0.06 * math.sin(angle), 0.02) if k == 0 else (0.06, 0, 0)
+            name = f"b{b}_{k}"
+            out.append(Joint(name, parent, JointKind.REVOLUTE, axes[(k + b) % 3], xyz,
+                             lower=-2.0, upper=2.0))
+            parent = name
+        effectors.append(Effector(f"hand{b}", parent, (0.05, 0, 0)))
+    tree = JointTree(out, effectors)
+    assert len(tree) == joints, len(tree)
+    rng.random()
+    return tree
+
+
+def with_targets(state, names, pose):
+    """``state`` with a target on each effector in ``names``, at where ``pose`` puts it."""
+    points = forward(state.tree, pose)
+    doc = state.doc
+    for n in names:
+        doc = doc.with_target(Target(n, tuple(float(v) for v in points[n])))
+    camera = framed(state.camera, state.tree, [state.doc.pose, pose], [points[n] for n in names])
+    return replace(state, doc=doc, camera=camera)
+
+
+def measure(state, drag: str | None, frames: int) -> float:
+    """Median frame time [ms] of ``frames`` frames, dragging target ``drag`` (None: no events)."""
+    x0, y0 = 0.0, 0.0
+    if drag is not None:
+        x0, y0 = state.camera.project(np.array(state.doc.target(drag).position))[0]
+
+    def script(frame, _):
+        if drag is None:
+            return
+        if frame == 0:
+            pygame.event.post(pygame.event.Event(pygame.MOUSEBUTTONDOWN, pos=(x0, y0), button=1))
+            return
+        a = 2 * math.pi * frame / 120
+        x, y = x0 + 40 * math.sin(a), y0 + 40 * (1 - math.cos(a))
+        pygame.event.post(pygame.event.Event(pygame.MOUSEMOTION, pos=(x, y), rel=(0, 0),
+                                             buttons=(1, 0, 0)))
+
+    result = run(state, max_frames=frames + 10, clock=time.perf_counter, fps=None,
+                 before_frame=script)
+    if drag is not None:
+        assert result.state.drag is not None, "the drag did not start on the target"
+    return statistics.median(result.frame_times[10:]) * 1e3
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="80 frames per case")
+    args = parser.parse_args(argv)
+    frames = 80 if args.quick else 400
+
+    omx = initial_state(load_arm(ROOT / "configs" / "openmanipulator_x.yaml"), layout=LAYOUT)
+    omx_pose = omx.tree.pose(joint1=0.3, joint2=-0.3, joint3=0.2, joint4=0.6)
+    omx = with_targets(omx, ["end_effector"], omx_pose)
+
+    tree = branching_tree()
+    big = initial_state(Arm("branching 30", tree), layout=LAYOUT)
+    rng = np.random.default_rng(1)
+    big_pose = tree.pose({n: float(rng.uniform(-0.6, 0.6)) for n in tree.names})
+    big = with_targets(big, list(tree.effector_names), big_pose)
+
+    print(f"frame time at {LAYOUT.width}x{LAYOUT.height}, {frames} frames per case, medians")
+    for label, state, drag, goal in (
+        ("OpenMANIPULATOR-X, 1 target", omx, "end_effector", 8.0),
+        ("30 joints, 4 targets", big, "hand0", 16.0),
+    ):
+        dragging = measure(state, drag, frames)
+        idle = measure(state, None, frames)
+        verdict = "meets" if dragging <= goal else "misses"
+        print(f"  {label:<30} drag {dragging:6.2f} ms   idle {idle:6.2f} ms   "
+              f"ratio {dragging / idle:4.2f}   goal {goal:g} ms: {verdict}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
