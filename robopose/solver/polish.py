@@ -9,6 +9,8 @@ step points outwards is frozen and the step recomputed, and the rest is clamped.
 
 from __future__ import annotations
 
+from operator import mul
+
 from robopose.solver.kernel import REVOLUTE, Kernel
 from robopose.solver.problem import Problem
 
@@ -93,11 +95,24 @@ def _damped_step(cols: list[list[float]], r: list[float], lam: float) -> list[fl
         y = _cholesky_solve(mat, r)
         if y is None:
             return None
-        return [sum(ci * yi for ci, yi in zip(c, y)) for c in cols]
-    mat = [[sum(x * y for x, y in zip(ca, cb)) for cb in cols] for ca in cols]
+        return [sum(map(mul, c, y)) for c in cols]
+    mat = [[sum(map(mul, ca, cb)) for cb in cols] for ca in cols]
     for a in range(n):
         mat[a][a] += lam
-    return _cholesky_solve(mat, [sum(x * y for x, y in zip(c, r)) for c in cols])
+    return _cholesky_solve(mat, [sum(map(mul, c, r)) for c in cols])
+
+
+def _drop_still_rows(r: list[float], cols: list[list[float]]):
+    """Residual rows no joint moves (the normal of a planar arm): they cannot change the step."""
+    used = [False] * len(r)
+    for c in cols:
+        for i, x in enumerate(c):
+            if x != 0.0:
+                used[i] = True
+    if all(used):
+        return r, cols
+    keep = [i for i, u in enumerate(used) if u]
+    return [r[i] for i in keep], [[c[i] for i in keep] for c in cols]
 
 
 def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_steps: int, frames=None):
@@ -152,6 +167,9 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
             for x in c:
                 scale += x * x
         scale = scale / len(cols) or 1.0
+        if len(r) > 3:
+            r, cols = _drop_still_rows(r, cols)
+        reducible = sum(map(mul, r, r))
         accepted = stationary = False
         while mu < 1e6 and not stationary:
             free = list(range(len(active)))
@@ -180,7 +198,7 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                 trial[j] = min(max(q[j] + d, lower[j]), upper[j])
                 for i, c in enumerate(cols[f]):
                     left[i] -= c * d
-            if mu <= 1e-2 and cost - sum(x * x for x in left) <= STATIONARY * cost:
+            if mu <= 1e-2 and reducible - sum(map(mul, left, left)) <= STATIONARY * cost:
                 # Even the linear model sees no way down: a saddle, a limit or the closest point.
                 stationary = True
                 break
