@@ -68,7 +68,7 @@ def _result(tree, problem, q, e, tol, iterations, restarts) -> IKResult:
 def _prepare(tree: JointTree, start_pose, targets, weights):
     kernel = kernel_for(tree)
     q = tree.check_pose(start_pose)
-    q = [min(max(float(v), lo), hi) for v, lo, hi in zip(q, kernel.lower, kernel.upper)]
+    q = [min(max(v, lo), hi) for v, lo, hi in zip(q.tolist(), kernel.lower, kernel.upper)]
     return kernel, Problem(tree, kernel, targets, weights), q
 
 

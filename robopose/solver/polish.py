@@ -16,6 +16,8 @@ from robopose.solver.problem import Problem
 
 #: A step whose linear model gains less than this fraction of the error ends the polish.
 STATIONARY = 1e-8
+#: Damping of the first step, relative to the mean squared Jacobian column.
+INITIAL_DAMPING = 1e-4
 
 
 def _cholesky_solve(m: list[list[float]], b: list[float]) -> list[float] | None:
@@ -133,7 +135,7 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
     cost, worst = problem.measure(e)
     if not active:
         return cost, worst, 0, e
-    mu = 1e-4
+    mu = INITIAL_DAMPING
     steps = 0
     slow = 0
     while worst > tol and steps < max_steps:

@@ -19,7 +19,7 @@ class Problem:
     indices of the active joints in its subtree.
     """
 
-    __slots__ = ("active", "below", "effectors", "names", "points", "reaches", "roots", "weights")
+    __slots__ = ("active", "anchors", "below", "effectors", "names", "points", "reaches", "roots", "weights")
 
     def __init__(
         self,
@@ -45,6 +45,7 @@ class Problem:
             ws.append(w)
         self.names = tuple(names)
         self.effectors = tuple(effs)
+        self.anchors = tuple((kernel.effector_joint[e], kernel.effector_point[e]) for e in effs)
         self.points = tuple(points)
         self.weights = tuple(ws)
         self.roots = tuple(math.sqrt(w) for w in ws)
@@ -56,7 +57,12 @@ class Problem:
 
     def positions(self, kernel: Kernel, rots, pos) -> list[Vec3]:
         """World position [m] of each target's effector, from :meth:`Kernel.frames`."""
-        return [kernel.effector(rots, pos, e) for e in self.effectors]
+        out = []
+        for j, (x, y, z) in self.anchors:
+            r, t = rots[j], pos[j]
+            out.append((t[0] + r[0] * x + r[1] * y + r[2] * z, t[1] + r[3] * x + r[4] * y + r[5] * z,
+                        t[2] + r[6] * x + r[7] * y + r[8] * z))  # fmt: skip
+        return out
 
     def measure(self, positions: list[Vec3]) -> tuple[float, float]:
         """``(cost, worst)``: :meth:`cost` [m²] and :meth:`worst` [m] in one pass."""
