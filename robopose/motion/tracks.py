@@ -43,7 +43,7 @@ def _readonly(*arrays: np.ndarray) -> None:
         a.setflags(write=False)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Track:
     """One joint's curve: ``times``/``values`` per knot, ``shapes`` and ``coeffs`` (a, b, c,
     d of ``a + bτ + cτ² + dτ³``, τ in s since the segment's start) per segment.
@@ -124,7 +124,7 @@ def _slopes(t: np.ndarray, v: np.ndarray, shapes: np.ndarray, kinds: list) -> tu
     return m0, m1
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Tracks:
     """All joints' tracks of a timeline, in tree order, with fast sampling.
 
