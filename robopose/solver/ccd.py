@@ -20,7 +20,7 @@ _ORIGIN = (0.0, 0.0, 0.0)
 
 
 def best_angle(q: float, c: float, s: float, lower: float, upper: float) -> float:
-    """The in-limit angle [rad] nearest the unconstrained optimum ``q + atan2(s, c)``.
+    """The in-limit angle [rad] of least error, the unconstrained optimum being ``q + atan2(s, c)``.
 
     The error is ``−ρ cos(θ − q − φ)``, unimodal on the circle: the optimum, moved by whole turns
     into ``[lower, upper]`` when that is possible, is the constrained minimum; otherwise the
@@ -51,7 +51,11 @@ def _rotation(a: Vec3, c: float, s: float):
 
 
 def _update(kernel: Kernel, problem: Problem, q: list[float], j: int, targets, e: list[Vec3], p, a):
-    """Move joint ``j`` to its best value; returns ``(kind, cos δ, sin δ)`` or the slide [m]."""
+    """Move joint ``j`` to its best value.
+
+    Returns ``(True, cos δ, sin δ)`` for a revolute joint turned by ``δ``, ``(False, d, 0)`` for a
+    prismatic joint slid by ``d`` [m].
+    """
     points, weights = problem.points, problem.weights
     ax, ay, az = a
     if kernel.kind[j] == REVOLUTE:

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import math
 import random
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from enum import Enum
 from typing import NamedTuple
 
 from robopose.model import JointTree, Pose
 from robopose.solver.ccd import sweep_root_first, sweep_tip_first
-from robopose.solver.kernel import Kernel, kernel_for
+from robopose.solver.kernel import Kernel, Vec3, kernel_for
 from robopose.solver.polish import polish
 from robopose.solver.problem import Problem
 
@@ -40,7 +40,8 @@ class IKResult(NamedTuple):
 
     ``errors`` is the distance [m] of each targeted effector from its target; ``converged`` is
     True when every positively weighted target is within the tolerance. ``total_error`` is the
-    weighted sum of squared distances [m²], ``restarts`` the number of fresh starts used.
+    weighted sum of squared distances [m²], ``restarts`` the number of attempts after the first
+    (from the start pose in another way, then from random poses).
     """
 
     pose: Pose
@@ -51,13 +52,22 @@ class IKResult(NamedTuple):
     restarts: int = 0
 
 
-def _sweep(ordering: Ordering, attempt: int = 0):
+def _sweep(ordering: Ordering, attempt: int = 0) -> Callable[[Kernel, Problem, list[float]], list[Vec3]]:
     if ordering is Ordering.TIP_FIRST or (ordering is Ordering.ALTERNATE and attempt % 2):
         return sweep_tip_first
     return sweep_root_first
 
 
-def _result(tree, problem, q, e, tol, iterations, restarts) -> IKResult:
+def _result(
+    tree: JointTree,
+    problem: Problem,
+    q: list[float],
+    e: list[Vec3],
+    tol: float,
+    iterations: int,
+    restarts: int,
+) -> IKResult:
+    """The result for joint values ``q`` with effector positions ``e`` [m]."""
     errors = {}
     for name, (x, y, z), (tx, ty, tz) in zip(problem.names, e, problem.points):
         errors[name] = math.sqrt((x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2)
@@ -65,7 +75,10 @@ def _result(tree, problem, q, e, tol, iterations, restarts) -> IKResult:
     return IKResult(Pose(tree.names, q), errors, iterations, worst <= tol, cost, restarts)
 
 
-def _prepare(tree: JointTree, start_pose, targets, weights):
+def _prepare(
+    tree: JointTree, start_pose: Pose, targets: Mapping[str, ArrayLike3], weights: Mapping[str, float] | None
+) -> tuple[Kernel, Problem, list[float]]:
+    """The tree's kernel, the problem, and the start pose clipped into the limits as a list."""
     kernel = kernel_for(tree)
     q = tree.check_pose(start_pose)
     q = [min(max(v, lo), hi) for v, lo, hi in zip(q.tolist(), kernel.lower, kernel.upper)]
@@ -93,7 +106,7 @@ def step(
     return _result(tree, problem, q, problem.positions(kernel, rots, pos), tol, 1, 0)
 
 
-def _ccd(kernel: Kernel, problem: Problem, q, sweep, tol: float, budget: int, stall: float):
+def _ccd(kernel: Kernel, problem: Problem, q: list[float], sweep, tol: float, budget: int, stall: float):
     """CCD sweeps until within ``tol``, ``budget`` sweeps, or a sweep gains less than ``stall``.
 
     Returns the number of sweeps and the effector positions [m] after the last one.
