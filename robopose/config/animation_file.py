@@ -23,7 +23,6 @@ the keys in this order, one pose per line, so a change shows up as a small diff.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import yaml
@@ -169,9 +168,6 @@ def animation_to_data(animation: Animation) -> dict:
 
 def dump_animation(animation: Animation) -> str:
     """The animation as file text (YAML). Floats are written exactly (shortest repr)."""
-    for key in animation.timeline.keys:
-        if not math.isfinite(key.time):
-            raise ModelError("key frame times must be finite")
     return yaml.dump(animation_to_data(animation), Dumper=_Dumper, sort_keys=False,
                      allow_unicode=True, width=4096)
 
