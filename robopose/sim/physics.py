@@ -169,16 +169,25 @@ PUBLISHED = ("Realtime Tick", "Moving", "Moving Status", "Present PWM", "Present
 _CODES = {1: "B", 2: "H", 4: "I"}
 
 
-def writer(table: ControlTable) -> tuple[int, struct.Struct, tuple[str, ...], tuple[int, ...]]:
-    """One struct that writes every published item of ``table`` in a single pass: start address,
-    the struct (pad bytes over unused addresses), item names and masks in address order."""
+Run = tuple[int, struct.Struct, tuple[str, ...], tuple[int, ...]]
+
+
+def writer(table: ControlTable) -> tuple[Run, ...]:
+    """Structs that write the published items of ``table``, one per run of adjacent items (so
+    items between runs, such as the AX-12A's Registered, are left alone): start address,
+    struct, item names and masks in address order."""
     items = sorted((table[n] for n in PUBLISHED if n in table), key=lambda i: i.address)
-    fmt, at = "<", items[0].address
+    runs: list[list] = []
     for item in items:
-        fmt += "x" * (item.address - at) + _CODES[item.size]
-        at = item.end
-    masks = tuple((1 << (8 * i.size)) - 1 for i in items)
-    return items[0].address, struct.Struct(fmt), tuple(i.name for i in items), masks
+        if runs and runs[-1][-1].end == item.address:
+            runs[-1].append(item)
+        else:
+            runs.append([item])
+    return tuple(
+        (run[0].address, struct.Struct("<" + "".join(_CODES[i.size] for i in run)),
+         tuple(i.name for i in run), tuple((1 << (8 * i.size)) - 1 for i in run))
+        for run in runs
+    )
 
 
 def publish(servo: SimServo) -> None:
@@ -186,7 +195,6 @@ def publish(servo: SimServo) -> None:
     servo._stale = False
     if servo._writer is None:
         servo._writer = writer(servo.table)
-    start, packer, names, masks = servo._writer
     # the published items depend on the physical state and the host-written items; when
     # none changed only the tick moves on
     key = (servo.shaft, servo.state, round(servo.temperature), servo.supply_voltage,
@@ -198,7 +206,8 @@ def publish(servo: SimServo) -> None:
         values = _published(servo)
         servo._published_values = values
     values["Realtime Tick"] = tick
-    packer.pack_into(servo.image, start, *(values[n] & m for n, m in zip(names, masks)))
+    for start, packer, names, masks in servo._writer:
+        packer.pack_into(servo.image, start, *(values[n] & m for n, m in zip(names, masks)))
 
 
 def _published(servo: SimServo) -> dict[str, int]:
