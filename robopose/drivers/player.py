@@ -80,23 +80,27 @@ class PlaybackReport:
         return self.fault is None
 
     def format(self, units: dict[str, str] | None = None) -> str:
-        s = self.stream
+        """The statistics as labelled lines; ``units`` maps joint names to "rad" or "m"."""
+        s, t = self.stream, self.timing
         joint, worst = s.worst()
         unit = (units or {}).get(joint, "")
         lines = [
-            "phases: " + ", ".join(f"{p.value} {d:.2f} s" for p, d in self.phases),
-            "timing: " + self.timing.format(),
-            f"bus: {'fast sync read' if s.fast_read else 'sync read'}, {s.retries} retries, "
+            "phases    " + ", ".join(f"{p.value} {d:.2f} s" for p, d in self.phases),
+            f"rate      {t.achieved_hz:.1f} Hz (asked {t.rate_hz:g} Hz), {t.ticks} ticks in "
+            f"{t.elapsed:.2f} s",
+            f"jitter    p50 {t.jitter_p50 * 1e3:.3f} ms, p99 {t.jitter_p99 * 1e3:.3f} ms, "
+            f"max {t.jitter_max * 1e3:.3f} ms; {t.late} late ticks (> 2 ms), {t.skipped} skipped",
+            f"bus       {'fast sync read' if s.fast_read else 'sync read'}; {s.retries} retries, "
             f"{s.missed_replies} missed replies",
-            s.clamps.format(),
-            f"worst tracking error: {worst:.4g} {unit} ({joint})".rstrip(),
+            "clamps    " + s.clamps.format().removeprefix("clamps: "),
+            f"tracking  worst {worst:.4g} {unit} ({joint}), present vs the previous tick's goal",
         ]
         if self.interrupted:
-            lines.append("interrupted: stopped softly")
+            lines.append("stopped   interrupted: blended to the exit pose")
         if self.halted:
-            lines.append("halted: emergency stop, the arm holds where it was")
+            lines.append("stopped   emergency stop: the arm holds where it was")
         if self.fault is not None:
-            lines.append(f"fault: {self.fault}")
+            lines.append(f"FAULT     {self.fault}")
         return "\n".join(lines)
 
 

@@ -106,7 +106,6 @@ class Streamer:
         self._ticks = 0
         self._missed = 0
         self._retry_base = 0
-        self._last_time: float | None = None
         self._fast = False
         self._base: Pose = link.arm.tree.zero_pose()
 
@@ -129,7 +128,6 @@ class Streamer:
             if self.options.watchdog_s > 0:
                 self.link.set_watchdog(0)  # a tripped watchdog only clears through 0
                 self.link.set_watchdog(self.options.watchdog_s)
-            self._last_time = None
             self.state = StreamState.STREAMING
             return self.measured()
 
@@ -178,10 +176,9 @@ class Streamer:
             wanted = target.q[self.link.indices] if isinstance(target, Pose) else np.asarray(target, float)
             if isinstance(target, Pose):
                 self._base = target
-            now = self.clock.now()
-            dt = self.period if self._last_time is None else min(now - self._last_time, self.period)
-            self._last_time = now
-            goal = self.limiter.limit(wanted, self._goal, max(dt, 0.0))
+            # The step cap is per nominal tick: a late tick never licenses a bigger step, so the
+            # arm lags behind a stalled loop rather than catching up fast.
+            goal = self.limiter.limit(wanted, self._goal, self.period)
             previous = self._goal
             self.link.send_goals(goal)
             self._goal = goal

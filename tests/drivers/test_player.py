@@ -164,7 +164,7 @@ def test_a_fault_mid_animation_ends_the_run_with_the_error(omx, connect):
     report = play(Streamer(link, StreamOptions(), clock), animation, on_progress=fault)
     assert isinstance(report.fault, HardwareFault)
     assert report.fault.joint == "joint4" and report.fault.flags == ("overheating",)
-    assert "fault: servo 14" in report.format()
+    assert "FAULT     servo 14" in report.format()
     assert dict(report.phases)[Phase.ANIMATION] == pytest.approx(0.51, abs=0.02)
     assert Phase.SOFT_STOP not in dict(report.phases)
 

@@ -1,0 +1,254 @@
+"""``robopose play CONFIG ANIMATION``: play an animation on the arm — or, with no port, on the
+simulated bus (a dry run that needs no hardware).
+
+This module also holds the wiring the other bus commands (``move``, ``capture``) share: the
+port options, and :func:`open_session`, the one place where a simulated bus is built and
+handed to the driver as a ``sim://`` URL.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import itertools
+import math
+import os
+import sys
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+EXIT_FAULT = 1
+EXIT_INTERRUPTED = 130
+_names = itertools.count()
+
+
+def add_bus_options(parser: argparse.ArgumentParser) -> None:
+    """``--port``, ``--dry-run``, ``--virtual``, ``--rate`` and ``--end``, shared by play/move/capture."""
+    parser.add_argument("--port", metavar="PORT",
+                        help="serial port or URL: /dev/ttyUSB0, a pty, sim://NAME, spy:///dev/ttyUSB0 "
+                             "(default: the config's bus.port; without one, the simulated bus)")
+    parser.add_argument("--dry-run", action="store_true",
+                        help="use the simulated bus even when a port is configured")
+    parser.add_argument("--virtual", action="store_true",
+                        help="on the simulated bus, run in virtual time: as fast as the computer "
+                             "allows instead of in real time")
+    parser.add_argument("--rate", type=float, default=100.0, metavar="HZ",
+                        help="control rate [Hz] (default 100)")
+    parser.add_argument("--end", choices=("hold", "release"), default="hold",
+                        help="at the end, keep torque on (hold, default) or release it")
+
+
+@dataclass
+class Session:
+    """A connected arm: the link, the driver clock, and the simulated bus behind a dry run."""
+
+    link: object
+    clock: object
+    where: str
+    sim_bus: object | None = None
+
+
+class _SimTime:
+    """The driver's clock on a simulated bus in virtual time: sleeping moves the bus on."""
+
+    def __init__(self, bus) -> None:
+        self.bus = bus
+
+    def now(self) -> float:
+        return self.bus.time
+
+    def sleep_until(self, t: float) -> None:
+        self.bus.advance_to(t)
+
+
+@contextlib.contextmanager
+def open_session(arm, args: argparse.Namespace) -> Iterator[Session]:
+    """Connect to ``arm`` on the port the arguments and config choose; yields a :class:`Session`.
+
+    Without a port (or with ``--dry-run``) a simulated bus is built from the arm, its servos
+    resting at the arm's ``rest`` pose, and registered as ``sim://NAME`` for the driver."""
+    from robopose.drivers import ArmLink, DynamixelBus, MonotonicClock
+
+    port = None if args.dry_run else (args.port or arm.bus.port)
+    sim_name = None
+    clock = MonotonicClock()
+    sim_bus = None
+    latency = None
+    if port is None:
+        import robopose.sim as sim
+
+        virtual = bool(getattr(args, "virtual", False))
+        rest = arm.named_pose("rest").clip(arm.tree).as_dict()
+        sim_bus = sim.SimBus.from_arm(arm, joint_values=rest,
+                                      clock=sim.VirtualClock() if virtual else sim.RealClock())
+        sim_name = f"cli-{os.getpid()}-{next(_names)}"
+        port = sim.register(sim_name, sim_bus)
+        latency = 1.0  # no USB adapter in front of the simulated bus
+        if virtual:
+            clock = _SimTime(sim_bus)
+        where = f"simulated bus ({'virtual' if virtual else 'real'} time)"
+    else:
+        where = port
+    bus = DynamixelBus(port, arm.bus.baudrate, arm.bus.protocol, latency_timer_ms=latency)
+    link = ArmLink(arm, bus)
+    try:
+        link.connect()
+        for warning in bus.warnings:
+            print(f"warning: {warning}", file=sys.stderr)
+        yield Session(link, clock, where, sim_bus)
+    finally:
+        link.close()
+        if sim_name is not None:
+            import robopose.sim as sim
+
+            sim.unregister(sim_name)
+
+
+def end_action(args: argparse.Namespace):
+    from robopose.drivers import EndAction
+
+    return EndAction(args.end)
+
+
+class ProgressLine:
+    """A one-line progress display on a terminal (phase, time, bar); phase changes only when
+    the output is not a terminal."""
+
+    def __init__(self, stream=None, every: int = 10) -> None:
+        self.stream = stream or sys.stderr
+        self.tty = self.stream.isatty()
+        self.every = every
+        self._count = 0
+        self._phase = None
+
+    def __call__(self, progress) -> None:
+        self._count += 1
+        if progress.phase is not self._phase:
+            if self.tty and self._phase is not None:
+                self.stream.write("\n")
+            self._phase = progress.phase
+            if not self.tty:
+                total = "endless" if math.isinf(progress.duration) else f"{progress.duration:.2f} s"
+                print(f"{progress.phase.value}: {total}", file=self.stream, flush=True)
+        if self.tty and self._count % self.every == 0:
+            width = 30
+            if math.isinf(progress.duration) or progress.duration <= 0:
+                bar = ""
+            else:
+                done = min(1.0, progress.time / progress.duration)
+                bar = "[" + "#" * int(done * width) + "." * (width - int(done * width)) + "]"
+            self.stream.write(f"\r{progress.phase.value:<10} {progress.time:7.2f} / "
+                              f"{progress.duration:.2f} s {bar}")
+            self.stream.flush()
+
+    def close(self) -> None:
+        if self.tty and self._phase is not None:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def units_of(arm) -> dict[str, str]:
+    return {j.name: j.kind.unit for j in arm.tree.joints}
+
+
+def register(subparsers) -> argparse.ArgumentParser:
+    parser = subparsers.add_parser(
+        "play",
+        help="play an animation on the arm (or on the simulated bus)",
+        description="Play ANIMATION on the arm of CONFIG: pre-flight check against the servo caps, "
+                    "torque on without a jump, a soft start to the first frame, the animation at a "
+                    "steady rate, a soft stop to the rest pose; then the statistics. Without a port "
+                    "(none given, none in the config) it runs on the simulated bus. Exit 0 when it "
+                    "played, 1 on a fault or a motion over the caps, 2 on a bad file.",
+    )
+    parser.add_argument("config", help="arm config file (.yaml or .urdf)")
+    parser.add_argument("animation", help="animation file (.yaml)")
+    add_bus_options(parser)
+    parser.add_argument("--loop", metavar="N", help="play N times, or 'forever' (default: the file's)")
+    parser.add_argument("--speed", type=float, default=1.0, metavar="X",
+                        help="playback speed factor (default 1; 0.5 is half speed)")
+    parser.add_argument("--retime", action="store_true",
+                        help="stretch the segments that exceed a servo cap instead of refusing")
+    parser.add_argument("--quiet", action="store_true", help="no progress display")
+    return parser
+
+
+def _loop(text: str | None):
+    from robopose.errors import ConfigError, ModelError
+    from robopose.motion import Loop
+
+    if text is None:
+        return None
+    if text == "forever":
+        return Loop.infinite()
+    try:
+        return Loop(count=int(text))
+    except (ValueError, ModelError) as exc:
+        raise ConfigError(f"--loop must be a whole number ≥ 1 or 'forever', got {text!r}") from exc
+
+
+def preflight(arm, animation, args: argparse.Namespace):
+    """The animation to play after the pre-flight check, or ``None`` when it must not play."""
+    from robopose.motion import check, retime
+
+    timeline = animation.timeline.scaled(1.0 / args.speed) if args.speed != 1.0 else animation.timeline
+    report = check(arm, animation.with_timeline(timeline), args.rate)
+    if report.ok:
+        for warning in report.warnings:
+            print(f"warning: {warning}", file=sys.stderr)
+        return animation
+    if not args.retime:
+        print(report.format(), file=sys.stderr)
+        print("refusing to play a motion over the caps; use --retime to slow the offending "
+              "segments down", file=sys.stderr)
+        return None
+    result = retime(arm, animation.with_timeline(timeline), args.rate)
+    if not result.ok:
+        print(result.report.format(), file=sys.stderr)
+        print("a retime cannot fix this motion (a joint limit or a step)", file=sys.stderr)
+        return None
+    for s in result.stretched:
+        print(f"retime: segment {s.segment} {s.old:.3f} s -> {s.new:.3f} s", file=sys.stderr)
+    back = result.timeline.scaled(args.speed) if args.speed != 1.0 else result.timeline
+    return animation.with_timeline(back)
+
+
+def run(args: argparse.Namespace) -> int:
+    from robopose.config import load_arm
+    from robopose.config.animation_file import load_animation
+    from robopose.drivers import PlayOptions, Streamer, StreamOptions, play
+    from robopose.errors import BusError, ConfigError
+
+    if not (math.isfinite(args.rate) and args.rate > 0):
+        raise ConfigError(f"--rate must be a positive number of Hz, got {args.rate!r}")
+    if not (math.isfinite(args.speed) and args.speed > 0):
+        raise ConfigError(f"--speed must be a positive number, got {args.speed!r}")
+    arm = load_arm(args.config)
+    animation = load_animation(args.animation, arm)
+    loop = _loop(args.loop)
+    if loop is not None:
+        animation = animation.with_loop(loop)
+    animation = preflight(arm, animation, args)
+    if animation is None:
+        return EXIT_FAULT
+    options = PlayOptions(speed=args.speed, end=end_action(args))
+    try:
+        with open_session(arm, args) as session:
+            total = animation.playback_duration / args.speed
+            length = "forever" if math.isinf(total) else f"{total:.2f} s"
+            print(f"playing {args.animation} ({length}) on {arm.name} via {session.where} "
+                  f"at {args.rate:g} Hz")
+            progress = None if args.quiet else ProgressLine()
+            streamer = Streamer(session.link, StreamOptions(rate_hz=args.rate), session.clock)
+            try:
+                report = play(streamer, animation, options, on_progress=progress)
+            finally:
+                if progress is not None:
+                    progress.close()
+    except BusError as exc:
+        print(f"robopose play: {exc}", file=sys.stderr)
+        return EXIT_FAULT
+    print(report.format(units_of(arm)))
+    if report.fault is not None:
+        return EXIT_FAULT
+    return EXIT_INTERRUPTED if report.interrupted else 0

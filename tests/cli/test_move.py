@@ -1,0 +1,48 @@
+"""robopose move: named poses and joint=value targets on the simulated bus; bad targets."""
+
+from pathlib import Path
+
+import pytest
+
+from robopose.cli.main import main
+from robopose.cli.move import parse_target
+from robopose.config import load_arm
+from robopose.errors import ConfigError, UnknownNameError
+
+ROOT = Path(__file__).resolve().parents[2]
+OMX = str(ROOT / "configs" / "openmanipulator_x.yaml")
+
+
+def test_move_home_on_the_simulated_bus(capsys):
+    assert main(["move", OMX, "home", "--virtual"]) == 0
+    out = capsys.readouterr().out
+    assert "moving OpenMANIPULATOR-X to home via simulated bus" in out
+    assert "clamps    none" in out
+
+
+def test_parse_target_keeps_unnamed_joints_where_they_are():
+    arm = load_arm(OMX)
+    present = arm.named_pose("rest")
+    goal = parse_target(arm, "joint1=0.5, joint4=-0.2", present)
+    assert goal["joint1"] == 0.5 and goal["joint4"] == -0.2
+    assert goal["joint2"] == present["joint2"]
+    assert parse_target(arm, "home", present) == arm.named_pose("home")
+    with pytest.raises(UnknownNameError, match="known: joint1"):
+        parse_target(arm, "elbow=1", present)
+    with pytest.raises(ConfigError, match="'x' is not a number"):
+        parse_target(arm, "joint1=x", present)
+
+
+def test_move_to_values_and_release(capsys):
+    assert main(["move", OMX, "joint1=0.4", "--virtual", "--end", "release"]) == 0
+    assert "tracking" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(("target", "message"), [
+    ("wave", "unknown pose 'wave'"),
+    ("joint1=9", "joint 'joint1': 9 is outside its limits"),
+    ("elbow=0.1", "unknown joint 'elbow'"),
+])
+def test_bad_targets_exit_2(target, message, capsys):
+    assert main(["move", OMX, target, "--virtual"]) == 2
+    assert message in capsys.readouterr().err

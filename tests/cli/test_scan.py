@@ -1,0 +1,49 @@
+"""robopose scan on simulated buses built from URLs."""
+
+from pathlib import Path
+
+import robopose.sim as sim
+from robopose.cli.main import main
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_scan_lists_every_servo_with_model_and_position(capsys):
+    url = f"sim://cli-scan-omx?config={ROOT / 'configs' / 'openmanipulator_x.yaml'}"
+    try:
+        assert main(["scan", "--port", url]) == 0
+    finally:
+        sim.unregister("cli-scan-omx")
+    out = capsys.readouterr().out
+    for servo_id in (11, 12, 13, 14, 15):
+        assert f"id  {servo_id}  XM430-W350" in out
+    assert "position   2048" in out and "hardware error: none" in out
+    assert "5 servo(s) found" in out
+
+
+def test_scan_protocol_1_by_ids_reports_hardware_errors(capsys):
+    url = f"sim://cli-scan-ax?config={ROOT / 'configs' / 'phantomx_pincher.yaml'}"
+    try:
+        bus = None
+        from serial import serial_for_url
+
+        serial_for_url(url).close()  # builds and registers the bus
+        bus = sim.lookup("cli-scan-ax")
+        bus.raise_hardware_error(2, "overheating")
+        assert main(["scan", "--port", url, "--protocol", "1", "--ids", "1-6"]) == 0
+    finally:
+        sim.unregister("cli-scan-ax")
+    out = capsys.readouterr().out
+    assert "id   2  AX-12A" in out and "hardware error: overheating" in out
+    assert "5 servo(s) found" in out
+
+
+def test_scan_of_an_empty_bus_exits_1(capsys):
+    with sim.registered("cli-scan-empty", sim.SimBus()) as url:
+        assert main(["scan", "--port", url, "--ids", "1-3"]) == 1
+    assert "0 servo(s) found" in capsys.readouterr().out
+
+
+def test_bad_id_ranges_exit_2(capsys):
+    assert main(["scan", "--port", "sim://x", "--ids", "5-300"]) == 2
+    assert "not within 0..252" in capsys.readouterr().err
