@@ -12,7 +12,6 @@ from robopose.cli.play import (
     add_bus_options,
     end_action,
     open_session,
-    units_of,
 )
 
 
@@ -80,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
     except BusError as exc:
         print(f"robopose move: {exc}", file=sys.stderr)
         return EXIT_FAULT
-    print(report.format(units_of(arm)))
+    print(report.format())
     if report.fault is not None:
         return EXIT_FAULT
     return EXIT_INTERRUPTED if report.interrupted or report.halted else 0

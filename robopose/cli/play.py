@@ -147,10 +147,6 @@ class ProgressLine:
             self.stream.flush()
 
 
-def units_of(arm) -> dict[str, str]:
-    return {j.name: j.kind.unit for j in arm.tree.joints}
-
-
 def register(subparsers) -> argparse.ArgumentParser:
     parser = subparsers.add_parser(
         "play",
@@ -248,7 +244,7 @@ def run(args: argparse.Namespace) -> int:
     except BusError as exc:
         print(f"robopose play: {exc}", file=sys.stderr)
         return EXIT_FAULT
-    print(report.format(units_of(arm)))
+    print(report.format())
     if report.fault is not None:
         return EXIT_FAULT
     return EXIT_INTERRUPTED if report.interrupted else 0

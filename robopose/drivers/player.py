@@ -79,11 +79,10 @@ class PlaybackReport:
     def ok(self) -> bool:
         return self.fault is None
 
-    def format(self, units: dict[str, str] | None = None) -> str:
-        """The statistics as labelled lines; ``units`` maps joint names to "rad" or "m"."""
+    def format(self) -> str:
+        """The statistics as labelled lines."""
         s, t = self.stream, self.timing
-        joint, worst = s.worst()
-        unit = (units or {}).get(joint, "")
+        joint, worst, unit = s.worst()
         lines = [
             "phases    " + ", ".join(f"{p.value} {d:.2f} s" for p, d in self.phases),
             f"rate      {t.achieved_hz:.1f} Hz (asked {t.rate_hz:g} Hz), {t.ticks} ticks in "

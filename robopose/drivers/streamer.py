@@ -75,12 +75,15 @@ class StreamReport:
     tracking_joints: tuple[str, ...]
     worst_tracking: tuple[float, ...]
     fast_read: bool
+    tracking_units: tuple[str, ...] = ()
 
-    def worst(self) -> tuple[str, float]:
+    def worst(self) -> tuple[str, float, str]:
+        """The joint with the worst tracking error, the error [rad or m] and its unit."""
         if not self.worst_tracking:
-            return ("-", 0.0)
+            return ("-", 0.0, "")
         k = int(np.argmax(self.worst_tracking))
-        return self.tracking_joints[k], self.worst_tracking[k]
+        unit = self.tracking_units[k] if k < len(self.tracking_units) else ""
+        return self.tracking_joints[k], self.worst_tracking[k], unit
 
 
 class Streamer:
@@ -275,4 +278,5 @@ class Streamer:
             retries=self.link.bus.retry_count - self._retry_base, missed_replies=self._missed,
             tracking_joints=tuple(s.joint for s in self.link.servos),
             worst_tracking=tuple(float(v) for v in self._worst), fast_read=self._fast,
+            tracking_units=tuple(self.link.arm.tree.joint(s.joint).kind.unit for s in self.link.servos),
         )

@@ -96,7 +96,7 @@ def test_play_runs_soft_start_animation_and_soft_stop_to_rest(omx, connect):
     assert np.allclose(final.q, rest.q, atol=0.01)
     assert report.timing.achieved_hz == pytest.approx(100.0, rel=0.01)
     assert report.stream.retries == 0 and report.stream.clamps.total == 0
-    assert "worst tracking error" in report.format()
+    assert "tracking  worst" in report.format() and " rad (" in report.format()
 
 
 def test_a_loop_seam_jump_is_clamped_and_counted(omx, connect):
