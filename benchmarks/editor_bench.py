@@ -74,13 +74,19 @@ def with_targets(state, names, pose):
     return replace(state, doc=doc, camera=camera)
 
 
-def measure(state, drag: str | None, frames: int) -> float:
-    """Median frame time [ms] of ``frames`` frames, dragging target ``drag`` (None: no events)."""
+def measure(state, drag: str | None, frames: int) -> tuple[float, float]:
+    """Median frame time [ms] of ``frames`` frames, dragging target ``drag`` (None: no events).
+
+    Returns (CPU time, wall time): the loop's clock is this process's CPU time, which other
+    programs on a shared machine disturb far less than the wall clock.
+    """
     x0, y0 = 0.0, 0.0
     if drag is not None:
         x0, y0 = state.camera.project(np.array(state.doc.target(drag).position))[0]
+    walls: list[float] = []
 
     def script(frame, _):
+        walls.append(time.perf_counter())
         if drag is None:
             return
         if frame == 0:
@@ -91,11 +97,12 @@ def measure(state, drag: str | None, frames: int) -> float:
         pygame.event.post(pygame.event.Event(pygame.MOUSEMOTION, pos=(x, y), rel=(0, 0),
                                              buttons=(1, 0, 0)))
 
-    result = run(state, max_frames=frames + 10, clock=time.perf_counter, fps=None,
+    result = run(state, max_frames=frames + 10, clock=time.process_time, fps=None,
                  before_frame=script)
     if drag is not None:
         assert result.state.drag is not None, "the drag did not start on the target"
-    return statistics.median(result.frame_times[10:]) * 1e3
+    wall = statistics.median(np.diff(walls[10:])) * 1e3
+    return statistics.median(result.frame_times[10:]) * 1e3, wall
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -114,16 +121,19 @@ def main(argv: list[str] | None = None) -> int:
     big_pose = tree.pose({n: float(rng.uniform(-0.6, 0.6)) for n in tree.names})
     big = with_targets(big, list(tree.effector_names), big_pose)
 
-    print(f"frame time at {LAYOUT.width}x{LAYOUT.height}, {frames} frames per case, medians")
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"frame time at {LAYOUT.width}x{LAYOUT.height}, {frames} frames per case, medians "
+          f"(CPU time; wall in brackets; load average {load:.1f} on {os.cpu_count()} cores)")
     for label, state, drag, goal in (
         ("OpenMANIPULATOR-X, 1 target", omx, "end_effector", 8.0),
         ("30 joints, 4 targets", big, "hand0", 16.0),
     ):
-        dragging = measure(state, drag, frames)
-        idle = measure(state, None, frames)
+        dragging, dragging_wall = measure(state, drag, frames)
+        idle, idle_wall = measure(state, None, frames)
         verdict = "meets" if dragging <= goal else "misses"
-        print(f"  {label:<30} drag {dragging:6.2f} ms   idle {idle:6.2f} ms   "
-              f"ratio {dragging / idle:4.2f}   goal {goal:g} ms: {verdict}")
+        print(f"  {label:<28} drag {dragging:6.2f} ms ({dragging_wall:6.2f})   "
+              f"idle {idle:6.2f} ms ({idle_wall:6.2f})   ratio {dragging / idle:4.2f}   "
+              f"goal {goal:g} ms: {verdict}")
     return 0
 
 

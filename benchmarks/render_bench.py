@@ -39,12 +39,14 @@ SIZE = (1280, 720)
 
 
 def median_ms(step: Callable[[float], None], times, passes: int) -> float:
+    """Median CPU time [ms] of ``step`` over ``times``: steadier than wall time when others
+    share the machine."""
     samples = []
     for _ in range(passes):
         for t in times:
-            start = time.perf_counter()
+            start = time.process_time()
             step(float(t))
-            samples.append(time.perf_counter() - start)
+            samples.append(time.process_time() - start)
     return statistics.median(samples) * 1e3
 
 
@@ -87,8 +89,10 @@ def main(argv: list[str] | None = None) -> int:
         "fill+flip": median_ms(fill_flip, times, passes),
         "png": median_ms(png, times[:20], 1),
     }
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"{len(times)} frames x {passes} passes at {SIZE[0]}x{SIZE[1]} "
-          f"({len(tree)} joints, {len(ghosts)} ghosts)")
+          f"({len(tree)} joints, {len(ghosts)} ghosts), median CPU time per frame, "
+          f"load average {load:.1f}")
     for name, ms in results.items():
         print(f"  {name:<12} median {ms:7.2f} ms/frame  ({1000 / ms:7.1f} frames/s)")
     print(f"  ratio draw / draw no AA: {results['draw'] / results['draw, no AA']:.2f}")

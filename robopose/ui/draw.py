@@ -344,13 +344,14 @@ def _draw_labels(
             continue  # the joint of the same name is labelled right there
         labels.append((name, eff_px[e], theme.effector))
     taken: list[pygame.Rect] = []
+    bounds = surface.get_rect()
     for name, point, colour in labels:
         w, h = pr.font(size).size(name)
         chosen = None
         for anchor, (dx, dy) in _LABEL_SPOTS:
             rect = pygame.Rect(0, 0, w, h)
             setattr(rect, anchor, (int(point[0] + dx * unit), int(point[1] + dy * unit)))
-            if rect.collidelist(taken) < 0:
+            if rect.collidelist(taken) < 0 and bounds.contains(rect):
                 chosen = rect
                 break
         chosen = chosen or pygame.Rect(int(point[0] + 12 * unit), int(point[1] - 12 * unit - h), w, h)
