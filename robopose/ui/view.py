@@ -54,7 +54,7 @@ def _box(surface: pygame.Surface, lines: list[tuple[str, tuple]], theme: Theme,
 
 def _help(surface: pygame.Surface, theme: Theme) -> None:
     w, h = surface.get_size()
-    surface.blit(_shade((w, h), 200), (0, 0))
+    surface.blit(_shade((w, h), 228), (0, 0))
     x, y = 40, 30
     pr.text(surface, "robopose edit: keys and mouse", (x, y), 28, theme.selected)
     y += 40

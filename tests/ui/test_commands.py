@@ -88,3 +88,15 @@ def test_library_and_structure_commands(figure_state):
     assert s.help
     s = apply(s, c.RequestQuit())
     assert s.question is Question.QUIT
+
+
+def test_editor_logic_imports_no_pygame():
+    import subprocess
+    import sys
+
+    modules = ["state", "commands", "posing", "session", "editing", "structure", "picking",
+               "camera", "geometry", "style", "recovery"]
+    code = "; ".join(f"import robopose.ui.{m}" for m in modules)
+    code += "; import sys; print('pygame' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
