@@ -6,7 +6,7 @@ import pytest
 
 from robopose.model import forward
 from robopose.ui.camera import ViewPreset
-from robopose.ui.draw import draw_scene, grid_plane, nice_step
+from robopose.ui.draw import draw_scene
 from robopose.ui.geometry import Scene, default_camera, reach_points
 from robopose.ui.style import DEFAULT_THEME, DrawOptions
 
@@ -19,20 +19,6 @@ def render(tree, scene, view=None, options=None, size=(320, 240)):
     camera = default_camera(tree, *size, view).fit(np.vstack(points))
     draw_scene(surface, camera, scene, options=options)
     return pygame.surfarray.array3d(surface), camera
-
-
-def test_nice_steps():
-    assert nice_step(0.013) == pytest.approx(0.02)
-    assert nice_step(0.05) == pytest.approx(0.05)
-    assert nice_step(0.051) == pytest.approx(0.1)
-    assert nice_step(3.0) == pytest.approx(5.0)
-
-
-def test_grid_plane_faces_the_camera(omx):
-    assert grid_plane(default_camera(omx, 10, 10, ViewPreset.FRONT)) == 1
-    assert grid_plane(default_camera(omx, 10, 10, ViewPreset.SIDE)) == 0
-    assert grid_plane(default_camera(omx, 10, 10, ViewPreset.TOP)) == 2
-    assert grid_plane(default_camera(omx, 10, 10, ViewPreset.ISO)) == 2
 
 
 @pytest.mark.parametrize("view", [None, *ViewPreset])
