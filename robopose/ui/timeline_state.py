@@ -1,0 +1,236 @@
+"""The timeline panel's state: an animation being edited, the playhead, playback, pre-flight marks.
+
+Plain frozen data over :mod:`robopose.motion`, no pygame. :mod:`robopose.ui.timeline_edit` turns
+one state into the next; :mod:`robopose.ui.timeline_view` draws it. Every edit of the animation
+goes through :func:`edited`, which keeps the undo stack and recomputes the pre-flight marks, so
+no edit can skip either.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from enum import Enum
+from pathlib import Path
+
+from robopose.errors import ModelError
+from robopose.model import Arm, Pose
+from robopose.motion import (
+    Animation,
+    Interpolation,
+    PreflightReport,
+    Quantity,
+    Timeline,
+    check,
+)
+
+HISTORY_LIMIT = 200  # undo steps kept
+MIN_SPAN = 2.0  # [s] the shortest stretch of time the strip shows
+SPEEDS = (0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 4.0)  # playback speed factors offered
+MARK_RATE_HZ = 100.0  # [Hz] the pre-flight grid (the rate the driver streams at)
+
+
+class TimelineDragKind(Enum):
+    KEY = "key"  # retiming a key frame
+    PLAYHEAD = "playhead"  # scrubbing
+
+
+@dataclass(frozen=True)
+class TimelineDrag:
+    """A drag on the strip: what moves, the time under the pointer at the start [s], the
+    animation before it (one undo step for the whole drag) and the strip's span then [s]."""
+
+    kind: TimelineDragKind
+    grab: float
+    before: Animation
+    span: float
+    index: int | None = None
+    key_time: float = 0.0  # [s] the dragged key's time at the start
+
+
+@dataclass(frozen=True)
+class Mark:
+    """A pre-flight excess placed on the strip: ``segment`` (key index it follows), the stretch
+    [``start``, ``end``] s, the joint and what it exceeds, and a short label."""
+
+    segment: int
+    start: float
+    end: float
+    joint: str
+    quantity: Quantity
+    label: str
+    detail: str
+
+
+class TimelineQuestion(Enum):
+    """Yes/no prompts of the timeline panel."""
+
+    DISCARD_FOR_OPEN = "Discard the unsaved animation changes and open another file?"
+    DISCARD_FOR_NEW = "Discard the unsaved animation changes and start a new one?"
+
+
+class FileEffectKind(Enum):
+    OPEN = "open"  # read the animation at ``path`` for this arm
+    SAVE = "save"  # write ``animation`` to ``path`` atomically
+    REMEMBER = "remember"  # write the recent-files list ``recent`` to ``path``
+    RENDER = "render"  # render ``animation`` to PNG frames in the folder ``path``
+
+
+@dataclass(frozen=True)
+class FileEffect:
+    """File work for the app to do; the outcome comes back as a command."""
+
+    kind: FileEffectKind
+    path: Path
+    animation: Animation | None = None
+    recent: tuple[Path, ...] = ()
+
+
+@dataclass(frozen=True)
+class Playback:
+    """Whether the playhead runs, and at which ``speed`` factor (2: twice as fast)."""
+
+    playing: bool = False
+    speed: float = 1.0
+
+
+@dataclass(frozen=True)
+class TimelineState:
+    """Everything the timeline panel knows at one moment.
+
+    ``arm_file`` is the arm config's path on disk (absolute), so a saved animation can name it
+    relative to its own folder; ``saved`` is the animation as last read or written.
+    """
+
+    arm: Arm
+    animation: Animation
+    saved: Animation
+    path: Path | None = None
+    arm_file: Path | None = None
+    playhead: float = 0.0  # [s]
+    playback: Playback = field(default_factory=Playback)
+    selected: int | None = None  # key frame index
+    drag: TimelineDrag | None = None
+    undo: tuple[Animation, ...] = ()
+    redo: tuple[Animation, ...] = ()
+    onion: bool = True
+    new_interpolation: Interpolation = Interpolation.SMOOTH
+    marks: tuple[Mark, ...] = ()
+    report: PreflightReport | None = None
+    recent: tuple[Path, ...] = ()
+    recent_file: Path | None = None
+    question: TimelineQuestion | None = None
+    pending_open: Path | None = None
+    effects: tuple[FileEffect, ...] = ()
+    message: str = ""
+    render_progress: tuple[int, int] | None = None  # (frames done, total) while rendering
+
+    @property
+    def timeline(self) -> Timeline:
+        return self.animation.timeline
+
+    @property
+    def dirty(self) -> bool:
+        return self.animation != self.saved
+
+    @property
+    def duration(self) -> float:
+        return self.animation.duration
+
+    @property
+    def repeats(self) -> bool:
+        return self.animation.loop.repeats
+
+    def pose_at_playhead(self) -> Pose | None:
+        """The interpolated pose under the playhead, or None without key frames."""
+        if not len(self.timeline):
+            return None
+        return self.timeline.sample(self.playhead)
+
+    def onion_poses(self) -> tuple[Pose, ...]:
+        """The previous and next key poses around the playhead (for faint ghosts)."""
+        if not self.onion or not len(self.timeline):
+            return ()
+        keys = self.timeline.keys
+        before = [k for k in keys if k.time < self.playhead - 1e-9]
+        after = [k for k in keys if k.time > self.playhead + 1e-9]
+        times = ([before[-1].time] if before else []) + ([after[0].time] if after else [])
+        return tuple(self.timeline.sample(t) for t in times)
+
+    def span(self) -> float:
+        """The stretch of time the strip shows [s], from 0."""
+        if self.drag is not None:
+            return self.drag.span
+        end = max(self.duration, self.playhead)
+        return max(MIN_SPAN, end * 1.1 + 0.25)
+
+
+def new_animation(arm: Arm, arm_path: Path | str = "arm.yaml") -> Animation:
+    """An empty animation for ``arm`` (played once)."""
+    return Animation(Path(arm_path), Timeline(arm.tree))
+
+
+def marks_of(report: PreflightReport, timeline: Timeline) -> tuple[Mark, ...]:
+    """The report's excesses placed on the strip, each with the joint named."""
+    out = []
+    for e in report.excesses:
+        segment = timeline.segment_at(e.time)
+        if e.quantity is Quantity.POSITION:
+            label = f"{e.joint} past its limit"
+        else:
+            label = f"{e.joint} {e.quantity.value} {e.ratio:.1f}x cap"
+        out.append(Mark(segment, e.start, e.end, e.joint, e.quantity, label, e.describe()))
+    return tuple(out)
+
+
+def preflight(arm: Arm, animation: Animation) -> tuple[PreflightReport | None, tuple[Mark, ...]]:
+    """The pre-flight report and marks of ``animation`` on ``arm`` (none without two keys)."""
+    if len(animation.timeline) < 2 or animation.tree.names != arm.tree.names:
+        return None, ()
+    report = check(arm, animation, MARK_RATE_HZ)
+    return report, marks_of(report, animation.timeline)
+
+
+def with_animation(state: TimelineState, animation: Animation, **changes) -> TimelineState:
+    """``state`` showing ``animation`` (marks recomputed, selection and playhead kept in range)."""
+    report, marks = preflight(state.arm, animation)
+    n = len(animation.timeline)
+    selected = changes.pop("selected", state.selected)
+    if selected is not None and not 0 <= selected < n:
+        selected = n - 1 if n else None
+    return replace(state, animation=animation, report=report, marks=marks, selected=selected,
+                   **changes)
+
+
+def edited(state: TimelineState, animation: Animation, message: str,
+           before: Animation | None = None, **changes) -> TimelineState:
+    """``state`` after an edit to ``animation``: one undo step back to ``before`` (default:
+    the current animation); nothing is recorded when the animation did not change."""
+    before = state.animation if before is None else before
+    if animation == before:
+        return with_animation(state, animation, message=message, **changes)
+    undo = (*state.undo, before)[-HISTORY_LIMIT:]
+    return with_animation(state, animation, undo=undo, redo=(), message=message, **changes)
+
+
+def initial_timeline(arm: Arm, animation: Animation | None = None, path: Path | None = None,
+                     arm_file: Path | None = None, recent: tuple[Path, ...] = (),
+                     recent_file: Path | None = None) -> TimelineState:
+    """A timeline panel for ``arm``, on ``animation`` (default: a new, empty one)."""
+    if animation is None:
+        animation = new_animation(arm, arm_file.name if arm_file is not None else "arm.yaml")
+    if animation.tree.names != arm.tree.names:
+        raise ModelError(f"the animation's joints ({', '.join(animation.tree.names)}) are not "
+                         f"the arm's ({', '.join(arm.tree.names)})")
+    state = TimelineState(arm=arm, animation=animation, saved=animation, path=path,
+                          arm_file=arm_file, recent=recent, recent_file=recent_file)
+    return with_animation(state, animation)
+
+
+def snap(t: float, step: float = 0.05) -> float:
+    """``t`` [s] rounded to the nearest ``step`` [s], never below 0."""
+    return max(0.0, round(t / step) * step) if step > 0 else max(0.0, t)
+
+
+def clamp_playhead(state: TimelineState, t: float) -> float:
+    return min(max(0.0, float(t)), max(state.duration, 0.0)) if math.isfinite(t) else 0.0
