@@ -36,6 +36,9 @@ def add_bus_options(parser: argparse.ArgumentParser) -> None:
                         help="control rate [Hz] (default 100)")
     parser.add_argument("--end", choices=("hold", "release"), default="hold",
                         help="at the end, keep torque on (hold, default) or release it")
+    parser.add_argument("--rt-priority", action="store_true",
+                        help="run the control loop under the real-time scheduler (Linux, needs "
+                             "root or CAP_SYS_NICE): steadier ticks on a busy computer")
 
 
 @dataclass
@@ -67,8 +70,12 @@ def open_session(arm, args: argparse.Namespace) -> Iterator[Session]:
 
     Without a port (or with ``--dry-run``) a simulated bus is built from the arm, its servos
     resting at the arm's ``rest`` pose, and registered as ``sim://NAME`` for the driver."""
-    from robopose.drivers import ArmLink, DynamixelBus, MonotonicClock
+    from robopose.drivers import ArmLink, DynamixelBus, MonotonicClock, raise_priority
 
+    if getattr(args, "rt_priority", False):
+        problem = raise_priority()
+        if problem:
+            print(f"warning: {problem}", file=sys.stderr)
     port = None if args.dry_run else (args.port or arm.bus.port)
     sim_name = None
     clock = MonotonicClock()

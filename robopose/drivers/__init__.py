@@ -14,7 +14,7 @@ nothing here knows which one is underneath. Layers, bottom up:
 
 from robopose.drivers.bus import DynamixelBus, Ping, SyncResult
 from robopose.drivers.link import ArmLink, ServoLink
-from robopose.drivers.pacing import Clock, MonotonicClock, Pacer, TimingStats
+from robopose.drivers.pacing import Clock, MonotonicClock, Pacer, TimingStats, raise_priority
 from robopose.drivers.player import Phase, PlaybackReport, PlayOptions, Progress, move_to, play
 from robopose.drivers.port import UrlPortHandler, enable_url_handlers, tune_latency
 from robopose.drivers.registers import AX_SERIES, X_SERIES, Register, RegisterTable, register_table
@@ -55,6 +55,7 @@ __all__ = [
     "joint_to_ticks",
     "move_to",
     "play",
+    "raise_priority",
     "register_table",
     "release",
     "ticks_to_joint",

@@ -7,7 +7,11 @@ skips the deadlines it missed rather than bursting to catch up, and is counted l
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import math
+import os
+import sys
 import time
 from dataclasses import dataclass
 from typing import Protocol
@@ -29,12 +33,27 @@ class Clock(Protocol):
         ...
 
 
+def _tighten_timer_slack() -> None:
+    """Ask Linux to end this thread's sleeps within 1 µs of their deadline (its default slack is
+    50 µs); elsewhere, or when refused, nothing changes."""
+    if not sys.platform.startswith("linux"):
+        return
+    with contextlib.suppress(OSError, AttributeError):
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(_PR_SET_TIMERSLACK, 1000, 0, 0, 0)
+
+
+_PR_SET_TIMERSLACK = 29
+
+
 class MonotonicClock:
     """The wall clock (``time.perf_counter``); sleeps, then spins the last ``spin_s`` [s] so
-    the wake-up lands within microseconds of the deadline."""
+    the wake-up lands within microseconds of the deadline even when the OS wakes a sleeper
+    late."""
 
-    def __init__(self, spin_s: float = 0.0015) -> None:
+    def __init__(self, spin_s: float = 0.001) -> None:
         self.spin_s = spin_s
+        _tighten_timer_slack()
 
     def now(self) -> float:
         return time.perf_counter()
@@ -45,6 +64,19 @@ class MonotonicClock:
             time.sleep(remaining - self.spin_s)
         while time.perf_counter() < t:
             pass
+
+
+def raise_priority(priority: int = 10) -> str | None:
+    """Run the calling thread under the real-time FIFO scheduler at ``priority`` (Linux), so
+    other busy processes cannot delay its wake-ups by a time slice. Returns ``None`` on success,
+    else why not (not Linux, or not permitted: it needs root or CAP_SYS_NICE)."""
+    if not hasattr(os, "sched_setscheduler"):
+        return "real-time scheduling is not available on this system"
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except (OSError, ValueError) as exc:
+        return f"cannot raise the scheduling priority: {exc}"
+    return None
 
 
 @dataclass(frozen=True)

@@ -134,12 +134,12 @@ class _Run:
                 k = round((deadline - first) * self.pacer.rate_hz)
                 if ticks is not None and k >= ticks:
                     k = ticks - 1
-                measured = self.streamer.try_command(target_at(k))
-                if measured is None:  # stopped from another thread: the arm already holds
-                    self.halted = True
+                if not self.streamer.try_command(target_at(k)):
+                    self.halted = True  # stopped from another thread: the arm already holds
                     break
                 if self.on_progress is not None:
-                    self.on_progress(Progress(phase, k / self.pacer.rate_hz, duration, measured))
+                    self.on_progress(Progress(phase, k / self.pacer.rate_hz, duration,
+                                              self.streamer.measured()))
                 k += 1
         except KeyboardInterrupt:
             self.interrupted = True

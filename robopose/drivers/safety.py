@@ -50,10 +50,12 @@ class CommandLimiter:
 
     def limit(self, target: np.ndarray, previous: np.ndarray, dt: float) -> np.ndarray:
         """The command to send after ``previous`` when ``target`` is wanted ``dt`` [s] later."""
-        inside = np.clip(target, self.lower, self.upper)
+        # ufuncs rather than np.clip: a tick runs this on a handful of values, where the
+        # call overhead is what counts.
+        inside = np.minimum(np.maximum(target, self.lower), self.upper)
         self._position += np.abs(inside - target) > TOLERANCE
         step = self.velocity_cap * dt
-        out = np.clip(inside, previous - step, previous + step)
+        out = np.minimum(np.maximum(inside, previous - step), previous + step)
         self._velocity += np.abs(out - inside) > TOLERANCE
         return out
 

@@ -111,6 +111,9 @@ class Streamer:
         self._retry_base = 0
         self._fast = False
         self._base: Pose = link.arm.tree.zero_pose()
+        self._indices = link.indices
+        self._ids = list(link.ids)
+        self._present_reg = link.table.present_position
 
     # ------------------------------------------------------------------ session
     def start(self, base: Pose | None = None) -> Pose:
@@ -169,16 +172,18 @@ class Streamer:
         return self.link.pose_from(self._goal, self._base)
 
     # ------------------------------------------------------------------ one tick
-    def command(self, target: Pose | np.ndarray) -> Pose:
+    def command(self, target: Pose | np.ndarray) -> None:
         """One tick: clamp ``target`` (a full pose, or values in link order [rad or m]), send it
-        and read the arm back; returns the measured pose. Raises :class:`ServoSilent` or
+        and read the arm back (see :meth:`measured`). Raises :class:`ServoSilent` or
         :class:`HardwareFault` after stopping the arm."""
         with self._lock:
             if self.state is not StreamState.STREAMING:
                 raise BusError(f"the stream is {self.state.value}; start() it first")
-            wanted = target.q[self.link.indices] if isinstance(target, Pose) else np.asarray(target, float)
             if isinstance(target, Pose):
+                wanted = target.q[self._indices]
                 self._base = target
+            else:
+                wanted = np.asarray(target, float)
             # The step cap is per nominal tick: a late tick never licenses a bigger step, so the
             # arm lags behind a stalled loop rather than catching up fast.
             goal = self.limiter.limit(wanted, self._goal, self.period)
@@ -187,39 +192,45 @@ class Streamer:
             self._goal = goal
             self._ticks += 1
             self._read_back(previous)
-            return self.measured()
 
-    def try_command(self, target: Pose | np.ndarray) -> Pose | None:
-        """:meth:`command`, or ``None`` when the stream was stopped meanwhile (another thread
-        called :meth:`stop`): the loop that drives the stream ends there."""
+    def try_command(self, target: Pose | np.ndarray) -> bool:
+        """:meth:`command`; ``False`` (nothing sent) when the stream was stopped meanwhile —
+        another thread called :meth:`stop` — so the loop driving the stream ends there."""
         with self._lock:
             if self.state is StreamState.STOPPED:
-                return None
-            return self.command(target)
+                return False
+            self.command(target)
+            return True
 
     def _read_back(self, previous_goal: np.ndarray) -> None:
         link = self.link
-        result = link.bus.read_group(link.table.present_position, link.ids, fast=self._fast,
+        result = link.bus.read_group(self._present_reg, self._ids, fast=self._fast,
                                      retries=self.options.retries)
         values, errors = result.values, result.errors
-        answered = np.array([servo.id in values for servo in link.servos])
-        if answered.any():
-            ticks = np.array([values.get(i, 0) for i in link.ids], dtype=float)
-            self._present = np.where(answered, link.ticks.to_joint(ticks), self._present)
-        self._missed += int(np.count_nonzero(~answered))
-        self._silent = np.where(answered, 0, self._silent + 1)
-        self._worst = np.maximum(self._worst, np.abs(self._present - previous_goal))
-        for k, servo in enumerate(link.servos):
-            error = errors.get(servo.id, 0)
-            if error and interpret_status(link.protocol, error).alert:
-                self._fault_hardware(k, error)
-        over = np.flatnonzero(self._silent >= self.options.silence_ticks)
-        if over.size:
-            k = int(over[0])
-            servo = link.servos[k]
-            self._emergency_hold()
-            raise ServoSilent(servo.id, servo.joint, "Present Position",
-                              int(self._silent[k]) * (1 + self.options.retries))
+        ticks = np.fromiter((values.get(i, 0) for i in self._ids), float, len(self._ids))
+        if not result.missing:  # the common case, kept cheap
+            self._present = link.ticks.to_joint(ticks)
+            self._silent[:] = 0
+        else:
+            answered = np.array([i in values for i in self._ids])
+            if answered.any():
+                self._present = np.where(answered, link.ticks.to_joint(ticks), self._present)
+            self._missed += int(np.count_nonzero(~answered))
+            self._silent = np.where(answered, 0, self._silent + 1)
+        np.maximum(self._worst, np.abs(self._present - previous_goal), out=self._worst)
+        if any(errors.values()):
+            for k, servo_id in enumerate(self._ids):
+                error = errors.get(servo_id, 0)
+                if error and interpret_status(link.protocol, error).alert:
+                    self._fault_hardware(k, error)
+        if result.missing:
+            over = np.flatnonzero(self._silent >= self.options.silence_ticks)
+            if over.size:
+                k = int(over[0])
+                servo = link.servos[k]
+                self._emergency_hold()
+                raise ServoSilent(servo.id, servo.joint, "Present Position",
+                                  int(self._silent[k]) * (1 + self.options.retries))
 
     def _fault_hardware(self, k: int, status_error: int) -> None:
         link = self.link

@@ -73,7 +73,7 @@ class TickMap:
     def to_ticks(self, q: np.ndarray) -> np.ndarray:
         """Goal positions [ticks, int64] for joint values ``q`` [rad or m], kept in range."""
         ticks = np.rint(self._bias + self._scale * q).astype(np.int64)
-        return np.clip(ticks, self.tick_low, self.tick_high)
+        return np.minimum(np.maximum(ticks, self.tick_low), self.tick_high)
 
     def to_joint(self, ticks: np.ndarray) -> np.ndarray:
         """Joint values [rad or m] at positions ``ticks``."""

@@ -13,7 +13,7 @@ PERIOD = 0.01
 
 def _tick(streamer, clock, target):
     clock.sleep_until(clock.now() + PERIOD)
-    return streamer.command(target)
+    streamer.command(target)
 
 
 def _presents(sim_bus, link):
@@ -80,7 +80,7 @@ def test_release_at_stop_turns_torque_off(omx, connect):
     assert streamer.state is StreamState.STOPPED
     with pytest.raises(BusError, match="stopped"):
         streamer.command(streamer.commanded())
-    assert streamer.try_command(streamer.commanded()) is None
+    assert streamer.try_command(streamer.commanded()) is False
 
 
 def test_drops_and_corruption_are_retried_and_counted(omx, connect):
@@ -151,7 +151,7 @@ def test_stop_from_another_thread_holds_within_one_tick(omx, connect):
     moved = np.abs(_presents(sim_bus, link) - held)
     one_step = 2.0 * PERIOD / link.servos[0].model.rad_per_tick
     assert moved[0] <= one_step + 1
-    assert streamer.try_command(target) is None
+    assert streamer.try_command(target) is False
 
 
 def test_streaming_needs_a_connected_link(omx):
