@@ -90,7 +90,8 @@ class PlaybackReport:
             f"jitter    p50 {t.jitter_p50 * 1e3:.3f} ms, p99 {t.jitter_p99 * 1e3:.3f} ms, "
             f"max {t.jitter_max * 1e3:.3f} ms; {t.late} late ticks (> 2 ms), {t.skipped} skipped",
             f"bus       {'fast sync read' if s.fast_read else 'sync read'}; {s.retries} retries, "
-            f"{s.missed_replies} missed replies",
+            f"{s.missed_replies} missed replies"
+            + (f", watchdog re-armed {s.watchdog_rearms}× after pauses" if s.watchdog_rearms else ""),
             "clamps    " + s.clamps.format().removeprefix("clamps: "),
             f"tracking  worst {worst:.4g} {unit} ({joint}), present vs the previous tick's goal",
         ]

@@ -66,7 +66,8 @@ class StreamOptions:
 class StreamReport:
     """Counters of one streaming session: ticks, clamps, retries and missed replies, the worst
     tracking error per joint [rad or m] (present position against the goal sent one tick
-    earlier) and whether Fast Sync Read was used."""
+    earlier), whether Fast Sync Read was used, and how often a pause in the loop made the
+    streamer re-arm the servos' Bus Watchdog."""
 
     ticks: int
     clamps: ClampCounts
@@ -76,6 +77,7 @@ class StreamReport:
     worst_tracking: tuple[float, ...]
     fast_read: bool
     tracking_units: tuple[str, ...] = ()
+    watchdog_rearms: int = 0
 
     def worst(self) -> tuple[str, float, str]:
         """The joint with the worst tracking error, the error [rad or m] and its unit."""
@@ -112,6 +114,11 @@ class Streamer:
         self._fast = False
         self._base: Pose = link.arm.tree.zero_pose()
         self._indices = link.indices
+        self._last_tick: float | None = None
+        self._rearms = 0
+        watchdog = self.options.watchdog_s
+        # A pause this long may have let the servos' watchdog stop them (they then ignore goals).
+        self._watchdog_margin = 0.8 * watchdog if watchdog > 0 else math.inf
         self._ids = list(link.ids)
         self._present_reg = link.table.present_position
 
@@ -134,6 +141,7 @@ class Streamer:
             if self.options.watchdog_s > 0:
                 self.link.set_watchdog(0)  # a tripped watchdog only clears through 0
                 self.link.set_watchdog(self.options.watchdog_s)
+            self._last_tick = None
             self.state = StreamState.STREAMING
             return self.measured()
 
@@ -184,6 +192,10 @@ class Streamer:
                 self._base = target
             else:
                 wanted = np.asarray(target, float)
+            now = self.clock.now()
+            if self._last_tick is not None and now - self._last_tick > self._watchdog_margin:
+                self._rearm_watchdog()
+            self._last_tick = now
             # The step cap is per nominal tick: a late tick never licenses a bigger step, so the
             # arm lags behind a stalled loop rather than catching up fast.
             goal = self.limiter.limit(wanted, self._goal, self.period)
@@ -255,6 +267,11 @@ class Streamer:
         finally:
             self._disarm_watchdog()
 
+    def _rearm_watchdog(self) -> None:
+        if self.link.set_watchdog(0):
+            self.link.set_watchdog(self.options.watchdog_s)
+            self._rearms += 1
+
     def _disarm_watchdog(self) -> None:
         if self.options.watchdog_s > 0:
             # A silent servo cannot be disarmed; its own watchdog stops it.
@@ -290,4 +307,5 @@ class Streamer:
             tracking_joints=tuple(s.joint for s in self.link.servos),
             worst_tracking=tuple(float(v) for v in self._worst), fast_read=self._fast,
             tracking_units=tuple(self.link.arm.tree.joint(s.joint).kind.unit for s in self.link.servos),
+            watchdog_rearms=self._rearms,
         )

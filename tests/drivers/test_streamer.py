@@ -71,6 +71,24 @@ def test_watchdog_is_armed_while_streaming_and_disarmed_after(omx, connect):
     assert all(sim_bus[i].get("Torque Enable") == 1 for i in link.ids)  # HOLD is the default
 
 
+def test_a_pause_that_trips_the_watchdog_is_recovered(omx, connect):
+    link, sim_bus, clock = connect(omx)
+    streamer = Streamer(link, StreamOptions(watchdog_s=0.1), clock)
+    pose = streamer.start()
+    target = pose.replace(joint1=0.5)
+    _tick(streamer, clock, target)
+    sim_bus.step(0.5)  # the host stalls: the servos' watchdog stops them
+    assert sim_bus[11].get("Bus Watchdog") == -1
+    for _ in range(20):
+        _tick(streamer, clock, target)
+    assert streamer.report().watchdog_rearms == 1
+    assert sim_bus[11].get("Bus Watchdog") == 5
+    assert streamer.commanded()["joint1"] == pytest.approx(21 * 2.0 * PERIOD)
+    # The servo follows again: it lags the goal by about one tick's step.
+    assert streamer.measured()["joint1"] >= streamer.commanded()["joint1"] - 2 * 2.0 * PERIOD
+    streamer.stop()
+
+
 def test_release_at_stop_turns_torque_off(omx, connect):
     link, sim_bus, clock = connect(omx)
     streamer = Streamer(link, StreamOptions(), clock)
