@@ -242,4 +242,7 @@ def cycle_kind(state: EditorState) -> EditorState:
         arm = structure.set_kind(state.doc.arm, joint.name, kind)
     except RoboposeError as exc:
         return replace(state, message=str(exc))
-    return restructure(state, arm, f"{joint.name} is now {kind.value}")
+    note = f"{joint.name} is now {kind.value}"
+    if len(arm.servos) < len(state.doc.arm.servos):
+        note += "; its servo is dropped"
+    return restructure(state, arm, note)

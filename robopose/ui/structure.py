@@ -92,7 +92,10 @@ def rename_joint(arm: Arm, old: str, new: str) -> Arm:
 
 
 def set_kind(arm: Arm, name: str, kind: JointKind) -> Arm:
-    """Joint ``name`` turned into ``kind``, with limits that suit it."""
+    """Joint ``name`` turned into ``kind``, with limits that suit it.
+
+    A joint made fixed loses its servo and its mirror pairs.
+    """
     joint = arm.tree.joint(name)
     if kind is joint.kind:
         return arm
@@ -102,7 +105,14 @@ def set_kind(arm: Arm, name: str, kind: JointKind) -> Arm:
         lower, upper = -math.pi, math.pi
     else:
         lower = upper = 0.0
-    return rebuild(arm, arm.tree.replace_joint(name, kind=kind, lower=lower, upper=upper))
+    out = rebuild(arm, arm.tree.replace_joint(name, kind=kind, lower=lower, upper=upper))
+    if kind is JointKind.FIXED:  # a fixed joint has nothing to drive or mirror
+        out = replace(
+            out,
+            servos=tuple(s for s in out.servos if s.joint != name),
+            mirror=tuple(m for m in out.mirror if name not in (m.left, m.right)),
+        )
+    return out
 
 
 def set_axis(arm: Arm, name: str, axis) -> Arm:

@@ -71,3 +71,9 @@ def test_place_effector_adds_and_moves(planar):
 def test_unique_name():
     assert structure.unique_name("a", {"b"}) == "a"
     assert structure.unique_name("a", {"a", "a_2"}) == "a_3"
+
+
+def test_a_joint_made_fixed_loses_its_servo_and_mirror_pairs(planar):
+    arm = structure.set_kind(servoed(planar), "j2", JointKind.FIXED)
+    assert arm.servo("j2") is None and arm.servo("j1") is not None
+    assert arm.mirror == ()
