@@ -9,12 +9,14 @@ from functools import lru_cache
 
 import pygame
 
+from robopose.model import JointKind
 from robopose.ui import primitives as pr
 from robopose.ui.draw import draw_scene
+from robopose.ui.editing import display_value
 from robopose.ui.geometry import Scene
 from robopose.ui.input import HELP
 from robopose.ui.panel import draw_panel, draw_status
-from robopose.ui.state import EditorState
+from robopose.ui.state import DragKind, EditorState
 from robopose.ui.style import DEFAULT_OPTIONS, DEFAULT_THEME, DrawOptions, Theme
 
 VIEW_OPTIONS = DrawOptions(unit=1.0)  # the window keeps one size of lines and text
@@ -65,6 +67,26 @@ def _help(surface: pygame.Surface, theme: Theme) -> None:
     pr.text(surface, "H or Esc closes this help", (x, y + 10), 20, theme.selected)
 
 
+def _drag_readout(surface: pygame.Surface, state: EditorState, theme: Theme) -> None:
+    """While a joint or a target is dragged, its value or residual beside the cursor."""
+    drag = state.drag
+    if drag is None or drag.name is None:
+        return
+    if drag.kind is DragKind.JOINT:
+        joint = state.tree.joint(drag.name)
+        value = display_value(joint.kind, state.doc.pose[joint.name])
+        unit = "°" if joint.kind is JointKind.REVOLUTE else " mm"
+        text = f"{joint.name} {value:+.1f}{unit}"
+    elif drag.kind is DragKind.TARGET:
+        error = dict(state.solver.errors).get(drag.name)
+        text = drag.name if error is None else f"{drag.name} {error * 1000:.1f} mm"
+    else:
+        return
+    x, y = drag.last
+    pr.text(surface, text, (x + 18, y + 18), 20, theme.selected, True, "topleft",
+            theme.background)
+
+
 def draw_editor(
     surface: pygame.Surface,
     state: EditorState,
@@ -78,6 +100,7 @@ def draw_editor(
     viewport = surface.subsurface(pygame.Rect(vx, vy, vw, vh))
     draw_scene(viewport, state.camera, scene_of(state), theme, options or DEFAULT_OPTIONS)
     pr.text(viewport, "H: help", (vw - 10, 8), 18, theme.text_dim, anchor="topright")
+    _drag_readout(viewport, state, theme)
     draw_panel(surface, state, theme)
     draw_status(surface, state, theme)
     if state.help:

@@ -51,3 +51,13 @@ def test_many_joints_fit_in_the_panel(omx_state):
         s = editing.add_child_joint(s)
     img = pixels(s)  # draws without running off the surface
     assert img.shape[:2] == (s.layout.width, s.layout.height)
+
+
+def test_dragged_joint_shows_its_value_by_the_cursor(planar_state):
+    from robopose.ui.geometry import arm_geometry
+
+    geo = arm_geometry(planar_state.tree, planar_state.doc.pose)
+    x, y = planar_state.camera.project(geo.positions[1])[0]
+    pressed = posing.press(planar_state, x, y, pan=False)
+    dragging = posing.motion(pressed, x + 60, y - 60)
+    assert not np.array_equal(pixels(replace(dragging, drag=None)), pixels(dragging))
