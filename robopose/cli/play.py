@@ -172,6 +172,8 @@ def register(subparsers) -> argparse.ArgumentParser:
                         help="playback speed factor (default 1; 0.5 is half speed)")
     parser.add_argument("--retime", action="store_true",
                         help="stretch the segments that exceed a servo cap instead of refusing")
+    parser.add_argument("--exit", metavar="POSE", default="rest",
+                        help="named pose the soft stop blends to (default rest)")
     parser.add_argument("--quiet", action="store_true", help="no progress display")
     return parser
 
@@ -199,6 +201,7 @@ def preflight(arm, animation, args: argparse.Namespace):
     if report.ok:
         for warning in report.warnings:
             print(f"warning: {warning}", file=sys.stderr)
+        print(f"pre-flight: ok; {_headroom(report)}")
         return animation
     if not args.retime:
         print(report.format(), file=sys.stderr)
@@ -214,6 +217,16 @@ def preflight(arm, animation, args: argparse.Namespace):
         print(f"retime: segment {s.segment} {s.old:.3f} s -> {s.new:.3f} s", file=sys.stderr)
     back = result.timeline.scaled(args.speed) if args.speed != 1.0 else result.timeline
     return animation.with_timeline(back)
+
+
+def _headroom(report) -> str:
+    """The joint closest to its velocity cap, as a share of the cap."""
+    best = max((j for j in report.joints if j.velocity_cap), default=None,
+               key=lambda j: j.peak_velocity / j.velocity_cap)
+    if best is None:
+        return "no velocity caps configured"
+    return (f"peak speed {best.peak_velocity / best.velocity_cap:.0%} of the cap "
+            f"({best.joint}, {best.peak_velocity:.3g} of {best.velocity_cap:.3g} {best.unit}/s)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -234,7 +247,7 @@ def run(args: argparse.Namespace) -> int:
     animation = preflight(arm, animation, args)
     if animation is None:
         return EXIT_FAULT
-    options = PlayOptions(speed=args.speed, end=end_action(args))
+    options = PlayOptions(speed=args.speed, end=end_action(args), exit_pose=arm.named_pose(args.exit))
     try:
         with open_session(arm, args) as session:
             total = animation.playback_duration / args.speed
@@ -254,4 +267,7 @@ def run(args: argparse.Namespace) -> int:
     print(report.format())
     if report.fault is not None:
         return EXIT_FAULT
-    return EXIT_INTERRUPTED if report.interrupted else 0
+    if report.interrupted or report.halted:
+        return EXIT_INTERRUPTED
+    print(f"ok: played to the end and stopped at the {args.exit} pose")
+    return 0

@@ -33,6 +33,13 @@ def test_dry_run_of_the_bundled_wave_prints_the_statistics(capsys):
     assert "via simulated bus (virtual time)" in out
     assert "rate      100.0 Hz" in out and "clamps    none" in out
     assert "soft start" in out and "soft stop" in out
+    assert out.startswith("pre-flight: ok; peak speed") and "ok: played to the end" in out
+
+
+def test_exit_pose_option(capsys):
+    assert main(["play", OMX, WAVE, "--virtual", "--quiet", "--loop", "1", "--exit", "home"]) == 0
+    assert "stopped at the home pose" in capsys.readouterr().out
+    assert main(["play", OMX, WAVE, "--virtual", "--quiet", "--exit", "nowhere"]) == 2
 
 
 def test_a_motion_over_the_caps_is_refused_unless_retimed(tmp_path, capsys):
@@ -82,7 +89,7 @@ def test_plays_through_the_pty_by_path(tmp_path, capsys):
                          [("--loop", "3", "(1.80 s)"), ("--speed", "0.5", "(1.20 s)")])
 def test_loop_and_speed_change_the_length(tmp_path, capsys, flag, value, length):
     assert main(["play", OMX, _animation(tmp_path, SHORT), "--virtual", "--quiet", flag, value]) == 0
-    first = capsys.readouterr().out.splitlines()[0]
+    first = capsys.readouterr().out.splitlines()[1]
     assert length in first
 
 
