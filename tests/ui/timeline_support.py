@@ -1,5 +1,6 @@
 """Shared pieces of the timeline and hardware tests: the bundled OpenMANIPULATOR-X."""
 
+import itertools
 from functools import lru_cache
 from pathlib import Path
 
@@ -12,3 +13,46 @@ def omx_arm():
     from robopose.config import load_arm
 
     return load_arm(OMX_FILE)
+
+
+class SimTime:
+    """The driver's clock on a simulated bus in virtual time: sleeping moves the bus on."""
+
+    def __init__(self, bus) -> None:
+        self.bus = bus
+
+    def now(self) -> float:
+        return self.bus.time
+
+    def sleep_until(self, t: float) -> None:
+        self.bus.advance_to(t)
+
+
+class SimPorts:
+    """A port resolver for the hardware session: ``sim://`` becomes a fresh simulated bus
+    for the arm, in virtual time, resting at its ``rest`` pose."""
+
+    def __init__(self, arm, **joint_values) -> None:
+        self.arm = arm
+        self.joint_values = joint_values  # where the servos start, if not at rest
+        self.buses = []
+
+    def __call__(self, port):
+        import robopose.sim as sim
+        from robopose.ui.hardware_session import PortLease
+
+        if port != "sim://":
+            return PortLease(port)
+        rest = self.arm.named_pose("rest").clip(self.arm.tree).as_dict() | self.joint_values
+        bus = sim.SimBus.from_arm(self.arm, joint_values=rest, clock=sim.VirtualClock())
+        name = f"ui-test-{id(self)}-{next(_counter)}"
+        url = sim.register(name, bus)
+        self.buses.append(bus)
+        return PortLease(url, 0.5, lambda: sim.unregister(name))
+
+    @property
+    def bus(self):
+        return self.buses[-1]
+
+
+_counter = itertools.count()

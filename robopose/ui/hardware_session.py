@@ -1,0 +1,378 @@
+"""The hardware panel's connection to the bus: the one place in the editor that does bus I/O.
+
+:class:`HardwareSession` carries out a :class:`~robopose.ui.hardware_state.HardwareState`'s
+requests through :mod:`robopose.drivers` and returns the next state, once per frame:
+
+- live mode streams the on-screen pose through a :class:`~robopose.drivers.Streamer` (torque on
+  without a jump, a planned soft start, the clamps and caps of its limiter, fault stops), one
+  tick per frame, and shows the measured pose it reads back;
+- the animation plays on the bus through :func:`robopose.drivers.play` on a thread, with its
+  statistics at the end; a stop halts it through the streamer, which is safe from any thread;
+- any :class:`~robopose.errors.BusError` the driver raises stops streaming and is shown by name.
+
+Port names come in as strings; ``sim://`` (the simulated bus) is turned into a real URL by the
+``resolve_port`` callback the caller supplies, so this module never imports the simulator.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+
+from robopose.drivers import (
+    ArmLink,
+    Clock,
+    DynamixelBus,
+    EndAction,
+    PlayOptions,
+    Streamer,
+    StreamOptions,
+    capture_pose,
+    play,
+)
+from robopose.drivers import release as release_joints
+from robopose.errors import BusError, ServoMismatch
+from robopose.model import Arm, Pose
+from robopose.motion import Animation, Transition, plan_transition
+from robopose.ui.hardware_state import (
+    SIM_PORT,
+    Captured,
+    HardwareOptions,
+    HardwareState,
+    LinkStatus,
+    Request,
+    RequestKind,
+)
+from robopose.ui.hardware_status import initial_rows, read_health
+
+
+@dataclass(frozen=True)
+class PortLease:
+    """A port to open (``url``), the reply latency to assume [ms] (None: ask the adapter), and
+    what to call when the editor lets go of it."""
+
+    url: str
+    latency_ms: float | None = None
+    release: Callable[[], None] | None = None
+
+
+PortResolver = Callable[[str], PortLease]
+
+
+def system_ports() -> list[str]:
+    """The machine's serial ports, as pyserial lists them."""
+    from serial.tools import list_ports
+
+    return sorted(p.device for p in list_ports.comports())
+
+
+def _spawn_thread(work: Callable[[], None]) -> None:
+    threading.Thread(target=work, name="robopose-bus-play", daemon=True).start()
+
+
+def describe_check(port: str, link: ArmLink) -> tuple[str, ...]:
+    """The connect check's result in plain words."""
+    models = sorted({s.model.name for s in link.servos})
+    ids = ", ".join(f"{s.id} ({s.joint})" for s in link.servos)
+    return (f"Connected to {port}.",
+            f"Found all {len(link.servos)} servos the config lists: {ids}.",
+            f"Models match ({', '.join(models)}); every servo is in position control.")
+
+
+def describe_mismatch(exc: ServoMismatch) -> tuple[str, ...]:
+    missing = [p for p in exc.problems if p.endswith("no reply")]
+    other = [p for p in exc.problems if not p.endswith("no reply")]
+    lines = [f"Found {len(exc.found)} of the {len(exc.expected)} servos the config lists; "
+             "nothing was moved."]
+    lines += [f"Missing: {p.removesuffix(': no reply')}" for p in missing]
+    lines += [f"Mismatched: {p}" for p in other]
+    return tuple(lines)
+
+
+class _BusRun:
+    """Playback on the bus in progress: the streamer, the latest progress and the result."""
+
+    def __init__(self, streamer: Streamer) -> None:
+        self.streamer = streamer
+        self.progress = None
+        self.report = None
+        self.error: BaseException | None = None
+        self.done = threading.Event()
+
+
+class HardwareSession:
+    """Bus I/O for the editor. ``driver_clock`` paces playback on the bus (the wall clock
+    unless a test runs the simulated bus in virtual time); ``spawn`` starts that playback
+    (a thread by default); ``list_ports`` lists the machine's serial ports."""
+
+    def __init__(self, arm: Arm, resolve_port: PortResolver | None = None,
+                 options: HardwareOptions | None = None, driver_clock: Clock | None = None,
+                 list_ports: Callable[[], list[str]] = system_ports,
+                 spawn: Callable[[Callable[[], None]], None] = _spawn_thread) -> None:
+        self.arm = arm
+        self.resolve_port = resolve_port
+        self.options = options or HardwareOptions()
+        self.driver_clock = driver_clock
+        self.list_ports = list_ports
+        self.spawn = spawn
+        self.link: ArmLink | None = None
+        self.lease: PortLease | None = None
+        self.streamer: Streamer | None = None
+        self.soft_start: Transition | None = None
+        self.soft_start_at = 0.0
+        self.bus_run: _BusRun | None = None
+        self._last_poll = -1e9
+        self._poll_index = 0
+
+    # -- the frame -------------------------------------------------------------------------
+
+    def run(self, state: HardwareState, pose: Pose, now: float,
+            animation: Animation | None = None) -> HardwareState:
+        """Carry out ``state``'s requests, then one tick: stream ``pose`` in live mode, else
+        poll the servos; ``now`` [s] is the app's clock, ``animation`` what PLAY plays."""
+        requests, state = state.requests, replace(state, requests=())
+        if any(r.kind is RequestKind.STOP for r in requests):
+            state = self._stop(state)  # before anything else queued in the same frame
+        for request in requests:
+            if request.kind is not RequestKind.STOP:
+                state = self._guarded(state, lambda s, r=request: self._do(s, r, pose, now,
+                                                                            animation))
+        state = self._finish_bus_run(state)
+        if self.link is None:
+            return state
+        if state.live and self.streamer is not None:
+            return self._guarded(state, lambda s: self._stream(s, pose, now))
+        if self.bus_run is None and now - self._last_poll >= self.options.poll_s:
+            self._last_poll = now
+            return self._poll(state, pose)
+        return state
+
+    def _guarded(self, state: HardwareState, work) -> HardwareState:
+        try:
+            return work(state)
+        except BusError as exc:
+            return self._faulted(state, exc)
+
+    def _faulted(self, state: HardwareState, exc: BusError) -> HardwareState:
+        """The driver stopped the arm (or could not talk to it): streaming ends, named."""
+        if self.streamer is not None:
+            with contextlib.suppress(BusError):
+                self.streamer.stop(EndAction.HOLD)
+            self.streamer = None
+        self.soft_start = None
+        status = LinkStatus.FAULTED if self.link is not None else LinkStatus.DISCONNECTED
+        return replace(state, live=False, status=status, fault=str(exc),
+                       message=f"stopped: {str(exc).splitlines()[0]}")
+
+    # -- requests --------------------------------------------------------------------------
+
+    def _do(self, state: HardwareState, r: Request, pose: Pose, now: float,
+            animation: Animation | None) -> HardwareState:
+        kind = r.kind
+        if kind is RequestKind.LIST_PORTS:
+            ports = (SIM_PORT, *self.list_ports())
+            return replace(state, ports=ports, message=f"{len(ports) - 1} serial port(s) found")
+        if kind is RequestKind.CONNECT:
+            return self._connect(state, r.port or state.port)
+        if kind is RequestKind.DISCONNECT:
+            self.close()
+            return replace(state, status=LinkStatus.DISCONNECTED, live=False, servos=(),
+                           measured=None, commanded=None, taught=(), playing=False,
+                           message="disconnected")
+        if self.link is None:
+            return replace(state, message="not connected")
+        if kind is RequestKind.LIVE:
+            return self._start_live(state, pose, now) if r.on else self._end_live(state)
+        if self.bus_run is not None:
+            return replace(state, message="the animation is playing on the bus; stop it first")
+        if kind is RequestKind.TORQUE:
+            state = self._end_live(state)
+            if r.on:
+                self.link.torque_on(r.joints)
+            else:
+                self.link.torque_off(r.joints)
+            return self._mark_torque(state, r.joints, r.on)
+        if kind is RequestKind.TEACH:
+            state = self._end_live(state)
+            released = tuple(release_joints(self.link, r.joints))
+            state = self._mark_torque(state, None, True)
+            return replace(self._mark_torque(state, released, False), taught=released,
+                           message="teach: move " + ", ".join(released) + " by hand")
+        if kind is RequestKind.CAPTURE:
+            joints = state.taught or None
+            measured = capture_pose(self.link, base=pose, joints=joints)
+            return replace(state, captured=Captured(measured, r.target), measured=measured,
+                           message="captured the measured pose")
+        if kind is RequestKind.PLAY:
+            return self._play(state, animation)
+        return state
+
+    def _connect(self, state: HardwareState, port: str) -> HardwareState:
+        self.close()
+        if port == SIM_PORT and self.resolve_port is None:
+            return replace(state, check=("The simulated bus is not available here.",),
+                           message="no simulated bus")
+        lease = self.resolve_port(port) if self.resolve_port is not None else PortLease(port)
+        bus = DynamixelBus(lease.url, self.arm.bus.baudrate, self.arm.bus.protocol,
+                           latency_timer_ms=lease.latency_ms)
+        link = ArmLink(self.arm, bus)
+        try:
+            link.connect()
+        except ServoMismatch as exc:
+            link.close()
+            self._let_go(lease)
+            return replace(state, check=describe_mismatch(exc), message="connect check failed")
+        except (BusError, OSError) as exc:
+            link.close()
+            self._let_go(lease)
+            return replace(state, check=(f"Could not open {port}: {exc}",),
+                           message="connect failed")
+        self.link, self.lease = link, lease
+        self._last_poll = -1e9
+        return replace(state, status=LinkStatus.CONNECTED, port=port, fault=None,
+                       check=describe_check(port, link), servos=initial_rows(link), taught=(),
+                       message=f"connected to {port}")
+
+    def _start_live(self, state: HardwareState, pose: Pose, now: float) -> HardwareState:
+        o = self.options
+        self.streamer = Streamer(self.link, StreamOptions(rate_hz=o.rate_hz,
+                                                          watchdog_s=o.watchdog_s),
+                                 self.driver_clock)
+        present = self.streamer.start(base=pose)
+        self.soft_start = plan_transition(self.arm, present, pose.clip(self.arm.tree),
+                                          speed_fraction=o.transition_speed)
+        self.soft_start_at = now
+        state = self._mark_torque(state, None, True)
+        return replace(state, live=True, taught=(), fault=None, status=LinkStatus.CONNECTED,
+                       measured=present)
+
+    def _end_live(self, state: HardwareState) -> HardwareState:
+        if self.streamer is not None:
+            self.streamer.stop(EndAction.HOLD)
+            self.streamer = None
+        self.soft_start = None
+        return replace(state, live=False)
+
+    def _stop(self, state: HardwareState) -> HardwareState:
+        """Hold the arm where it is now: the live stream and playback on the bus end."""
+        try:
+            if self.bus_run is not None:
+                self.bus_run.streamer.stop(EndAction.HOLD)
+            state = self._end_live(state)
+        except BusError as exc:
+            return self._faulted(state, exc)
+        return replace(state, live=False, message="STOP: the arm holds where it is")
+
+    def _mark_torque(self, state: HardwareState, joints, on: bool) -> HardwareState:
+        rows = tuple(replace(r, torque=on) if joints is None or r.joint in joints else r
+                     for r in state.servos)
+        return replace(state, servos=rows)
+
+    # -- ticks -----------------------------------------------------------------------------
+
+    def _stream(self, state: HardwareState, pose: Pose, now: float) -> HardwareState:
+        target = pose
+        if self.soft_start is not None:
+            t = now - self.soft_start_at
+            if t < self.soft_start.duration:
+                target = self.soft_start.sample(t)
+            else:
+                self.soft_start = None
+        self.streamer.command(target)
+        measured = self.streamer.measured()
+        report = self.streamer.report()
+        rows = tuple(replace(r, position=float(measured[r.joint])) for r in state.servos)
+        return replace(state, measured=measured, commanded=self.streamer.commanded(),
+                       clamps=report.clamps.total, servos=rows)
+
+    def _poll(self, state: HardwareState, pose: Pose) -> HardwareState:
+        """The measured pose, and one servo's health (round robin)."""
+        link = self.link
+        try:
+            measured = link.read_pose(base=pose)
+        except BusError:
+            measured = state.measured
+        rows = list(state.servos)
+        if rows:
+            k = self._poll_index % len(rows)
+            self._poll_index += 1
+            rows[k] = read_health(link, k, rows[k])
+        if measured is not None:
+            rows = [replace(r, position=float(measured[r.joint])) for r in rows]
+        return replace(state, measured=measured, servos=tuple(rows))
+
+    # -- playback on the bus ---------------------------------------------------------------
+
+    def _play(self, state: HardwareState, animation: Animation | None) -> HardwareState:
+        if animation is None or animation.duration <= 0.0:
+            return replace(state, message="nothing to play: add two key frames")
+        o = self.options
+        streamer = Streamer(self.link, StreamOptions(rate_hz=o.play_rate_hz), self.driver_clock)
+        # Started here, not on the thread: a stop that comes before the thread runs is then
+        # never undone by a later start (play() keeps a stream that is already running).
+        streamer.start(base=animation.first_pose.clip(self.arm.tree))
+        run = _BusRun(streamer)
+        options = PlayOptions(transition_speed=o.transition_speed)
+
+        def progress(p) -> None:
+            run.progress = p
+
+        def work() -> None:
+            try:
+                run.report = play(streamer, animation, options, on_progress=progress)
+            except BaseException as exc:  # reported in the next frame, never lost on a thread
+                run.error = exc
+            finally:
+                run.done.set()
+
+        self.bus_run = run
+        self.spawn(work)
+        return replace(state, playing=True, live=False, stats=(), fault=None,
+                       message="playing the animation on the bus")
+
+    def _finish_bus_run(self, state: HardwareState) -> HardwareState:
+        run = self.bus_run
+        if run is None:
+            return state
+        p = run.progress
+        if p is not None:
+            state = replace(state, measured=p.measured,
+                            progress=f"{p.phase.value} {p.time:.2f} / {p.duration:.2f} s")
+        if not run.done.is_set():
+            return state
+        self.bus_run = None
+        if run.error is not None:
+            if isinstance(run.error, BusError):
+                return replace(self._faulted(state, run.error), playing=False)
+            raise run.error
+        report = run.report
+        state = replace(state, playing=False, progress="", stats=tuple(report.format().splitlines()),
+                        clamps=report.stream.clamps.total)
+        if report.fault is not None:
+            return self._faulted(state, report.fault)
+        return replace(state, message="played on the bus" + (" (stopped)" if report.halted else ""))
+
+    # -- closing ---------------------------------------------------------------------------
+
+    def _let_go(self, lease: PortLease | None) -> None:
+        if lease is not None and lease.release is not None:
+            lease.release()
+
+    def close(self) -> None:
+        """Stop everything, hold the arm, and close the port."""
+        if self.bus_run is not None:
+            with contextlib.suppress(BusError):
+                self.bus_run.streamer.stop(EndAction.HOLD)
+            self.bus_run.done.wait(2.0)
+            self.bus_run = None
+        if self.streamer is not None:
+            with contextlib.suppress(BusError):
+                self.streamer.stop(EndAction.HOLD)
+            self.streamer = None
+        if self.link is not None:
+            self.link.close()
+            self.link = None
+        self._let_go(self.lease)
+        self.lease = None
