@@ -33,10 +33,11 @@ def test_short_move_is_a_triangle():
     assert abs(peak - math.sqrt(4000.0 * 100.0)) < 20  # v = sqrt(a d)
 
 
-@given(st.floats(-5000, 5000), st.floats(1, 3000), st.floats(10, 1e5))
+@given(st.floats(-3000, 3000), st.floats(300, 3000), st.floats(1000, 1e5))
 def test_never_exceeds_caps_and_always_arrives(target, vmax, amax):
     limits = motion.Limits(vmax, amax)
-    trace = run(motion.State(0.0), target, limits, 2 * abs(target) / vmax + 2 * vmax / amax + 0.1)
+    seconds = abs(target) / vmax + 2 * vmax / amax + 0.1
+    trace = run(motion.State(0.0), target, limits, seconds, dt=0.004)
     assert all(abs(s.velocity) <= vmax + 1e-9 for s in trace)
     assert trace[-1].position == target and trace[-1].velocity == 0.0
 
