@@ -80,3 +80,13 @@ def test_gif_has_one_image_per_frame(planar, tmp_path):
     with pil.open(gif) as img:
         assert img.n_frames == 6
         assert img.size == (96, 64)
+
+
+def test_gif_without_pillow_is_a_clear_error_before_any_frame(planar, tmp_path, monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "PIL", None)  # makes "from PIL import Image" fail
+    with pytest.raises(RoboposeError, match=r"robopose\[media\]"):
+        render_frames(planar, wave(planar), 1.0, tmp_path / "f", RenderSettings(fps=2),
+                      gif=tmp_path / "x.gif")
+    assert not any((tmp_path / "f").iterdir())
