@@ -117,6 +117,15 @@ def _drop_still_rows(r: list[float], cols: list[list[float]]):
     return [r[i] for i in keep], [[c[i] for i in keep] for c in cols]
 
 
+def _linear_gain(r: list[float], cols: list[list[float]], free: list[int], dq: list[float]) -> float:
+    """How much the linearised error ``|r − J dq|²`` falls below ``|r|²`` for the step ``dq``."""
+    left = list(r)
+    for f, d in zip(free, dq):
+        for i, c in enumerate(cols[f]):
+            left[i] -= c * d
+    return sum(map(mul, r, r)) - sum(map(mul, left, left))
+
+
 def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_steps: int, frames=None):
     """Damped Gauss–Newton steps on ``q`` (in place) until every target is within ``tol`` [m].
 
@@ -147,6 +156,7 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
             tx, ty, tz = points[k]
             r += (w * (tx - ex), w * (ty - ey), w * (tz - ez))
         cols = []
+        scale = 0.0
         for n, j in enumerate(active):
             col = [0.0] * (3 * ntargets)
             ax, ay, az = axes[j]
@@ -164,20 +174,19 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                     w = roots[k]
                     col[3 * k], col[3 * k + 1], col[3 * k + 2] = w * ax, w * ay, w * az
             cols.append(col)
-        scale = 0.0
-        for c in cols:
-            for x in c:
-                scale += x * x
+            scale += sum(map(mul, col, col))
         scale = scale / len(cols) or 1.0
         if len(r) > 3:
             r, cols = _drop_still_rows(r, cols)
-        reducible = sum(map(mul, r, r))
-        accepted = stationary = False
+        bound = [
+            f for f, j in enumerate(active) if q[j] <= lower[j] or q[j] >= upper[j]
+        ]  # joints on a limit, which the active set may have to hold
+        accepted = stationary = rejected = False
         while mu < 1e6 and not stationary:
             free = list(range(len(active)))
             while True:
-                dq = _damped_step([cols[f] for f in free], r, mu * scale)
-                if dq is None:
+                dq = _damped_step([cols[f] for f in free] if bound else cols, r, mu * scale)
+                if dq is None or not bound:
                     break
                 pinned = [
                     f for f, d in zip(free, dq)
@@ -194,13 +203,10 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                 mu *= 10.0
                 continue
             trial = list(q)
-            left = list(r)  # the residual the linear model predicts after the step
             for f, d in zip(free, dq):
                 j = active[f]
                 trial[j] = min(max(q[j] + d, lower[j]), upper[j])
-                for i, c in enumerate(cols[f]):
-                    left[i] -= c * d
-            if mu <= 1e-2 and reducible - sum(map(mul, left, left)) <= STATIONARY * cost:
+            if rejected and mu <= 1e-2 and _linear_gain(r, cols, free, dq) <= STATIONARY * cost:
                 # Even the linear model sees no way down: a saddle, a limit or the closest point.
                 stationary = True
                 break
@@ -214,6 +220,7 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                 mu = max(mu * 0.1, 1e-9)
                 accepted = True
                 break
+            rejected = True
             mu *= 10.0
         if not accepted or slow >= 4:
             break
