@@ -16,7 +16,8 @@ def register(subparsers) -> argparse.ArgumentParser:
         help="render an animation to numbered PNG frames (and a GIF)",
         description="Render every frame of ANIMATION, played on the arm of CONFIG, headless to "
         "DIR/frame_00000.png, frame_00001.png, ... at the given rate and size. A progress bar "
-        "goes to stderr. --gif also writes an animated GIF (needs Pillow: robopose[media]).",
+        "goes to stderr. --gif also writes an animated GIF (needs Pillow: robopose[media]), --mp4 "
+        "an H.264 video (needs imageio-ffmpeg: robopose[video]).",
     )
     parser.add_argument("config", help="arm config file (.yaml or .urdf)")
     parser.add_argument("animation", help="animation file (.yaml)")
@@ -28,6 +29,8 @@ def register(subparsers) -> argparse.ArgumentParser:
         help="camera direction (default: along the normal of a planar arm, else iso)",
     )
     parser.add_argument("--gif", metavar="FILE", default=None, help="also write an animated GIF")
+    parser.add_argument("--mp4", metavar="FILE", default=None,
+                        help="also write an H.264 MP4 (needs imageio-ffmpeg: robopose[video])")
     parser.add_argument(
         "--keys", action="store_true", help="draw the key frame poses as faint ghosts"
     )
@@ -89,6 +92,8 @@ def run(args: argparse.Namespace) -> int:
         progress=ProgressBar(sys.stderr),
         gif=args.gif,
         ghosts=ghosts,
+        mp4=args.mp4,
     )
-    print(f"wrote {len(paths)} frames to {args.out}" + (f" and {args.gif}" if args.gif else ""))
+    extras = [str(p) for p in (args.gif, args.mp4) if p]
+    print(f"wrote {len(paths)} frames to {args.out}" + "".join(f" and {e}" for e in extras))
     return 0

@@ -1,4 +1,4 @@
-"""Render a motion headless: one picture per frame, as numbered PNG files and optionally a GIF.
+"""Render a motion headless: one picture per frame, as numbered PNG files, optionally a GIF/MP4.
 
 The motion is any ``sample(t) -> Pose`` over ``[0, duration]`` [s], so this module does not
 depend on how animations are stored. The camera is framed once over the whole motion, so the
@@ -19,6 +19,7 @@ from robopose.errors import RoboposeError
 from robopose.model import JointTree, Pose
 from robopose.ui.camera import Camera, ViewPreset
 from robopose.ui.draw import draw_scene
+from robopose.ui.encoders import FrameWriter, GifWriter, Mp4Writer
 from robopose.ui.geometry import Scene, default_camera, reach_points
 from robopose.ui.style import DEFAULT_OPTIONS, DEFAULT_THEME, DrawOptions, Theme
 
@@ -103,54 +104,35 @@ def render_frames(
     progress: Progress | None = None,
     gif: str | Path | None = None,
     ghosts: tuple[Pose, ...] = (),
+    mp4: str | Path | None = None,
 ) -> list[Path]:
     """Write ``frame_00000.png``... into ``out_dir`` (created if needed); the paths written.
 
     ``progress(done, total)`` is called after each frame; ``gif`` also writes an animated GIF
-    (needs Pillow); ``ghosts`` are drawn faintly in every frame.
+    (needs Pillow), ``mp4`` an H.264 video (needs imageio-ffmpeg); ``ghosts`` are drawn faintly
+    in every frame. A missing encoder is reported before any frame is drawn.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    writer = GifWriter(gif, settings.fps) if gif is not None else None
+    size = (settings.width, settings.height)
+    writers: list[FrameWriter] = []
+    if gif is not None:
+        writers.append(GifWriter(gif, settings.fps))
+    if mp4 is not None:
+        writers.append(Mp4Writer(mp4, settings.fps, size))
     total = len(frame_times(duration, settings.fps))
     paths: list[Path] = []
-    for k, (_, surface) in enumerate(iter_frames(tree, sample, duration, settings, ghosts=ghosts)):
-        path = out / FRAME_PATTERN.format(k)
-        pygame.image.save(surface, str(path))
-        paths.append(path)
-        if writer is not None:
-            writer.add(surface)
-        if progress is not None:
-            progress(k + 1, total)
-    if writer is not None:
-        writer.close()
+    try:
+        frames = iter_frames(tree, sample, duration, settings, ghosts=ghosts)
+        for k, (_, surface) in enumerate(frames):
+            path = out / FRAME_PATTERN.format(k)
+            pygame.image.save(surface, str(path))
+            paths.append(path)
+            for writer in writers:
+                writer.add(surface)
+            if progress is not None:
+                progress(k + 1, total)
+    finally:
+        for writer in writers:
+            writer.close()
     return paths
-
-
-class GifWriter:
-    """Collects frames and writes them as one looping GIF with Pillow."""
-
-    def __init__(self, path: str | Path, fps: float) -> None:
-        try:
-            from PIL import Image
-        except ImportError:
-            raise RoboposeError(
-                "writing a GIF needs Pillow: pip install 'robopose[media]' (or pip install Pillow)"
-            ) from None
-        self._image = Image
-        self._path = Path(path)
-        self._frame_ms = max(10, round(1000.0 / fps / 10.0) * 10)  # GIF counts 1/100 s
-        self._frames: list = []
-
-    def add(self, surface: pygame.Surface) -> None:
-        size = surface.get_size()
-        rgb = self._image.frombytes("RGB", size, pygame.image.tobytes(surface, "RGB"))
-        self._frames.append(rgb.quantize(colors=128, method=self._image.Quantize.FASTOCTREE))
-
-    def close(self) -> None:
-        if not self._frames:
-            raise RoboposeError("no frames to write to the GIF")
-        self._path.parent.mkdir(parents=True, exist_ok=True)
-        first, *rest = self._frames
-        first.save(self._path, save_all=True, append_images=rest, duration=self._frame_ms,
-                   loop=0, optimize=False)

@@ -53,3 +53,13 @@ def test_progress_bar_redraws_in_place_and_ends_the_line():
     text = stream.getvalue()
     assert "\r[#####.....] 5/10 frames" in text
     assert text.endswith("\n") and "[##########] 10/10" in text
+
+
+def test_writes_an_mp4(tmp_path, capsys):
+    ffmpeg = pytest.importorskip("imageio_ffmpeg")
+    video = tmp_path / "wave.mp4"
+    assert main(["render", str(CONFIG), str(WAVE), "--out", str(tmp_path / "f"), "--fps", "2",
+                 "--size", "160x90", "--mp4", str(video)]) == 0
+    count, _ = ffmpeg.count_frames_and_secs(str(video))
+    assert count == len(list((tmp_path / "f").iterdir()))
+    assert str(video) in capsys.readouterr().out
