@@ -82,18 +82,10 @@ def _damped_step(cols: list[list[float]], r: list[float], lam: float) -> list[fl
     if m == 3:
         return _damped_step3(cols, r, lam)
     if m <= n:  # task space: dq = Jᵀ (J Jᵀ + lam I)⁻¹ r
-        mat = [[0.0] * m for _ in range(m)]
-        for c in cols:
-            for a in range(m):
-                ca = c[a]
-                if ca != 0.0:
-                    row = mat[a]
-                    for b in range(a + 1):
-                        row[b] += ca * c[b]
+        rows = list(zip(*cols))
+        mat = [[sum(map(mul, ra, rb)) for rb in rows] for ra in rows]
         for a in range(m):
             mat[a][a] += lam
-            for b in range(a):
-                mat[b][a] = mat[a][b]
         y = _cholesky_solve(mat, r)
         if y is None:
             return None
@@ -106,14 +98,9 @@ def _damped_step(cols: list[list[float]], r: list[float], lam: float) -> list[fl
 
 def _drop_still_rows(r: list[float], cols: list[list[float]]):
     """Residual rows no joint moves (the normal of a planar arm): they cannot change the step."""
-    used = [False] * len(r)
-    for c in cols:
-        for i, x in enumerate(c):
-            if x != 0.0:
-                used[i] = True
-    if all(used):
+    keep = [i for i, row in enumerate(zip(*cols)) if any(row)]
+    if len(keep) == len(r):
         return r, cols
-    keep = [i for i, u in enumerate(used) if u]
     return [r[i] for i in keep], [[c[i] for i in keep] for c in cols]
 
 
