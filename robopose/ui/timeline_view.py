@@ -1,0 +1,156 @@
+"""Draw the timeline strip from a :class:`~robopose.ui.timeline_state.TimelineState`.
+
+Key frames are diamonds on a time axis, holds thick bars, each segment a line in its
+interpolation's colour, pre-flight excesses red spans with the joint named, the playhead a
+vertical line. Reads the state, never changes it.
+"""
+
+from __future__ import annotations
+
+import pygame
+
+from robopose.motion import Interpolation
+from robopose.ui import primitives as pr
+from robopose.ui.backdrop import nice_step
+from robopose.ui.style import Colour, Theme, mix
+from robopose.ui.timeline_layout import StripLayout
+from robopose.ui.timeline_state import TimelineState
+
+TEXT = 17  # [px] font size on the strip
+
+
+def interpolation_colour(theme: Theme, interpolation: Interpolation) -> Colour:
+    return {
+        Interpolation.SMOOTH: theme.revolute,
+        Interpolation.EASE: theme.effector,
+        Interpolation.LINEAR: theme.prismatic,
+        Interpolation.STEP: theme.fixed,
+    }[interpolation]
+
+
+def _header(surface: pygame.Surface, ts: TimelineState, lay: StripLayout, theme: Theme) -> None:
+    y = lay.y + lay.HEADER // 2
+    name = ts.path.name if ts.path is not None else "(new animation)"
+    parts = [name + (" *" if ts.dirty else ""),
+             f"{ts.playhead:5.2f} / {ts.duration:.2f} s",
+             ("> playing" if ts.playback.playing else "|| paused") + f"  {ts.playback.speed:g}x",
+             "loop" if ts.repeats else "once",
+             f"new keys: {ts.new_interpolation.value}",
+             "onion" if ts.onion else "no onion"]
+    x = lay.x + 10
+    for k, text in enumerate(parts):
+        colour = theme.label if k < 3 else theme.text_dim
+        x = pr.text(surface, text, (x, y), TEXT, colour, anchor="midleft").right + 18
+    if ts.render_progress is not None:
+        done, total = ts.render_progress
+        w = 160
+        bx = lay.x + lay.width - lay.right - w
+        pygame.draw.rect(surface, theme.panel_edge, (bx, y - 5, w, 10), border_radius=3)
+        pygame.draw.rect(surface, theme.effector, (bx, y - 5, int(w * done / max(total, 1)), 10),
+                         border_radius=3)
+        pr.text(surface, f"render {done}/{total}", (bx - 8, y), TEXT, theme.label,
+                anchor="midright")
+    elif ts.report is not None:
+        ok = ts.report.ok
+        text = "pre-flight ok" if ok else f"pre-flight: {len(ts.marks)} excess(es), Ctrl+R retimes"
+        pr.text(surface, text, (lay.x + lay.width - lay.right, y), TEXT,
+                theme.effector if ok else theme.at_limit, anchor="midright")
+
+
+def _ruler(surface: pygame.Surface, lay: StripLayout, span: float, theme: Theme) -> None:
+    step = nice_step(max(span * 70.0 / lay.axis_width, 1e-3))
+    y = lay.ruler_y
+    pygame.draw.line(surface, theme.panel_edge, (lay.axis_x0, y + lay.RULER - 1),
+                     (lay.axis_x0 + lay.axis_width, y + lay.RULER - 1))
+    k = 0
+    while k * step <= span + 1e-9:
+        t = k * step
+        x = round(lay.time_to_x(t, span))
+        pygame.draw.line(surface, theme.grid_major, (x, y + lay.RULER - 7), (x, y + lay.RULER - 1))
+        pr.text(surface, f"{t:g}", (x + 3, y + 2), TEXT - 3, theme.text_dim)
+        for m in range(1, 5):  # minor ticks
+            xm = round(lay.time_to_x(t + m * step / 5, span))
+            if xm <= lay.axis_x0 + lay.axis_width:
+                pygame.draw.line(surface, theme.grid, (xm, y + lay.RULER - 4),
+                                 (xm, y + lay.RULER - 1))
+        k += 1
+
+
+def _lane(surface: pygame.Surface, ts: TimelineState, lay: StripLayout, span: float,
+          theme: Theme) -> None:
+    mid = lay.lane_mid
+    timeline = ts.timeline
+    pygame.draw.line(surface, theme.grid, (lay.axis_x0, mid), (lay.axis_x0 + lay.axis_width, mid))
+    for m in ts.marks:  # behind the keys: where the motion is over a cap or a limit
+        x0, x1 = lay.time_to_x(m.start, span), lay.time_to_x(m.end, span)
+        rect = pygame.Rect(round(x0), lay.lane_y + 3, max(3, round(x1 - x0)), lay.LANE - 6)
+        pygame.draw.rect(surface, mix(theme.panel, theme.at_limit, 0.35), rect, border_radius=3)
+    for i, key in enumerate(timeline.keys):
+        x = lay.time_to_x(key.time, span)
+        xd = lay.time_to_x(key.departure, span)
+        colour = interpolation_colour(theme, key.interpolation)
+        if key.hold > 0:
+            pr.line(surface, theme.label, (x, mid), (xd, mid), 7.0, True)
+        if i + 1 < len(timeline):
+            xn = lay.time_to_x(timeline[i + 1].time, span)
+            pr.line(surface, colour, (xd, mid), (xn, mid), 3.0, True, caps=False)
+            if xn - xd > 60:
+                pr.text(surface, key.interpolation.value, ((xd + xn) / 2, mid - 5), TEXT - 4,
+                        colour, anchor="midbottom")
+    for i, key in enumerate(timeline.keys):
+        x = lay.time_to_x(key.time, span)
+        selected = i == ts.selected
+        r = 8 if selected else 6
+        diamond = [(x, mid - r), (x + r, mid), (x, mid + r), (x - r, mid)]
+        pr.polygon(surface, theme.selected if selected else theme.link, diamond, True)
+        pr.polygon(surface, theme.link_edge, [(x, mid - 2), (x + 2, mid), (x, mid + 2),
+                                              (x - 2, mid)], True)
+        if isinstance(key.pose, str):
+            pr.text(surface, key.pose, (x, mid + r + 1), TEXT - 4, theme.text_dim,
+                    anchor="midtop")
+
+
+def _marks(surface: pygame.Surface, ts: TimelineState, lay: StripLayout, span: float,
+           theme: Theme) -> None:
+    y = lay.marks_y + 3
+    bottom = lay.y + lay.height - 4
+    if not ts.marks:
+        if len(ts.timeline) < 2:
+            hint = "I: key from the pose at the playhead   Shift+I: from the library pose   " \
+                   "U: from the interpolated pose"
+            pr.text(surface, hint, (lay.axis_x0, y), TEXT - 2, theme.text_dim)
+        return
+    for shown, m in enumerate(ts.marks):
+        if y + 16 > bottom:
+            pr.text(surface, f"... {len(ts.marks) - shown} more", (lay.axis_x0, y - 16),
+                    TEXT - 3, theme.at_limit, anchor="topright")
+            break
+        x = max(lay.axis_x0, min(lay.time_to_x(m.start, span), lay.axis_x0 + lay.axis_width - 260))
+        pr.text(surface, f"segment {m.segment}: {m.label} at {m.start:.2f}-{m.end:.2f} s",
+                (x, y), TEXT - 2, theme.at_limit)
+        y += 16
+
+
+def _playhead(surface: pygame.Surface, ts: TimelineState, lay: StripLayout, span: float,
+              theme: Theme) -> None:
+    x = lay.time_to_x(ts.playhead, span)
+    top, bottom = lay.ruler_y, lay.marks_y
+    pr.line(surface, theme.target, (x, top + 4), (x, bottom), 2.0, True, caps=False)
+    pr.polygon(surface, theme.target, [(x - 6, top), (x + 6, top), (x, top + 8)], True)
+
+
+def draw_timeline(surface: pygame.Surface, ts: TimelineState, lay: StripLayout,
+                  theme: Theme) -> None:
+    """Draw the timeline strip for ``ts`` into ``lay``'s rectangle of ``surface``."""
+    rect = pygame.Rect(lay.x, lay.y, lay.width, lay.height)
+    pygame.draw.rect(surface, theme.panel, rect)
+    pygame.draw.line(surface, theme.panel_edge, rect.topleft, rect.topright)
+    span = ts.span()
+    _header(surface, ts, lay, theme)
+    for label, y in (("time", lay.ruler_y + 2), ("keys", lay.lane_mid - 8),
+                     ("checks", lay.marks_y + 3)):
+        pr.text(surface, label, (lay.x + 10, y), TEXT - 3, theme.text_dim)
+    _ruler(surface, lay, span, theme)
+    _lane(surface, ts, lay, span, theme)
+    _marks(surface, ts, lay, span, theme)
+    _playhead(surface, ts, lay, span, theme)
