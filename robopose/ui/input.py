@@ -21,6 +21,7 @@ DOUBLE_CLICK_PX = 6.0  # [px] the most the cursor may move between them
 # Every key and mouse action, for the help overlay (kept next to the mapping it describes).
 HELP: tuple[tuple[str, str], ...] = (
     ("left drag on a joint", "turn it (revolute) or slide it (prismatic)"),
+    ("left drag on a link", "turn the joint it hangs from"),
     ("left drag on a target", "move the target; the solver follows"),
     ("left drag elsewhere", "orbit the view"),
     ("right / middle / shift+left drag", "pan the view"),

@@ -9,6 +9,7 @@ from robopose.ui.geometry import ArmGeometry
 from robopose.ui.state import Document
 
 PICK_RADIUS = 14.0  # [px] how close the cursor must be to grab a joint or a target
+LINK_RADIUS = 8.0  # [px] how close to a link's centre line the cursor must be to grab it
 
 
 def _nearest(points: np.ndarray, x: float, y: float) -> tuple[int, float]:
@@ -47,3 +48,25 @@ def nearest_effector(camera: Camera, geo: ArmGeometry, x: float, y: float) -> st
         return None
     i, _ = _nearest(camera.project(geo.effectors), x, y)
     return geo.tree.effector_names[i]
+
+
+def link_joint_at(
+    camera: Camera, geo: ArmGeometry, x: float, y: float, radius: float = LINK_RADIUS
+) -> str | None:
+    """The movable joint that swings the link under (x, y): the joint the link starts from.
+
+    Grabbing a forearm turns the elbow; None when no link is within ``radius`` [px] or the link
+    hangs off the base or a fixed joint.
+    """
+    links = [lk for lk in geo.links if lk.source >= 0 and geo.tree.joints[lk.source].movable]
+    if not links:
+        return None
+    a = camera.project(np.array([lk.start for lk in links]))
+    b = camera.project(np.array([lk.end for lk in links]))
+    p = np.array([x, y])
+    d = b - a
+    length2 = np.maximum(np.einsum("ij,ij->i", d, d), 1e-12)
+    t = np.clip(np.einsum("ij,ij->i", p - a, d) / length2, 0.0, 1.0)
+    dist = np.linalg.norm(a + t[:, None] * d - p, axis=1)
+    k = int(np.argmin(dist))
+    return geo.tree.joints[links[k].source].name if dist[k] <= radius else None

@@ -14,7 +14,7 @@ import numpy as np
 from robopose.model import JointKind
 from robopose.solver import solve, step
 from robopose.ui.geometry import arm_geometry
-from robopose.ui.picking import joint_at, nearest_effector, target_at
+from robopose.ui.picking import joint_at, link_joint_at, nearest_effector, target_at
 from robopose.ui.state import (
     Document,
     Drag,
@@ -170,7 +170,8 @@ def set_weight(state: EditorState, weight: float) -> EditorState:
 
 
 def press(state: EditorState, x: float, y: float, pan: bool) -> EditorState:
-    """Start a drag: a target or a joint under the cursor, else orbit (or pan with ``pan``)."""
+    """Start a drag: a target, a joint, or a link (which turns the joint it hangs from) under
+    the cursor; else orbit (or pan with ``pan``)."""
     doc = state.doc
     if pan:
         return replace(state, drag=Drag(DragKind.PAN, (x, y), (x, y), doc))
@@ -179,7 +180,7 @@ def press(state: EditorState, x: float, y: float, pan: bool) -> EditorState:
         return replace(state, selected_target=name, drag=Drag(DragKind.TARGET, (x, y), (x, y), doc,
                                                               name))
     geo = arm_geometry(state.tree, doc.pose)
-    joint = joint_at(state.camera, geo, x, y)
+    joint = joint_at(state.camera, geo, x, y) or link_joint_at(state.camera, geo, x, y)
     if joint is not None:
         drag = Drag(DragKind.JOINT, (x, y), (x, y), doc, joint, doc.pose[joint])
         return replace(state, selected=joint, drag=drag)

@@ -3,7 +3,13 @@
 import numpy as np
 
 from robopose.ui.geometry import arm_geometry
-from robopose.ui.picking import PICK_RADIUS, joint_at, nearest_effector, target_at
+from robopose.ui.picking import (
+    PICK_RADIUS,
+    joint_at,
+    link_joint_at,
+    nearest_effector,
+    target_at,
+)
 from robopose.ui.state import Target
 
 
@@ -29,3 +35,14 @@ def test_nearest_effector_at_any_distance(figure_state):
     left = s.camera.project(geo.effectors[s.tree.effector_index("l_hand")])[0]
     assert nearest_effector(s.camera, geo, left[0] - 500, left[1]) in {"l_hand", "r_hand"}
     assert nearest_effector(s.camera, geo, *left) == "l_hand"
+
+
+def test_link_under_the_cursor_names_the_joint_it_hangs_from(planar_state):
+    s = planar_state  # zero pose: j1 at 0, j2 at 0.1 m, j3 at 0.2 m, tip at 0.28 m along x
+    geo = arm_geometry(s.tree, s.doc.pose)
+    on = lambda x_m: s.camera.project(np.array([x_m, 0.0, 0.0]))[0]  # noqa: E731
+    assert link_joint_at(s.camera, geo, *on(0.05)) == "j1"
+    assert link_joint_at(s.camera, geo, *on(0.15)) == "j2"
+    assert link_joint_at(s.camera, geo, *on(0.25)) == "j3"  # the effector's link
+    x, y = on(0.15)
+    assert link_joint_at(s.camera, geo, x, y + 40) is None

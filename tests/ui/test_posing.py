@@ -85,7 +85,7 @@ def test_dragging_a_prismatic_joint_slides_it_along_its_axis(omx_state):
 
 def test_cancelled_drag_restores_the_pose(planar_state):
     cx, cy = screen_of_joint(planar_state, "j3")
-    s = posing.press(planar_state, cx + 30, cy, pan=False)  # misses the joint: orbit
+    s = posing.press(planar_state, cx, cy + 40, pan=False)  # misses the arm: orbit
     assert s.drag.kind is DragKind.ORBIT
     s = posing.press(planar_state, cx, cy, pan=False)
     s = posing.motion(s, cx + 40, cy)
@@ -168,3 +168,14 @@ def test_hover_follows_the_cursor(planar_state):
     x, y = screen_of_joint(planar_state, "j2")
     assert posing.motion(planar_state, x + 3, y).hovered == "j2"
     assert posing.motion(planar_state, x + 200, y + 200).hovered is None
+
+
+def test_grabbing_a_link_swings_the_joint_it_hangs_from(planar_state):
+    s = planar_state
+    on = lambda x_m, y_m: s.camera.project(np.array([x_m, y_m, 0.0]))[0]  # noqa: E731
+    s = posing.press(s, *on(0.17, 0.0), pan=False)  # on the link from j2 to j3
+    assert s.drag.kind is DragKind.JOINT and s.drag.name == "j2"
+    for deg in range(0, 31, 5):  # swing it 30° about j2 at (0.1, 0)
+        a = math.radians(deg)
+        s = posing.motion(s, *on(0.1 + 0.07 * math.cos(a), 0.07 * math.sin(a)))
+    assert s.doc.pose["j2"] == pytest.approx(math.radians(30), abs=1e-6)
