@@ -9,11 +9,17 @@ configurations), each solve starting from the previous solution, as when draggin
     python benchmarks/ik_bench.py              # 500 targets per case
     python benchmarks/ik_bench.py --quick      # 60 targets, fewer paths
     python benchmarks/ik_bench.py --cases omx,tree --no-ikpy
+    python benchmarks/ik_bench.py --clock cpu  # this thread's CPU time: steadier on a busy machine
+
+Times are per solve call, wall clock by default. ``--clock cpu`` counts only the CPU time of the
+calling thread, which leaves out time the process waits for a core others are using (it would
+also leave out any helper threads ikpy's numpy started, in ikpy's favour).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 import warnings
@@ -30,6 +36,8 @@ from robopose.model import forward
 from robopose.solver import Ordering, solve
 
 TOLERANCES = (1e-3, 1e-6)
+CLOCKS = {"wall": time.perf_counter, "cpu": time.thread_time}
+clock = time.perf_counter
 
 
 def random_targets(case: Case, count: int, seed: int) -> list[dict[str, np.ndarray]]:
@@ -97,9 +105,9 @@ def run_robopose(case: Case, targets, tol: float, ordering: Ordering) -> Tally:
     tree, tally = case.tree, Tally()
     zero = tree.zero_pose()
     for t in targets:
-        start = time.perf_counter()
+        start = clock()
         result = solve(tree, zero, t, tol=tol, ordering=ordering)
-        elapsed = time.perf_counter() - start
+        elapsed = clock() - start
         tally.add(elapsed, worst_error(case, result.pose, t), tol, tree.within_limits(result.pose))
     return tally
 
@@ -125,9 +133,9 @@ def run_ikpy(case: Case, targets) -> list[tuple[float, np.ndarray]]:
     run, zero = ikpy_solver(case), case.tree.zero_pose().q
     out = []
     for t in targets:
-        start = time.perf_counter()
+        start = clock()
         q = run(t[case.effectors[0]], zero)
-        out.append((time.perf_counter() - start, q))
+        out.append((clock() - start, q))
     return out
 
 
@@ -143,9 +151,9 @@ def warm_robopose(case: Case, paths, tol: float) -> Tally:
     for path in paths:
         pose = solve(tree, tree.zero_pose(), path[0], tol=tol).pose
         for t in path[1:]:
-            start = time.perf_counter()
+            start = clock()
             result = solve(tree, pose, t, tol=tol)
-            elapsed = time.perf_counter() - start
+            elapsed = clock() - start
             pose = result.pose
             tally.add(elapsed, worst_error(case, pose, t), tol, tree.within_limits(pose))
     return tally
@@ -156,9 +164,9 @@ def warm_ikpy(case: Case, paths, tol: float) -> Tally:
     for path in paths:
         q = run(path[0][case.effectors[0]], case.tree.zero_pose().q)
         for t in path[1:]:
-            start = time.perf_counter()
+            start = clock()
             q = run(t[case.effectors[0]], q)
-            elapsed = time.perf_counter() - start
+            elapsed = clock() - start
             tally.add(elapsed, worst_error(case, q, t), tol, inside(case, q))
     return tally
 
@@ -171,7 +179,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--no-ikpy", action="store_true", help="skip the ikpy comparison")
     parser.add_argument("--orderings", action="store_true", help="also time plain tip-/root-first")
     parser.add_argument("--seed", type=int, default=2024)
+    parser.add_argument("--clock", choices=sorted(CLOCKS), default="wall", help="what a solve's time is")
     args = parser.parse_args(argv)
+    global clock
+    clock = CLOCKS[args.clock]
     names = [n.strip() for n in args.cases.split(",") if n.strip()]
     unknown = [n for n in names if n not in CASES]
     if unknown:
@@ -185,7 +196,11 @@ def main(argv: list[str] | None = None) -> int:
         case = CASES[name]
         tree = case.tree
         targets = random_targets(case, count, args.seed + index)
-        print(f"{name}: {len(tree)} joints, reach {tree.reach:.3f} m, {count} targets from the zero pose")
+        load = ", ".join(f"{v:.2f}" for v in os.getloadavg())
+        print(
+            f"{name}: {len(tree)} joints, reach {tree.reach:.3f} m, {count} targets from the zero pose"
+            f" ({args.clock} clock; load average {load} on {os.cpu_count()} CPUs)"
+        )
         use_ikpy = case.serial and not args.no_ikpy
         ikpy_runs = run_ikpy(case, targets) if use_ikpy else None
         for rel in TOLERANCES:
