@@ -27,7 +27,7 @@ import threading
 import time
 
 import numpy as np
-from dynamixel_sdk import COMM_SUCCESS, GroupSyncRead, GroupSyncWrite, PacketHandler
+from dynamixel_sdk import COMM_SUCCESS, GroupSyncRead, GroupSyncWrite, PacketHandler, PortHandler
 
 import robopose.sim as sim
 from robopose.drivers import (
@@ -194,8 +194,8 @@ def bench_rate(seconds: float) -> None:
     child.start()
     try:
         path = here.recv()
-        # The SDK's plain cycle first, as the peer: what the pty and the machine allow.
-        port = UrlPortHandler(path, latency_timer_ms=4)
+        # The stock SDK's cycle first, as the peer: its own PortHandler, busy-polling the pty.
+        port = PortHandler(path)
         port.openPort()
         ph = PacketHandler(2.0)
         writer = GroupSyncWrite(port, ph, X_SERIES.goal_position.address, 4)
@@ -234,7 +234,7 @@ def bench_rate(seconds: float) -> None:
             print(f"2. loop rate via pty, real-time sim, 1 Mbps, RDT 0, {read}: driver {rate:.0f} Hz "
                   f"of a {limit:.0f} Hz bus limit = {rate / limit:.2f} (goal >= 0.9: "
                   f"{'met' if rate / limit >= 0.9 else 'not met'}; {report.retries} retries); "
-                  f"plain SDK {peer_rate:.0f} Hz = {peer_rate / limit:.2f} ({peer_failures} failed); "
+                  f"stock SDK {peer_rate:.0f} Hz = {peer_rate / limit:.2f} ({peer_failures} failed); "
                   f"driver/SDK {rate / peer_rate:.2f}")
         link.close()
     finally:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import select
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -23,6 +24,7 @@ from dynamixel_sdk import PortHandler
 URL_HANDLER_PACKAGE = "robopose.sim"
 DEFAULT_LATENCY_MS = 16.0  # the FTDI default, and the SDK's assumption
 SYSFS_SERIAL = Path("/sys/bus/usb-serial/devices")
+MAX_WAIT_MS = 1.0  # [ms] longest single wait for a reply byte
 
 
 def enable_url_handlers() -> None:
@@ -43,6 +45,7 @@ class UrlPortHandler(PortHandler):
     def __init__(self, port_name: str, latency_timer_ms: float = DEFAULT_LATENCY_MS) -> None:
         super().__init__(port_name)
         self.latency_timer_ms = float(latency_timer_ms)
+        self._fd: int | None = None
 
     def setupPort(self, cflag_baud):
         if self.is_open:
@@ -54,11 +57,38 @@ class UrlPortHandler(PortHandler):
         self.is_open = True
         self.ser.reset_input_buffer()
         self.tx_time_per_byte = (1000.0 / self.baudrate) * 10.0
+        self._fd = _file_descriptor(self.ser)
         return True
+
+    def readPort(self, length):
+        data = self.ser.read(length)
+        if data or self._fd is None:
+            return data
+        # Nothing yet: wait for the port to turn readable instead of spinning, so the process
+        # at the other end of a pty (or the USB driver) gets the CPU. Bounded by the reply
+        # timeout, and short, so the SDK's own timeout check still runs.
+        left_ms = self.packet_timeout - self.getTimeSinceStart()
+        if left_ms > 0:
+            with contextlib.suppress(OSError, ValueError):
+                select.select([self._fd], [], [], min(left_ms, MAX_WAIT_MS) / 1000.0)
+        return self.ser.read(length)
 
     def setPacketTimeout(self, packet_length):
         self.packet_start_time = self.getCurrentTime()
         self.packet_timeout = self.tx_time_per_byte * packet_length + 2.0 * self.latency_timer_ms + 2.0
+
+
+def _file_descriptor(ser) -> int | None:
+    """The OS file descriptor behind a serial object, when it has one (devices and ptys do;
+    in-process ports such as ``sim://`` and ``loop://`` do not)."""
+    fileno = getattr(ser, "fileno", None)
+    if fileno is None:
+        return None
+    try:
+        fd = fileno()
+    except (OSError, ValueError, AttributeError, NotImplementedError):
+        return None
+    return fd if isinstance(fd, int) and fd >= 0 else None
 
 
 @dataclass(frozen=True)
