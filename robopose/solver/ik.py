@@ -21,7 +21,9 @@ DEFAULT_RELATIVE_TOL = 1e-5
 #: Start errors below this fraction of the reach count as a drag: polish without CCD first.
 WARM_RADIUS = 0.05
 #: Attempts ending on the best error found so far again that make solve stop looking.
-REPEATS_TO_GIVE_UP = 4
+REPEATS_TO_GIVE_UP = 6
+#: Relative difference of squared errors below which two attempts found "the same" pose.
+SAME_ERROR = 1e-2
 
 
 class Ordering(Enum):
@@ -135,7 +137,7 @@ def solve(
     ordering: Ordering = Ordering.ALTERNATE,
     polish_steps: int | None = 30,
     ccd_sweeps: int = 2,
-    restarts: int = 20,
+    restarts: int = 30,
     warm_radius: float = WARM_RADIUS,
     seed: int = 0,
 ) -> IKResult:
@@ -197,9 +199,9 @@ def solve(
         if worst <= tol:
             best_q, best_e = q, e
             break
-        if cost < best_cost * (1.0 - 1e-6):
+        if cost < best_cost * (1.0 - SAME_ERROR):
             best_q, best_cost, best_e, repeats = q, cost, e, 0
-        elif cost <= best_cost * (1.0 + 1e-6):
+        elif cost <= best_cost * (1.0 + SAME_ERROR):
             repeats += 1  # the same closest pose again: most likely the target is out of reach
             if repeats >= REPEATS_TO_GIVE_UP:
                 break
