@@ -76,3 +76,37 @@ def test_latency_warning_names_the_command_when_not_allowed(tmp_path, monkeypatc
     tuning = tune_latency(object(), "/dev/ttyUSB8")
     assert tuning.latency_ms == 16.0
     assert f"echo 1 | sudo tee {timer}" in tuning.warning
+
+
+def test_reading_a_pty_waits_for_bytes_instead_of_spinning():
+    import os
+    import threading
+    import tty
+
+    master, slave = os.openpty()
+    tty.setraw(slave)
+    handler = UrlPortHandler(os.ttyname(slave), latency_timer_ms=1)
+    try:
+        assert handler.openPort()
+        assert handler._fd is not None
+        handler.setPacketTimeoutMillis(50)
+        assert handler.readPort(4) == b""  # nothing came within the wait
+        timer = threading.Timer(0.0005, os.write, (master, b"\xff\xff\xfd\x00"))
+        timer.start()
+        handler.setPacketTimeoutMillis(50)
+        got = b""
+        while len(got) < 4 and not handler.isPacketTimeout():
+            got += handler.readPort(4 - len(got))
+        timer.join()
+        assert got == b"\xff\xff\xfd\x00"
+    finally:
+        handler.closePort()
+        os.close(master)
+        os.close(slave)
+
+
+def test_in_process_ports_have_no_file_descriptor():
+    handler = UrlPortHandler("loop://")
+    handler.openPort()
+    assert handler._fd is None
+    handler.closePort()
