@@ -101,12 +101,16 @@ class Tally:
         return float(np.median(self.times))
 
 
-def run_robopose(case: Case, targets, tol: float, ordering: Ordering) -> Tally:
+#: Plain CCD as in the original editor: tip first, no polish, no restarts.
+PLAIN = {"ordering": Ordering.TIP_FIRST, "polish_steps": None, "restarts": 0, "max_iterations": 500}
+
+
+def run_robopose(case: Case, targets, tol: float, options: dict) -> Tally:
     tree, tally = case.tree, Tally()
     zero = tree.zero_pose()
     for t in targets:
         start = clock()
-        result = solve(tree, zero, t, tol=tol, ordering=ordering)
+        result = solve(tree, zero, t, tol=tol, **options)
         elapsed = clock() - start
         tally.add(elapsed, worst_error(case, result.pose, t), tol, tree.within_limits(result.pose))
     return tally
@@ -177,7 +181,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--cases", default=",".join(CASES), help=f"comma-separated of {', '.join(CASES)}")
     parser.add_argument("--targets", type=int, help="targets per case (default 500, 60 with --quick)")
     parser.add_argument("--no-ikpy", action="store_true", help="skip the ikpy comparison")
-    parser.add_argument("--orderings", action="store_true", help="also time plain tip-/root-first")
+    parser.add_argument(
+        "--orderings", action="store_true",
+        help="also time root-first and tip-first alone, and plain CCD (500 tip-first sweeps)",
+    )
     parser.add_argument("--seed", type=int, default=2024)
     parser.add_argument("--clock", choices=sorted(CLOCKS), default="wall", help="what a solve's time is")
     args = parser.parse_args(argv)
@@ -189,9 +196,11 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"unknown case(s) {', '.join(unknown)}; cases: {', '.join(CASES)}")
     count = args.targets or (60 if args.quick else 500)
     paths, steps = (3, 40) if args.quick else (10, 100)
-    orderings = [Ordering.ALTERNATE]
+    variants = {"robopose": {}}
     if args.orderings:
-        orderings += [Ordering.ROOT_FIRST, Ordering.TIP_FIRST]
+        variants["robopose root-first"] = {"ordering": Ordering.ROOT_FIRST}
+        variants["robopose tip-first"] = {"ordering": Ordering.TIP_FIRST}
+        variants["plain CCD"] = PLAIN
     for index, name in enumerate(names):
         case = CASES[name]
         tree = case.tree
@@ -207,9 +216,8 @@ def main(argv: list[str] | None = None) -> int:
             tol = rel * tree.reach
             print(f" tol {rel:g} × reach = {tol:.3g} m")
             peer = ikpy_tally(case, ikpy_runs, targets, tol) if ikpy_runs is not None else None
-            for ordering in orderings:
-                tally = run_robopose(case, targets, tol, ordering)
-                print(tally.row(f"robopose {ordering.value}", peer))
+            for label, options in variants.items():
+                print(run_robopose(case, targets, tol, options).row(label, peer))
             if peer is not None:
                 print(peer.row("ikpy (defaults)"))
         walk = smooth_paths(case, paths, steps, args.seed + 100 + index)
