@@ -13,7 +13,7 @@ VIEWS = ("front", "side", "top", "iso", "perspective")
 def register(subparsers) -> argparse.ArgumentParser:
     parser = subparsers.add_parser(
         "render",
-        help="render an animation to numbered PNG frames (and a GIF)",
+        help="render an animation to numbered PNG frames (and a GIF or MP4)",
         description="Render every frame of ANIMATION, played on the arm of CONFIG, headless to "
         "DIR/frame_00000.png, frame_00001.png, ... at the given rate and size. A progress bar "
         "goes to stderr. --gif also writes an animated GIF (needs Pillow: robopose[media]), --mp4 "
