@@ -26,16 +26,15 @@ from robopose.drivers import (
     Clock,
     DynamixelBus,
     EndAction,
-    PlayOptions,
     Streamer,
     StreamOptions,
     capture_pose,
-    play,
 )
 from robopose.drivers import release as release_joints
 from robopose.errors import BusError, ServoMismatch
 from robopose.model import Arm, Pose
 from robopose.motion import Animation, Transition, plan_transition
+from robopose.ui.hardware_playback import BusRun
 from robopose.ui.hardware_state import (
     SIM_PORT,
     Captured,
@@ -91,17 +90,6 @@ def describe_mismatch(exc: ServoMismatch) -> tuple[str, ...]:
     return tuple(lines)
 
 
-class _BusRun:
-    """Playback on the bus in progress: the streamer, the latest progress and the result."""
-
-    def __init__(self, streamer: Streamer) -> None:
-        self.streamer = streamer
-        self.progress = None
-        self.report = None
-        self.error: BaseException | None = None
-        self.done = threading.Event()
-
-
 class HardwareSession:
     """Bus I/O for the editor. ``driver_clock`` paces playback on the bus (the wall clock
     unless a test runs the simulated bus in virtual time); ``spawn`` starts that playback
@@ -122,7 +110,7 @@ class HardwareSession:
         self.streamer: Streamer | None = None
         self.soft_start: Transition | None = None
         self.soft_start_at = 0.0
-        self.bus_run: _BusRun | None = None
+        self.bus_run: BusRun | None = None
         self._last_poll = -1e9
         self._poll_index = 0
 
@@ -139,7 +127,12 @@ class HardwareSession:
             if request.kind is not RequestKind.STOP:
                 state = self._guarded(state, lambda s, r=request: self._do(s, r, pose, now,
                                                                             animation))
-        state = self._finish_bus_run(state)
+        if self.bus_run is not None:
+            state, finished, fault = self.bus_run.poll(state)
+            if finished:
+                self.bus_run = None
+                if fault is not None:
+                    state = self._faulted(state, fault)
         if self.link is None:
             return state
         if state.live and self.streamer is not None:
@@ -206,7 +199,12 @@ class HardwareSession:
             return replace(state, captured=Captured(measured, r.target), measured=measured,
                            message="captured the measured pose")
         if kind is RequestKind.PLAY:
-            return self._play(state, animation)
+            if animation is None or animation.duration <= 0.0:
+                return replace(state, message="nothing to play: add two key frames")
+            self.bus_run = BusRun(self.link, animation, self.options, self.driver_clock,
+                                  self.spawn)
+            return replace(state, playing=True, live=False, stats=(), fault=None,
+                           message="playing the animation on the bus")
         return state
 
     def _connect(self, state: HardwareState, port: str) -> HardwareState:
@@ -259,7 +257,7 @@ class HardwareSession:
         """Hold the arm where it is now: the live stream and playback on the bus end."""
         try:
             if self.bus_run is not None:
-                self.bus_run.streamer.stop(EndAction.HOLD)
+                self.bus_run.stop()
             state = self._end_live(state)
         except BusError as exc:
             return self._faulted(state, exc)
@@ -303,57 +301,6 @@ class HardwareSession:
             rows = [replace(r, position=float(measured[r.joint])) for r in rows]
         return replace(state, measured=measured, servos=tuple(rows))
 
-    # -- playback on the bus ---------------------------------------------------------------
-
-    def _play(self, state: HardwareState, animation: Animation | None) -> HardwareState:
-        if animation is None or animation.duration <= 0.0:
-            return replace(state, message="nothing to play: add two key frames")
-        o = self.options
-        streamer = Streamer(self.link, StreamOptions(rate_hz=o.play_rate_hz), self.driver_clock)
-        # Started here, not on the thread: a stop that comes before the thread runs is then
-        # never undone by a later start (play() keeps a stream that is already running).
-        streamer.start(base=animation.first_pose.clip(self.arm.tree))
-        run = _BusRun(streamer)
-        options = PlayOptions(transition_speed=o.transition_speed)
-
-        def progress(p) -> None:
-            run.progress = p
-
-        def work() -> None:
-            try:
-                run.report = play(streamer, animation, options, on_progress=progress)
-            except BaseException as exc:  # reported in the next frame, never lost on a thread
-                run.error = exc
-            finally:
-                run.done.set()
-
-        self.bus_run = run
-        self.spawn(work)
-        return replace(state, playing=True, live=False, stats=(), fault=None,
-                       message="playing the animation on the bus")
-
-    def _finish_bus_run(self, state: HardwareState) -> HardwareState:
-        run = self.bus_run
-        if run is None:
-            return state
-        p = run.progress
-        if p is not None:
-            state = replace(state, measured=p.measured,
-                            progress=f"{p.phase.value} {p.time:.2f} / {p.duration:.2f} s")
-        if not run.done.is_set():
-            return state
-        self.bus_run = None
-        if run.error is not None:
-            if isinstance(run.error, BusError):
-                return replace(self._faulted(state, run.error), playing=False)
-            raise run.error
-        report = run.report
-        state = replace(state, playing=False, progress="", stats=tuple(report.format().splitlines()),
-                        clamps=report.stream.clamps.total)
-        if report.fault is not None:
-            return self._faulted(state, report.fault)
-        return replace(state, message="played on the bus" + (" (stopped)" if report.halted else ""))
-
     # -- closing ---------------------------------------------------------------------------
 
     def _let_go(self, lease: PortLease | None) -> None:
@@ -364,7 +311,7 @@ class HardwareSession:
         """Stop everything, hold the arm, and close the port."""
         if self.bus_run is not None:
             with contextlib.suppress(BusError):
-                self.bus_run.streamer.stop(EndAction.HOLD)
+                self.bus_run.stop()
             self.bus_run.done.wait(2.0)
             self.bus_run = None
         if self.streamer is not None:
