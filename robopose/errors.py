@@ -113,7 +113,8 @@ class ServoSilent(ServoTimeout):
     def __init__(self, servo_id: int, joint: str, item: str, attempts: int) -> None:
         self.joint = joint
         self.attempts = attempts
-        super().__init__(servo_id, item, f"joint {joint!r}: no valid reply in {attempts} attempts; arm stopped")
+        detail = f"joint {joint!r}: no valid reply in {attempts} attempts; arm stopped"
+        super().__init__(servo_id, item, detail)
 
 
 class HardwareFault(ServoFault):
