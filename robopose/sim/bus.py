@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 from robopose.errors import UnknownNameError
 from robopose.model.arm import Arm
@@ -22,16 +23,14 @@ from robopose.sim.status import HardwareError
 BITS_PER_BYTE = 10  # start bit, 8 data bits, stop bit
 
 
-@dataclass(frozen=True)
-class Reply:
+class Reply(NamedTuple):
     """Reply bytes that are complete on the wire ``at`` [s] after the request started."""
 
     at: float
     data: bytes
 
 
-@dataclass(frozen=True)
-class Transaction:
+class Transaction(NamedTuple):
     """One host write and what the bus did with it. ``duration`` [s] is the wire time: the
     request, every Return Delay Time and every reply."""
 
@@ -76,6 +75,7 @@ class SimBus:
         self.listeners: list[Callable[[Transaction], None]] = []
         self._servos: list[SimServo] = []
         self._scheduled: list[tuple[float, int, HardwareError]] = []
+        self._groups_cache: tuple[tuple, list] | None = None
         self._parsers: dict[int, codec1.Parser | codec2.Parser] = {1: codec1.Parser(), 2: codec2.Parser()}
         for servo in servos:
             self.add(servo)
@@ -119,11 +119,13 @@ class SimBus:
         servo.time = max(servo.time, self.clock.now())
         servo.last_contact = servo.time
         self._servos.append(servo)
+        self._groups_cache = None
         return servo
 
     def remove(self, servo_id: int) -> SimServo:
         servo = self[servo_id]
         self._servos.remove(servo)
+        self._groups_cache = None
         return servo
 
     @property
@@ -200,12 +202,7 @@ class SimBus:
         now = self.clock.now()
         cursor = wire_time(len(data), baudrate)
         replies: list[Reply] = []
-        groups: dict[int, list[SimServo]] = {}
-        for servo in self._servos:
-            group = groups.setdefault(servo.protocol, [])
-            if servo.hears(baudrate):
-                group.append(servo)
-        for protocol, listeners in sorted(groups.items()):
+        for protocol, listeners in self._groups(baudrate):
             handler = dispatch2.handle if protocol == 2 else dispatch1.handle
             for packet in self._parsers[protocol].feed(data):
                 if not listeners:
@@ -231,6 +228,21 @@ class SimBus:
         for listener in self.listeners:
             listener(record)
         return record
+
+    def _groups(self, baudrate: float) -> list[tuple[int, list[SimServo]]]:
+        """(protocol, servos that understand ``baudrate``) for each protocol on the bus. Versions
+        only grow, so their sum changes whenever any servo's ID, baud or protocol may have."""
+        key = (baudrate, len(self._servos), sum(s.version for s in self._servos))
+        if self._groups_cache is not None and self._groups_cache[0] == key:
+            return self._groups_cache[1]
+        groups: dict[int, list[SimServo]] = {}
+        for servo in self._servos:
+            group = groups.setdefault(servo.protocol, [])
+            if servo.hears(baudrate):
+                group.append(servo)
+        result = sorted(groups.items())
+        self._groups_cache = (key, result)
+        return result
 
     def drop_partial(self) -> None:
         """Forget a half-received packet (the servos' inter-byte timeout)."""

@@ -7,7 +7,7 @@ There is no byte stuffing in Protocol 1.0.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 HEADER = b"\xff\xff"
 BROADCAST_ID = 0xFE
@@ -42,8 +42,7 @@ def encode_status(servo_id: int, error: int, params: bytes | bytearray = b"") ->
     return frame(servo_id, error, params)
 
 
-@dataclass(frozen=True)
-class Packet:
+class Packet(NamedTuple):
     """A packet whose checksum matched. ``first`` is INST (instruction) or ERR (status)."""
 
     id: int
@@ -56,8 +55,7 @@ class Packet:
         return self.first
 
 
-@dataclass(frozen=True)
-class BadPacket:
+class BadPacket(NamedTuple):
     """A framed packet with a wrong checksum; servo ``id`` answers with the checksum error bit."""
 
     id: int

@@ -8,7 +8,7 @@ its params. This module knows nothing about servos.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 HEADER = b"\xff\xff\xfd"
 PREFIX = HEADER + b"\x00"
@@ -101,8 +101,7 @@ def encode_status(servo_id: int, error: int, params: bytes | bytearray = b"") ->
     return frame(servo_id, bytes((STATUS, error & 0xFF)) + bytes(params))
 
 
-@dataclass(frozen=True)
-class Packet:
+class Packet(NamedTuple):
     """A packet whose CRC checked out. ``params`` are unstuffed; ``raw`` is the packet as received."""
 
     id: int
@@ -120,8 +119,7 @@ class Packet:
         return self.params[0] if self.is_status and self.params else 0
 
 
-@dataclass(frozen=True)
-class BadPacket:
+class BadPacket(NamedTuple):
     """A well-framed packet whose CRC did not match; a servo with ``id`` answers CRC Error."""
 
     id: int

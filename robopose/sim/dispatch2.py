@@ -6,7 +6,7 @@ Returns the answers in the order they go on the wire; the bus adds timing and fa
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from robopose.sim import codec2
 from robopose.sim.servo import SimServo
@@ -19,8 +19,7 @@ BULK_READ, BULK_WRITE, FAST_BULK_READ = 0x92, 0x93, 0x9A
 CLEAR_MULTI_TURN = bytes((0x01, 0x44, 0x58, 0x4C, 0x22))
 
 
-@dataclass(frozen=True)
-class Answer:
+class Answer(NamedTuple):
     """One status packet (or, for fast reads, one servo's share of the joint packet)."""
 
     servo: SimServo

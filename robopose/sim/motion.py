@@ -9,21 +9,19 @@ encoder ticks, seconds, ticks/s and ticks/s².
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 SUBSTEP = 0.001  # [s] integration step; a firmware profile runs at about this rate too
 
 
-@dataclass(frozen=True)
-class Limits:
+class Limits(NamedTuple):
     """Speed [ticks/s] and acceleration [ticks/s²] caps of one move; ``math.inf`` = no cap."""
 
     velocity: float
     acceleration: float = math.inf
 
 
-@dataclass(frozen=True)
-class State:
+class State(NamedTuple):
     position: float  # [ticks]
     velocity: float = 0.0  # [ticks/s]
     acceleration: float = 0.0  # [ticks/s²], of the last step

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import struct
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from robopose.sim import motion
@@ -22,6 +23,7 @@ ACCEL_UNIT = 214.577 / 3600.0 * 4096  # [ticks/s²] per 214.577 rev/min²
 AX_SPEED_UNIT = 0.111 / 60.0 * 1023 * 360 / 300  # [ticks/s] per 0.111 rpm
 AMBIENT = 25.0  # [°C]
 HEAT_TIME = 600.0  # [s] thermal time constant of the motor
+HEAT_STEP = 0.05  # [s] temperature integration step
 REFERENCE_ACCEL = 20_000.0  # [ticks/s²] that takes about a quarter of the stall torque
 
 
@@ -61,58 +63,117 @@ def _mode(servo: SimServo) -> int:
     return servo.get("Operating Mode")
 
 
-def _driver(servo: SimServo) -> tuple[int, float, motion.Limits] | None:
-    """What moves the shaft until the registers change: (mode, target or speed, caps)."""
-    if not servo.torque:
-        return None
-    mode = _mode(servo)
-    limits = servo._move_limits or velocity_limits(servo)
-    if mode in (3, 4, 5):
-        return mode, servo._shaft_from_present(servo.get("Goal Position")), limits
+POSITION_MODES = (3, 4, 5)
+
+
+@dataclass(frozen=True, slots=True)
+class Inputs:
+    """What the registers say about motion, apart from Goal Position (read at every step).
+
+    ``mode`` 0 means the shaft holds (torque off, or current control with no load to act on);
+    ``speed`` is the commanded speed of velocity and PWM modes [ticks/s].
+    """
+
+    mode: int
+    limits: motion.Limits
+    speed: float
+    watchdog: int  # [20 ms units], 0 = off
+    heat_limit: int  # [°C]
+    volts: range  # [0.1 V]
+    threshold: float  # Moving Threshold [ticks/s]
+    profiled: bool  # a profile with acceleration ramps is in force
+    pwm_limit: int
+    current_limit: int
+    goal_range: range  # Goal Position values a write may carry [ticks]
+    goals_blocked: bool  # the Bus Watchdog fired: goal writes are refused
+    time_based: bool  # Drive Mode bit 2: Profile Velocity/Acceleration are times [ms]
+
+
+def _speed(servo: SimServo, mode: int) -> float:
+    if mode == 1 and servo.is_ax:
+        raw = servo.get("Moving Speed")
+        return (raw & 0x3FF) * AX_SPEED_UNIT * (-1 if raw & 0x400 else 1)
     if mode == 1:
-        if servo.is_ax:
-            raw = servo.get("Moving Speed")
-            speed = (raw & 0x3FF) * AX_SPEED_UNIT * (-1 if raw & 0x400 else 1)
-        else:
-            speed = servo.get("Goal Velocity") * VELOCITY_UNIT * servo._direction()
-        return mode, speed, limits
+        return servo.get("Goal Velocity") * VELOCITY_UNIT * servo._direction()
     if mode == 16:
         share = servo.get("Goal PWM") / max(1, servo.get("PWM Limit"))
-        return mode, share * rated_speed(servo) * servo._direction(), motion.Limits(rated_speed(servo))
-    return None  # current control: no load model to act against, so the shaft holds
+        return share * rated_speed(servo) * servo._direction()
+    return 0.0
 
 
-def _settled(servo: SimServo, driver: tuple[int, float, motion.Limits] | None) -> bool:
-    if driver is None:
-        return servo.state.at_rest
-    mode, goal, _ = driver
-    if mode in (3, 4, 5):
-        return servo.state.at_rest and servo.shaft == goal
-    return servo.state.velocity == goal and goal == 0.0
-
-
-def _inputs(servo: SimServo) -> tuple[tuple[int, float, motion.Limits] | None, int, int, range]:
-    """(driver, Bus Watchdog, Temperature Limit, voltage range), recomputed only when the
-    host-written items or the planned move changed."""
+def inputs(servo: SimServo) -> Inputs:
+    """The servo's :class:`Inputs`, recomputed only when a host-written item other than Goal
+    Position changed, or a new time-based move was planned."""
     key = (servo.version, servo._move_limits)
     cached = servo._inputs_cache
     if cached is not None and cached[0] == key:
         return cached[1]
-    watchdog = 0 if servo.is_ax or not servo.torque else servo.get("Bus Watchdog")
-    volts = range(servo.get("Min Voltage Limit"), servo.get("Max Voltage Limit") + 1)
-    value = (_driver(servo), watchdog, servo.get("Temperature Limit"), volts)
+    mode = _mode(servo) if servo.torque else 0
+    if mode not in (*POSITION_MODES, 1, 16):
+        mode = 0
+    limits = servo._move_limits or velocity_limits(servo)
+    if mode == 16:
+        limits = motion.Limits(rated_speed(servo))
+    ax = servo.is_ax
+    value = Inputs(
+        mode=mode, limits=limits, speed=_speed(servo, mode),
+        watchdog=0 if ax or not servo.torque else max(0, servo.get("Bus Watchdog")),
+        heat_limit=servo.get("Temperature Limit"),
+        volts=range(servo.get("Min Voltage Limit"), servo.get("Max Voltage Limit") + 1),
+        threshold=0.0 if ax else servo.get("Moving Threshold") * VELOCITY_UNIT,
+        profiled=bool(servo._move_limits) or (not ax and servo.get("Profile Acceleration") > 0),
+        pwm_limit=0 if ax else servo.get("PWM Limit"),
+        current_limit=servo.get("Current Limit") if servo.has("Current Limit") else 0,
+        goal_range=_goal_range(servo),
+        goals_blocked=not ax and servo.get("Bus Watchdog") < 0,
+        time_based=not ax and bool(servo.get("Drive Mode") & 0b100),
+    )
     servo._inputs_cache = (key, value)
     return value
+
+
+def _goal_range(servo: SimServo) -> range:
+    if servo.is_ax:
+        low, high = servo.get("CW Angle Limit"), servo.get("CCW Angle Limit")
+        return range(0, 1024) if low == high == 0 else range(low, high + 1)
+    if servo.get("Operating Mode") == 3:
+        return range(servo.get("Min Position Limit"), servo.get("Max Position Limit") + 1)
+    item = servo.table["Goal Position"]
+    return range(item.low, item.high + 1)
+
+
+def _target(servo: SimServo) -> float:
+    return servo._shaft_from_present(servo.get("Goal Position"))
+
+
+def _settled(servo: SimServo, given: Inputs) -> bool:
+    state = servo.state
+    if given.mode in POSITION_MODES:
+        return state.velocity == 0.0 and servo.shaft == _target(servo)
+    return state.velocity == given.speed == 0.0 or (given.mode == 0 and state.velocity == 0.0)
 
 
 def advance(servo: SimServo, t: float) -> None:
     """Integrate ``servo`` from its own time up to ``t`` [s]."""
     if servo.time >= t:
         return
-    driver, watchdog, heat_limit, volts = _inputs(servo)
-    if driver is None and not servo.state.at_rest:
+    given = inputs(servo)
+    if given.mode == 0 and not servo.state.at_rest:
         servo.state = motion.State(servo.shaft)
-    deadline = servo.last_contact + watchdog * 0.020 if watchdog > 0 else None
+    deadline = servo.last_contact + given.watchdog * 0.020 if given.watchdog else None
+    target = _target(servo) if given.mode in POSITION_MODES else given.speed
+    if deadline is None and servo.state.velocity == 0.0 and (
+            servo.shaft == target if given.mode in POSITION_MODES else target == 0.0):
+        # at rest and nothing to do: only the temperature moves on (the common case)
+        _heat(servo, t - servo.time, given.heat_limit)
+        servo.time = t
+        if given.mode and not servo.torque:
+            servo._stale = True
+            return
+        if round(servo.supply_voltage * 10) not in given.volts:
+            servo.trip(HardwareError.INPUT_VOLTAGE)
+        servo._stale = True
+        return
     while servo.time < t:
         if deadline is not None and deadline <= servo.time:
             # the host went quiet: stop where it is and refuse goals until Bus Watchdog := 0
@@ -120,28 +181,29 @@ def advance(servo: SimServo, t: float) -> None:
             servo.set("Goal Position", servo._present_from_shaft(servo.shaft))
             servo._move_limits = None
             servo.state = motion.State(servo.shaft)
-            driver, deadline = _driver(servo), None
+            given, deadline = inputs(servo), None
+            target = _target(servo)
             continue
         end = t if deadline is None else min(t, deadline)
-        if _settled(servo, driver):
+        if _settled(servo, given):
             dt = end - servo.time
         else:
-            dt = min(motion.SUBSTEP, end - servo.time)
-            mode, goal, limits = driver  # type: ignore[misc]
-            if mode in (3, 4, 5):
-                servo.state = motion.step_position(servo.state, goal, limits, dt)
+            # without an acceleration cap one step of any length is exact (constant speed)
+            dt = end - servo.time
+            if given.limits.acceleration != math.inf:
+                dt = min(motion.SUBSTEP, dt)
+            if given.mode in POSITION_MODES:
+                servo.state = motion.step_position(servo.state, target, given.limits, dt)
             else:
-                servo.state = motion.step_velocity(servo.state, goal, limits, dt)
+                servo.state = motion.step_velocity(servo.state, target, given.limits, dt)
             servo.shaft = servo.state.position
-        _heat(servo, dt, heat_limit)
+        _heat(servo, dt, given.heat_limit)
         servo.time += dt
-    if round(servo.supply_voltage * 10) not in volts:
+        if given.mode and not servo.torque:  # tripped while moving
+            given = inputs(servo)
+    if round(servo.supply_voltage * 10) not in given.volts:
         servo.trip(HardwareError.INPUT_VOLTAGE)
     servo._stale = True
-
-
-def _at_goal(servo: SimServo) -> bool:
-    return _settled(servo, _driver(servo))
 
 
 def effort(servo: SimServo) -> float:
@@ -155,9 +217,13 @@ def effort(servo: SimServo) -> float:
 
 
 def _heat(servo: SimServo, dt: float, limit: int) -> None:
-    rise = 45.0 * abs(effort(servo)) + (3.0 if servo.torque else 0.0)
-    target = AMBIENT + rise
-    servo.temperature += (target - servo.temperature) * (1.0 - math.exp(-dt / HEAT_TIME))
+    # minutes of time constant: integrating every 50 ms is plenty, and cheap
+    servo._heat_debt += dt
+    if servo._heat_debt >= HEAT_STEP:
+        dt, servo._heat_debt = servo._heat_debt, 0.0
+        rise = 45.0 * abs(effort(servo)) + (3.0 if servo.torque else 0.0)
+        target = AMBIENT + rise
+        servo.temperature += (target - servo.temperature) * (1.0 - math.exp(-dt / HEAT_TIME))
     if servo.temperature > limit:
         servo.trip(HardwareError.OVERHEATING)
 
@@ -198,7 +264,7 @@ def publish(servo: SimServo) -> None:
     # the published items depend on the physical state and the host-written items; when
     # none changed only the tick moves on
     key = (servo.shaft, servo.state, round(servo.temperature), servo.supply_voltage,
-           servo.version)
+           servo.version, bytes(servo.image[servo.goal_slot]))
     values = servo._published_values
     tick = round(servo.time * 1000) % 32768
     if key != servo._published or values is None:
@@ -211,10 +277,11 @@ def publish(servo: SimServo) -> None:
 
 
 def _published(servo: SimServo) -> dict[str, int]:
+    given = inputs(servo)
     present = servo._present_from_shaft(servo.shaft)
     push = effort(servo)
     velocity = servo.state.velocity * servo._direction()
-    moving = not (servo.state.at_rest and _at_goal(servo))
+    moving = not _settled(servo, given)
     volts = max(0, round(servo.supply_voltage * 10 - 3 * abs(push)))
     values = {"Present Position": present, "Present Temperature": round(servo.temperature),
               "Moving": int(moving), "Realtime Tick": 0}
@@ -223,15 +290,13 @@ def _published(servo: SimServo) -> dict[str, int]:
                        "Present Load": _ax_signed(push * 1023), "Present Voltage": volts})
         return values
     goal = servo.get("Goal Position")
-    threshold = servo.get("Moving Threshold") * VELOCITY_UNIT
-    in_position = abs(goal - present) <= max(1, threshold / 100)
-    profile = 0b11 if servo._move_limits or servo.get("Profile Acceleration") else 0b01
+    in_position = abs(goal - present) <= max(1, given.threshold / 100)
+    profile = 0b11 if given.profiled else 0b01
     status = (int(in_position) | (int(moving) << 1) | (profile << 4)) if servo.torque else 0
-    load = (round(push * 0.7 * servo.get("Current Limit")) if servo.has("Present Current")
-            else round(push * 1000))
+    load = round(push * 0.7 * given.current_limit) if given.current_limit else round(push * 1000)
     values.update({
         "Present Velocity": round(velocity / VELOCITY_UNIT), "Present Input Voltage": volts,
-        "Present PWM": round(push * servo.get("PWM Limit")), "Present Load": load,
+        "Present PWM": round(push * given.pwm_limit), "Present Load": load,
         "Present Current": load, "Velocity Trajectory": round(velocity / VELOCITY_UNIT),
         "Position Trajectory": goal if moving else present, "Moving Status": status,
     })

@@ -50,13 +50,20 @@ class SimServo:
         self._at = {i.name: i.address for i in self.table.items if i.size == 1}
         # items below this address are written by the host; ``version`` counts their changes
         self.inputs_end = 36 if self.is_ax else 120
+        self._goal_item = self.table["Goal Position"]
+        self.goal_slot = slice(self._goal_item.address, self._goal_item.end)
+        present = self.table["Present Position"]
+        self._present_slot = slice(present.address, present.end)
+        self._present_size, self._present_mask = present.size, (1 << (8 * present.size)) - 1
         self.version = 0
         self._stale = False  # published items lag the physical state until the next read
         self._published: object = None  # what the published items were computed from
         self._published_values: dict[str, int] | None = None
         self._writer: tuple | None = None  # see physics.writer
         self._frame_cache: tuple[int, tuple[int, int]] | None = None
-        self._inputs_cache: tuple | None = None  # see physics._inputs
+        self._inputs_cache: tuple | None = None  # see physics.inputs
+        self._heat_debt = 0.0  # [s] not yet integrated into the temperature
+        self._hears_cache: tuple[int, float, bool] = (-1, 0.0, False)
         self._eeprom_defaults = bytes(self.image)
         self.set("ID", id)
         if baudrate is not None:
@@ -112,7 +119,11 @@ class SimServo:
 
     def hears(self, baudrate: float) -> bool:
         """Whether a host at ``baudrate`` is understood (UARTs tolerate about 3 %)."""
-        return abs(baudrate / self.baudrate - 1.0) < 0.03
+        cached = self._hears_cache
+        if cached[0] != self.version or cached[1] != baudrate:
+            cached = (self.version, baudrate, abs(baudrate / self.baudrate - 1.0) < 0.03)
+            self._hears_cache = cached
+        return cached[2]
 
     @property
     def protocol(self) -> int:
@@ -143,11 +154,27 @@ class SimServo:
         if address + length > self.table.size:
             return Result.ACCESS, b""
         if self._stale:
-            self._publish()
+            if address == self._present_slot.start and length == self._present_size:
+                # the read of every control cycle: Present Position alone, refreshed alone
+                self.image[self._present_slot] = (
+                    self._present_from_shaft(self.shaft) & self._present_mask
+                ).to_bytes(length, "little")
+            else:
+                self._publish()
         return Result.OK, bytes(self.image[address:address + length])
 
     def check_write(self, address: int, data: bytes) -> tuple[Result, list[tuple[Item, int]]]:
         """Validate a write of ``data`` at ``address``; the items and values it would store."""
+        if address == self.goal_slot.start and len(data) == self._goal_item.size:
+            # the write of every control cycle: Goal Position alone
+            given = physics.inputs(self)
+            value = int.from_bytes(data, "little", signed=self._goal_item.signed)
+            if given.goals_blocked:
+                return Result.DATA_RANGE, []
+            if value not in given.goal_range:
+                return (Result.DATA_RANGE if not self._goal_item.accepts(value)
+                        else Result.DATA_LIMIT), []
+            return Result.OK, [(self._goal_item, value)]
         if not data:
             return Result.DATA_LENGTH, []
         items = self.table.items_in(address, len(data))
@@ -270,10 +297,16 @@ class SimServo:
         return low <= goal <= high
 
     def _apply(self, address: int, data: bytes, values: list[tuple[Item, int]]) -> None:
+        if len(values) == 1 and values[0][0] is self._goal_item:
+            # a goal alone: read fresh at every step, so no cache needs invalidating
+            self.image[self.goal_slot] = data
+            if self._move_limits is not None or physics.inputs(self).time_based:
+                self._move_limits = self._plan_move()
+            return
         shutdown = self.shut_down
         self.image[address:address + len(data)] = data
-        self.version += 1
         names = {item.name for item, _ in values}
+        self.version += 1
         if "Torque Enable" in names and shutdown:
             self.set("Torque Enable", 0)  # only a reboot brings torque back
         if "Torque Enable" in names and not self.torque:
