@@ -167,13 +167,8 @@ def solve(
     _, worst = problem.measure(e)
     if worst <= tol:
         return _result(tree, problem, start, e, tol, 0, 0)
-    plan = [(True, 0)]  # (from the start pose?, attempt number for the ordering)
-    if ordering is Ordering.ALTERNATE:
-        plan.append((True, 1))
-    if polish_steps is not None and worst <= warm_radius * tree.reach:
-        plan.insert(0, (True, -1))  # -1: polish only
-    if not problem.unreachable(kernel):
-        plan += [(False, n) for n in range(len(plan), len(plan) + restarts)]
+    warm = polish_steps is not None and worst <= warm_radius * tree.reach
+    plan = _plan(kernel, problem, ordering, warm, restarts)
     rng: random.Random | None = None
     best_q, best_cost, best_e, iterations, repeats = start, math.inf, e, 0, 0
     tried = 0
@@ -206,6 +201,23 @@ def solve(
             if repeats >= REPEATS_TO_GIVE_UP:
                 break
     return _result(tree, problem, best_q, best_e, tol, iterations, tried - 1)
+
+
+def _plan(kernel: Kernel, problem: Problem, ordering: Ordering, warm: bool, restarts: int):
+    """The attempts of :func:`solve`: ``(from the start pose?, number)``; number −1 only polishes.
+
+    The number picks the sweep order (see :func:`_sweep`). Made lazily, so the common case of a
+    first attempt that converges pays for nothing else.
+    """
+    if warm:
+        yield True, -1
+    yield True, 0
+    if ordering is Ordering.ALTERNATE:
+        yield True, 1
+    if problem.unreachable(kernel):
+        return
+    for n in range(2, 2 + restarts):
+        yield False, n
 
 
 def _random_pose(kernel: Kernel, rng: random.Random) -> list[float]:

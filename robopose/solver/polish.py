@@ -192,7 +192,8 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
             trial = list(q)
             for f, d in zip(free, dq):
                 j = active[f]
-                trial[j] = min(max(q[j] + d, lower[j]), upper[j])
+                v = q[j] + d
+                trial[j] = lower[j] if v < lower[j] else upper[j] if v > upper[j] else v
             if rejected and mu <= 1e-2 and _linear_gain(r, cols, free, dq) <= STATIONARY * cost:
                 # Even the linear model sees no way down: a saddle, a limit or the closest point.
                 stationary = True

@@ -119,6 +119,8 @@ def _layout(kernel: Kernel, effectors: tuple[int, ...], weights: list[float]):
 
 
 def _point(name: str, value: object) -> Vec3:
+    if hasattr(value, "tolist"):  # numpy: one conversion instead of three scalar ones
+        value = value.tolist()  # type: ignore[union-attr]
     try:
         x, y, z = (float(v) for v in value)  # type: ignore[union-attr]
     except (TypeError, ValueError):
