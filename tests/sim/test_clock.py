@@ -1,0 +1,22 @@
+import pytest
+
+from robopose.sim import RealClock, VirtualClock
+
+
+def test_virtual_clock_moves_only_when_told():
+    clock = VirtualClock()
+    assert clock.now() == 0.0
+    clock.advance(0.25)
+    clock.set(1.0)
+    assert clock.now() == 1.0 and clock.virtual
+    with pytest.raises(ValueError, match="back"):
+        clock.advance(-1)
+    with pytest.raises(ValueError, match="back"):
+        clock.set(0.5)
+
+
+def test_real_clock_is_monotonic_and_ignores_advance():
+    clock = RealClock()
+    first = clock.now()
+    clock.advance(100.0)
+    assert 0.0 <= first <= clock.now() < 100.0 and not clock.virtual
