@@ -24,9 +24,10 @@ API summary::
 
     sim.PtyServer(bus, realtime=True).start()        # .path is /dev/pts/N (see pty_server)
 
-Modules: codec2/codec1 (framing), tables/table_data (control tables), servo/physics/motion (one
-servo), dispatch2/dispatch1 (instructions), bus (timing, faults), clock, registry,
-protocol_sim (pyserial ``sim://``), pty_server. This package never imports robopose.drivers.
+Modules: codec2/codec1 (framing), tables/table_data (control tables), servo/checks/physics/
+motion/publish (one servo), dispatch2/dispatch1 (instructions), bus (timing, faults), faults,
+clock, registry, protocol_sim (pyserial ``sim://``), pty_server, describe (transaction log).
+docs/sim.md has the details. This package never imports robopose.drivers.
 """
 
 from __future__ import annotations

@@ -10,13 +10,12 @@ is ``shaft`` (or its mirror under Drive Mode bit 0) plus Homing Offset.
 from __future__ import annotations
 
 from robopose.model.servo_models import ServoModel
-from robopose.sim import motion, physics
+from robopose.sim import checks, motion, physics, publish
 from robopose.sim.status import HardwareError, Result
-from robopose.sim.tables import Access, ControlTable, Item, control_table
+from robopose.sim.tables import ControlTable, Item, control_table
 
 X_BAUD = {0: 9600, 1: 57600, 2: 115200, 3: 1_000_000, 4: 2_000_000, 5: 3_000_000,
           6: 4_000_000, 7: 4_500_000}
-GOALS = ("Goal Position", "Goal Velocity", "Goal PWM", "Goal Current")
 
 
 def x_baud_code(baudrate: int) -> int:
@@ -59,7 +58,7 @@ class SimServo:
         self._stale = False  # published items lag the physical state until the next read
         self._published: object = None  # what the published items were computed from
         self._published_values: dict[str, int] | None = None
-        self._writer: tuple | None = None  # see physics.writer
+        self._writer: tuple | None = None  # see publish.writer
         self._frame_cache: tuple[int, tuple[int, int]] | None = None
         self._inputs_cache: tuple | None = None  # see physics.inputs
         self._heat_debt = 0.0  # [s] not yet integrated into the temperature
@@ -165,40 +164,7 @@ class SimServo:
 
     def check_write(self, address: int, data: bytes) -> tuple[Result, list[tuple[Item, int]]]:
         """Validate a write of ``data`` at ``address``; the items and values it would store."""
-        if address == self.goal_slot.start and len(data) == self._goal_item.size:
-            # the write of every control cycle: Goal Position alone
-            given = physics.inputs(self)
-            value = int.from_bytes(data, "little", signed=self._goal_item.signed)
-            if given.goals_blocked:
-                return Result.DATA_RANGE, []
-            if value not in given.goal_range:
-                return (Result.DATA_RANGE if not self._goal_item.accepts(value)
-                        else Result.DATA_LIMIT), []
-            return Result.OK, [(self._goal_item, value)]
-        if not data:
-            return Result.DATA_LENGTH, []
-        items = self.table.items_in(address, len(data))
-        if not items or address + len(data) > self.table.size:
-            return Result.ACCESS, []
-        values: list[tuple[Item, int]] = []
-        for item in items:
-            if item.address < address or item.end > address + len(data):
-                return Result.DATA_LENGTH, []
-            if item.access is Access.R:
-                return Result.ACCESS, []
-            if item.eeprom and self._eeprom_locked():
-                return Result.ACCESS, []
-            offset = item.address - address
-            value = item.decode(data[offset:offset + item.size])
-            if not item.accepts(value):
-                return Result.DATA_RANGE, []
-            values.append((item, value))
-        for item, value in values:
-            if item.name in GOALS and self._watchdog_tripped():
-                return Result.DATA_RANGE, []
-            if item.name == "Goal Position" and not self._goal_allowed(value, values):
-                return Result.DATA_LIMIT, []
-        return Result.OK, values
+        return checks.check_write(self, address, data)
 
     def write(self, address: int, data: bytes) -> Result:
         result, values = self.check_write(address, data)
@@ -274,28 +240,6 @@ class SimServo:
         return bool(int(self.hardware_error) & self.get("Shutdown"))
 
     # ----------------------------------------------------------------- internals
-    def _eeprom_locked(self) -> bool:
-        return self.get("Lock") == 1 if self.is_ax else self.torque
-
-    def _watchdog_tripped(self) -> bool:
-        return self.has("Bus Watchdog") and self.get("Bus Watchdog") < 0
-
-    def _goal_allowed(self, goal: int, values: list[tuple[Item, int]]) -> bool:
-        if len(values) == 1 and not self.is_ax:  # the usual case: a Goal Position alone
-            if self.image[self._at["Operating Mode"]] != 3:
-                return True
-            return self.get("Min Position Limit") <= goal <= self.get("Max Position Limit")
-        pending = {item.name: value for item, value in values}
-        if self.is_ax:
-            low = pending.get("CW Angle Limit", self.get("CW Angle Limit"))
-            high = pending.get("CCW Angle Limit", self.get("CCW Angle Limit"))
-            return (low == 0 and high == 0) or low <= goal <= high
-        if pending.get("Operating Mode", self.get("Operating Mode")) != 3:
-            return True
-        low = pending.get("Min Position Limit", self.get("Min Position Limit"))
-        high = pending.get("Max Position Limit", self.get("Max Position Limit"))
-        return low <= goal <= high
-
     def _apply(self, address: int, data: bytes, values: list[tuple[Item, int]]) -> None:
         if len(values) == 1 and values[0][0] is self._goal_item:
             # a goal alone: read fresh at every step, so no cache needs invalidating
@@ -355,4 +299,4 @@ class SimServo:
         physics.advance(self, t)
 
     def _publish(self) -> None:
-        physics.publish(self)
+        publish.publish(self)
