@@ -32,6 +32,9 @@ def register(subparsers) -> argparse.ArgumentParser:
     parser.add_argument("--save-as", type=Path, default=None, metavar="YAML",
                         help="where Ctrl+S writes (default: the config, or ./NAME.yaml for the "
                         "bundled arm or a URDF)")
+    from robopose.cli.edit_panels import add_panel_options
+
+    add_panel_options(parser)
     return parser
 
 
@@ -92,8 +95,11 @@ def run(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
     state = replace(state, recovery=recovery_path(target, arm.name))
+    from robopose.cli.edit_panels import with_panels
+
+    state, runtime = with_panels(state, arm, args)
     result = run_editor(state, storage=ConfigStorage(), max_frames=args.frames,
-                        screenshot=args.screenshot)
+                        screenshot=args.screenshot, runtime=runtime)
     if args.screenshot is not None:
         print(f"wrote {args.screenshot} after {result.frames} frames")
     return 0

@@ -11,7 +11,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import pygame
 
@@ -23,6 +23,9 @@ from robopose.ui.commands import apply
 from robopose.ui.input import InputMapper
 from robopose.ui.state import Document, EditorState, EffectKind
 from robopose.ui.view import draw_editor
+
+if TYPE_CHECKING:
+    from robopose.ui.timeline_runtime import PanelRuntime
 
 Clock = Callable[[], float]
 
@@ -93,12 +96,14 @@ def run(
     screenshot: Path | None = None,
     before_frame: Callable[[int, EditorState], None] | None = None,
     title: str = "robopose edit",
+    runtime: PanelRuntime | None = None,
 ) -> RunResult:
     """Open the window and run the editor until it quits or ``max_frames`` have run.
 
     ``fps`` caps the frame rate (None: as fast as possible); ``before_frame(k, state)`` is called
     before frame ``k`` handles its events (tests and benchmarks post events there);
-    ``screenshot`` saves the last frame as an image.
+    ``screenshot`` saves the last frame as an image. ``runtime`` does the timeline and
+    hardware panels' I/O each frame (bus, animation files, rendering); it is closed at the end.
     """
     pygame.display.init()
     pygame.font.init()
@@ -123,6 +128,8 @@ def run(
                 if event.type == pygame.VIDEORESIZE:
                     window = pygame.display.get_surface()
             state = perform(apply(state, c.Tick(start)), storage)
+            if runtime is not None:  # in the same frame as the events: a stop lands at once
+                state = runtime.frame(state, start)
             draw_editor(window, state)
             pygame.display.flip()
             frames += 1
@@ -136,4 +143,6 @@ def run(
             pygame.image.save(window, str(screenshot))
         return RunResult(state, frames, times)
     finally:
+        if runtime is not None:
+            runtime.close()
         pygame.display.quit()

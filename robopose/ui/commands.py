@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
-from robopose.ui import editing, posing, session
+from robopose.ui import editing, posing, session, timeline_panels
 from robopose.ui.camera import ViewPreset
 from robopose.ui.state import Document, EditorState, EntryPurpose
 
@@ -320,10 +320,18 @@ _MODAL = {Answer, Cancel, EntryInput, EntryBackspace, EntryCommit, Resize, Tick,
 
 
 def apply(state: EditorState, command: Command) -> EditorState:
-    """The state after ``command``. Never raises for user mistakes: they become a message."""
+    """The state after ``command``. Never raises for user mistakes: they become a message.
+
+    The timeline and hardware panels see each command first (see
+    :mod:`robopose.ui.timeline_panels`)."""
+    if state.timeline is not None:
+        routed = timeline_panels.route(state, command)
+        if routed is not None:
+            return routed
     if (state.question is not None or state.entry is not None) and type(command) not in _MODAL:
         return state
     handler = _HANDLERS.get(type(command))
     if handler is None:
         raise TypeError(f"not an editor command: {command!r}")
-    return handler(state, command)
+    out = handler(state, command)
+    return timeline_panels.after_editor(state, out) if state.timeline is not None else out

@@ -135,12 +135,13 @@ class HardwareSession:
                     state = self._faulted(state, fault)
         if self.link is None:
             return state
-        if state.live and self.streamer is not None:
-            return self._guarded(state, lambda s: self._stream(s, pose, now))
-        if self.bus_run is None and now - self._last_poll >= self.options.poll_s:
+        due = self.bus_run is None and now - self._last_poll >= self.options.poll_s
+        if due:
             self._last_poll = now
-            return self._poll(state, pose)
-        return state
+        if state.live and self.streamer is not None:
+            state = self._guarded(state, lambda s: self._stream(s, pose, now))
+            return self._health(state) if due and state.live else state
+        return self._poll(state, pose) if due else state
 
     def _guarded(self, state: HardwareState, work) -> HardwareState:
         try:
@@ -292,14 +293,20 @@ class HardwareSession:
             measured = link.read_pose(base=pose)
         except BusError:
             measured = state.measured
+        state = self._health(state)
+        rows = state.servos
+        if measured is not None:
+            rows = tuple(replace(r, position=float(measured[r.joint])) for r in rows)
+        return replace(state, measured=measured, servos=rows)
+
+    def _health(self, state: HardwareState) -> HardwareState:
+        """One servo's temperature, load and errors (round robin over the frames)."""
         rows = list(state.servos)
         if rows:
             k = self._poll_index % len(rows)
             self._poll_index += 1
-            rows[k] = read_health(link, k, rows[k])
-        if measured is not None:
-            rows = [replace(r, position=float(measured[r.joint])) for r in rows]
-        return replace(state, measured=measured, servos=tuple(rows))
+            rows[k] = read_health(self.link, k, rows[k])
+        return replace(state, servos=tuple(rows))
 
     # -- closing ---------------------------------------------------------------------------
 

@@ -15,6 +15,25 @@ from enum import Enum
 from robopose.model import Pose
 
 SIM_PORT = "sim://"  # the simulated bus the editor builds for the arm
+STOP_SIZE = (128, 38)  # [px] the STOP button
+
+
+class SidePage(Enum):
+    """What the editor's side panel shows."""
+
+    POSE = "pose"  # joints, targets, library
+    HARDWARE = "hardware"
+
+
+def stop_button_rect(viewport: tuple[int, int, int, int]) -> tuple[int, int, int, int]:
+    """Where the STOP button sits: the viewport's top-left corner (x, y, width, height) [px]."""
+    vx, vy, _, _ = viewport
+    return (vx + 10, vy + 10, *STOP_SIZE)
+
+
+def in_rect(rect: tuple[int, int, int, int], x: float, y: float) -> bool:
+    rx, ry, rw, rh = rect
+    return rx <= x < rx + rw and ry <= y < ry + rh
 
 
 class LinkStatus(Enum):

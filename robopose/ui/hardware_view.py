@@ -15,25 +15,16 @@ from robopose.model import JointKind, JointTree, Pose
 from robopose.ui import primitives as pr
 from robopose.ui.camera import Camera
 from robopose.ui.geometry import arm_geometry
-from robopose.ui.hardware_state import HardwareState, LinkStatus
+from robopose.ui.hardware_state import HardwareState, LinkStatus, in_rect, stop_button_rect
+
+__all__ = ["draw_hardware_panel", "draw_measured", "draw_stop_button", "in_rect",
+           "stop_button_rect"]
 from robopose.ui.style import Theme, mix
 
 ROW = 18  # [px]
 TEXT = 17  # [px]
 PAD = 12  # [px]
-STOP_SIZE = (128, 38)  # [px]
 MEASURED = (255, 150, 60)  # the measured arm: orange, apart from every hue of the theme
-
-
-def stop_button_rect(viewport: tuple[int, int, int, int]) -> tuple[int, int, int, int]:
-    """Where the STOP button sits: the viewport's top-left corner (x, y, width, height) [px]."""
-    vx, vy, _, _ = viewport
-    return (vx + 10, vy + 10, *STOP_SIZE)
-
-
-def in_rect(rect: tuple[int, int, int, int], x: float, y: float) -> bool:
-    rx, ry, rw, rh = rect
-    return rx <= x < rx + rw and ry <= y < ry + rh
 
 
 def draw_stop_button(surface: pygame.Surface, rect: tuple[int, int, int, int],

@@ -132,6 +132,11 @@ class InputMapper:
         return [c.Press(x, y, button, self._shift)]
 
     def _key(self, event, state: EditorState) -> list:
+        from robopose.ui.timeline_keys import panel_keys
+
+        panel = panel_keys(event, state)  # the timeline and hardware panels' keys, Esc's stop
+        if panel is not None:
+            return panel
         key, mods = event.key, event.mod
         ctrl = bool(mods & (pygame.KMOD_CTRL | pygame.KMOD_META))
         shift = bool(mods & pygame.KMOD_SHIFT)

@@ -15,9 +15,12 @@ from pathlib import Path
 from robopose.model import Arm, JointTree, Pose
 from robopose.ui.camera import Camera
 from robopose.ui.geometry import default_camera, reach_points
+from robopose.ui.hardware_state import HardwareState, SidePage
+from robopose.ui.timeline_state import Focus, TimelineQuestion, TimelineState, initial_timeline
 
 PANEL_WIDTH = 300  # [px] the side panel on the right
 STATUS_HEIGHT = 28  # [px] the status bar at the bottom
+TIMELINE_HEIGHT = 150  # [px] the timeline strip under the viewport
 HISTORY_LIMIT = 200  # undo steps kept
 
 
@@ -122,6 +125,10 @@ class EntryPurpose(Enum):
     JOINT_LIMITS = "limits lower upper of the selected joint"
     EFFECTOR = "effector name x y z [m] on the selected joint"
     TARGET_WEIGHT = "weight of the selected target"
+    KEY_HOLD = "hold [s] of the selected key frame"
+    ANIMATION_OPEN = "animation file to open"
+    ANIMATION_SAVE_AS = "file to save the animation as"
+    RENDER_FOLDER = "folder for the rendered PNG frames"
 
 
 @dataclass(frozen=True)
@@ -137,6 +144,8 @@ class Question(Enum):
     REMOVE_JOINT = "Remove the selected joint and everything below it?"
     RESTORE = "Restore the unsaved work found in the recovery file?"
     DELETE_POSE = "Delete the selected library pose?"
+    DISCARD_ANIMATION_OPEN = TimelineQuestion.DISCARD_FOR_OPEN.value
+    DISCARD_ANIMATION_NEW = TimelineQuestion.DISCARD_FOR_NEW.value
 
 
 class EffectKind(Enum):
@@ -157,15 +166,24 @@ class Effect:
 
 @dataclass(frozen=True)
 class Layout:
-    """Window size [px]; the viewport is what the panel and status bar leave."""
+    """Window size [px]; the viewport is what the panel, the timeline strip and the status bar
+    leave."""
 
     width: int = 1280
     height: int = 800
+    timeline_height: int = TIMELINE_HEIGHT
 
     @property
     def viewport(self) -> tuple[int, int, int, int]:
         """(x, y, width, height) of the 3D view [px]."""
-        return (0, 0, max(self.width - PANEL_WIDTH, 16), max(self.height - STATUS_HEIGHT, 16))
+        return (0, 0, max(self.width - PANEL_WIDTH, 16),
+                max(self.height - STATUS_HEIGHT - self.timeline_height, 16))
+
+    @property
+    def strip(self) -> tuple[int, int, int, int]:
+        """(x, y, width, height) of the timeline strip under the viewport [px]."""
+        _, vy, vw, vh = self.viewport
+        return (0, vy + vh, vw, self.timeline_height)
 
     def in_viewport(self, x: float, y: float) -> bool:
         vx, vy, vw, vh = self.viewport
@@ -197,6 +215,10 @@ class EditorState:
     recovery: Path | None = None
     last_autosave: float = 0.0  # [s] clock time of the last autosave
     pending_restore: Document | None = None
+    timeline: TimelineState | None = None  # set by initial_state
+    hardware: HardwareState = field(default_factory=HardwareState)
+    side: SidePage = SidePage.POSE
+    focus: Focus = Focus.EDITOR
 
     @property
     def tree(self) -> JointTree:
@@ -241,7 +263,8 @@ def initial_state(
     doc = Document(arm, pose)
     first = next((j.name for j in arm.tree.joints if j.movable), None)
     return EditorState(doc=doc, saved=doc, camera=camera, layout=layout, path=path,
-                       selected=first, message=f"{arm.name}: {len(arm.tree)} joints")
+                       selected=first, message=f"{arm.name}: {len(arm.tree)} joints",
+                       timeline=initial_timeline(arm, arm_file=arm.source))
 
 
 def angle_wrap(a: float) -> float:

@@ -30,6 +30,13 @@ SPEEDS = (0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 4.0)  # playback speed factors offered
 MARK_RATE_HZ = 100.0  # [Hz] the pre-flight grid (the rate the driver streams at)
 
 
+class Focus(Enum):
+    """Which undo stack the editor's undo and redo work on: the panel edited last."""
+
+    EDITOR = "editor"
+    TIMELINE = "timeline"
+
+
 class TimelineDragKind(Enum):
     KEY = "key"  # retiming a key frame
     PLAYHEAD = "playhead"  # scrubbing

@@ -18,6 +18,8 @@ from robopose.ui.input import HELP
 from robopose.ui.panel import draw_panel, draw_status
 from robopose.ui.state import DragKind, EditorState
 from robopose.ui.style import DEFAULT_OPTIONS, DEFAULT_THEME, DrawOptions, Theme
+from robopose.ui.timeline_keys import PANEL_HELP
+from robopose.ui.timeline_window import draw_panels, draw_viewport_extras
 
 VIEW_OPTIONS = DrawOptions(unit=1.0)  # the window keeps one size of lines and text
 
@@ -32,6 +34,7 @@ def scene_of(state: EditorState) -> Scene:
         selected=state.selected,
         hovered=state.hovered,
         selected_target=state.selected_target,
+        ghosts=state.timeline.onion_poses() if state.timeline is not None else (),
     )
 
 
@@ -60,11 +63,16 @@ def _help(surface: pygame.Surface, theme: Theme) -> None:
     x, y = 40, 30
     pr.text(surface, "robopose edit: keys and mouse", (x, y), 28, theme.selected)
     y += 40
-    for keys, action in HELP:
-        pr.text(surface, keys, (x, y), 20, theme.label)
-        pr.text(surface, action, (x + 330, y), 20, theme.text_dim)
-        y += 23
-    pr.text(surface, "H or Esc closes this help", (x, y + 10), 20, theme.selected)
+    entries = HELP + PANEL_HELP
+    # One column when it fits, else two in a smaller font.
+    size, line, key_w = (20, 23, 330) if y + 23 * len(entries) + 40 <= h else (16, 18, 250)
+    rows = len(entries) if size == 20 else -(-len(entries) // 2)
+    column_w = (w - 2 * x) // 2
+    for k, (keys, action) in enumerate(entries):
+        cx, cy = x + (k // rows) * column_w, y + (k % rows) * line
+        pr.text(surface, keys, (cx, cy), size, theme.label)
+        pr.text(surface, action, (cx + key_w, cy), size, theme.text_dim)
+    pr.text(surface, "H or Esc closes this help", (x, y + rows * line + 10), 20, theme.selected)
 
 
 def _drag_readout(surface: pygame.Surface, state: EditorState, theme: Theme) -> None:
@@ -101,7 +109,9 @@ def draw_editor(
     draw_scene(viewport, state.camera, scene_of(state), theme, options or DEFAULT_OPTIONS)
     pr.text(viewport, "H: help", (vw - 10, 8), 18, theme.text_dim, anchor="topright")
     _drag_readout(viewport, state, theme)
+    draw_viewport_extras(viewport, state, theme)
     draw_panel(surface, state, theme)
+    draw_panels(surface, state, theme)
     draw_status(surface, state, theme)
     if state.help:
         _help(surface, theme)

@@ -8,6 +8,7 @@ from robopose.ui.state import (
     HISTORY_LIMIT,
     PANEL_WIDTH,
     STATUS_HEIGHT,
+    TIMELINE_HEIGHT,
     History,
     Layout,
     SolverStatus,
@@ -33,9 +34,11 @@ def test_history_is_bounded(planar_state):
 
 def test_layout_viewport():
     layout = Layout(1280, 800)
-    assert layout.viewport == (0, 0, 1280 - PANEL_WIDTH, 800 - STATUS_HEIGHT)
+    assert layout.viewport == (0, 0, 1280 - PANEL_WIDTH, 800 - STATUS_HEIGHT - TIMELINE_HEIGHT)
+    assert layout.strip == (0, 800 - STATUS_HEIGHT - TIMELINE_HEIGHT, 1280 - PANEL_WIDTH,
+                            TIMELINE_HEIGHT)
     assert layout.in_viewport(10, 10) and not layout.in_viewport(1275, 10)
-    assert not layout.in_viewport(10, 795)
+    assert not layout.in_viewport(10, 795) and not layout.in_viewport(10, 700)
 
 
 def test_initial_state_opens_at_home_with_the_first_joint_selected(planar_state):

@@ -1,0 +1,99 @@
+"""Wiring of the editor's timeline and hardware panels for ``robopose edit``: the simulated
+bus behind ``sim://``, animation files through the config layer, the recent-files list."""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import os
+from pathlib import Path
+
+_names = itertools.count()
+
+
+def add_panel_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--animation", type=Path, default=None, metavar="YAML",
+                        help="open this animation file on the timeline")
+    parser.add_argument("--port", default=None, metavar="PORT",
+                        help="the hardware panel's port: sim:// (the simulated bus, default "
+                        "unless the config names one), /dev/ttyUSB0, a pty, ...")
+    parser.add_argument("--connect", action="store_true",
+                        help="connect to the port at start (the hardware panel opens)")
+    parser.add_argument("--live", action="store_true",
+                        help="with --connect: start in live mode (the arm follows the screen)")
+    parser.add_argument("--play", action="store_true",
+                        help="with --animation: start playing it on the screen")
+
+
+class SimPorts:
+    """``sim://`` → a simulated bus for ``arm`` in real time, its servos at the ``rest`` pose,
+    registered under a fresh name for as long as the editor holds it."""
+
+    def __init__(self, arm) -> None:
+        self.arm = arm
+
+    def __call__(self, port: str):
+        from robopose.ui.hardware_session import PortLease
+        from robopose.ui.hardware_state import SIM_PORT
+
+        if port != SIM_PORT:
+            return PortLease(port)
+        import robopose.sim as sim
+
+        rest = self.arm.named_pose("rest").clip(self.arm.tree).as_dict()
+        bus = sim.SimBus.from_arm(self.arm, joint_values=rest, clock=sim.RealClock())
+        name = f"edit-{os.getpid()}-{next(_names)}"
+        url = sim.register(name, bus)
+        return PortLease(url, 1.0, lambda: sim.unregister(name))  # no USB adapter: 1 ms
+
+
+class AnimationFiles:
+    """The timeline's file access, through the config layer."""
+
+    def load_animation(self, path, arm):
+        from robopose.config.animation_file import load_animation
+
+        return load_animation(path, arm)
+
+    def save_animation(self, animation, path):
+        from robopose.config.animation_file import save_animation
+
+        return save_animation(animation, path)
+
+
+def with_panels(state, arm, args: argparse.Namespace):
+    """``state`` with the panels set up from the arguments, and the runtime that serves them."""
+    from dataclasses import replace
+
+    from robopose.ui.hardware_session import HardwareSession
+    from robopose.ui.hardware_state import SIM_PORT, HardwareState, Request, RequestKind, SidePage
+    from robopose.ui.timeline_files import OpenFile, read_recent, recent_path
+    from robopose.ui.timeline_runtime import PanelRuntime
+
+    recent_file = recent_path()
+    timeline = replace(state.timeline, recent=read_recent(recent_file), recent_file=recent_file)
+    port = args.port or arm.bus.port or SIM_PORT
+    requests = [Request(RequestKind.LIST_PORTS)]
+    if args.connect or args.live:
+        requests.append(Request(RequestKind.CONNECT, port=port))
+    if args.live:
+        requests.append(Request(RequestKind.LIVE, on=True))
+    hardware = HardwareState(port=port, ports=(SIM_PORT,) if port == SIM_PORT else (SIM_PORT, port),
+                             requests=tuple(requests))
+    side = SidePage.HARDWARE if args.connect or args.live else state.side
+    state = replace(state, timeline=timeline, hardware=hardware, side=side)
+    files = AnimationFiles()
+    if args.animation is not None:
+        from robopose.errors import RoboposeError
+        from robopose.ui import timeline_edit as te
+        from robopose.ui.commands import apply
+        from robopose.ui.timeline_files import perform_files
+
+        timeline = perform_files(apply(state, OpenFile(args.animation)).timeline, files)
+        if timeline.path is None:  # the file did not open: say why, as the loader put it
+            raise RoboposeError(timeline.message)
+        state = replace(state, timeline=timeline, message=timeline.message)
+        if args.play:
+            state = apply(state, te.TogglePlay())
+    runtime = PanelRuntime(HardwareSession(arm, SimPorts(arm)), files)
+    return state, runtime
