@@ -119,12 +119,24 @@ def in_process(cycles: int) -> tuple[float, float]:
     return simulated, stub
 
 
-def through_pty(rdt: int, realtime: bool, cycles: int) -> float:
+class PolitePortHandler(dxl.PortHandler):
+    """The SDK's PortHandler, but an empty read sleeps 20 µs instead of spinning at once (what
+    poll()-based clients do). On a small machine a busy-polling client can hold back the kernel
+    worker that delivers pty data, so this variant shows the simulator's own timing."""
+
+    def readPort(self, length):
+        data = super().readPort(length)
+        if not data:
+            time.sleep(20e-6)
+        return data
+
+
+def through_pty(rdt: int, realtime: bool, cycles: int, handler=dxl.PortHandler) -> float:
     server = subprocess.Popen([sys.executable, "-c", SERVER, str(rdt), "1" if realtime else "0"],
                               stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
     try:
         path = server.stdout.readline().strip()
-        port = dxl.PortHandler(path)
+        port = handler(path)
         if not port.openPort():
             raise RuntimeError(f"cannot open {path}")
         try:
@@ -154,11 +166,13 @@ def main() -> None:
     print(f"pty, virtual time   SyncWrite+SyncRead(6): median {virtual * 1e3:.3f} ms; "
           f"ratio pty/in-process {virtual / simulated:.2f}")
     for rdt in (250, 0):
-        measured = through_pty(rdt, True, max(200, n // 4))
         expected = wire_cycle(rdt)
-        print(f"pty, real time, 1 Mbps, RDT {rdt:>3}: median cycle {measured * 1e3:.3f} ms, "
-              f"wire arithmetic {expected * 1e3:.3f} ms, ratio {measured / expected:.3f} "
-              f"(goal within 10 %)")
+        for label, handler in (("SDK PortHandler", dxl.PortHandler),
+                               ("polling client ", PolitePortHandler)):
+            measured = through_pty(rdt, True, max(200, n // 4), handler)
+            print(f"pty, real time, 1 Mbps, RDT {rdt:>3}, {label}: median cycle "
+                  f"{measured * 1e3:.3f} ms, wire arithmetic {expected * 1e3:.3f} ms, "
+                  f"ratio {measured / expected:.3f} (goal within 10 %)")
 
 
 if __name__ == "__main__":

@@ -24,7 +24,7 @@ from robopose.sim.bus import SimBus, Transaction
 
 INTER_BYTE_TIMEOUT = 0.01  # [s] a half-received packet is dropped after this much silence
 PR_SET_TIMERSLACK = 29  # prctl option, Linux
-SPIN = 0.00003  # [s] the last stretch before a reply is busy-waited: even a tight sleep overshoots
+SPIN = 0.00003  # [s] the last stretch is busy-waited
 
 
 def _speeds() -> dict[int, int]:
@@ -48,7 +48,11 @@ def _tight_timers() -> None:
 
 
 def sleep_until(deadline: float) -> None:
-    """Wait until ``time.perf_counter() >= deadline``, to within a few microseconds."""
+    """Wait until ``time.perf_counter() >= deadline``, to within a few microseconds.
+
+    Sleep, and busy-wait only the last ``SPIN`` seconds: a thread that spins keeps its CPU from
+    the kernel worker that carries pty data to the client, which then sees replies late.
+    """
     while True:
         left = deadline - time.perf_counter()
         if left <= 0:
