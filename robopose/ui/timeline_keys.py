@@ -69,7 +69,8 @@ def _ctrl(key: int, shift: bool, state: EditorState) -> list | None:
         index = next((k for k, p in enumerate(ts.recent) if p != ts.path), 0)
         return [tf.OpenRecent(index)]
     if key == pygame.K_t and not shift:
-        on = not all(r.torque for r in state.hardware.servos)
+        servos = state.hardware.servos
+        on = not (servos and all(r.torque for r in servos))  # off only when all are on
         return [hs.SetTorque(on)]
     if key in _CTRL:
         plain, shifted = _CTRL[key]

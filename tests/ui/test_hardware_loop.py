@@ -1,0 +1,119 @@
+"""The real editor loop against sim:// in virtual time: playback with live mode reaches the
+simulated servos, the stop key stops them within one tick, a fault in the sim is named in the
+state and streaming stops."""
+
+from dataclasses import replace
+
+import pygame
+import pytest
+
+from robopose.motion import Animation, Timeline
+from robopose.ui.app import run
+from robopose.ui.hardware_session import HardwareSession
+from robopose.ui.hardware_state import HardwareState, LinkStatus, Request, RequestKind
+from robopose.ui.state import Layout, initial_state
+from robopose.ui.timeline_runtime import PanelRuntime
+from robopose.ui.timeline_state import initial_timeline
+
+from .timeline_support import OMX_FILE, SimPorts, omx_arm
+
+FRAME = 1.0 / 60.0
+
+
+class Rig:
+    """An editor on the OpenMANIPULATOR-X, live on a simulated bus, playing a wave of joint1."""
+
+    def __init__(self) -> None:
+        arm = omx_arm()
+        rest = arm.named_pose("rest")
+        timeline = (Timeline(arm.tree).add_pose(0.0, rest)
+                    .add_pose(1.0, rest.replace({"joint1": 0.8}))
+                    .add_pose(2.0, rest.replace({"joint1": -0.8})))
+        state = initial_state(arm, layout=Layout(1280, 800))
+        ts = initial_timeline(arm, Animation("arm.yaml", timeline), arm_file=OMX_FILE)
+        ts = replace(ts, playback=replace(ts.playback, playing=True))
+        hardware = HardwareState(requests=(Request(RequestKind.CONNECT, port="sim://"),
+                                           Request(RequestKind.LIVE, on=True)))
+        self.state = replace(state, timeline=ts, hardware=hardware, doc=replace(state.doc,
+                                                                                  pose=rest))
+        self.ports = SimPorts(arm)
+        self.runtime = PanelRuntime(HardwareSession(arm, self.ports))
+        self.t = 0.0
+        self.seen: list[dict] = []  # goal ticks by id, at the start of each frame
+        self.events: dict[int, list] = {}
+
+    def clock(self) -> float:
+        return self.t
+
+    def before(self, k: int, state) -> None:
+        self.t = k * FRAME
+        if self.ports.buses:
+            self.ports.bus.advance_to(self.t)
+            self.seen.append(self.goals())
+        else:
+            self.seen.append({})
+        for action in self.events.get(k, []):
+            action()
+
+    def goals(self) -> dict[int, int]:
+        return {s.id: s.get("Goal Position") for s in self.ports.bus.servos}
+
+    def presents(self) -> dict[int, int]:
+        return {s.id: s.get("Present Position") for s in self.ports.bus.servos}
+
+    def run(self, frames: int):
+        return run(self.state, max_frames=frames, clock=self.clock, fps=None,
+                   before_frame=self.before, runtime=self.runtime).state
+
+
+def key(k):
+    pygame.event.post(pygame.event.Event(pygame.KEYDOWN, key=k, mod=0, unicode="", scancode=0))
+
+
+def test_playback_reaches_the_simulated_servos():
+    rig = Rig()
+    state = rig.run(60)  # one second: the soft start into live mode, then the wave
+    assert state.hardware.live and state.hardware.status is LinkStatus.CONNECTED
+    assert state.timeline.playhead == pytest.approx(59 * FRAME, abs=1e-6)
+    start = rig.seen[1][11]
+    goals = [g[11] for g in rig.seen[2:]]
+    assert max(goals) - start > 100  # joint1's servo was sent the wave: > 100 ticks (8.8°)
+    assert rig.presents()[11] - start > 50  # and moved
+    measured = state.hardware.measured["joint1"]
+    assert 0.05 < measured < state.doc.pose["joint1"] + 0.05
+
+
+def test_the_stop_key_stops_the_servos_within_one_tick():
+    rig = Rig()
+    rig.events[40] = [lambda: key(pygame.K_ESCAPE)]
+    state = rig.run(60)
+    assert not state.hardware.live
+    held = rig.seen[41]  # goals right after the frame that handled the key
+    assert all(abs(held[i] - rig_present) <= 3 for i, rig_present in rig.presents().items())
+    assert all(g == held for g in rig.seen[41:])  # nothing streamed after the stop
+    assert rig.seen[40] != rig.seen[39]  # it was streaming up to the stop
+    assert not state.timeline.playback.playing
+
+
+def test_a_fault_in_the_sim_is_named_and_stops_streaming():
+    rig = Rig()
+    rig.events[30] = [lambda: rig.ports.bus.raise_hardware_error(13, "overload")]
+    state = rig.run(50)
+    hw = state.hardware
+    assert not hw.live and hw.status is LinkStatus.FAULTED
+    assert "servo 13" in hw.fault and "joint3" in hw.fault and "verload" in hw.fault
+    after = rig.seen[32]
+    assert all(g == after for g in rig.seen[32:])
+    assert "servo 13" in state.message or "stopped" in state.message
+
+
+def test_the_stop_button_is_a_click_away():
+    rig = Rig()
+    from robopose.ui.hardware_state import stop_button_rect
+
+    x, y, w, h = stop_button_rect(rig.state.layout.viewport)
+    rig.events[20] = [lambda: pygame.event.post(pygame.event.Event(
+        pygame.MOUSEBUTTONDOWN, pos=(x + w // 2, y + h // 2), button=1))]
+    state = rig.run(30)
+    assert not state.hardware.live
+    assert all(g == rig.seen[21] for g in rig.seen[21:])

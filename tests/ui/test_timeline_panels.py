@@ -1,0 +1,140 @@
+"""The panels inside the editor's commands: routing, undo focus, the pose following the
+playhead, typed entries and prompts, strip and STOP clicks, a new joint structure."""
+
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+
+from robopose.ui import commands as c
+from robopose.ui import hardware_state as hs
+from robopose.ui import timeline_edit as te
+from robopose.ui import timeline_files as tf
+from robopose.ui import timeline_panels as tp
+from robopose.ui.commands import apply
+from robopose.ui.hardware_state import SidePage, stop_button_rect
+from robopose.ui.state import EntryPurpose, Question, initial_state
+from robopose.ui.timeline_state import FileEffectKind, Focus, TimelineQuestion
+
+from .timeline_support import omx_arm
+
+
+@pytest.fixture
+def state():
+    return initial_state(omx_arm())
+
+
+def keyed(state):
+    """Two key frames: home at 0 s, joint1 at 0.5 rad at 2 s."""
+    state = apply(state, tp.KeyFromPose())
+    state = replace(state, timeline=replace(state.timeline, playhead=2.0))
+    state = apply(state, c.SetJoint("joint1", 0.5))
+    return apply(state, tp.KeyFromPose())
+
+
+def test_key_from_the_pose_on_screen_and_from_the_library(state):
+    state = keyed(state)
+    assert len(state.timeline.timeline) == 2 and state.focus is Focus.TIMELINE
+    assert state.timeline.timeline.sample(2.0)["joint1"] == pytest.approx(0.5)
+    state = replace(state, library_index=1, timeline=replace(state.timeline, playhead=3.0))
+    state = apply(state, tp.KeyFromLibrary())
+    assert state.timeline.timeline[2].pose == state.library[1][0]
+
+
+def test_undo_works_on_the_panel_edited_last(state):
+    state = keyed(state)  # editor edit (SetJoint) between two timeline edits
+    state = apply(state, c.Undo())
+    assert len(state.timeline.timeline) == 1  # the last edit was the timeline's
+    state = apply(state, c.Redo())
+    assert len(state.timeline.timeline) == 2
+    state = apply(state, c.SetJoint("joint2", 0.1))
+    assert state.focus is Focus.EDITOR
+    state = apply(state, c.Undo())
+    assert state.doc.pose["joint2"] != 0.1 and len(state.timeline.timeline) == 2
+
+
+def test_scrubbing_and_playing_move_the_pose_on_screen_without_undo_steps(state):
+    state = keyed(state)
+    steps = len(state.history.undo)
+    state = apply(state, te.Scrub(1.0))
+    assert state.doc.pose["joint1"] == pytest.approx(state.timeline.timeline.sample(1.0)["joint1"])
+    assert len(state.history.undo) == steps
+
+
+def test_strip_press_scrubs_and_key_drag_retimes(state):
+    state = keyed(state)
+    lay = tp.strip_layout(state)
+    span = state.timeline.span()
+    state = apply(state, c.Press(lay.time_to_x(0.5, span), lay.ruler_y + 5))
+    assert state.timeline.playhead == pytest.approx(0.5, abs=0.02) and state.drag is None
+    state = apply(state, c.Release(0, 0))
+    x = lay.time_to_x(2.0, span)
+    state = apply(state, c.Press(x, lay.lane_mid))
+    state = apply(state, c.Motion(lay.time_to_x(2.5, span), lay.lane_mid))
+    state = apply(state, c.Release(0, 0))
+    assert state.timeline.timeline[1].time == pytest.approx(2.5, abs=0.03)
+    assert state.timeline.drag is None
+
+
+def test_stop_button_and_stop_command_end_live_and_playback(state):
+    state = replace(state, hardware=replace(state.hardware, live=True),
+                    timeline=replace(state.timeline, playback=replace(
+                        state.timeline.playback, playing=True)))
+    x, y, _, _ = stop_button_rect(state.layout.viewport)
+    out = apply(state, c.Press(x + 5, y + 5))
+    assert not out.hardware.live and not out.timeline.playback.playing
+    assert out.hardware.requests[-1].kind is hs.RequestKind.STOP
+    modal = apply(replace(state, question=Question.QUIT), hs.Stop())
+    assert not modal.hardware.live and modal.question is Question.QUIT
+
+
+def test_typed_entries_for_hold_and_files(state, tmp_path):
+    state = keyed(state)
+    state = apply(state, c.BeginEntry(EntryPurpose.KEY_HOLD))
+    assert state.entry.text == "0"
+    for ch in "5":
+        state = apply(state, c.EntryBackspace())
+        state = apply(state, c.EntryInput(ch))
+    state = apply(state, c.EntryCommit())
+    assert state.entry is None and state.timeline.timeline[1].hold == 5.0
+    state = apply(state, c.BeginEntry(EntryPurpose.ANIMATION_SAVE_AS))
+    state = replace(state, entry=replace(state.entry, text=str(tmp_path / "a.yaml")))
+    state = apply(state, c.EntryCommit())
+    effect = state.timeline.effects[-1]
+    assert effect.kind is FileEffectKind.SAVE and effect.path == tmp_path / "a.yaml"
+    bad = apply(apply(state, c.BeginEntry(EntryPurpose.KEY_HOLD)), c.EntryInput("x"))
+    assert "number of seconds" in apply(bad, c.EntryCommit()).message
+
+
+def test_unsaved_animation_prompts_before_open_and_before_quit(state):
+    state = keyed(state)
+    asked = apply(state, tf.OpenFile(Path("other.yaml")))
+    assert asked.question is Question.DISCARD_ANIMATION_OPEN
+    assert asked.timeline.question is TimelineQuestion.DISCARD_FOR_OPEN
+    assert apply(asked, c.Undo()) == asked  # modal
+    kept = apply(asked, c.Cancel())
+    assert kept.question is None and not kept.timeline.effects
+    opened = apply(asked, c.Answer(True))
+    assert opened.timeline.effects[-1].kind is FileEffectKind.OPEN
+    quitting = apply(state, c.RequestQuit())
+    assert quitting.question is Question.QUIT and not quitting.quit
+
+
+def test_hardware_commands_and_the_selected_joint(state):
+    out = apply(state, tp.TorqueSelected())
+    assert "connect" in out.hardware.message  # not connected yet
+    connected = replace(state, hardware=replace(state.hardware, status=hs.LinkStatus.CONNECTED))
+    out = apply(connected, tp.TeachSelected())
+    assert out.hardware.requests[-1] == hs.Request(hs.RequestKind.TEACH, ("joint1",))
+    assert apply(state, tp.ToggleSidePage()).side is SidePage.HARDWARE
+
+
+def test_a_structure_edit_carries_the_animation_over(state):
+    state = keyed(state)
+    state = replace(state, selected="gripper")
+    state = apply(state, c.RemoveSelectedJoint())
+    state = apply(state, c.Answer(True))
+    assert "gripper" not in state.tree
+    ts = state.timeline
+    assert ts.arm.tree == state.tree and len(ts.timeline) == 2
+    assert ts.timeline.sample(2.0)["joint1"] == pytest.approx(0.5)
