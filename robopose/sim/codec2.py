@@ -8,6 +8,7 @@ its params. This module knows nothing about servos.
 
 from __future__ import annotations
 
+import struct
 from typing import NamedTuple
 
 HEADER = b"\xff\xff\xfd"
@@ -32,11 +33,29 @@ def _crc_table() -> tuple[int, ...]:
 _TABLE = _crc_table()
 
 
+_WORDS: list[int] = []  # CRC after feeding a 16-bit word into a zero register, built on first use
+
+
+def _word_table() -> list[int]:
+    if not _WORDS:
+        table = _TABLE
+        for word in range(65536):
+            crc = table[word >> 8]
+            _WORDS.append(((crc << 8) ^ table[(crc >> 8) ^ (word & 0xFF)]) & 0xFFFF)
+    return _WORDS
+
+
 def crc16(data: bytes | bytearray, crc: int = 0) -> int:
-    """CRC-16 with polynomial 0x8005, not reflected, no final XOR (CRC-16/UMTS), continuing ``crc``."""
-    table = _TABLE
-    for byte in data:
-        crc = ((crc << 8) ^ table[((crc >> 8) ^ byte) & 0xFF]) & 0xFFFF
+    """CRC-16 with polynomial 0x8005, not reflected, no final XOR (CRC-16/UMTS), continuing ``crc``.
+
+    The register is 16 bits wide, so feeding two bytes at a time is one lookup per word.
+    """
+    words = _word_table()
+    n = len(data) // 2
+    for word in struct.unpack_from(f">{n}H", data):
+        crc = words[crc ^ word]
+    if len(data) % 2:
+        crc = ((crc << 8) ^ _TABLE[((crc >> 8) ^ data[-1]) & 0xFF]) & 0xFFFF
     return crc
 
 

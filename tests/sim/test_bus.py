@@ -4,6 +4,8 @@ import math
 
 import dynamixel_sdk as dxl
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import robopose.sim as sim
 from robopose.config import load_arm
@@ -144,3 +146,14 @@ def test_every_transaction_reaches_the_listeners(six_xl430):
     six_xl430.listeners.append(seen.append)
     six_xl430.transact(codec2.encode_instruction(4, 0x01), 1_000_000)
     assert seen[0].request[4] == 4 and len(seen[0].replies) == 1
+
+
+@settings(max_examples=40)
+@given(st.binary(max_size=200))
+def test_random_bytes_on_the_bus_never_crash_and_a_ping_still_works(garbage):
+    bus = sim.SimBus([sim.SimServo("XL430-W250", 1, baudrate=1_000_000),
+                      sim.SimServo("AX-12A", 2, baudrate=1_000_000)])
+    bus.transact(garbage, 1_000_000)
+    bus.drop_partial()
+    record = bus.transact(codec2.encode_instruction(1, 0x01), 1_000_000)
+    assert codec2.Parser().feed(record.reply_bytes)[-1].params[1:3] == bytes((0x24, 0x04))

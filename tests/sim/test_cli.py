@@ -38,6 +38,15 @@ def stop(proc):
         raise
 
 
+def first_ping(ph, port, servo_id, seconds=5.0):
+    """Ping until the server process answers (it may not be scheduled yet on a busy machine)."""
+    deadline = time.monotonic() + seconds
+    while True:
+        answer = ph.ping(port, servo_id)
+        if answer[1] == dxl.COMM_SUCCESS or time.monotonic() > deadline:
+            return answer
+
+
 def test_serves_the_config_on_a_pty_until_sigterm(tmp_path):
     link = tmp_path / "arm"
     proc, path = start("configs/openmanipulator_x.yaml", "--link", str(link), "-v",
@@ -50,7 +59,7 @@ def test_serves_the_config_on_a_pty_until_sigterm(tmp_path):
         port = dxl.PortHandler(str(link))
         assert port.openPort()
         ph = dxl.PacketHandler(2.0)
-        assert ph.ping(port, 11) == (1020, dxl.COMM_SUCCESS, 0)
+        assert first_ping(ph, port, 11) == (1020, dxl.COMM_SUCCESS, 0)
         assert ph.ping(port, 13)[2] == 0x80  # Alert
         assert ph.ping(port, 15)[1] == dxl.COMM_RX_TIMEOUT
         port.closePort()

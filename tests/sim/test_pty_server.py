@@ -1,6 +1,7 @@
 """End to end through a pseudo-terminal with the unmodified dynamixel-sdk PortHandler."""
 
 import os
+import time
 
 import dynamixel_sdk as dxl
 import pytest
@@ -27,7 +28,11 @@ def served(tmp_path):
     port = dxl.PortHandler(str(tmp_path / "ttySIM"))
     try:
         assert port.openPort()
-        yield bus, port, dxl.PacketHandler(2.0), server
+        ph = dxl.PacketHandler(2.0)
+        deadline = time.monotonic() + 5.0  # the responder thread may start late on a busy machine
+        while ph.ping(port, 1)[1] != dxl.COMM_SUCCESS and time.monotonic() < deadline:
+            pass
+        yield bus, port, ph, server
     finally:
         if port.is_open:
             port.closePort()
