@@ -6,6 +6,11 @@ warm-started and redraws. Two arms: the OpenMANIPULATOR-X with one target, and a
 30-joint branching tree with 4 targets. The peer is the same loop with no events (draw and flip
 only), in the same run. Goals: median ≤ 8 ms (OMX) and ≤ 16 ms (30 joints).
 
+A third case plays an animation on the timeline with live mode streaming every frame's pose to
+the simulated bus through the driver (Sync Write + Sync Read through dynamixel-sdk, the servos
+answering from robopose.sim); its peer is the same playback with no bus. Goal: median ≤ 10 ms
+(OMX).
+
     python benchmarks/editor_bench.py            # 400 frames per case
     python benchmarks/editor_bench.py --quick    # 80
 """
@@ -105,6 +110,37 @@ def measure(state, drag: str | None, frames: int) -> tuple[float, float]:
     return statistics.median(result.frame_times[10:]) * 1e3, wall
 
 
+def measure_playback(frames: int, live: bool) -> tuple[float, float]:
+    """Median frame time [ms] (CPU, wall) while examples/omx_wave.yaml plays on the timeline,
+    streamed live to a simulated bus when ``live``."""
+    from robopose.cli.edit_panels import SimPorts
+    from robopose.config.animation_file import load_animation
+    from robopose.motion import Loop
+    from robopose.ui.hardware_session import HardwareSession
+    from robopose.ui.hardware_state import HardwareState, LinkStatus, Request, RequestKind
+    from robopose.ui.timeline_runtime import PanelRuntime
+    from robopose.ui.timeline_state import initial_timeline
+
+    arm = load_arm(ROOT / "configs" / "openmanipulator_x.yaml")
+    animation = load_animation(ROOT / "examples" / "omx_wave.yaml", arm).with_loop(Loop.infinite())
+    state = initial_state(arm, layout=LAYOUT)
+    timeline = initial_timeline(arm, animation)
+    timeline = replace(timeline, playback=replace(timeline.playback, playing=True))
+    requests = ((Request(RequestKind.CONNECT, port="sim://"), Request(RequestKind.LIVE, on=True))
+                if live else ())
+    state = replace(state, timeline=timeline, hardware=HardwareState(requests=requests))
+    hardware = HardwareSession(arm, SimPorts(arm)) if live else None
+    walls: list[float] = []
+    result = run(state, max_frames=frames + 10, clock=time.process_time, fps=None,
+                 before_frame=lambda k, s: walls.append(time.perf_counter()),
+                 runtime=PanelRuntime(hardware))
+    if live:
+        hw = result.state.hardware
+        assert hw.live and hw.status is LinkStatus.CONNECTED, hw.fault or hw.check
+    wall = statistics.median(np.diff(walls[10:])) * 1e3
+    return statistics.median(result.frame_times[10:]) * 1e3, wall
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="80 frames per case")
@@ -134,6 +170,12 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  {label:<28} drag {dragging:6.2f} ms ({dragging_wall:6.2f})   "
               f"idle {idle:6.2f} ms ({idle_wall:6.2f})   ratio {dragging / idle:4.2f}   "
               f"goal {goal:g} ms: {verdict}")
+    streaming, streaming_wall = measure_playback(frames, live=True)
+    screen, screen_wall = measure_playback(frames, live=False)
+    verdict = "meets" if streaming <= 10.0 else "misses"
+    print(f"  {'OMX playback, live on sim://':<28} play {streaming:6.2f} ms ({streaming_wall:6.2f})"
+          f"   no bus {screen:6.2f} ms ({screen_wall:6.2f})   ratio {streaming / screen:4.2f}   "
+          f"goal 10 ms: {verdict}")
     return 0
 
 
