@@ -92,7 +92,12 @@ def with_panels(state, arm, args: argparse.Namespace):
         timeline = perform_files(apply(state, OpenFile(args.animation)).timeline, files)
         if timeline.path is None:  # the file did not open: say why, as the loader put it
             raise RoboposeError(timeline.message)
-        state = replace(state, timeline=timeline, message=timeline.message)
+        from robopose.ui.state import framed
+
+        motion = timeline.timeline
+        poses = [motion.sample(motion.duration * k / 16) for k in range(17)]
+        state = replace(state, timeline=timeline, message=timeline.message,
+                        camera=framed(state.camera, state.tree, poses))
         if args.play:
             state = apply(state, te.TogglePlay())
     runtime = PanelRuntime(HardwareSession(arm, SimPorts(arm)), files)

@@ -97,6 +97,7 @@ def _lane(surface: pygame.Surface, ts: TimelineState, lay: StripLayout, span: fl
             if xn - xd > 60:
                 pr.text(surface, key.interpolation.value, ((xd + xn) / 2, mid - 5), TEXT - 4,
                         colour, anchor="midbottom")
+    label_end = -1e9  # [px] where the last key label ended: labels never overlap
     for i, key in enumerate(timeline.keys):
         x = lay.time_to_x(key.time, span)
         selected = i == ts.selected
@@ -105,9 +106,9 @@ def _lane(surface: pygame.Surface, ts: TimelineState, lay: StripLayout, span: fl
         pr.polygon(surface, theme.selected if selected else theme.link, diamond, True)
         pr.polygon(surface, theme.link_edge, [(x, mid - 2), (x + 2, mid), (x, mid + 2),
                                               (x - 2, mid)], True)
-        if isinstance(key.pose, str):
-            pr.text(surface, key.pose, (x, mid + r + 1), TEXT - 4, theme.text_dim,
-                    anchor="midtop")
+        if isinstance(key.pose, str) and x - 4 * len(key.pose) > label_end + 4:
+            label_end = pr.text(surface, key.pose, (x, mid + r + 1), TEXT - 4, theme.text_dim,
+                                anchor="midtop").right
 
 
 def _marks(surface: pygame.Surface, ts: TimelineState, lay: StripLayout, span: float,
@@ -122,8 +123,9 @@ def _marks(surface: pygame.Surface, ts: TimelineState, lay: StripLayout, span: f
         return
     for shown, m in enumerate(ts.marks):
         if y + 16 > bottom:
-            pr.text(surface, f"... {len(ts.marks) - shown} more", (lay.axis_x0, y - 16),
-                    TEXT - 3, theme.at_limit, anchor="topright")
+            pr.text(surface, f"... and {len(ts.marks) - shown} more",
+                    (lay.axis_x0 + lay.axis_width, y - 16), TEXT - 2, theme.at_limit,
+                    anchor="topright")
             break
         x = max(lay.axis_x0, min(lay.time_to_x(m.start, span), lay.axis_x0 + lay.axis_width - 260))
         pr.text(surface, f"segment {m.segment}: {m.label} at {m.start:.2f}-{m.end:.2f} s",
