@@ -81,7 +81,8 @@ class UrlPortHandler(dxl.PortHandler):
         return True
 
 
-def cycle_times(port: dxl.PortHandler, cycles: int) -> list[float]:
+def cycle_times(port: dxl.PortHandler, cycles: int, failures: list[int] | None = None) -> list[float]:
+    """Per-cycle host time [s]; a failed read is counted in ``failures`` (or raises without)."""
     ph = dxl.PacketHandler(2.0)
     write, read = dxl.GroupSyncWrite(port, ph, GOAL, 4), dxl.GroupSyncRead(port, ph, PRESENT, 4)
     for i in IDS:
@@ -97,7 +98,10 @@ def cycle_times(port: dxl.PortHandler, cycles: int) -> list[float]:
         result = read.txRxPacket()
         elapsed = time.perf_counter() - start
         if result != dxl.COMM_SUCCESS:
-            raise RuntimeError(f"sync read failed: {ph.getTxRxResult(result)}")
+            if failures is None:
+                raise RuntimeError(f"sync read failed: {ph.getTxRxResult(result)}")
+            failures.append(result)
+            continue
         if n >= cycles // 10:  # the first tenth warms up
             times.append(elapsed)
     return times
@@ -131,7 +135,9 @@ class PolitePortHandler(dxl.PortHandler):
         return data
 
 
-def through_pty(rdt: int, realtime: bool, cycles: int, handler=dxl.PortHandler) -> float:
+def through_pty(rdt: int, realtime: bool, cycles: int,
+                handler=dxl.PortHandler) -> tuple[float, int]:
+    """Median cycle [s] through a pty served by another process, and the failed reads."""
     server = subprocess.Popen([sys.executable, "-c", SERVER, str(rdt), "1" if realtime else "0"],
                               stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
     try:
@@ -139,8 +145,13 @@ def through_pty(rdt: int, realtime: bool, cycles: int, handler=dxl.PortHandler) 
         port = handler(path)
         if not port.openPort():
             raise RuntimeError(f"cannot open {path}")
+        ready = time.monotonic() + 5.0  # the server process may not be scheduled yet
+        while dxl.PacketHandler(2.0).ping(port, 1)[1] != dxl.COMM_SUCCESS:
+            if time.monotonic() > ready:
+                raise RuntimeError(f"no answer on {path}")
         try:
-            return statistics.median(cycle_times(port, cycles))
+            failures: list[int] = []
+            return statistics.median(cycle_times(port, cycles, failures)), len(failures)
         finally:
             port.closePort()
     finally:
@@ -162,17 +173,19 @@ def main() -> None:
     print(f"in-process sim://   SyncWrite+SyncRead(6): median {simulated * 1e3:.3f} ms "
           f"(goal <= 0.25 ms); SDK on a canned-reply stub {stub * 1e3:.3f} ms; "
           f"ratio sim/stub {simulated / stub:.2f}")
-    virtual = through_pty(250, False, n)
+    virtual, failed = through_pty(250, False, n)
     print(f"pty, virtual time   SyncWrite+SyncRead(6): median {virtual * 1e3:.3f} ms; "
-          f"ratio pty/in-process {virtual / simulated:.2f}")
+          f"ratio pty/in-process {virtual / simulated:.2f}; failed reads {failed}/{n}")
     for rdt in (250, 0):
         expected = wire_cycle(rdt)
         for label, handler in (("SDK PortHandler", dxl.PortHandler),
                                ("polling client ", PolitePortHandler)):
-            measured = through_pty(rdt, True, max(200, n // 4), handler)
+            cycles = max(200, n // 4)
+            measured, failed = through_pty(rdt, True, cycles, handler)
             print(f"pty, real time, 1 Mbps, RDT {rdt:>3}, {label}: median cycle "
                   f"{measured * 1e3:.3f} ms, wire arithmetic {expected * 1e3:.3f} ms, "
-                  f"ratio {measured / expected:.3f} (goal within 10 %)")
+                  f"ratio {measured / expected:.3f} (goal within 10 %); "
+                  f"failed reads {failed}/{cycles}")
 
 
 if __name__ == "__main__":

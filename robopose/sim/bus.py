@@ -7,6 +7,7 @@ and each answering servo's Return Delay Time after the line goes quiet.
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -76,6 +77,8 @@ class SimBus:
         self._servos: list[SimServo] = []
         self._scheduled: list[tuple[float, int, HardwareError]] = []
         self._groups_cache: tuple[tuple, list] | None = None
+        # the pty server's thread transacts while the owner may step time or inject faults
+        self.lock = threading.RLock()
         self._parsers: dict[int, codec1.Parser | codec2.Parser] = {1: codec1.Parser(), 2: codec2.Parser()}
         for servo in servos:
             self.add(servo)
@@ -153,9 +156,10 @@ class SimBus:
 
     def advance_to(self, t: float) -> None:
         """Move virtual time on to ``t`` [s] (a real clock only lets the servos catch up)."""
-        if self.clock.virtual and t > self.clock.now():
-            self.clock.advance(t - self.clock.now())
-        self._sync()
+        with self.lock:
+            if self.clock.virtual and t > self.clock.now():
+                self.clock.advance(t - self.clock.now())
+            self._sync()
 
     def _sync(self) -> None:
         now = self.clock.now()
@@ -185,19 +189,25 @@ class SimBus:
         reboot."""
         flag = HardwareError.parse(error) if isinstance(error, str) else error
         self[servo_id]  # fail now on an unknown ID, not when the time comes
-        self._scheduled.append((self.clock.now() if at is None else at, servo_id, flag))
-        self._scheduled.sort(key=lambda event: event[0])
-        self._sync()
+        with self.lock:
+            self._scheduled.append((self.clock.now() if at is None else at, servo_id, flag))
+            self._scheduled.sort(key=lambda event: event[0])
+            self._sync()
 
     def power_cycle(self) -> None:
         """Every servo restarts (what clears a Protocol 1.0 servo's shutdown)."""
-        self._sync()
-        for servo in self._servos:
-            servo.reboot()
+        with self.lock:
+            self._sync()
+            for servo in self._servos:
+                servo.reboot()
 
     # ------------------------------------------------------------------ the wire
     def transact(self, data: bytes, baudrate: float) -> Transaction:
         """Hand the servos ``data`` written by a host at ``baudrate`` [bit/s]; collect replies."""
+        with self.lock:
+            return self._transact(data, baudrate)
+
+    def _transact(self, data: bytes, baudrate: float) -> Transaction:
         self._sync()
         now = self.clock.now()
         cursor = wire_time(len(data), baudrate)
