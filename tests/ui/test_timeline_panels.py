@@ -138,3 +138,16 @@ def test_a_structure_edit_carries_the_animation_over(state):
     ts = state.timeline
     assert ts.arm.tree == state.tree and len(ts.timeline) == 2
     assert ts.timeline.sample(2.0)["joint1"] == pytest.approx(0.5)
+
+
+def test_panel_logic_imports_no_pygame():
+    import subprocess
+    import sys
+
+    modules = ["timeline_state", "timeline_edit", "timeline_files", "timeline_layout",
+               "timeline_panels", "hardware_state", "hardware_session", "hardware_playback",
+               "hardware_status"]
+    code = "; ".join(f"import robopose.ui.{m}" for m in modules)
+    code += "; import sys; print('pygame' in sys.modules, 'robopose.sim' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False False"
