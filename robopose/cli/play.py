@@ -13,7 +13,9 @@ import contextlib
 import itertools
 import math
 import os
+import signal
 import sys
+import threading
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -64,6 +66,18 @@ class _SimTime:
         self.bus.advance_to(t)
 
 
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
+def _stop_on_sigterm():
+    """Make SIGTERM (``kill``) stop the arm like Ctrl-C does; returns the handler it replaced
+    (``None`` off the main thread, where handlers cannot be set)."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    return signal.signal(signal.SIGTERM, _interrupt)
+
+
 @contextlib.contextmanager
 def open_session(arm, args: argparse.Namespace) -> Iterator[Session]:
     """Connect to ``arm`` on the port the arguments and config choose; yields a :class:`Session`.
@@ -98,12 +112,15 @@ def open_session(arm, args: argparse.Namespace) -> Iterator[Session]:
         where = port
     bus = DynamixelBus(port, arm.bus.baudrate, arm.bus.protocol, latency_timer_ms=latency)
     link = ArmLink(arm, bus)
+    previous = _stop_on_sigterm()
     try:
         link.connect()
         for warning in bus.warnings:
             print(f"warning: {warning}", file=sys.stderr)
         yield Session(link, clock, where, sim_bus)
     finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
         link.close()
         if sim_name is not None:
             import robopose.sim as sim
@@ -234,6 +251,7 @@ def run(args: argparse.Namespace) -> int:
     from robopose.config.animation_file import load_animation
     from robopose.drivers import PlayOptions, Streamer, StreamOptions, play
     from robopose.errors import BusError, ConfigError
+    from robopose.motion import Loop
 
     if not (math.isfinite(args.rate) and args.rate > 0):
         raise ConfigError(f"--rate must be a positive number of Hz, got {args.rate!r}")
@@ -244,6 +262,10 @@ def run(args: argparse.Namespace) -> int:
     loop = _loop(args.loop)
     if loop is not None:
         animation = animation.with_loop(loop)
+    if animation.loop.forever and args.virtual:
+        print("note: the animation loops forever; in virtual time it plays one pass "
+              "(give --loop N for more)", file=sys.stderr)
+        animation = animation.with_loop(Loop.once())
     animation = preflight(arm, animation, args)
     if animation is None:
         return EXIT_FAULT

@@ -30,6 +30,7 @@ class Phase(Enum):
     SOFT_START = "soft start"
     ANIMATION = "animation"
     SOFT_STOP = "soft stop"
+    MOVE = "move"
 
 
 @dataclass(frozen=True)
@@ -239,7 +240,7 @@ def move_to(streamer: Streamer, goal: Pose, options: PlayOptions | None = None,
         goal = goal.clip(arm.tree)
         present = streamer.start(base=goal)
         plan = plan_transition(arm, present, goal, speed_fraction=options.transition_speed)
-        run.transition(Phase.SOFT_START, plan, stoppable=True)
+        run.transition(Phase.MOVE, plan, stoppable=True)
         if run.stopping():
             streamer.hold()
     except BusError as exc:

@@ -96,3 +96,19 @@ def test_loop_and_speed_change_the_length(tmp_path, capsys, flag, value, length)
 def test_speeding_past_the_caps_is_refused(capsys):
     assert main(["play", OMX, WAVE, "--virtual", "--quiet", "--speed", "2"]) == 1
     assert "exceeds the cap" in capsys.readouterr().err
+
+
+def test_sigterm_stops_softly_like_ctrl_c(tmp_path, capsys):
+    import os
+    import signal
+    import threading
+
+    slow = _animation(tmp_path, SHORT, loop=20)  # 12 s in real time; cut short below
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGTERM))
+    timer.start()
+    code = main(["play", OMX, slow, "--quiet"])
+    timer.join()
+    out = capsys.readouterr().out
+    assert code == 130
+    assert "interrupted: blended to the exit pose" in out
+    assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
