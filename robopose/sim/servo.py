@@ -10,7 +10,7 @@ is ``shaft`` (or its mirror under Drive Mode bit 0) plus Homing Offset.
 from __future__ import annotations
 
 from robopose.model.servo_models import ServoModel
-from robopose.sim import checks, motion, physics, publish
+from robopose.sim import checks, indirect, motion, physics, publish
 from robopose.sim.status import HardwareError, Result
 from robopose.sim.tables import ControlTable, Item, control_table
 
@@ -47,8 +47,9 @@ class SimServo:
                        for i in self.table.items}
         # one-byte items read on every packet, by address
         self._at = {i.name: i.address for i in self.table.items if i.size == 1}
-        # items below this address are written by the host; ``version`` counts their changes
-        self.inputs_end = 36 if self.is_ax else 120
+        # items below the first one the servo publishes are the host's; ``version`` counts
+        # their changes
+        self.inputs_end = min(i.address for i in self.table.items if i.name in publish.PUBLISHED)
         self._goal_item = self.table["Goal Position"]
         self.goal_slot = slice(self._goal_item.address, self._goal_item.end)
         present = self.table["Present Position"]
@@ -64,6 +65,8 @@ class SimServo:
         self._heat_debt = 0.0  # [s] not yet integrated into the temperature
         self._hears_cache: tuple[int, float, bool] = (-1, 0.0, False)
         self._eeprom_defaults = bytes(self.image)
+        self.indirect = indirect.data_map(self)  # Indirect Data address → its pointer
+        self.indirect_span = (min(self.indirect), max(self.indirect)) if self.indirect else None
         self.set("ID", id)
         if baudrate is not None:
             self.set("Baud Rate", ax_baud_code(baudrate) if self.is_ax else x_baud_code(baudrate))
@@ -152,6 +155,10 @@ class SimServo:
             return Result.DATA_LENGTH, b""
         if address + length > self.table.size:
             return Result.ACCESS, b""
+        if self._indirect(address, length):
+            if self._stale:
+                self._publish()
+            return Result.OK, indirect.read(self, address, bytes(self.image[address:address + length]))
         if self._stale:
             if address == self._present_slot.start and length == self._present_size:
                 # the read of every control cycle: Present Position alone, refreshed alone
@@ -164,9 +171,16 @@ class SimServo:
 
     def check_write(self, address: int, data: bytes) -> tuple[Result, list[tuple[Item, int]]]:
         """Validate a write of ``data`` at ``address``; the items and values it would store."""
+        if self._indirect(address, len(data)):
+            return indirect.runs(self, address, data)[0], []
         return checks.check_write(self, address, data)
 
     def write(self, address: int, data: bytes) -> Result:
+        if self._indirect(address, len(data)):
+            result, pieces = indirect.runs(self, address, data)
+            for start, chunk in pieces:
+                self.write(start, chunk)
+            return result
         result, values = self.check_write(address, data)
         if result is Result.OK:
             self._apply(address, data, values)
@@ -259,6 +273,11 @@ class SimServo:
             self._move_limits = self._plan_move()
         if "Homing Offset" in names or "Drive Mode" in names:
             self._publish()
+
+    def _indirect(self, address: int, length: int) -> bool:
+        """Whether bytes ``address .. address+length-1`` touch Indirect Data."""
+        span = self.indirect_span
+        return span is not None and address <= span[1] and address + length > span[0]
 
     def _frame(self) -> tuple[int, int]:
         """(direction, shift): Present Position = direction * shaft + shift [ticks]."""

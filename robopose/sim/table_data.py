@@ -26,7 +26,7 @@ class Spec:
         return enum(self.access)
 
 
-UNLISTED = Spec()  # items the SDK lists that the sim gives no behaviour (e.g. indirect data)
+UNLISTED = Spec()  # items the SDK lists that the sim gives no behaviour (e.g. gains)
 
 
 def _ro(initial: int = 0, signed: bool = False) -> Spec:
@@ -38,6 +38,8 @@ class ModelData:
     specs: dict[str, Spec]
     eeprom_end: int  # addresses below this are EEPROM
     layout: dict[str, tuple[int, int]] = field(default_factory=dict)  # name → (address, size)
+    # indirect banks: (SDK name of the first address item, of the first data item, count)
+    indirect: tuple[tuple[str, str, int], ...] = ()
 
 
 def _x_series(
@@ -52,6 +54,7 @@ def _x_series(
     gains: tuple[int, int, int, int, int],  # velocity I, P; position D, I, P
     modes: tuple[int, ...],
     baud_codes: int,
+    indirect: tuple[tuple[str, str, int], ...],
 ) -> ModelData:
     vmax, vmin, vlow, vhigh = voltage
     vel_init, vel_high = velocity_limit
@@ -113,26 +116,35 @@ def _x_series(
         specs["Goal Current"] = Spec(
             current_limit, low=-current_limit, high=current_limit, signed=True
         )
-    return ModelData(specs, eeprom_end=64)
+    return ModelData(specs, eeprom_end=64, indirect=indirect)
 
 
 # Shutdown bits (Hardware Error Status uses the same): 0 input voltage, 2 overheating,
 # 3 motor encoder, 4 electrical shock, 5 overload.
+# X430: Indirect Address/Data 1–28 and 29–56 (the SDK names the second bank "... Read");
+# XL330: 1–20 in one bank (the SDK's "... Read" names fall inside it).
+X430_INDIRECT = (("Indirect Address 1", "Indirect Data 1", 28),
+                 ("Indirect Address Read", "Indirect Data Read", 28))
+X330_INDIRECT = (("Indirect Address 1", "Indirect Data 1", 20),)
+
 X_MODELS: dict[str, ModelData] = {
     "XL430-W250": _x_series(
         1060, firmware=46, temperature_limit=72, voltage=(140, 60, 60, 140),
         velocity_limit=(265, 1023), current_limit=None, shutdown=52,
         gains=(1000, 100, 4000, 0, 640), modes=(1, 3, 4, 16), baud_codes=8,
+        indirect=X430_INDIRECT,
     ),
     "XM430-W350": _x_series(
         1020, firmware=46, temperature_limit=80, voltage=(160, 95, 95, 160),
         velocity_limit=(200, 1023), current_limit=1193, shutdown=52,
         gains=(1920, 100, 0, 0, 800), modes=(0, 1, 3, 4, 5, 16), baud_codes=8,
+        indirect=X430_INDIRECT,
     ),
     "XL330-M288": _x_series(
         1200, firmware=54, temperature_limit=70, voltage=(70, 35, 31, 70),
         velocity_limit=(445, 2047), current_limit=1750, shutdown=53,
         gains=(1600, 180, 0, 0, 400), modes=(0, 1, 3, 4, 5, 16), baud_codes=7,
+        indirect=X330_INDIRECT,
     ),
 }
 

@@ -150,6 +150,26 @@ def _item(name: str, address: int, size: int, spec: table_data.Spec, eeprom_end:
     )
 
 
+def _indirect_items(rows: list[tuple[int, int, str]], data: table_data.ModelData) -> list[Item]:
+    """Indirect Address k (2 bytes, initially pointing at Indirect Data k) and Indirect Data k
+    (1 byte) for every bank; the SDK files list only each bank's first pair."""
+    where = {name: address for address, _, name in rows}
+    top = max(max(a + size for a, size, _ in rows),
+              max(where[d] + n for _, d, n in data.indirect) if data.indirect else 0) - 1
+    items: list[Item] = []
+    number = 1
+    for address_name, data_name, count in data.indirect:
+        first_address, first_data = where[address_name], where[data_name]
+        for k in range(count):
+            data_at = first_data + k
+            items.append(Item(f"Indirect Address {number}", first_address + 2 * k, 2, Access.RW,
+                              data_at, 64, top, False, False))
+            items.append(Item(f"Indirect Data {number}", data_at, 1, Access.RW, 0, 0, 255,
+                              False, False))
+            number += 1
+    return items
+
+
 @cache
 def control_table(model_name: str) -> ControlTable:
     """The control table of ``model_name`` (e.g. ``"XL430-W250"``)."""
@@ -159,8 +179,11 @@ def control_table(model_name: str) -> ControlTable:
         raise UnknownNameError("simulated servo model", model_name, table_data.MODELS)
     items: list[Item] = []
     if model.protocol == 2:
-        seen: set[int] = set()
-        for address, size, name in read_sdk_rows(sdk_model_file(model.number)):
+        rows = read_sdk_rows(sdk_model_file(model.number))
+        indirect = _indirect_items(rows, data)
+        seen: set[int] = {a for item in indirect for a in range(item.address, item.end)}
+        items.extend(indirect)
+        for address, size, name in rows:
             if address in seen:  # aliases such as "Indirect Address Write" share an address
                 continue
             seen.add(address)
