@@ -33,7 +33,7 @@ from robopose.drivers import (
 from robopose.drivers import release as release_joints
 from robopose.errors import BusError, ServoMismatch
 from robopose.model import Arm, Pose
-from robopose.motion import Animation, Transition, plan_transition
+from robopose.motion import Animation, Transition, check, plan_transition
 from robopose.ui.hardware_playback import BusRun
 from robopose.ui.hardware_state import (
     SIM_PORT,
@@ -117,9 +117,12 @@ class HardwareSession:
     # -- the frame -------------------------------------------------------------------------
 
     def run(self, state: HardwareState, pose: Pose, now: float,
-            animation: Animation | None = None) -> HardwareState:
+            animation: Animation | None = None, arm: Arm | None = None) -> HardwareState:
         """Carry out ``state``'s requests, then one tick: stream ``pose`` in live mode, else
-        poll the servos; ``now`` [s] is the app's clock, ``animation`` what PLAY plays."""
+        poll the servos; ``now`` [s] is the app's clock, ``animation`` what PLAY plays, ``arm``
+        the arm as edited now (taken up at the next connect, never under a connected link)."""
+        if arm is not None and self.link is None:
+            self.arm = arm
         requests, state = state.requests, replace(state, requests=())
         if any(r.kind is RequestKind.STOP for r in requests):
             state = self._stop(state)  # before anything else queued in the same frame
@@ -134,6 +137,11 @@ class HardwareSession:
                 if fault is not None:
                     state = self._faulted(state, fault)
         if self.link is None:
+            return state
+        if pose.names != self.arm.tree.names:  # the structure was edited while connected
+            if state.live:
+                state = replace(self._end_live(state), message="live mode stopped: the joint "
+                                "structure changed; disconnect and connect again (F10)")
             return state
         due = self.bus_run is None and now - self._last_poll >= self.options.poll_s
         if due:
@@ -202,6 +210,13 @@ class HardwareSession:
         if kind is RequestKind.PLAY:
             if animation is None or animation.duration <= 0.0:
                 return replace(state, message="nothing to play: add two key frames")
+            if animation.tree.names != self.arm.tree.names:
+                return replace(state, message="the animation is for another joint structure; "
+                               "reconnect first")
+            report = check(self.arm, animation)
+            if not report.ok:  # as robopose play: a motion over the caps does not go out
+                return replace(state, message=f"pre-flight: {len(report.excesses)} excess(es) "
+                               "over the caps; Ctrl+R retimes them")
             self.bus_run = BusRun(self.link, animation, self.options, self.driver_clock,
                                   self.spawn)
             return replace(state, playing=True, live=False, stats=(), fault=None,

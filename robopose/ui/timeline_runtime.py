@@ -80,7 +80,8 @@ class PanelRuntime:
 
     def _hardware(self, state, now: float):
         before = state.hardware
-        h = self.hardware.run(before, state.doc.pose, now, state.timeline.animation)
+        h = self.hardware.run(before, state.doc.pose, now, state.timeline.animation,
+                              state.doc.arm)
         captured, h = h.captured, replace(h, captured=None)
         state = replace(state, hardware=h)
         if h.message != before.message and h.message:

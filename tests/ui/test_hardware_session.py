@@ -245,3 +245,32 @@ def test_disconnect_releases_the_simulated_port(rig):
     assert not [n for n in sim.registry.names() if n.startswith(f"ui-test-{id(rig.ports)}")]
     assert replace(state, message="") == replace(HardwareState(ports=state.ports),
                                                  check=state.check, message="")
+
+
+def test_playback_on_the_bus_refuses_a_motion_over_the_caps(rig):
+    connected(rig)
+    arm = rig.arm
+    rest = arm.named_pose("rest")
+    fast = Animation("arm.yaml", Timeline(arm.tree).add_pose(0.0, rest).add_pose(
+        0.1, rest.replace({"joint1": 1.5})))
+    rig.state = apply_hardware(rig.state, hs.PlayOnBus())
+    state = rig.frame(fast)
+    assert not state.playing and rig.session.bus_run is None
+    assert "pre-flight" in state.message and "Ctrl+R" in state.message
+
+
+def test_a_structure_edit_while_live_stops_streaming(rig):
+    from robopose.model import JointTree
+
+    connected(rig)
+    rig.do(hs.ToggleLive())
+    for _ in range(3):
+        rig.frame()
+    tree = rig.arm.tree
+    smaller = JointTree([j for j in tree.joints if j.name != "gripper"],
+                        [e for e in tree.effectors if e.joint != "gripper"])
+    sent = rig.goal_ticks()
+    rig.pose = smaller.zero_pose()
+    state = rig.frame()
+    assert not state.live and "structure changed" in state.message
+    assert rig.goal_ticks() == sent
