@@ -50,15 +50,15 @@ class Recorder:
         self.phases.append(progress.phase)
 
 
-@settings(max_examples=12, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(data=st.data())
-def test_generated_animations_never_leave_limits_or_exceed_the_caps(omx, connect, data):
-    tree = omx.tree
+def _check_invariants(arm, connect, data):
+    tree = arm.tree
     start = {n: data.draw(st.floats(float(lo), float(hi)), label=n)
              for n, lo, hi in zip(tree.names, tree.lower, tree.upper)}
-    stale = {i: data.draw(st.integers(0, 4095), label=f"goal {i}") for i in (11, 13)}
-    link, sim_bus, clock = connect(omx, joint_values=start, goals=stale)
-    animation = _animation(omx, data.draw(animations(tree)))
+    top = max(s.servo_model.max_tick for s in arm.servos)
+    ids = [s.id for s in arm.servos][::2]
+    stale = {i: data.draw(st.integers(0, top), label=f"goal {i}") for i in ids}
+    link, sim_bus, clock = connect(arm, joint_values=start, goals=stale)
+    animation = _animation(arm, data.draw(animations(tree)))
     rec = Recorder(sim_bus, link)
     report = play(Streamer(link, StreamOptions(rate_hz=RATE), clock), animation,
                   PlayOptions(transition_speed=1.0), on_progress=rec)
@@ -75,6 +75,18 @@ def test_generated_animations_never_leave_limits_or_exceed_the_caps(omx, connect
     presents = np.array(rec.presents, dtype=float)
     assert np.all(np.abs(goals[1] - presents[0]) <= cap_ticks + 1.0)
     assert report.timing.ticks == len(rec.phases)
+
+
+@settings(max_examples=12, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_generated_animations_never_leave_limits_or_exceed_the_caps(omx, connect, data):
+    _check_invariants(omx, connect, data)
+
+
+@settings(max_examples=5, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_the_invariants_hold_on_protocol_1_too(pincher, connect, data):
+    _check_invariants(pincher, connect, data)
 
 
 def test_play_runs_soft_start_animation_and_soft_stop_to_rest(omx, connect):
