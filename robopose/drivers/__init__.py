@@ -10,6 +10,7 @@ nothing here knows which one is underneath. Layers, bottom up:
 - :mod:`~robopose.drivers.streamer` — :class:`Streamer`: one safe tick at a time (live mode).
 - :mod:`~robopose.drivers.player` — :func:`play` / :func:`move_to`: soft start, paced playback,
   soft stop, statistics. :mod:`~robopose.drivers.pacing` — clocks and absolute deadlines.
+- :mod:`~robopose.drivers.teach` — teach mode; :mod:`~robopose.drivers.scan` — bus discovery.
 """
 
 from robopose.drivers.bus import DynamixelBus, Ping, SyncResult
@@ -19,6 +20,7 @@ from robopose.drivers.player import Phase, PlaybackReport, PlayOptions, Progress
 from robopose.drivers.port import UrlPortHandler, enable_url_handlers, tune_latency
 from robopose.drivers.registers import AX_SERIES, X_SERIES, Register, RegisterTable, register_table
 from robopose.drivers.safety import ClampCounts, CommandLimiter
+from robopose.drivers.scan import FoundServo, scan
 from robopose.drivers.streamer import EndAction, Streamer, StreamOptions, StreamReport, StreamState
 from robopose.drivers.teach import capture_pose, release
 from robopose.drivers.units import TickMap, joint_to_ticks, ticks_to_joint
@@ -28,6 +30,7 @@ __all__ = [
     "X_SERIES",
     "ArmLink",
     "ClampCounts",
+    "FoundServo",
     "Clock",
     "CommandLimiter",
     "DynamixelBus",
@@ -58,6 +61,7 @@ __all__ = [
     "raise_priority",
     "register_table",
     "release",
+    "scan",
     "ticks_to_joint",
     "tune_latency",
 ]

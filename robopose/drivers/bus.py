@@ -17,7 +17,7 @@ import serial
 from dynamixel_sdk import COMM_RX_CORRUPT, COMM_RX_TIMEOUT, COMM_SUCCESS, PacketHandler
 
 from robopose.drivers.port import DEFAULT_LATENCY_MS, UrlPortHandler, tune_latency
-from robopose.drivers.registers import Register, StatusError, interpret_status
+from robopose.drivers.registers import X_SERIES, Register, StatusError, interpret_status
 from robopose.errors import BusError, ServoFault, ServoTimeout
 
 BROADCAST = 0xFE
@@ -160,8 +160,6 @@ class DynamixelBus:
         return [Ping(i, model, firmware) for i, (model, firmware) in sorted(found.items())]
 
     def _try_read_firmware(self, servo_id: int) -> int:
-        from robopose.drivers.registers import X_SERIES
-
         try:
             return self.read(servo_id, X_SERIES.firmware)
         except BusError:

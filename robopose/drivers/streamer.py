@@ -300,6 +300,13 @@ class Streamer:
             if self.state is StreamState.STREAMING:
                 self.state = StreamState.STOPPED
 
+    def __enter__(self) -> Streamer:
+        self.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.stop()
+
     def report(self) -> StreamReport:
         return StreamReport(
             ticks=self._ticks, clamps=self.limiter.counts(),
