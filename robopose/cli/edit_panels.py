@@ -33,7 +33,7 @@ class SimPorts:
         self.arm = arm
 
     def __call__(self, port: str):
-        from robopose.ui.hardware_session import PortLease
+        from robopose.ui.hardware_ports import PortLease
         from robopose.ui.hardware_state import SIM_PORT
 
         if port != SIM_PORT:

@@ -12,10 +12,29 @@ import threading
 from collections.abc import Callable
 from dataclasses import replace
 
-from robopose.drivers import ArmLink, Clock, EndAction, PlayOptions, Streamer, StreamOptions, play
+from robopose.drivers import (
+    ArmLink,
+    Clock,
+    EndAction,
+    PlayOptions,
+    Streamer,
+    StreamOptions,
+    StreamState,
+    play,
+)
 from robopose.errors import BusError
 from robopose.motion import Animation
 from robopose.ui.hardware_state import HardwareOptions, HardwareState
+
+
+class _OneShotStreamer(Streamer):
+    """A streamer that, once stopped, stays stopped: :func:`play` starts its stream itself,
+    and a stop pressed before the playback thread got there must not be undone by that start."""
+
+    def start(self, base=None):
+        if self.state is StreamState.STOPPED:
+            return self.measured()
+        return super().start(base)
 
 
 class BusRun:
@@ -24,9 +43,7 @@ class BusRun:
 
     def __init__(self, link: ArmLink, animation: Animation, options: HardwareOptions,
                  clock: Clock | None, spawn: Callable[[Callable[[], None]], None]) -> None:
-        self.streamer = Streamer(link, StreamOptions(rate_hz=options.play_rate_hz), clock)
-        # Started here, not on the thread: a stop that comes before the thread runs is then
-        # never undone by a later start (play() keeps a stream that is already running).
+        self.streamer = _OneShotStreamer(link, StreamOptions(rate_hz=options.play_rate_hz), clock)
         self.streamer.start(base=animation.first_pose.clip(link.arm.tree))
         self.progress = None
         self.report = None

@@ -19,7 +19,7 @@ from __future__ import annotations
 import contextlib
 import threading
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 from robopose.drivers import (
     ArmLink,
@@ -35,6 +35,13 @@ from robopose.errors import BusError, ServoMismatch
 from robopose.model import Arm, Pose
 from robopose.motion import Animation, Transition, check, plan_transition
 from robopose.ui.hardware_playback import BusRun
+from robopose.ui.hardware_ports import (
+    PortLease,
+    PortResolver,
+    describe_check,
+    describe_mismatch,
+    system_ports,
+)
 from robopose.ui.hardware_state import (
     SIM_PORT,
     Captured,
@@ -47,47 +54,8 @@ from robopose.ui.hardware_state import (
 from robopose.ui.hardware_status import initial_rows, read_health
 
 
-@dataclass(frozen=True)
-class PortLease:
-    """A port to open (``url``), the reply latency to assume [ms] (None: ask the adapter), and
-    what to call when the editor lets go of it."""
-
-    url: str
-    latency_ms: float | None = None
-    release: Callable[[], None] | None = None
-
-
-PortResolver = Callable[[str], PortLease]
-
-
-def system_ports() -> list[str]:
-    """The machine's serial ports, as pyserial lists them."""
-    from serial.tools import list_ports
-
-    return sorted(p.device for p in list_ports.comports())
-
-
 def _spawn_thread(work: Callable[[], None]) -> None:
     threading.Thread(target=work, name="robopose-bus-play", daemon=True).start()
-
-
-def describe_check(port: str, link: ArmLink) -> tuple[str, ...]:
-    """The connect check's result in plain words."""
-    models = sorted({s.model.name for s in link.servos})
-    ids = ", ".join(f"{s.id} ({s.joint})" for s in link.servos)
-    return (f"Connected to {port}.",
-            f"Found all {len(link.servos)} servos the config lists: {ids}.",
-            f"Models match ({', '.join(models)}); every servo is in position control.")
-
-
-def describe_mismatch(exc: ServoMismatch) -> tuple[str, ...]:
-    missing = [p for p in exc.problems if p.endswith("no reply")]
-    other = [p for p in exc.problems if not p.endswith("no reply")]
-    lines = [f"Found {len(exc.found)} of the {len(exc.expected)} servos the config lists; "
-             "nothing was moved."]
-    lines += [f"Missing: {p.removesuffix(': no reply')}" for p in missing]
-    lines += [f"Mismatched: {p}" for p in other]
-    return tuple(lines)
 
 
 class HardwareSession:

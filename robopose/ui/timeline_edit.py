@@ -1,5 +1,5 @@
-"""Timeline commands and ``apply_timeline(state, command) -> state``: every timeline behaviour,
-no pygame.
+"""``apply_timeline(state, command) -> state``: every timeline behaviour, no pygame (the
+commands are in :mod:`robopose.ui.timeline_commands`).
 
 Key frames are added from a pose the command carries (the editor's current pose, a library
 pose, or the interpolated pose under the playhead), retimed by dragging, deleted, given an
@@ -10,12 +10,35 @@ that passed (logic never reads a clock). Each edit is one undo step; a drag is o
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 from robopose.errors import ModelError, RoboposeError
 from robopose.model import Pose
 from robopose.motion import Interpolation, Loop, PartialPose, retime
-from robopose.ui.timeline_layout import StripLayout, StripZone, key_at
+from robopose.ui.timeline_commands import (
+    AddKey,
+    AddLibraryKey,
+    Advance,
+    ChangeSpeed,
+    DeleteKey,
+    KeyFromInterpolated,
+    MoveKey,
+    Retime,
+    Scrub,
+    SelectKey,
+    SetHold,
+    SetInterpolation,
+    StripMotion,
+    StripPress,
+    StripRelease,
+    TimelineCommand,
+    TimelineRedo,
+    TimelineUndo,
+    ToggleLoop,
+    ToggleOnion,
+    TogglePlay,
+)
+from robopose.ui.timeline_layout import StripZone, key_at
 from robopose.ui.timeline_state import (
     SPEEDS,
     TimelineDrag,
@@ -29,130 +52,6 @@ from robopose.ui.timeline_state import (
 
 MIN_GAP = 0.01  # [s] a new key at the playhead this close to an existing key replaces its pose
 _CYCLE = (Interpolation.SMOOTH, Interpolation.EASE, Interpolation.LINEAR, Interpolation.STEP)
-
-
-@dataclass(frozen=True)
-class AddKey:
-    """A key frame at the playhead holding ``pose`` (the current pose on screen)."""
-
-    pose: Pose
-
-
-@dataclass(frozen=True)
-class AddLibraryKey:
-    """A key frame at the playhead referring to library pose ``name`` (added to the
-    animation's pose library from ``pose`` when it is not there yet)."""
-
-    name: str
-    pose: Pose
-
-
-@dataclass(frozen=True)
-class KeyFromInterpolated:
-    """A key frame at the playhead from the interpolated pose there (for fine adjustments)."""
-
-
-@dataclass(frozen=True)
-class DeleteKey:
-    index: int | None = None  # None: the selected key
-
-
-@dataclass(frozen=True)
-class SelectKey:
-    offset: int = 1  # next (+1) / previous (−1) key; the playhead goes to it
-
-
-@dataclass(frozen=True)
-class SetInterpolation:
-    interpolation: Interpolation | None = None  # None: the next one in the cycle
-    index: int | None = None
-
-
-@dataclass(frozen=True)
-class SetHold:
-    hold: float  # [s]
-    index: int | None = None
-
-
-@dataclass(frozen=True)
-class MoveKey:
-    index: int
-    time: float  # [s]
-
-
-@dataclass(frozen=True)
-class Scrub:
-    time: float  # [s]
-
-
-@dataclass(frozen=True)
-class TogglePlay:
-    pass
-
-
-@dataclass(frozen=True)
-class ToggleLoop:
-    pass
-
-
-@dataclass(frozen=True)
-class ChangeSpeed:
-    steps: int  # through :data:`SPEEDS`
-
-
-@dataclass(frozen=True)
-class Advance:
-    """``dt`` [s] of wall time passed (the app's frame time)."""
-
-    dt: float
-
-
-@dataclass(frozen=True)
-class ToggleOnion:
-    pass
-
-
-@dataclass(frozen=True)
-class Retime:
-    """Stretch the segments that exceed a servo cap until the motion fits."""
-
-
-@dataclass(frozen=True)
-class TimelineUndo:
-    pass
-
-
-@dataclass(frozen=True)
-class TimelineRedo:
-    pass
-
-
-@dataclass(frozen=True)
-class StripPress:
-    x: float
-    y: float
-    layout: StripLayout
-    fine: bool = False  # no snapping (shift held)
-
-
-@dataclass(frozen=True)
-class StripMotion:
-    x: float
-    y: float
-    layout: StripLayout
-    fine: bool = False
-
-
-@dataclass(frozen=True)
-class StripRelease:
-    pass
-
-
-TimelineCommand = (
-    AddKey | AddLibraryKey | KeyFromInterpolated | DeleteKey | SelectKey | SetInterpolation
-    | SetHold | MoveKey | Scrub | TogglePlay | ToggleLoop | ChangeSpeed | Advance | ToggleOnion
-    | Retime | TimelineUndo | TimelineRedo | StripPress | StripMotion | StripRelease
-)
 
 
 # -- key frames ------------------------------------------------------------------------------

@@ -39,7 +39,7 @@ class SimPorts:
 
     def __call__(self, port):
         import robopose.sim as sim
-        from robopose.ui.hardware_session import PortLease
+        from robopose.ui.hardware_ports import PortLease
 
         if port != "sim://":
             return PortLease(port)

@@ -1,0 +1,58 @@
+"""Hardware panel commands on states: they queue requests, never do I/O; stop is immediate."""
+
+from robopose.ui import hardware_state as hs
+from robopose.ui.hardware_state import (
+    HardwareState,
+    LinkStatus,
+    Request,
+    RequestKind,
+    apply_hardware,
+    in_rect,
+    stop_button_rect,
+)
+
+CONNECTED = HardwareState(status=LinkStatus.CONNECTED, ports=("sim://", "/dev/ttyUSB0"))
+
+
+def test_connect_and_disconnect_queue_requests():
+    state = apply_hardware(HardwareState(fault="old"), hs.ToggleConnect())
+    assert state.requests == (Request(RequestKind.CONNECT, port="sim://"),)
+    assert state.fault is None
+    state = apply_hardware(CONNECTED, hs.ToggleConnect())
+    assert state.requests[-1].kind is RequestKind.DISCONNECT
+
+
+def test_ports_cycle_only_while_disconnected():
+    state = HardwareState(ports=("sim://", "/dev/ttyUSB0"))
+    assert apply_hardware(state, hs.SelectPort(1)).port == "/dev/ttyUSB0"
+    assert apply_hardware(state, hs.SelectPort(-1)).port == "/dev/ttyUSB0"
+    assert apply_hardware(CONNECTED, hs.SelectPort(1)).port == "sim://"
+
+
+def test_live_toggles_and_waits_for_bus_playback():
+    on = apply_hardware(CONNECTED, hs.ToggleLive())
+    assert on.requests == (Request(RequestKind.LIVE, on=True),) and not on.live  # session sets it
+    live = HardwareState(status=LinkStatus.CONNECTED, live=True)
+    off = apply_hardware(live, hs.ToggleLive())
+    assert not off.live and off.requests == (Request(RequestKind.LIVE, on=False),)
+    playing = HardwareState(status=LinkStatus.CONNECTED, playing=True)
+    assert apply_hardware(playing, hs.ToggleLive()).requests == ()
+
+
+def test_stop_ends_live_mode_in_the_state_at_once():
+    live = HardwareState(status=LinkStatus.CONNECTED, live=True)
+    stopped = apply_hardware(live, hs.Stop())
+    assert not stopped.live and stopped.requests == (Request(RequestKind.STOP),)
+    # Even without a connection a stop is accepted (the session has nothing to hold then).
+    assert apply_hardware(HardwareState(), hs.Stop()).requests == (Request(RequestKind.STOP),)
+
+
+def test_teach_and_play_leave_live_mode():
+    live = HardwareState(status=LinkStatus.CONNECTED, live=True)
+    assert not apply_hardware(live, hs.Teach(("joint1",))).live
+    assert not apply_hardware(live, hs.PlayOnBus()).live
+
+
+def test_stop_button_rect_sits_in_the_viewport_corner():
+    rect = stop_button_rect((0, 0, 980, 622))
+    assert rect[:2] == (10, 10) and in_rect(rect, 12, 12) and not in_rect(rect, 5, 5)
