@@ -16,7 +16,9 @@ def register(subparsers) -> argparse.ArgumentParser:
         help="pose an arm with the mouse: joints, targets and the IK solver",
         description="Open the editor on CONFIG (default: the bundled OpenMANIPULATOR-X). Drag "
         "joints, double-click to place targets the solver follows, keep poses in the arm's pose "
-        "library, edit the structure, save the config (Ctrl+S). Press H in the window for every "
+        "library, edit the structure, save the config (Ctrl+S); key the poses on the timeline, "
+        "check and retime the motion, and play it live on the simulated bus or the real arm "
+        "(F11: hardware panel, Esc: stop). Press H in the window for every "
         "key. With --frames N it runs N frames without a visible window (unless --window) and "
         "--screenshot saves the last one.",
     )

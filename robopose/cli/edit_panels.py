@@ -20,7 +20,7 @@ def add_panel_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--connect", action="store_true",
                         help="connect to the port at start (the hardware panel opens)")
     parser.add_argument("--live", action="store_true",
-                        help="with --connect: start in live mode (the arm follows the screen)")
+                        help="connect at start and go live: the arm follows the screen")
     parser.add_argument("--play", action="store_true",
                         help="with --animation: start playing it on the screen")
 
