@@ -112,3 +112,11 @@ def test_sigterm_stops_softly_like_ctrl_c(tmp_path, capsys):
     assert code == 130
     assert "interrupted: blended to the exit pose" in out
     assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL
+
+
+def test_dry_run_ignores_the_port(tmp_path, capsys):
+    args = ["play", OMX, _animation(tmp_path, SHORT), "--virtual", "--quiet"]
+    assert main([*args, "--dry-run", "--port", "/dev/does-not-exist"]) == 0
+    assert "via simulated bus" in capsys.readouterr().out
+    assert main([*args, "--port", "/dev/does-not-exist"]) == 1
+    assert "cannot open port '/dev/does-not-exist'" in capsys.readouterr().err
