@@ -114,7 +114,7 @@ class Streamer:
         self._fast = False
         self._base: Pose = link.arm.tree.zero_pose()
         self._indices = link.indices
-        self._last_tick: float | None = None
+        self._last_tick = 0.0
         self._rearms = 0
         watchdog = self.options.watchdog_s
         # A pause this long may have let the servos' watchdog stop them (they then ignore goals).
@@ -141,7 +141,7 @@ class Streamer:
             if self.options.watchdog_s > 0:
                 self.link.set_watchdog(0)  # a tripped watchdog only clears through 0
                 self.link.set_watchdog(self.options.watchdog_s)
-            self._last_tick = None
+            self._last_tick = self.clock.now()  # the watchdog counts from here
             self.state = StreamState.STREAMING
             return self.measured()
 
@@ -193,7 +193,7 @@ class Streamer:
             else:
                 wanted = np.asarray(target, float)
             now = self.clock.now()
-            if self._last_tick is not None and now - self._last_tick > self._watchdog_margin:
+            if now - self._last_tick > self._watchdog_margin:
                 self._rearm_watchdog()
             self._last_tick = now
             # The step cap is per nominal tick: a late tick never licenses a bigger step, so the

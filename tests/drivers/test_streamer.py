@@ -89,6 +89,17 @@ def test_a_pause_that_trips_the_watchdog_is_recovered(omx, connect):
     streamer.stop()
 
 
+def test_a_pause_between_start_and_the_first_tick_is_recovered_too(omx, connect):
+    link, sim_bus, clock = connect(omx)
+    streamer = Streamer(link, StreamOptions(watchdog_s=0.1), clock)
+    pose = streamer.start()
+    sim_bus.step(0.3)
+    _tick(streamer, clock, pose)
+    assert streamer.report().watchdog_rearms == 1
+    assert sim_bus[11].get("Bus Watchdog") == 5
+    streamer.stop()
+
+
 def test_release_at_stop_turns_torque_off(omx, connect):
     link, sim_bus, clock = connect(omx)
     streamer = Streamer(link, StreamOptions(), clock)
