@@ -285,7 +285,8 @@ def perform_files(state: TimelineState, storage: AnimationStorage | None) -> Tim
                 animation = storage.load_animation(effect.path, state.arm)
                 state = opened(state, animation, effect.path)
             elif effect.kind is FileEffectKind.SAVE:
-                effect.path.parent.mkdir(parents=True, exist_ok=True)
+                if not effect.path.parent.is_dir():  # a typo should not make folders
+                    raise RoboposeError(f"no folder {effect.path.parent}")
                 state = saved(state, storage.save_animation(effect.animation, effect.path))
         except (RoboposeError, OSError) as exc:
             state = replace(state, message=f"{effect.kind.value} failed: {exc}")

@@ -240,4 +240,6 @@ def snap(t: float, step: float = 0.05) -> float:
 
 
 def clamp_playhead(state: TimelineState, t: float) -> float:
-    return min(max(0.0, float(t)), max(state.duration, 0.0)) if math.isfinite(t) else 0.0
+    """``t`` [s] within what the strip shows: past the last key is allowed (that is where the
+    next key goes); the strip widens as the playhead reaches its right end."""
+    return min(max(0.0, float(t)), state.span()) if math.isfinite(t) else 0.0

@@ -34,6 +34,7 @@ def run(state, command):
 
 
 def test_save_as_writes_a_file_that_names_the_arm_relative_to_it(ts, tmp_path):
+    (tmp_path / "moves").mkdir()
     out = run(ts, tf.SaveAnimationAs(tmp_path / "moves" / "wave"))
     assert not out.dirty
     assert "failed" not in out.message, out.message
@@ -78,6 +79,12 @@ def test_a_bad_file_becomes_a_message(ts, tmp_path):
     out = run(replace(ts, saved=ts.animation), tf.OpenFile(bad))
     assert "open failed" in out.message and "nope" in out.message
     assert out.animation == ts.animation
+
+
+def test_save_into_a_missing_folder_makes_no_folders(ts, tmp_path):
+    out = run(ts, tf.SaveAnimationAs(tmp_path / "typo.yaml" / "a.yaml"))
+    assert "save failed" in out.message and "no folder" in out.message and out.dirty
+    assert not (tmp_path / "typo.yaml").exists()
 
 
 def test_a_failed_save_is_reported_and_keeps_the_changes(ts, tmp_path):

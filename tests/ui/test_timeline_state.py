@@ -72,5 +72,6 @@ def test_span_grows_with_the_animation_and_freezes_during_a_drag():
 def test_snap_and_clamp():
     assert snap(0.124) == pytest.approx(0.1) and snap(-1.0) == 0.0 and snap(0.33, 0) == 0.33
     ts = initial_timeline(omx_arm(), animation(2.0))
-    assert clamp_playhead(ts, 5.0) == 2.0 and clamp_playhead(ts, -1.0) == 0.0
+    assert clamp_playhead(ts, 5.0) == ts.span() and clamp_playhead(ts, 2.3) == 2.3
+    assert clamp_playhead(ts, -1.0) == 0.0
     assert clamp_playhead(ts, float("nan")) == 0.0
