@@ -110,6 +110,9 @@ def open_session(arm, args: argparse.Namespace) -> Iterator[Session]:
         where = f"simulated bus ({'virtual' if virtual else 'real'} time)"
     else:
         where = port
+        if getattr(args, "virtual", False):
+            print("note: --virtual applies to the simulated bus only; this port runs in real time",
+                  file=sys.stderr)
     bus = DynamixelBus(port, arm.bus.baudrate, arm.bus.protocol, latency_timer_ms=latency)
     link = ArmLink(arm, bus)
     previous = _stop_on_sigterm()
