@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from operator import mul
 
+import numpy as np
+
 from robopose.solver.kernel import REVOLUTE, Kernel
 from robopose.solver.problem import Problem
 
@@ -76,11 +78,29 @@ def _damped_step3(cols: list[list[float]], r: list[float], lam: float) -> list[f
     return [cx * yx + cy * yy_ + cz * yz_ for cx, cy, cz in cols]
 
 
+def _damped_step_numpy(cols: list[list[float]], r: list[float], lam: float) -> list[float] | None:
+    """:func:`_damped_step` with numpy: from 4×4 systems up it beats Python loops (measured)."""
+    a = np.array(cols)  # one row per joint: Jᵀ
+    m, n = len(r), len(cols)
+    try:
+        if m <= n:
+            mat = a.T @ a
+            mat.flat[:: m + 1] += lam
+            return (a @ np.linalg.solve(mat, r)).tolist()
+        mat = a @ a.T
+        mat.flat[:: n + 1] += lam
+        return np.linalg.solve(mat, a @ np.asarray(r)).tolist()
+    except np.linalg.LinAlgError:
+        return None
+
+
 def _damped_step(cols: list[list[float]], r: list[float], lam: float) -> list[float] | None:
     """``dq`` minimising ``|r − J dq|² + lam |dq|²`` for ``J`` given by its columns."""
     m, n = len(r), len(cols)
     if m == 3:
         return _damped_step3(cols, r, lam)
+    if min(m, n) > 3:
+        return _damped_step_numpy(cols, r, lam)
     if m <= n:  # task space: dq = Jᵀ (J Jᵀ + lam I)⁻¹ r
         rows = list(zip(*cols))
         mat = [[sum(map(mul, ra, rb)) for rb in rows] for ra in rows]
