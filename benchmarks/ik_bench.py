@@ -201,7 +201,8 @@ def main(argv: list[str] | None = None) -> int:
         variants["robopose root-first"] = {"ordering": Ordering.ROOT_FIRST}
         variants["robopose tip-first"] = {"ordering": Ordering.TIP_FIRST}
         variants["plain CCD"] = PLAIN
-    for index, name in enumerate(names):
+    for name in names:
+        index = list(CASES).index(name)  # a case's targets do not depend on --cases
         case = CASES[name]
         tree = case.tree
         targets = random_targets(case, count, args.seed + index)
