@@ -194,3 +194,14 @@ def test_an_effector_nothing_can_move_is_reported_not_raised():
     result = solve(tree, tree.zero_pose(), {"top": (0.0, 0.0, 0.5)})
     assert not result.converged
     assert result.errors["top"] == pytest.approx(0.3)
+
+
+def test_alternate_ordering_rescues_a_straight_arm_saddle(arms):
+    """From the straight zero pose root-first CCD aims the SCARA arm at the target and stalls
+    on a saddle; the default tries tip-first from the same start before any random restart."""
+    tree = arms["scara"]
+    targets = {"tool": (0.2, 0.25, 0.2)}
+    stuck = solve(tree, tree.zero_pose(), targets, ordering=Ordering.ROOT_FIRST, restarts=0)
+    assert not stuck.converged
+    rescued = solve(tree, tree.zero_pose(), targets)
+    assert rescued.converged and rescued.restarts == 1
