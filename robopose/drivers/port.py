@@ -25,6 +25,7 @@ URL_HANDLER_PACKAGE = "robopose.sim"
 DEFAULT_LATENCY_MS = 16.0  # the FTDI default, and the SDK's assumption
 SYSFS_SERIAL = Path("/sys/bus/usb-serial/devices")
 MAX_WAIT_MS = 1.0  # [ms] longest single wait for a reply byte
+POLL_MARGIN_MS = 0.5  # [ms] polling continues this long past a reply's expected wire time
 
 
 def enable_url_handlers() -> None:
@@ -46,6 +47,7 @@ class UrlPortHandler(PortHandler):
         super().__init__(port_name)
         self.latency_timer_ms = float(latency_timer_ms)
         self._fd: int | None = None
+        self._poll_ms = 0.0  # [ms] after the request: poll until then, then wait in select()
 
     def setupPort(self, cflag_baud):
         if self.is_open:
@@ -64,18 +66,28 @@ class UrlPortHandler(PortHandler):
         data = self.ser.read(length)
         if data or self._fd is None:
             return data
-        # Nothing yet: wait for the port to turn readable instead of spinning, so the process
-        # at the other end of a pty (or the USB driver) gets the CPU. Bounded by the reply
-        # timeout, and short, so the SDK's own timeout check still runs.
-        left_ms = self.packet_timeout - self.getTimeSinceStart()
+        # Poll (as the SDK does) while the reply could still be on the wire; once it is
+        # overdue, wait for the port to turn readable instead, so the process at the other end
+        # of a pty, or the USB driver, gets the CPU. Each wait is short and bounded by the reply
+        # timeout, so the SDK's own timeout check still runs.
+        since_ms = self.getTimeSinceStart()
+        if since_ms < self._poll_ms:
+            return data
+        left_ms = self.packet_timeout - since_ms
         if left_ms > 0:
             with contextlib.suppress(OSError, ValueError):
                 select.select([self._fd], [], [], min(left_ms, MAX_WAIT_MS) / 1000.0)
         return self.ser.read(length)
 
+    def setPacketTimeoutMillis(self, msec):
+        super().setPacketTimeoutMillis(msec)
+        self._poll_ms = 0.0
+
     def setPacketTimeout(self, packet_length):
         self.packet_start_time = self.getCurrentTime()
-        self.packet_timeout = self.tx_time_per_byte * packet_length + 2.0 * self.latency_timer_ms + 2.0
+        wire_ms = self.tx_time_per_byte * packet_length
+        self.packet_timeout = wire_ms + 2.0 * self.latency_timer_ms + 2.0
+        self._poll_ms = wire_ms + POLL_MARGIN_MS
 
 
 def _file_descriptor(ser) -> int | None:
