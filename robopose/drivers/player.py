@@ -18,7 +18,7 @@ from enum import Enum
 import numpy as np
 
 from robopose.drivers.pacing import Pacer, TimingStats
-from robopose.drivers.streamer import EndAction, Streamer, StreamReport
+from robopose.drivers.streamer import EndAction, Streamer, StreamReport, StreamState
 from robopose.errors import BusError
 from robopose.model import Pose
 from robopose.motion import Animation, Loop, Transition, plan_transition
@@ -128,6 +128,9 @@ class _Run:
         k = 0
         try:
             while ticks is None or k < ticks:
+                if self.streamer.state is StreamState.STOPPED:
+                    self.halted = True  # stopped from another thread: the arm already holds
+                    break
                 if stoppable and self.stopping():
                     break
                 deadline = self.pacer.wait()

@@ -208,3 +208,27 @@ def test_speed_and_loop_options(omx, connect):
     assert dict(report.phases)[Phase.ANIMATION] == pytest.approx(1.5, abs=0.02)
     with pytest.raises(ValueError, match="speed"):
         PlayOptions(speed=0.0)
+
+
+def test_an_emergency_stop_from_another_thread_halts_the_run(omx, connect):
+    import threading
+
+    link, sim_bus, clock = connect(omx)
+    tree = omx.tree
+    animation = _animation(omx, [(0.0, [0.0] * len(tree), "linear"), (2.0, [0.8] * 4 + [0.01], "linear")])
+    streamer = Streamer(link, StreamOptions(), clock)
+
+    def stop_midway(progress):
+        if progress.phase is Phase.ANIMATION and progress.time >= 0.5:
+            stopper = threading.Thread(target=streamer.stop)
+            stopper.start()
+            stopper.join()
+
+    report = play(streamer, animation, on_progress=stop_midway)
+    assert report.halted and report.ok and not report.interrupted
+    assert Phase.SOFT_STOP not in dict(report.phases)
+    held = [sim_bus[i].get("Present Position") for i in link.ids]
+    sim_bus.step(1.0)
+    moved = max(abs(sim_bus[i].get("Present Position") - h) for i, h in zip(link.ids, held))
+    assert moved <= 0.8 / 2.0 * 0.01 / link.servos[0].model.rad_per_tick + 2
+    assert "emergency stop" in report.format()
