@@ -121,9 +121,9 @@ class _Run:
         return self.streamer.stop_requested
 
     def stream(self, phase: Phase, duration: float, target_at: Callable[[int], np.ndarray],
-               ticks: int | None, stoppable: bool = True) -> None:
+               ticks: int | None) -> None:
         """Stream ``target_at(k)`` for tick ``k`` of this phase until ``ticks`` ticks ran
-        (``None``: forever) or, when ``stoppable``, a stop is requested."""
+        (``None``: forever) or a stop is requested (Ctrl-C counts as one)."""
         first: float | None = None
         k = 0
         try:
@@ -131,7 +131,7 @@ class _Run:
                 if self.streamer.state is StreamState.STOPPED:
                     self.halted = True  # stopped from another thread: the arm already holds
                     break
-                if stoppable and self.stopping():
+                if self.stopping():
                     break
                 deadline = self.pacer.wait()
                 if first is None:
@@ -149,18 +149,16 @@ class _Run:
         except KeyboardInterrupt:
             self.interrupted = True
             self.streamer.request_stop()
-            if not stoppable:
-                raise
         finally:
             self.phases.append((phase, k / self.pacer.rate_hz))
 
-    def transition(self, phase: Phase, plan: Transition, stoppable: bool) -> None:
+    def transition(self, phase: Phase, plan: Transition) -> None:
         rate = self.pacer.rate_hz
         ticks = max(1, math.ceil(plan.duration * rate - 1e-9) + 1)
         times = np.arange(ticks) / rate
         samples = plan.sample_many(times)
         samples[-1] = plan.goal.q
-        self.stream(phase, plan.duration, lambda k: samples[k], ticks, stoppable)
+        self.stream(phase, plan.duration, lambda k: samples[k], ticks)
 
 
 def _animation_targets(animation: Animation, rate: float, speed: float):
@@ -191,10 +189,7 @@ def _soft_stop(run: _Run, streamer: Streamer, options: PlayOptions, rest: Pose |
     streamer.clear_stop_request()  # the first request ended the animation; a second holds
     plan = plan_transition(streamer.link.arm, streamer.commanded(), rest,
                            speed_fraction=options.transition_speed)
-    try:
-        run.transition(Phase.SOFT_STOP, plan, stoppable=True)
-    except KeyboardInterrupt:
-        run.interrupted = True
+    run.transition(Phase.SOFT_STOP, plan)
     if streamer.stop_requested:
         streamer.hold()
 
@@ -216,7 +211,7 @@ def play(streamer: Streamer, animation: Animation, options: PlayOptions | None =
     try:
         present = streamer.start(base=first)
         start = plan_transition(arm, present, first, speed_fraction=options.transition_speed)
-        run.transition(Phase.SOFT_START, start, stoppable=True)
+        run.transition(Phase.SOFT_START, start)
         if not run.stopping() and not run.halted:
             duration = animation.playback_duration / options.speed
             ticks = None if math.isinf(duration) else max(1, math.ceil(duration * run.pacer.rate_hz) + 1)
@@ -243,7 +238,7 @@ def move_to(streamer: Streamer, goal: Pose, options: PlayOptions | None = None,
         goal = goal.clip(arm.tree)
         present = streamer.start(base=goal)
         plan = plan_transition(arm, present, goal, speed_fraction=options.transition_speed)
-        run.transition(Phase.MOVE, plan, stoppable=True)
+        run.transition(Phase.MOVE, plan)
         if run.stopping():
             streamer.hold()
     except BusError as exc:
