@@ -1,0 +1,74 @@
+"""The value types of a streaming session: its state, options and report, and what the servos
+do when it ends."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+
+from robopose.drivers.safety import ClampCounts
+
+
+class StreamState(Enum):
+    IDLE = "idle"
+    STREAMING = "streaming"
+    STOPPED = "stopped"
+    FAULTED = "faulted"
+
+
+class EndAction(Enum):
+    """What the servos do once streaming stops: keep holding the last pose, or go limp."""
+
+    HOLD = "hold"
+    RELEASE = "release"
+
+
+@dataclass(frozen=True)
+class StreamOptions:
+    """``rate_hz`` [Hz] is the nominal tick rate (the step cap is ``cap / rate_hz`` per tick);
+    ``retries`` re-reads per tick for servos that did not answer; a servo silent for
+    ``silence_budget_s`` [s] of ticks stops the arm; ``watchdog_s`` [s] arms the servos' Bus
+    Watchdog while streaming (0 disables); ``fast_read`` uses Fast Sync Read where it works."""
+
+    rate_hz: float = 100.0
+    retries: int = 1
+    silence_budget_s: float = 0.05
+    watchdog_s: float = 0.1
+    fast_read: bool = True
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.rate_hz) and self.rate_hz > 0):
+            raise ValueError(f"rate must be a positive number of Hz, got {self.rate_hz!r}")
+
+    @property
+    def silence_ticks(self) -> int:
+        return max(1, math.ceil(self.silence_budget_s * self.rate_hz - 1e-9))
+
+
+@dataclass(frozen=True)
+class StreamReport:
+    """Counters of one streaming session: ticks, clamps, retries and missed replies, the worst
+    tracking error per joint [rad or m] (present position against the goal sent one tick
+    earlier), whether Fast Sync Read was used, and how often a pause in the loop made the
+    streamer re-arm the servos' Bus Watchdog."""
+
+    ticks: int
+    clamps: ClampCounts
+    retries: int
+    missed_replies: int
+    tracking_joints: tuple[str, ...]
+    worst_tracking: tuple[float, ...]
+    fast_read: bool
+    tracking_units: tuple[str, ...] = ()
+    watchdog_rearms: int = 0
+
+    def worst(self) -> tuple[str, float, str]:
+        """The joint with the worst tracking error, the error [rad or m] and its unit."""
+        if not self.worst_tracking:
+            return ("-", 0.0, "")
+        k = int(np.argmax(self.worst_tracking))
+        unit = self.tracking_units[k] if k < len(self.tracking_units) else ""
+        return self.tracking_joints[k], self.worst_tracking[k], unit
