@@ -110,3 +110,20 @@ def test_in_process_ports_have_no_file_descriptor():
     handler.openPort()
     assert handler._fd is None
     handler.closePort()
+
+
+def test_a_spy_url_dumps_the_traffic_of_a_device(omx, tmp_path):
+    import robopose.sim as sim
+    from robopose.drivers import DynamixelBus
+    from robopose.sim.pty_server import PtyServer
+
+    dump = tmp_path / "traffic.txt"
+    bus = sim.SimBus.from_arm(omx, clock=sim.RealClock())
+    with PtyServer(bus, realtime=False) as server:
+        dyn = DynamixelBus(f"spy://{server.path}?file={dump}", latency_timer_ms=5).connect()
+        try:
+            assert dyn.ping(11).model_number == 1020
+        finally:
+            dyn.close()
+    text = dump.read_text()
+    assert "FF FF FD 00 0B 03 00 01" in text and " RX " in text
