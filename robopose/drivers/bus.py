@@ -10,6 +10,7 @@ up to ``retries`` times and counted in :attr:`DynamixelBus.retry_count`.
 from __future__ import annotations
 
 import threading
+import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
@@ -123,6 +124,17 @@ class DynamixelBus:
         if self._port is not None:
             self._port.is_using = False
 
+    def _drain(self) -> None:
+        """Before retrying a single-servo transaction: count it, let a late reply to the failed
+        one arrive, and discard it, so it cannot pass for the reply to the next request."""
+        self.retry_count += 1
+        port = self._port
+        if port is None:
+            return
+        time.sleep((2.0 * port.latency_timer_ms + 2.0) / 1000.0)
+        with self.lock:
+            port.clearPort()
+
     def describe_result(self, result: int) -> str:
         return self._ph.getTxRxResult(result) if self._ph is not None else str(result)
 
@@ -142,7 +154,7 @@ class DynamixelBus:
                     firmware = self._try_read_firmware(servo_id)
                 return Ping(servo_id, model, firmware)
             if attempt < self.retries:
-                self.retry_count += 1
+                self._drain()
         return None
 
     def broadcast_ping(self) -> list[Ping]:
@@ -183,7 +195,7 @@ class DynamixelBus:
             if result not in TRANSIENT and result != COMM_SUCCESS:
                 break
             if attempt < self.retries:
-                self.retry_count += 1
+                self._drain()
         raise ServoTimeout(servo_id, f"reading {reg.name}", self.describe_result(result))
 
     def read(self, servo_id: int, reg: Register) -> int:
@@ -213,7 +225,7 @@ class DynamixelBus:
             if result not in TRANSIENT:
                 break
             if attempt < self.retries:
-                self.retry_count += 1
+                self._drain()
         raise ServoTimeout(servo_id, f"writing {reg.name}", self.describe_result(result))
 
     # ------------------------------------------------------------------ groups

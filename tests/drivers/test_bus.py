@@ -115,3 +115,73 @@ def test_close_is_idempotent(bus):
     dyn.close()
     dyn.close()
     assert not dyn.connected
+
+
+class LateFirstReply:
+    """A servo 11 on a pty that starts listening only ``delay`` [s] after the first request
+    (late for the host's timeout), then answers the queued requests one by one, 1 ms apart, as
+    a busy servo or simulator would (ping: model 1020; reads: firmware 46)."""
+
+    def __init__(self, delay: float) -> None:
+        import os
+        import tty
+
+        self.master, self.slave = os.openpty()
+        tty.setraw(self.slave)
+        self.path = os.ttyname(self.slave)
+        self.delay = delay
+        self.stopping = False
+        self.thread = threading.Thread(target=self._serve, daemon=True)
+        self.thread.start()
+
+    @staticmethod
+    def _status(params: list[int]) -> bytes:
+        from dynamixel_sdk import PacketHandler
+
+        body = [0xFF, 0xFF, 0xFD, 0x00, 11, (len(params) + 4) & 0xFF, 0, 0x55, 0x00, *params]
+        crc = PacketHandler(2.0).updateCRC(0, body, len(body))
+        return bytes([*body, crc & 0xFF, crc >> 8])
+
+    def _serve(self) -> None:
+        import os
+        import select
+        import time
+
+        first = True
+        buffer = b""
+        while not self.stopping:
+            ready, _, _ = select.select([self.master], [], [], 0.01)
+            if not ready:
+                continue
+            if first:
+                first = False
+                time.sleep(self.delay)  # the host times out and sends its retry meanwhile
+            buffer += os.read(self.master, 256)
+            while len(buffer) >= 10 and buffer[:3] == b"\xff\xff\xfd":
+                size = 7 + buffer[5] + (buffer[6] << 8)
+                if len(buffer) < size:
+                    break
+                packet, buffer = buffer[:size], buffer[size:]
+                reply = self._status([0xFC, 0x03, 46] if packet[7] == 0x01 else [46])
+                os.write(self.master, reply)
+                time.sleep(0.001)
+
+    def close(self) -> None:
+        import os
+
+        self.stopping = True
+        self.thread.join()
+        os.close(self.master)
+        os.close(self.slave)
+
+
+def test_a_late_reply_never_passes_for_the_next_one():
+    server = LateFirstReply(delay=0.008)  # the host gives up after 2·1 + 2 ms
+    try:
+        dyn = DynamixelBus(server.path, latency_timer_ms=1, retries=2).connect()
+        ping = dyn.ping(11)
+        dyn.close()
+    finally:
+        server.close()
+    assert dyn.retry_count >= 1
+    assert (ping.model_number, ping.firmware) == (1020, 46)
