@@ -60,16 +60,6 @@ def six_servo_arm() -> Arm:
     return Arm("bench6", JointTree(joints), servos, BusSpec(None, BAUD, 2))
 
 
-class SimTime:
-    def __init__(self, bus) -> None:
-        self.bus = bus
-
-    def now(self) -> float:
-        return self.bus.time
-
-    def sleep_until(self, t: float) -> None:
-        self.bus.advance_to(t)
-
 
 def targets(arm: Arm, n: int, rate: float) -> np.ndarray:
     """A smooth sweep of every joint, ``n`` samples at ``rate`` [Hz]: (n, joints)."""
@@ -105,7 +95,7 @@ def bench_tick(ticks: int) -> None:
     sim_bus = sim.SimBus.from_arm(arm)
     with sim.registered("bench-tick", sim_bus) as url:
         link = ArmLink(arm, DynamixelBus(url, BAUD, 2, latency_timer_ms=1)).connect()
-        clock = SimTime(sim_bus)
+        clock = sim.BusTime(sim_bus)
         streamer = Streamer(link, StreamOptions(rate_hz=100.0), clock)
         streamer.start()
         q = targets(arm, ticks, 100.0)

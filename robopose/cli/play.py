@@ -53,18 +53,6 @@ class Session:
     sim_bus: object | None = None
 
 
-class _SimTime:
-    """The driver's clock on a simulated bus in virtual time: sleeping moves the bus on."""
-
-    def __init__(self, bus) -> None:
-        self.bus = bus
-
-    def now(self) -> float:
-        return self.bus.time
-
-    def sleep_until(self, t: float) -> None:
-        self.bus.advance_to(t)
-
 
 def _interrupt(signum, frame) -> None:
     raise KeyboardInterrupt
@@ -106,7 +94,7 @@ def open_session(arm, args: argparse.Namespace) -> Iterator[Session]:
         port = sim.register(sim_name, sim_bus)
         latency = 1.0  # no USB adapter in front of the simulated bus
         if virtual:
-            clock = _SimTime(sim_bus)
+            clock = sim.BusTime(sim_bus)
         where = f"simulated bus ({'virtual' if virtual else 'real'} time)"
     else:
         where = port

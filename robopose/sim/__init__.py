@@ -35,7 +35,7 @@ from __future__ import annotations
 import serial
 
 from robopose.sim.bus import SimBus, Transaction, wire_time
-from robopose.sim.clock import RealClock, VirtualClock
+from robopose.sim.clock import BusTime, RealClock, VirtualClock
 from robopose.sim.faults import Faults
 from robopose.sim.registry import lookup, register, registered, unregister
 from robopose.sim.servo import SimServo
@@ -46,6 +46,7 @@ if "robopose.sim" not in serial.protocol_handler_packages:
 
 __all__ = [
     "ALERT",
+    "BusTime",
     "Faults",
     "HardwareError",
     "RealClock",

@@ -54,3 +54,21 @@ class RealClock:
 
     def advance(self, dt: float) -> None:
         pass
+
+
+class BusTime:
+    """The clock a driver paces itself by, on a simulated bus in virtual time.
+
+    ``now()`` reads the bus's time [s] and ``sleep_until(t)`` moves the bus on to ``t``, so a
+    control loop run against the simulator takes no wall time and stays deterministic. It
+    meets the drivers' clock protocol by shape, so neither package imports the other.
+    """
+
+    def __init__(self, bus) -> None:
+        self.bus = bus
+
+    def now(self) -> float:
+        return self.bus.time
+
+    def sleep_until(self, t: float) -> None:
+        self.bus.advance_to(t)

@@ -13,18 +13,6 @@ CONFIGS = ROOT / "configs"
 _names = itertools.count()
 
 
-class SimTime:
-    """The driver's clock on a simulated bus: sleeping moves virtual time on."""
-
-    def __init__(self, bus) -> None:
-        self.bus = bus
-
-    def now(self) -> float:
-        return self.bus.time
-
-    def sleep_until(self, t: float) -> None:
-        self.bus.advance_to(t)
-
 
 @pytest.fixture(scope="session")
 def omx():
@@ -60,7 +48,8 @@ def simbus():
 
 @pytest.fixture
 def connect(simbus):
-    """``connect(arm, **from_arm options) -> (ArmLink, SimBus, SimTime)`` over ``sim://``."""
+    """``connect(arm, **from_arm options) -> (ArmLink, SimBus, BusTime)`` over ``sim://``."""
+    import robopose.sim as sim
     from robopose.drivers import ArmLink, DynamixelBus
 
     links = []
@@ -70,7 +59,7 @@ def connect(simbus):
         link = ArmLink(arm, DynamixelBus(url, arm.bus.baudrate, arm.bus.protocol, retries=retries,
                                          latency_timer_ms=0.5)).connect()
         links.append(link)
-        return link, bus, SimTime(bus)
+        return link, bus, sim.BusTime(bus)
 
     yield make
     for link in links:

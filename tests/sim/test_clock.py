@@ -20,3 +20,13 @@ def test_real_clock_is_monotonic_and_ignores_advance():
     first = clock.now()
     clock.advance(100.0)
     assert 0.0 <= first <= clock.now() < 100.0 and not clock.virtual
+
+
+def test_bus_time_sleeping_moves_the_bus_on():
+    from robopose.sim import BusTime, SimBus, SimServo
+
+    bus = SimBus([SimServo("XL430-W250", 1)], clock=VirtualClock())
+    time = BusTime(bus)
+    assert time.now() == 0.0
+    time.sleep_until(0.5)
+    assert time.now() == bus.time == 0.5

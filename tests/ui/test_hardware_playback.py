@@ -4,10 +4,11 @@ import pytest
 
 from robopose.drivers import ArmLink, DynamixelBus
 from robopose.motion import Animation, Timeline
+from robopose.sim import BusTime
 from robopose.ui.hardware_playback import BusRun
 from robopose.ui.hardware_state import HardwareOptions, HardwareState
 
-from .timeline_support import SimPorts, SimTime, omx_arm
+from .timeline_support import SimPorts, omx_arm
 
 
 @pytest.fixture
@@ -30,7 +31,7 @@ def wave(arm):
 
 def test_an_inline_run_ends_with_the_driver_statistics(rig):
     arm, link, bus = rig
-    run = BusRun(link, wave(arm), HardwareOptions(), SimTime(bus), lambda work: work())
+    run = BusRun(link, wave(arm), HardwareOptions(), BusTime(bus), lambda work: work())
     state, finished, fault = run.poll(HardwareState(playing=True))
     assert finished and fault is None and not state.playing
     assert state.stats[0].startswith("phases") and "animation" in state.stats[0]
@@ -40,7 +41,7 @@ def test_an_inline_run_ends_with_the_driver_statistics(rig):
 def test_a_stop_before_the_thread_runs_is_kept(rig):
     arm, link, bus = rig
     pending = []
-    run = BusRun(link, wave(arm), HardwareOptions(), SimTime(bus), pending.append)
+    run = BusRun(link, wave(arm), HardwareOptions(), BusTime(bus), pending.append)
     run.stop()  # pressed before the thread got going
     pending[0]()
     state, finished, fault = run.poll(HardwareState(playing=True))

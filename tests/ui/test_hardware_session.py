@@ -6,11 +6,12 @@ from dataclasses import replace
 import pytest
 
 from robopose.motion import Animation, Loop, Timeline
+from robopose.sim import BusTime
 from robopose.ui import hardware_state as hs
 from robopose.ui.hardware_session import HardwareSession
 from robopose.ui.hardware_state import CaptureTarget, HardwareState, LinkStatus, apply_hardware
 
-from .timeline_support import SimPorts, SimTime, omx_arm
+from .timeline_support import SimPorts, omx_arm
 
 FRAME = 1.0 / 60.0
 
@@ -199,7 +200,7 @@ def test_play_on_the_bus_reports_the_driver_statistics():
     rig = Rig(spawn=lambda work: work())  # inline: virtual time runs it to the end at once
     try:
         connected(rig)
-        rig.session.driver_clock = SimTime(rig.bus)
+        rig.session.driver_clock = BusTime(rig.bus)
         rig.state = apply_hardware(rig.state, hs.PlayOnBus())
         state = rig.frame(two_key_animation(rig.arm))
         assert not state.playing and state.fault is None
@@ -215,7 +216,7 @@ def test_stop_halts_playback_on_the_bus():
     rig = Rig()
     try:
         connected(rig)
-        rig.session.driver_clock = SimTime(rig.bus)
+        rig.session.driver_clock = BusTime(rig.bus)
         rig.state = apply_hardware(rig.state, hs.PlayOnBus())
         state = rig.frame(two_key_animation(rig.arm, forever=True))
         assert state.playing

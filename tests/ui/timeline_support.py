@@ -15,18 +15,6 @@ def omx_arm():
     return load_arm(OMX_FILE)
 
 
-class SimTime:
-    """The driver's clock on a simulated bus in virtual time: sleeping moves the bus on."""
-
-    def __init__(self, bus) -> None:
-        self.bus = bus
-
-    def now(self) -> float:
-        return self.bus.time
-
-    def sleep_until(self, t: float) -> None:
-        self.bus.advance_to(t)
-
 
 class SimPorts:
     """A port resolver for the hardware session: ``sim://`` becomes a fresh simulated bus
