@@ -5,7 +5,8 @@ requests through :mod:`robopose.drivers` and returns the next state, once per fr
 
 - live mode streams the on-screen pose through a :class:`~robopose.drivers.Streamer` (torque on
   without a jump, a planned soft start, the clamps and caps of its limiter, fault stops), one
-  tick per frame, and shows the measured pose it reads back;
+  tick per frame, and shows the measured pose it reads back; :meth:`HardwareSession.playback_step`
+  paces the on-screen playback to those ticks, so a motion within the caps is never clamped;
 - the animation plays on the bus through :func:`robopose.drivers.play` on a thread, with its
   statistics at the end; a stop halts it through the streamer, which is safe from any thread;
 - any :class:`~robopose.errors.BusError` the driver raises stops streaming and is shown by name.
@@ -20,6 +21,8 @@ import contextlib
 import threading
 from collections.abc import Callable
 from dataclasses import replace
+
+import numpy as np
 
 from robopose.drivers import (
     ArmLink,
@@ -77,12 +80,32 @@ class HardwareSession:
         self.lease: PortLease | None = None
         self.streamer: Streamer | None = None
         self.soft_start: Transition | None = None
-        self.soft_start_at = 0.0
+        self.soft_start_t = 0.0  # [s] into the soft start, counted in driver ticks
+        self._last_stream = 0.0  # [s] app time of the last live tick
         self.bus_run: BusRun | None = None
         self._last_poll = -1e9
         self._poll_index = 0
 
     # -- the frame -------------------------------------------------------------------------
+
+    @property
+    def period(self) -> float:
+        """[s] one live tick: the streamer's step cap is the velocity cap times this."""
+        return 1.0 / self.options.rate_hz
+
+    def playback_step(self, state: HardwareState, dt: float) -> float:
+        """How far [s] the on-screen playback may advance in a frame ``dt`` [s] long.
+
+        While live, the arm follows the screen one driver tick per frame, and the streamer
+        caps each tick's step to one nominal period whatever the frame took. So the playhead
+        advances at most one period per frame (a slow frame slows the playback on screen
+        rather than clamping joints one by one, which would bend the motion's path), and not
+        at all while the soft start brings the arm to the screen."""
+        if not state.live:
+            return dt
+        if state.settling:
+            return 0.0
+        return min(dt, self.period)
 
     def run(self, state: HardwareState, pose: Pose, now: float,
             animation: Animation | None = None, arm: Arm | None = None) -> HardwareState:
@@ -133,7 +156,7 @@ class HardwareSession:
             self.streamer = None
         self.soft_start = None
         status = LinkStatus.FAULTED if self.link is not None else LinkStatus.DISCONNECTED
-        return replace(state, live=False, status=status, fault=str(exc),
+        return replace(state, live=False, settling=False, status=status, fault=str(exc),
                        message=f"stopped: {str(exc).splitlines()[0]}")
 
     # -- requests --------------------------------------------------------------------------
@@ -148,8 +171,8 @@ class HardwareSession:
             return self._connect(state, r.port or state.port)
         if kind is RequestKind.DISCONNECT:
             self.close()
-            return replace(state, status=LinkStatus.DISCONNECTED, live=False, servos=(),
-                           measured=None, commanded=None, taught=(), playing=False,
+            return replace(state, status=LinkStatus.DISCONNECTED, live=False, settling=False,
+                           servos=(), measured=None, commanded=None, taught=(), playing=False,
                            message="disconnected")
         if self.link is None:
             return replace(state, message="not connected")
@@ -223,19 +246,31 @@ class HardwareSession:
                                                           watchdog_s=o.watchdog_s),
                                  self.driver_clock)
         present = self.streamer.start(base=pose)
-        self.soft_start = plan_transition(self.arm, present, pose.clip(self.arm.tree),
-                                          speed_fraction=o.transition_speed)
-        self.soft_start_at = now
+        self._plan_soft_start(present, pose)
+        self._last_stream = now
         state = self._mark_torque(state, None, True)
-        return replace(state, live=True, taught=(), fault=None, status=LinkStatus.CONNECTED,
-                       measured=present)
+        return replace(state, live=True, settling=True, taught=(), fault=None,
+                       status=LinkStatus.CONNECTED, measured=present)
+
+    def _plan_soft_start(self, start: Pose, pose: Pose) -> None:
+        self.soft_start = plan_transition(self.arm, start, pose.clip(self.arm.tree),
+                                          speed_fraction=self.options.transition_speed)
+        self.soft_start_t = 0.0
+
+    def _within_a_step(self, pose: Pose) -> bool:
+        """Whether ``pose`` is at most one tick's capped step from the last goal sent."""
+        indices = self.link.indices
+        wanted = pose.clip(self.arm.tree).q[indices]
+        sent = self.streamer.commanded().q[indices]
+        step = self.streamer.limiter.velocity_cap * self.period
+        return bool(np.all(np.abs(wanted - sent) <= step))
 
     def _end_live(self, state: HardwareState) -> HardwareState:
         if self.streamer is not None:
             self.streamer.stop(EndAction.HOLD)
             self.streamer = None
         self.soft_start = None
-        return replace(state, live=False)
+        return replace(state, live=False, settling=False)
 
     def _stop(self, state: HardwareState) -> HardwareState:
         """Hold the arm where it is now: the live stream and playback on the bus end."""
@@ -255,11 +290,19 @@ class HardwareSession:
     # -- ticks -----------------------------------------------------------------------------
 
     def _stream(self, state: HardwareState, pose: Pose, now: float) -> HardwareState:
+        # The soft start runs on driver ticks, as the playback does (see playback_step): a
+        # slow frame must not skip part of it.
+        step = min(max(now - self._last_stream, 0.0), self.period)
+        self._last_stream = now
         target = pose
         if self.soft_start is not None:
-            t = now - self.soft_start_at
-            if t < self.soft_start.duration:
-                target = self.soft_start.sample(t)
+            self.soft_start_t += step
+            if self.soft_start_t >= self.soft_start.duration and not self._within_a_step(pose):
+                # The screen moved on during the soft start (an edit, a scrub): bring the arm
+                # there with another one rather than jumping.
+                self._plan_soft_start(self.streamer.commanded(), pose)
+            if self.soft_start_t < self.soft_start.duration:
+                target = self.soft_start.sample(self.soft_start_t)
             else:
                 self.soft_start = None
         self.streamer.command(target)
@@ -267,7 +310,8 @@ class HardwareSession:
         report = self.streamer.report()
         rows = tuple(replace(r, position=float(measured[r.joint])) for r in state.servos)
         return replace(state, measured=measured, commanded=self.streamer.commanded(),
-                       clamps=report.clamps.total, servos=rows)
+                       clamps=report.clamps.total, servos=rows,
+                       settling=self.soft_start is not None)
 
     def _poll(self, state: HardwareState, pose: Pose) -> HardwareState:
         """The measured pose, and one servo's health (round robin)."""

@@ -96,7 +96,8 @@ class Captured:
 class HardwareState:
     """Everything the hardware panel shows. ``check`` is the connect check in plain words;
     ``fault`` names the servo and the reason when the driver stopped the arm; ``stats`` are
-    the driver's statistics of the last run on the bus."""
+    the driver's statistics of the last run on the bus; ``settling`` is true while live mode's
+    soft start brings the arm to the screen (the playback on screen waits for it)."""
 
     port: str = SIM_PORT
     ports: tuple[str, ...] = (SIM_PORT,)
@@ -104,6 +105,7 @@ class HardwareState:
     check: tuple[str, ...] = ()
     servos: tuple[ServoRow, ...] = ()
     live: bool = False
+    settling: bool = False
     taught: tuple[str, ...] = ()  # joints released for teaching
     playing: bool = False  # the animation runs on the bus
     progress: str = ""
@@ -268,7 +270,8 @@ def apply_hardware(state: HardwareState, command: HardwareCommand) -> HardwareSt
 @dataclass(frozen=True)
 class HardwareOptions:
     """Live-mode settings: ``rate_hz`` [Hz] is the editor's frame rate (the streamer's step cap
-    is per nominal tick); ``watchdog_s`` [s] stops the servos when frames stall that long;
+    is per nominal tick, and the playback on screen advances at most one tick per frame while
+    live); ``watchdog_s`` [s] stops the servos when frames stall that long;
     ``poll_s`` [s] between status reads of one servo; ``transition_speed`` ∈ (0, 1] scales the
     caps of the soft start into live mode and of playback's soft start and stop."""
 

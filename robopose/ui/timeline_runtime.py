@@ -42,6 +42,8 @@ class PanelRuntime:
         """``state`` after this frame's panel work; ``now`` [s] is the loop's clock."""
         dt = 0.0 if self._last is None else min(max(now - self._last, 0.0), MAX_FRAME_DT)
         self._last = now
+        if self.hardware is not None:  # live: the playback keeps to the driver's ticks
+            dt = self.hardware.playback_step(state.hardware, dt)
         if state.timeline.playback.playing:
             state = _timeline(state, te.apply_timeline(state.timeline, te.Advance(dt)),
                               edit_focus=False)

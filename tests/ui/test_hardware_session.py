@@ -127,6 +127,31 @@ def test_live_mode_streams_the_pose_through_the_driver(rig):
     assert state.commanded["joint1"] == pytest.approx(0.6, abs=1e-3)
 
 
+def test_a_pose_changed_during_the_soft_start_gets_a_soft_start_of_its_own(rig):
+    connected(rig)
+    rig.pose = rig.pose.replace({"joint1": 0.6})
+    rig.do(hs.ToggleLive())
+    for _ in range(10):
+        state = rig.frame()
+    assert state.settling
+    rig.pose = rig.pose.replace({"joint1": -0.6})  # scrubbed elsewhere meanwhile
+    for _ in range(300):
+        state = rig.frame()
+        if not state.settling:
+            break
+    assert not state.settling and state.commanded["joint1"] == pytest.approx(-0.6, abs=1e-3)
+    assert rig.session.streamer.report().clamps.total == 0  # no jump to the new pose
+
+
+def test_the_playback_keeps_to_the_live_ticks(rig):
+    period = 1.0 / rig.session.options.rate_hz
+    step = rig.session.playback_step
+    assert step(HardwareState(), 0.1) == 0.1  # not live: the frame's time
+    assert step(HardwareState(live=True, settling=True), 0.1) == 0.0  # the arm is on its way
+    assert step(HardwareState(live=True), 0.1) == pytest.approx(period)  # a slow frame
+    assert step(HardwareState(live=True), 0.5 * period) == pytest.approx(0.5 * period)
+
+
 def test_live_mode_never_exceeds_the_step_cap(rig):
     connected(rig)
     rig.do(hs.ToggleLive())
