@@ -88,6 +88,11 @@ class BusError(RoboposeError):
     """Communication with the servo bus failed."""
 
 
+class StopRequested(RoboposeError):
+    """A stream was asked to start after a stop was requested; nothing was moved. A stop
+    stays in force until the caller re-arms the stream deliberately."""
+
+
 class ServoTimeout(BusError):
     """A servo did not answer (or answered garbage) while reading or writing ``item``."""
 

@@ -3,9 +3,11 @@ at a paced rate, soft stop — and the statistics of the run.
 
 The soft start and stop are planned by :func:`robopose.motion.plan_transition` within the
 servo caps (scaled by ``transition_speed``); the animation is sampled on the tick grid.
-A stop request (another thread, or Ctrl-C) ends the animation at the current tick and blends
-to the exit pose; a second request (or Ctrl-C) during that blend holds the arm where it is.
-A fault ends the run at once, the arm held by the streamer; it is returned in the report.
+A stop request (another thread, or Ctrl-C) ends the animation at the current tick, brakes from
+the commanded velocity within the acceleration caps (:mod:`robopose.drivers.braking`) and blends
+to the exit pose; a second request (or Ctrl-C) while braking or blending holds the arm where it
+is. A stop requested before the run began refuses it: nothing moves. A fault ends the run at
+once, the arm held by the streamer; it is returned in the report.
 """
 
 from __future__ import annotations
@@ -17,9 +19,10 @@ from enum import Enum
 
 import numpy as np
 
+from robopose.drivers.braking import acceleration_caps, brake_path
 from robopose.drivers.pacing import Pacer, TimingStats
 from robopose.drivers.streamer import EndAction, Streamer, StreamReport, StreamState
-from robopose.errors import BusError
+from robopose.errors import BusError, StopRequested
 from robopose.model import Pose
 from robopose.motion import Animation, Loop, Transition, plan_transition
 
@@ -29,6 +32,7 @@ CHUNK_TICKS = 256  # animation samples computed at once
 class Phase(Enum):
     SOFT_START = "soft start"
     ANIMATION = "animation"
+    BRAKE = "braking"
     SOFT_STOP = "soft stop"
     MOVE = "move"
 
@@ -66,8 +70,9 @@ class Progress:
 @dataclass(frozen=True)
 class PlaybackReport:
     """The outcome of a run: timing, stream counters, how long each phase lasted [s], whether
-    it was interrupted (a soft stop), ``halted`` (an emergency stop from another thread), and
-    the fault that ended it (``None`` when it ended normally)."""
+    it was interrupted (a soft stop), ``halted`` (an emergency stop from another thread),
+    ``refused`` (a stop was requested before the run began, so nothing moved; ``halted`` is
+    then true too), and the fault that ended it (``None`` when it ended normally)."""
 
     timing: TimingStats
     stream: StreamReport
@@ -75,6 +80,7 @@ class PlaybackReport:
     interrupted: bool
     fault: BusError | None
     halted: bool = False
+    refused: bool = False
 
     @property
     def ok(self) -> bool:
@@ -98,7 +104,9 @@ class PlaybackReport:
         ]
         if self.interrupted:
             lines.append("stopped   interrupted: blended to the exit pose")
-        if self.halted:
+        if self.refused:
+            lines.append("stopped   before the run began: a stop was already requested, nothing moved")
+        elif self.halted:
             lines.append("stopped   emergency stop: the arm holds where it was")
         if self.fault is not None:
             lines.append(f"FAULT     {self.fault}")
@@ -116,9 +124,16 @@ class _Run:
         self.phases: list[tuple[Phase, float]] = []
         self.interrupted = False
         self.halted = False
+        self.refused = False
+        self._acted_on = 0  # stop requests this run already answered (by starting a soft stop)
 
     def stopping(self) -> bool:
-        return self.streamer.stop_requested
+        """Whether a stop request came that this run has not acted on yet."""
+        return self.streamer.stop_requests > self._acted_on
+
+    def act_on_stop_requests(self) -> None:
+        """The run is stopping softly now: only a further request counts from here on."""
+        self._acted_on = self.streamer.stop_requests
 
     def stream(self, phase: Phase, duration: float, target_at: Callable[[int], np.ndarray],
                ticks: int | None) -> None:
@@ -180,17 +195,38 @@ def _animation_targets(animation: Animation, rate: float, speed: float):
 def _finish(run: _Run, streamer: Streamer, options: PlayOptions, fault: BusError | None) -> PlaybackReport:
     streamer.stop(options.end)
     return PlaybackReport(run.pacer.stats(), streamer.report(), tuple(run.phases), run.interrupted,
-                          fault, run.halted)
+                          fault, run.halted or run.refused, run.refused)
+
+
+def _start(run: _Run, streamer: Streamer, base: Pose) -> Pose | None:
+    """Start the stream; ``None`` (the run refused, nothing sent) when a stop was requested
+    already — pressed before this run got going, it must hold rather than be undone."""
+    try:
+        return streamer.start(base=base)
+    except StopRequested:
+        run.refused = True
+        return None
+
+
+def _brake(run: _Run, streamer: Streamer) -> None:
+    """Slow from the commanded velocity to rest within the acceleration caps."""
+    rate = run.pacer.rate_hz
+    path = brake_path(streamer.commanded().q[streamer.link.indices], streamer.commanded_velocity(),
+                      acceleration_caps(streamer.link), rate)
+    if len(path):
+        run.stream(Phase.BRAKE, len(path) / rate, lambda k: path[k], len(path))
 
 
 def _soft_stop(run: _Run, streamer: Streamer, options: PlayOptions, rest: Pose | None) -> None:
     if not options.soft_stop or rest is None or run.halted:
         return
-    streamer.clear_stop_request()  # the first request ended the animation; a second holds
-    plan = plan_transition(streamer.link.arm, streamer.commanded(), rest,
-                           speed_fraction=options.transition_speed)
-    run.transition(Phase.SOFT_STOP, plan)
-    if streamer.stop_requested:
+    run.act_on_stop_requests()  # the first request ended the animation; a second holds
+    _brake(run, streamer)
+    if not run.stopping() and not run.halted:
+        plan = plan_transition(streamer.link.arm, streamer.commanded(), rest,
+                               speed_fraction=options.transition_speed)
+        run.transition(Phase.SOFT_STOP, plan)
+    if run.stopping():
         streamer.hold()
 
 
@@ -209,7 +245,9 @@ def play(streamer: Streamer, animation: Animation, options: PlayOptions | None =
     run = _Run(streamer, streamer.options.rate_hz, on_progress)
     fault: BusError | None = None
     try:
-        present = streamer.start(base=first)
+        present = _start(run, streamer, first)
+        if present is None:
+            return _finish(run, streamer, options, None)
         start = plan_transition(arm, present, first, speed_fraction=options.transition_speed)
         run.transition(Phase.SOFT_START, start)
         if not run.stopping() and not run.halted:
@@ -236,7 +274,9 @@ def move_to(streamer: Streamer, goal: Pose, options: PlayOptions | None = None,
     fault: BusError | None = None
     try:
         goal = goal.clip(arm.tree)
-        present = streamer.start(base=goal)
+        present = _start(run, streamer, goal)
+        if present is None:
+            return _finish(run, streamer, options, None)
         plan = plan_transition(arm, present, goal, speed_fraction=options.transition_speed)
         run.transition(Phase.MOVE, plan)
         if run.stopping():

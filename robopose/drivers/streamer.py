@@ -6,11 +6,17 @@ arms the Bus Watchdog; each :meth:`Streamer.command` clamps the wanted pose, sen
 of Goal Position and reads Present Position back in one (Fast) Sync Read; :meth:`Streamer.stop`
 holds the arm where it is and may release torque. A servo that stays silent past the budget or
 raises its Alert bit stops the whole arm in that same tick and raises an error that names it.
+
+A stop is sticky: once :meth:`Streamer.request_stop` or :meth:`Streamer.stop` was called,
+:meth:`Streamer.start` raises :class:`~robopose.errors.StopRequested` (nothing moves) until the
+caller re-arms the streamer with :meth:`Streamer.rearm`, so a stop pressed before a loop got
+going is never undone by that loop's start.
 """
 
 from __future__ import annotations
 
 import contextlib
+import itertools
 import math
 import threading
 
@@ -21,7 +27,7 @@ from robopose.drivers.pacing import Clock, MonotonicClock
 from robopose.drivers.registers import hardware_error_names, interpret_status
 from robopose.drivers.safety import CommandLimiter
 from robopose.drivers.stream_types import EndAction, StreamOptions, StreamReport, StreamState
-from robopose.errors import BusError, HardwareFault, ServoSilent
+from robopose.errors import BusError, HardwareFault, ServoSilent, StopRequested
 from robopose.model import Pose
 
 __all__ = ["EndAction", "StreamOptions", "StreamReport", "StreamState", "Streamer"]
@@ -41,9 +47,11 @@ class Streamer:
         self.limiter = CommandLimiter([s.joint for s in link.servos], link.lower(), link.upper(),
                                       link.velocity_caps())
         self._lock = threading.RLock()
-        self._stop_requested = threading.Event()
+        self._request_ids = itertools.count(1)
+        self._stop_requests = 0  # how many stops were requested since construction or rearm()
         n = len(link.servos)
         self._goal = np.zeros(n)
+        self._previous_goal = np.zeros(n)
         self._present = np.zeros(n)
         self._silent = np.zeros(n, dtype=np.int64)
         self._worst = np.zeros(n)
@@ -63,19 +71,25 @@ class Streamer:
 
     # ------------------------------------------------------------------ session
     def start(self, base: Pose | None = None) -> Pose:
-        """Enable torque without moving and arm the watchdog; returns the measured pose.
+        """Enable torque without moving and arm the watchdog; returns the measured pose
+        (just the measured pose when already streaming).
 
-        ``base`` supplies the joints without a servo (default: the zero pose)."""
+        ``base`` supplies the joints without a servo (default: the zero pose). Raises
+        :class:`StopRequested`, without touching the bus, once a stop was requested and the
+        streamer was not re-armed since (see :meth:`rearm`)."""
         with self._lock:
+            if self.stop_requested:
+                raise StopRequested(f"a stop was requested (the stream is {self.state.value}); "
+                                    "rearm() the streamer to start it again")
             if self.state is StreamState.STREAMING:
                 return self.measured()
             if base is not None:
                 self._base = base
-            self._stop_requested.clear()
             self._retry_base = self.link.bus.retry_count
             present = self.link.torque_on()
             self._present = present.copy()
             self._goal = present.copy()
+            self._previous_goal = self._goal
             self._fast = self.options.fast_read and self._probe_fast_read()
             if self.options.watchdog_s > 0:
                 self.link.set_watchdog(0)  # a tripped watchdog only clears through 0
@@ -100,15 +114,28 @@ class Streamer:
 
     @property
     def stop_requested(self) -> bool:
-        return self._stop_requested.is_set()
+        """Whether a stop was requested (:meth:`request_stop` or :meth:`stop`) and not re-armed."""
+        return self._stop_requests > 0
+
+    @property
+    def stop_requests(self) -> int:
+        """How many stops were requested since construction or :meth:`rearm`; a loop that began
+        stopping compares it with the count it acted on to see a second request."""
+        return self._stop_requests
 
     def request_stop(self) -> None:
-        """Ask the loop driving this streamer to stop softly (safe from any thread)."""
-        self._stop_requested.set()
+        """Ask the loop driving this streamer to stop softly (safe from any thread, no lock:
+        it never waits for a running tick). Sticky until :meth:`rearm`."""
+        self._stop_requests = next(self._request_ids)
 
-    def clear_stop_request(self) -> None:
-        """Forget an earlier :meth:`request_stop` (the player does, once it began stopping)."""
-        self._stop_requested.clear()
+    def rearm(self) -> None:
+        """Deliberately forget every earlier stop request, so :meth:`start` may run again; a
+        stopped or faulted stream becomes idle (its counters keep running)."""
+        with self._lock:
+            self._request_ids = itertools.count(1)
+            self._stop_requests = 0
+            if self.state in (StreamState.STOPPED, StreamState.FAULTED):
+                self.state = StreamState.IDLE
 
     def measured(self) -> Pose:
         """The last measured pose (Present Position; joints without a servo from the base)."""
@@ -118,6 +145,11 @@ class Streamer:
         """The last goal pose sent."""
         return self.link.pose_from(self._goal, self._base)
 
+    def commanded_velocity(self) -> np.ndarray:
+        """The velocity of the last command [rad/s or m/s] in link order: its step from the goal
+        before it over one nominal tick. Zero after a start or a hold."""
+        return (self._goal - self._previous_goal) * self.options.rate_hz
+
     # ------------------------------------------------------------------ one tick
     def command(self, target: Pose | np.ndarray) -> None:
         """One tick: clamp ``target`` (a full pose, or values in link order [rad or m]), send it
@@ -125,7 +157,8 @@ class Streamer:
         :class:`HardwareFault` after stopping the arm."""
         with self._lock:
             if self.state is not StreamState.STREAMING:
-                raise BusError(f"the stream is {self.state.value}; start() it first")
+                hint = "rearm() and start() it again" if self.stop_requested else "start() it first"
+                raise BusError(f"the stream is {self.state.value}; {hint}")
             if isinstance(target, Pose):
                 wanted = target.q[self._indices]
                 self._base = target
@@ -140,7 +173,7 @@ class Streamer:
             goal = self.limiter.limit(wanted, self._goal, self.period)
             previous = self._goal
             self.link.send_goals(goal)
-            self._goal = goal
+            self._goal, self._previous_goal = goal, previous
             self._ticks += 1
             self._read_back(previous)
 
@@ -203,6 +236,7 @@ class Streamer:
         try:
             self.link.send_goals(self._present)
             self._goal = self._present.copy()
+            self._previous_goal = self._goal
         finally:
             self._disarm_watchdog()
 
@@ -224,11 +258,13 @@ class Streamer:
             if self.state is StreamState.STREAMING:
                 self.link.send_goals(self._present)
                 self._goal = self._present.copy()
+                self._previous_goal = self._goal
 
     def stop(self, end: EndAction = EndAction.HOLD) -> None:
         """End the session (safe from any thread; waits for a running tick): hold the present
-        pose, disarm the watchdog, and release torque when ``end`` says so. Idempotent."""
-        self._stop_requested.set()
+        pose, disarm the watchdog, and release torque when ``end`` says so. Idempotent; counts
+        as a stop request, so a later :meth:`start` refuses until :meth:`rearm`."""
+        self.request_stop()
         with self._lock:
             if self.state is StreamState.STREAMING:
                 self.hold()

@@ -3,7 +3,8 @@
 The editor keeps drawing while the driver paces the bus; the latest progress (phase, time,
 measured pose) and, at the end, the driver's statistics are picked up once per frame. A stop
 from the editor goes through :meth:`robopose.drivers.Streamer.stop`, which is safe from any
-thread and holds the arm in the tick it lands in.
+thread and holds the arm in the tick it lands in. The stop is sticky, so one pressed before the
+playback thread got going makes :func:`~robopose.drivers.play` refuse to move at all.
 """
 
 from __future__ import annotations
@@ -19,22 +20,11 @@ from robopose.drivers import (
     PlayOptions,
     Streamer,
     StreamOptions,
-    StreamState,
     play,
 )
 from robopose.errors import BusError
 from robopose.motion import Animation
 from robopose.ui.hardware_state import HardwareOptions, HardwareState
-
-
-class _OneShotStreamer(Streamer):
-    """A streamer that, once stopped, stays stopped: :func:`play` starts its stream itself,
-    and a stop pressed before the playback thread got there must not be undone by that start."""
-
-    def start(self, base=None):
-        if self.state is StreamState.STOPPED:
-            return self.measured()
-        return super().start(base)
 
 
 class BusRun:
@@ -43,7 +33,7 @@ class BusRun:
 
     def __init__(self, link: ArmLink, animation: Animation, options: HardwareOptions,
                  clock: Clock | None, spawn: Callable[[Callable[[], None]], None]) -> None:
-        self.streamer = _OneShotStreamer(link, StreamOptions(rate_hz=options.play_rate_hz), clock)
+        self.streamer = Streamer(link, StreamOptions(rate_hz=options.play_rate_hz), clock)
         self.streamer.start(base=animation.first_pose.clip(link.arm.tree))
         self.progress = None
         self.report = None
@@ -84,5 +74,12 @@ class BusRun:
         report = self.report
         state = replace(state, stats=tuple(report.format().splitlines()),
                         clamps=report.stream.clamps.total,
-                        message="played on the bus" + (" (stopped)" if report.halted else ""))
+                        message=_outcome(report))
         return state, True, report.fault
+
+
+def _outcome(report) -> str:
+    """The status line for a finished run."""
+    if report.refused:
+        return "stopped before the playback began; the arm did not move"
+    return "played on the bus" + (" (stopped)" if report.halted else "")

@@ -232,3 +232,112 @@ def test_an_emergency_stop_from_another_thread_halts_the_run(omx, connect):
     moved = max(abs(sim_bus[i].get("Present Position") - h) for i, h in zip(link.ids, held))
     assert moved <= 0.8 / 2.0 * 0.01 / link.servos[0].model.rad_per_tick + 2
     assert "emergency stop" in report.format()
+
+
+def _full_speed(arm):
+    """joint1 and the gripper at their velocity caps (2 rad/s, 0.02 m/s) for 1.4 s."""
+    tree = arm.tree
+    zero = [0.0] * len(tree)
+    start, end = list(zero), list(zero)
+    start[0], end[0] = -1.4, 1.4
+    start[4], end[4] = -0.009, 0.019
+    return _animation(arm, [(0.0, start, "linear"), (1.4, end, "linear")])
+
+
+class Commanded:
+    """The streamer's commanded goal [rad or m] and the servos' Goal Position [ticks] after each
+    tick; raises KeyboardInterrupt on the ``at``-th tick of each phase in ``interrupts``."""
+
+    def __init__(self, streamer, sim_bus, interrupts) -> None:
+        self.streamer, self.sim_bus = streamer, sim_bus
+        self.interrupts = dict(interrupts)
+        self.counts = {}
+        self.goals, self.ticks, self.phases = [], [], []
+
+    def __call__(self, progress) -> None:
+        link = self.streamer.link
+        self.goals.append(self.streamer.commanded().q[link.indices])
+        self.ticks.append([self.sim_bus[i].get("Goal Position") for i in link.ids])
+        self.phases.append(progress.phase)
+        n = self.counts[progress.phase] = self.counts.get(progress.phase, 0) + 1
+        if self.interrupts.get(progress.phase) == n:
+            raise KeyboardInterrupt
+
+
+def test_a_soft_stop_from_full_speed_never_steps_over_the_acceleration_cap(omx, connect):
+    link, sim_bus, clock = connect(omx)
+    streamer = Streamer(link, StreamOptions(rate_hz=RATE), clock)
+    rec = Commanded(streamer, sim_bus, {Phase.ANIMATION: 70})
+    report = play(streamer, _full_speed(omx), on_progress=rec)
+    assert report.interrupted and report.ok and report.stream.clamps.total == 0
+    assert [p for p, _ in report.phases] == [Phase.SOFT_START, Phase.ANIMATION, Phase.BRAKE,
+                                            Phase.SOFT_STOP]
+    # 2 rad/s at 8 rad/s² takes 0.25 s to stop; the gripper (0.02 at 0.2) needs 0.1 s.
+    assert dict(report.phases)[Phase.BRAKE] == pytest.approx(0.24, abs=1e-9)
+    last = rec.phases.index(Phase.BRAKE) - 1
+    assert rec.phases[last] is Phase.ANIMATION
+    goals = np.array(rec.goals)[last - 1:]  # from the last animation step to the rest pose
+    step = np.diff(goals, axis=0)
+    assert step[0] == pytest.approx([2.0 / RATE, 0, 0, 0, 0.02 / RATE], abs=1e-9)  # full speed
+    caps = np.array([s.spec.max_acceleration for s in link.servos])
+    assert np.all(np.abs(np.diff(step, axis=0)) <= caps / RATE**2 * (1 + 1e-9))
+    # The same on the wire, within a tick of rounding either way.
+    wire = np.diff(np.array(rec.ticks, dtype=float)[last - 1:], n=2, axis=0)
+    assert np.all(np.abs(wire) <= caps / RATE**2 / link.ticks.joint_per_tick + 2.0)
+    assert np.allclose(link.read_pose().q, omx.named_pose("rest").q, atol=0.01)
+
+
+def test_a_second_ctrl_c_while_braking_holds_within_one_tick(omx, connect):
+    link, sim_bus, clock = connect(omx)
+    streamer = Streamer(link, StreamOptions(rate_hz=RATE), clock)
+    rec = Commanded(streamer, sim_bus, {Phase.ANIMATION: 70, Phase.BRAKE: 5})
+    report = play(streamer, _full_speed(omx), on_progress=rec)
+    assert report.interrupted and report.ok
+    assert [p for p, _ in report.phases][-1] is Phase.BRAKE
+    assert dict(report.phases)[Phase.BRAKE] == pytest.approx(0.05, abs=0.011)
+    held = [sim_bus[i].get("Present Position") for i in link.ids]
+    assert [sim_bus[i].get("Goal Position") for i in link.ids] == held  # Goal := Present
+    sim_bus.step(1.0)
+    assert [sim_bus[i].get("Present Position") for i in link.ids] == pytest.approx(held, abs=1)
+
+
+def _goals(sim_bus, link):
+    return [sim_bus[i].get("Goal Position") for i in link.ids]
+
+
+def test_a_stop_requested_before_play_refuses_to_move(omx, connect):
+    link, sim_bus, clock = connect(omx, goals={11: 3000})
+    streamer = Streamer(link, StreamOptions(), clock)
+    streamer.request_stop()
+    report = play(streamer, _full_speed(omx))
+    assert report.refused and report.halted and not report.interrupted and report.ok
+    assert report.phases == () and report.stream.ticks == 0 and report.timing.ticks == 0
+    assert _goals(sim_bus, link)[0] == 3000
+    assert all(sim_bus[i].get("Torque Enable") == 0 for i in link.ids)
+    assert "nothing moved" in report.format() and "emergency" not in report.format()
+
+
+def test_an_emergency_stop_before_play_on_a_started_stream_is_kept(omx, connect):
+    import threading
+
+    link, sim_bus, clock = connect(omx)
+    streamer = Streamer(link, StreamOptions(), clock)
+    streamer.start()
+    held = _goals(sim_bus, link)
+    stopper = threading.Thread(target=streamer.stop)
+    stopper.start()
+    stopper.join()
+    report = play(streamer, _full_speed(omx))
+    assert report.refused and report.stream.ticks == 0
+    sim_bus.step(1.0)
+    assert _goals(sim_bus, link) == held
+    assert report.format().count("stopped") == 1
+
+
+def test_move_to_refuses_after_a_stop_request(omx, connect):
+    link, sim_bus, clock = connect(omx)
+    streamer = Streamer(link, StreamOptions(), clock)
+    before = _goals(sim_bus, link)
+    streamer.request_stop()
+    report = move_to(streamer, omx.named_pose("home"))
+    assert report.refused and report.phases == () and _goals(sim_bus, link) == before

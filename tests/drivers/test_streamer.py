@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from robopose.drivers import EndAction, Streamer, StreamOptions, StreamState
-from robopose.errors import BusError, HardwareFault, ServoSilent
+from robopose.errors import BusError, HardwareFault, ServoSilent, StopRequested
 
 PERIOD = 0.01
 
@@ -181,6 +181,62 @@ def test_stop_from_another_thread_holds_within_one_tick(omx, connect):
     one_step = 2.0 * PERIOD / link.servos[0].model.rad_per_tick
     assert moved[0] <= one_step + 1
     assert streamer.try_command(target) is False
+
+
+def test_a_stop_requested_before_start_is_kept_and_nothing_is_sent(omx, connect):
+    link, sim_bus, clock = connect(omx, goals={11: 3000})
+    streamer = Streamer(link, StreamOptions(), clock)
+    streamer.request_stop()
+    with pytest.raises(StopRequested, match="rearm"):
+        streamer.start()
+    assert streamer.state is StreamState.IDLE and streamer.report().ticks == 0
+    assert all(sim_bus[i].get("Torque Enable") == 0 for i in link.ids)
+    assert sim_bus[11].get("Goal Position") == 3000  # not even Goal := Present
+
+
+def test_a_stopped_stream_stays_stopped_until_rearmed(omx, connect):
+    link, _, clock = connect(omx)
+    streamer = Streamer(link, StreamOptions(), clock)
+    pose = streamer.start()
+    streamer.stop()
+    with pytest.raises(StopRequested):
+        streamer.start()
+    with pytest.raises(BusError, match="rearm"):
+        streamer.command(pose)
+    assert streamer.stop_requested and streamer.stop_requests == 1
+    streamer.rearm()
+    assert not streamer.stop_requested and streamer.state is StreamState.IDLE
+    streamer.start()
+    _tick(streamer, clock, pose.replace(joint1=pose["joint1"] + 0.01))
+    assert streamer.state is StreamState.STREAMING and streamer.report().ticks == 1
+    streamer.stop()
+
+
+def test_a_soft_request_while_streaming_is_counted_and_sticky(omx, connect):
+    link, _, clock = connect(omx)
+    streamer = Streamer(link, StreamOptions(), clock)
+    pose = streamer.start()
+    streamer.request_stop()
+    streamer.request_stop()
+    assert streamer.stop_requests == 2
+    _tick(streamer, clock, pose)  # the loop driving the stream decides how to stop
+    with pytest.raises(StopRequested):
+        streamer.start()
+    streamer.stop()
+    assert streamer.stop_requests == 3
+
+
+def test_commanded_velocity_is_the_last_step_over_a_tick(omx, connect):
+    link, _, clock = connect(omx)
+    streamer = Streamer(link, StreamOptions(rate_hz=100), clock)
+    pose = streamer.start()
+    assert np.all(streamer.commanded_velocity() == 0)
+    _tick(streamer, clock, pose.replace(joint1=pose["joint1"] + 0.005))
+    velocity = streamer.commanded_velocity()
+    assert velocity[0] == pytest.approx(0.5) and np.allclose(velocity[1:], 0)
+    streamer.hold()
+    assert np.all(streamer.commanded_velocity() == 0)
+    streamer.stop()
 
 
 def test_streaming_needs_a_connected_link(omx):

@@ -1,5 +1,7 @@
 """Playback on the bus from the editor: the driver's player on a thread, progress, stop."""
 
+import threading
+
 import pytest
 
 from robopose.drivers import ArmLink, DynamixelBus
@@ -38,12 +40,56 @@ def test_an_inline_run_ends_with_the_driver_statistics(rig):
     assert state.measured["joint1"] == pytest.approx(arm.named_pose("rest")["joint1"], abs=0.02)
 
 
+def _goals(bus, link):
+    return [bus[i].get("Goal Position") for i in link.ids]
+
+
 def test_a_stop_before_the_thread_runs_is_kept(rig):
     arm, link, bus = rig
     pending = []
     run = BusRun(link, wave(arm), HardwareOptions(), BusTime(bus), pending.append)
+    held = _goals(bus, link)
     run.stop()  # pressed before the thread got going
     pending[0]()
     state, finished, fault = run.poll(HardwareState(playing=True))
     assert finished and fault is None
-    assert any("emergency stop" in line for line in state.stats)
+    assert run.report.refused and run.report.halted and run.report.stream.ticks == 0
+    assert _goals(bus, link) == held
+    assert any("nothing moved" in line for line in state.stats)
+    assert state.message == "stopped before the playback began; the arm did not move"
+
+
+class StopAt:
+    """The bus's virtual clock; once it passes ``at`` [s] it runs ``stop`` on another thread
+    (as the editor's STOP does) and notes the servos' goals and positions right after."""
+
+    def __init__(self, bus, link, at: float) -> None:
+        self.time, self.bus, self.link, self.at = BusTime(bus), bus, link, at
+        self.stop = None
+        self.seen = {}
+
+    def now(self) -> float:
+        return self.time.now()
+
+    def sleep_until(self, t: float) -> None:
+        self.time.sleep_until(t)
+        if t >= self.at and not self.seen:
+            stopper = threading.Thread(target=self.stop)
+            stopper.start()
+            stopper.join()
+            self.seen = {"goals": _goals(self.bus, self.link),
+                         "presents": [self.bus[i].get("Present Position") for i in self.link.ids]}
+
+
+def test_a_stop_from_another_thread_during_the_run_holds(rig):
+    arm, link, bus = rig
+    pending = []
+    clock = StopAt(bus, link, bus.time + 0.8)
+    run = BusRun(link, wave(arm), HardwareOptions(), clock, pending.append)
+    clock.stop = run.stop
+    pending[0]()
+    state, finished, fault = run.poll(HardwareState(playing=True))
+    assert finished and fault is None and run.report.halted and not run.report.refused
+    assert clock.seen["goals"] == clock.seen["presents"]  # the stop sent Goal := Present
+    assert _goals(bus, link) == clock.seen["goals"]  # and nothing was sent after it
+    assert state.message == "played on the bus (stopped)"
