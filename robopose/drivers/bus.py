@@ -4,24 +4,27 @@ The constructor does no I/O; :meth:`DynamixelBus.connect` opens the port (any po
 see :mod:`robopose.drivers.port`). Every transaction holds the bus lock, so threads sharing a
 bus never meet the SDK's "Port is in use!", and the SDK's busy flag is cleared even when a
 transaction is interrupted (Ctrl-C). Transient failures (no reply, corrupt reply) are retried
-up to ``retries`` times and counted in :attr:`DynamixelBus.retry_count`.
+up to ``retries`` times and counted in :attr:`DynamixelBus.retry_count`. This module holds the
+port's lifetime and the single-servo transactions; the group transactions (Sync Write, (Fast)
+Sync Read, group reads with re-reads) are in :mod:`robopose.drivers.bus_groups`.
 """
 
 from __future__ import annotations
 
 import threading
 import time
-from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import serial
 from dynamixel_sdk import COMM_RX_CORRUPT, COMM_RX_TIMEOUT, COMM_SUCCESS, PacketHandler
 
+from robopose.drivers.bus_groups import GroupTransactions, SyncResult, little_endian
 from robopose.drivers.port import DEFAULT_LATENCY_MS, UrlPortHandler, tune_latency
 from robopose.drivers.registers import X_SERIES, Register, StatusError, interpret_status
 from robopose.errors import BusError, ServoFault, ServoTimeout
 
-BROADCAST = 0xFE
+__all__ = ["SDK_BAUD_RATES", "DynamixelBus", "Ping", "SyncResult"]
+
 TRANSIENT = (COMM_RX_TIMEOUT, COMM_RX_CORRUPT)
 SDK_BAUD_RATES = (9600, 19200, 38400, 57600, 115200, 230400, 460800, 500000, 576000, 921600,
                   1_000_000, 1_152_000, 2_000_000, 2_500_000, 3_000_000, 3_500_000, 4_000_000)
@@ -36,21 +39,7 @@ class Ping:
     firmware: int
 
 
-@dataclass
-class SyncResult:
-    """What one group read returned: ``values`` by ID, the status ``errors`` byte by ID, and
-    the IDs with no valid reply (``missing``)."""
-
-    values: dict[int, int] = field(default_factory=dict)
-    errors: dict[int, int] = field(default_factory=dict)
-    missing: list[int] = field(default_factory=list)
-
-
-def _little(data: Sequence[int]) -> int:
-    return int.from_bytes(bytes(data), "little")
-
-
-class DynamixelBus:
+class DynamixelBus(GroupTransactions):
     """One serial bus of Dynamixel servos speaking ``protocol`` (1 or 2) at ``baudrate`` [bit/s].
 
     ``latency_timer_ms`` [ms] sizes the reply timeout; ``None`` uses the adapter's latency
@@ -191,7 +180,7 @@ class DynamixelBus:
                 finally:
                     self._done()
             if result == COMM_SUCCESS and len(data) >= reg.size:
-                return reg.decode(_little(data[:reg.size])), interpret_status(self.protocol, error)
+                return reg.decode(little_endian(data[:reg.size])), interpret_status(self.protocol, error)
             if result not in TRANSIENT and result != COMM_SUCCESS:
                 break
             if attempt < self.retries:
@@ -227,114 +216,3 @@ class DynamixelBus:
             if attempt < self.retries:
                 self._drain()
         raise ServoTimeout(servo_id, f"writing {reg.name}", self.describe_result(result))
-
-    # ------------------------------------------------------------------ groups
-    def sync_write(self, reg: Register, values: Iterable[tuple[int, int]]) -> None:
-        """One Sync Write of ``reg``: ``(id, value)`` pairs (no replies on either protocol)."""
-        port, ph = self._handles()
-        param: list[int] = []
-        count = 0
-        for servo_id, value in values:
-            param.append(servo_id)
-            param.extend(reg.encode(value))
-            count += 1
-        if not count:
-            return
-        with self.lock:
-            try:
-                result = ph.syncWriteTxOnly(port, reg.address, reg.size, param, len(param))
-            finally:
-                self._done()
-        if result != COMM_SUCCESS:
-            raise BusError(f"sync write of {reg.name} failed: {self.describe_result(result)}")
-
-    def sync_read(self, reg: Register, ids: Sequence[int], *, fast: bool = False) -> SyncResult:
-        """Read ``reg`` from ``ids`` in one transaction (Protocol 2.0 Sync Read or Fast Sync
-        Read; Protocol 1.0 reads servo by servo). No retries: :meth:`read_group` retries."""
-        out = SyncResult()
-        if not ids:
-            return out
-        if self.protocol == 1:
-            for servo_id in ids:
-                self._read_one_into(reg, servo_id, out)
-            return out
-        port, ph = self._handles()
-        with self.lock:
-            try:
-                result = ph.syncReadTx(port, reg.address, reg.size, list(ids), len(ids), fast)
-                if result != COMM_SUCCESS:
-                    raise BusError(f"sync read of {reg.name} failed: {self.describe_result(result)}")
-                if fast:
-                    self._fast_rx(reg, ids, out)
-                else:
-                    self._sync_rx(reg, ids, out)
-            finally:
-                self._done()
-        return out
-
-    def _read_one_into(self, reg: Register, servo_id: int, out: SyncResult) -> None:
-        port, ph = self._handles()
-        with self.lock:
-            try:
-                data, result, error = ph.readTxRx(port, servo_id, reg.address, reg.size)
-            finally:
-                self._done()
-        if result == COMM_SUCCESS and len(data) >= reg.size:
-            out.values[servo_id] = reg.decode(_little(data[:reg.size]))
-            out.errors[servo_id] = error
-        else:
-            out.missing.append(servo_id)
-
-    def _sync_rx(self, reg: Register, ids: Sequence[int], out: SyncResult) -> None:
-        port, ph = self._port, self._ph
-        failed = False
-        for servo_id in ids:
-            if failed:  # a timeout zeroes the SDK's timer; give the next reply its own window
-                port.setPacketTimeout(reg.size + 11)
-            data, result, error = ph.readRx(port, servo_id, reg.size)
-            if result == COMM_SUCCESS and len(data) >= reg.size:
-                out.values[servo_id] = reg.decode(_little(data[:reg.size]))
-                out.errors[servo_id] = error
-            else:
-                out.missing.append(servo_id)
-                failed = True
-
-    def _fast_rx(self, reg: Register, ids: Sequence[int], out: SyncResult) -> None:
-        port, ph = self._port, self._ph
-        block = reg.size + 4  # error, id, data, crc per servo
-        data, result, _ = ph.fastSyncReadRx(port, BROADCAST, block * len(ids))
-        if result != COMM_SUCCESS or len(data) < block * len(ids):
-            out.missing.extend(ids)
-            return
-        wanted = set(ids)
-        for k in range(len(ids)):
-            chunk = data[k * block:(k + 1) * block]
-            servo_id = chunk[1]
-            if servo_id not in wanted:
-                out.missing[:] = [i for i in ids if i not in out.values]
-                return
-            out.values[servo_id] = reg.decode(_little(chunk[2:2 + reg.size]))
-            out.errors[servo_id] = chunk[0]
-        out.missing.extend(i for i in ids if i not in out.values)
-
-    def read_group(self, reg: Register, ids: Sequence[int], *, fast: bool = False,
-                   retries: int | None = None) -> SyncResult:
-        """A group read with up to ``retries`` (default: the bus's) re-reads of the IDs that
-        did not answer; each re-read is counted in :attr:`retry_count`. IDs still silent
-        are left in ``missing``."""
-        out = self.sync_read(reg, ids, fast=fast)
-        budget = self.retries if retries is None else retries
-        while out.missing and budget > 0:
-            budget -= 1
-            self.retry_count += 1
-            if budget == 0 and len(out.missing) > 1:
-                # Last try: servo by servo, so a silent servo cannot hide the ones after it.
-                again = SyncResult()
-                for servo_id in out.missing:
-                    self._read_one_into(reg, servo_id, again)
-            else:
-                again = self.sync_read(reg, out.missing)
-            out.values.update(again.values)
-            out.errors.update(again.errors)
-            out.missing = again.missing
-        return out

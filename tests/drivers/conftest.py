@@ -64,3 +64,14 @@ def connect(simbus):
     yield make
     for link in links:
         link.close()
+
+
+@pytest.fixture
+def bus(omx, simbus):
+    """``(DynamixelBus, SimBus)``: the OpenMANIPULATOR-X's simulated bus, connected."""
+    from robopose.drivers import DynamixelBus
+
+    sim_bus, url = simbus(omx)
+    dyn = DynamixelBus(url, latency_timer_ms=0.5, retries=2).connect()
+    yield dyn, sim_bus
+    dyn.close()

@@ -1,4 +1,5 @@
-"""DynamixelBus against the simulated bus: transactions, typed errors, retries, the lock."""
+"""DynamixelBus against the simulated bus: single-servo transactions, typed errors, retries,
+the lock (group transactions: test_bus_groups)."""
 
 import threading
 
@@ -9,14 +10,6 @@ from robopose.drivers.registers import X_SERIES
 from robopose.errors import BusError, ServoFault, ServoTimeout
 
 IDS = [11, 12, 13, 14, 15]
-
-
-@pytest.fixture
-def bus(omx, simbus):
-    sim_bus, url = simbus(omx)
-    dyn = DynamixelBus(url, latency_timer_ms=0.5, retries=2).connect()
-    yield dyn, sim_bus
-    dyn.close()
 
 
 def test_constructor_does_no_io():
@@ -58,32 +51,6 @@ def test_silent_servo_raises_a_timeout_naming_it(bus):
     sim_bus.mute(13)
     with pytest.raises(ServoTimeout, match="servo 13: reading Present Position"):
         dyn.read(13, X_SERIES.present_position)
-
-
-@pytest.mark.parametrize("fast", [False, True])
-def test_group_read_and_sync_write(bus, fast):
-    dyn, sim_bus = bus
-    dyn.sync_write(X_SERIES.goal_position, [(i, 2000 + i) for i in IDS])
-    assert [sim_bus[i].get("Goal Position") for i in IDS] == [2000 + i for i in IDS]
-    result = dyn.read_group(X_SERIES.present_position, IDS, fast=fast)
-    assert result.values == {i: sim_bus[i].get("Present Position") for i in IDS}
-    assert not result.missing and set(result.errors) == set(IDS)
-
-
-def test_group_read_retries_past_drops_and_counts(bus):
-    dyn, sim_bus = bus
-    sim_bus.faults.drop = 0.2
-    reads = [dyn.read_group(X_SERIES.present_position, IDS, retries=4) for _ in range(30)]
-    assert dyn.retry_count > 0
-    assert sum(len(r.missing) for r in reads) <= 2
-
-
-def test_a_silent_servo_does_not_hide_the_ones_after_it(bus):
-    dyn, sim_bus = bus
-    sim_bus.mute(12)
-    result = dyn.read_group(X_SERIES.present_position, IDS, retries=1)
-    assert result.missing == [12]
-    assert set(result.values) == {11, 13, 14, 15}
 
 
 def test_threads_sharing_the_bus_never_collide(bus):
