@@ -59,6 +59,17 @@ class ConfigStorage:
 
         return parse_arm(Document(text, "<recovery>"))
 
+    def dump_animation(self, animation) -> str:
+        from robopose.config.animation_file import dump_animation
+
+        return dump_animation(animation)
+
+    def parse_animation(self, text: str, arm):
+        from robopose.config.animation_file import parse_animation
+        from robopose.config.source import Document
+
+        return parse_animation(Document(text, "<recovery>"), arm)
+
 
 def save_path(config: Path | None, explicit: Path | None) -> Path:
     """Where Ctrl+S writes: never over the bundled config or a URDF file."""

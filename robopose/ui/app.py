@@ -17,6 +17,7 @@ import pygame
 
 from robopose.errors import RoboposeError
 from robopose.model import Arm
+from robopose.motion import Animation
 from robopose.ui import commands as c
 from robopose.ui import recovery
 from robopose.ui.commands import apply
@@ -31,13 +32,18 @@ Clock = Callable[[], float]
 
 
 class Storage(Protocol):
-    """How arms are written and read: ``robopose.config`` provides these."""
+    """How arms (and, for the recovery file, animations) are written and read:
+    ``robopose.config`` provides these."""
 
     def save_arm(self, arm: Arm, path: Path) -> Arm: ...
 
     def dump_arm(self, arm: Arm) -> str: ...
 
     def parse_arm(self, text: str) -> Arm: ...
+
+    def dump_animation(self, animation: Animation) -> str: ...
+
+    def parse_animation(self, text: str, arm: Arm) -> Animation: ...
 
 
 @dataclass
@@ -63,7 +69,8 @@ def perform(state: EditorState, storage: Storage | None) -> EditorState:
                     doc = Document(written, state.doc.pose, state.doc.targets)
                     state = apply(state, c.Saved(doc))
                 elif effect.kind is EffectKind.AUTOSAVE and storage is not None:
-                    text = recovery.encode(effect.doc, storage.dump_arm)
+                    text = recovery.encode(effect.doc, storage.dump_arm, effect.animation,
+                                           storage.dump_animation)
                     recovery.write_atomic(effect.path, text)
                 elif effect.kind is EffectKind.DISCARD:
                     effect.path.unlink(missing_ok=True)
@@ -73,17 +80,24 @@ def perform(state: EditorState, storage: Storage | None) -> EditorState:
 
 
 def offer_recovery(state: EditorState, storage: Storage | None) -> EditorState:
-    """At start: when a readable recovery file exists, ask whether to restore it."""
+    """At start: when a readable recovery file exists, ask whether to restore it (a damaged
+    animation in it is left out, with a note; the document is still offered)."""
     path = state.recovery
     if path is None or storage is None or not path.exists():
         return state
     try:
-        doc = recovery.decode(path.read_text(encoding="utf-8"), storage.parse_arm, str(path))
+        text = path.read_text(encoding="utf-8")
+        doc = recovery.decode(text, storage.parse_arm, str(path))
     except (RoboposeError, OSError) as exc:
         return replace(state, message=f"ignored the recovery file: {exc}")
-    if doc == state.doc:
+    try:
+        animation = recovery.decode_animation(text, doc.arm, storage.parse_animation, str(path))
+    except RoboposeError as exc:
+        animation, state = None, replace(state, message=f"left out of the recovery: {exc}")
+    current = state.timeline.animation if state.timeline is not None else None
+    if doc == state.doc and (animation is None or animation == current):
         return state
-    return apply(state, c.OfferRestore(doc))
+    return apply(state, c.OfferRestore(doc, animation))
 
 
 def run(

@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
+from robopose.motion import Animation
 from robopose.ui import editing, posing, session, timeline_panels
 from robopose.ui.camera import ViewPreset
 from robopose.ui.state import Document, EditorState, EntryPurpose
@@ -202,9 +203,11 @@ class Tick:
 
 @dataclass(frozen=True)
 class OfferRestore:
-    """The app found a recovery file at start: ask whether to restore ``doc``."""
+    """The app found a recovery file at start: ask whether to restore ``doc`` (and the unsaved
+    ``animation`` it kept, if any)."""
 
     doc: Document
+    animation: Animation | None = None
 
 
 # -- pose library and structure --------------------------------------------------------------
@@ -304,7 +307,7 @@ _HANDLERS = {
     Saved: lambda s, c: session.saved(s, c.doc),
     Failed: lambda s, c: session.failed(s, c.message),
     Tick: lambda s, c: session.tick(s, c.now),
-    OfferRestore: lambda s, c: session.offer_restore(s, c.doc),
+    OfferRestore: lambda s, c: session.offer_restore(s, c.doc, c.animation),
     LibrarySelect: lambda s, c: editing.library_select(s, c.offset),
     LibraryApply: lambda s, c: editing.library_apply(s),
     LibraryDelete: lambda s, c: editing.library_delete(s),

@@ -1,8 +1,10 @@
-"""The recovery file: the editor's unsaved document, written now and then, offered on restart.
+"""The recovery file: the editor's unsaved work, written now and then, offered on restart.
 
 It is YAML holding the arm config text (as the config writer produces it), the current pose and
-the targets. How an arm becomes text and back is passed in (``dump``, ``parse``), so this module
-does not depend on the config layer.
+the targets, and, when the animation on the timeline has unsaved edits, the animation file text
+with the file it belongs to. How an arm or an animation becomes text and back is passed in
+(``dump``, ``parse``, ...), so this module does not depend on the config layer. Files written
+before animations were kept have no ``animation`` entry and still read.
 """
 
 from __future__ import annotations
@@ -10,12 +12,14 @@ from __future__ import annotations
 import os
 import tempfile
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 
 import yaml
 
 from robopose.errors import ConfigError, RoboposeError
 from robopose.model import Arm
+from robopose.motion import Animation
 from robopose.ui.state import Document, Target
 
 RECOVERY_VERSION = 1
@@ -29,9 +33,11 @@ def recovery_path(config: Path | None, name: str) -> Path:
     return cache / f"{name}.recovery.yaml"
 
 
-def encode(doc: Document, dump: Callable[[Arm], str]) -> str:
-    """The document as recovery-file text."""
-    data = {
+def encode(doc: Document, dump: Callable[[Arm], str], animation: Animation | None = None,
+           dump_animation: Callable[[Animation], str] | None = None) -> str:
+    """The document, and ``animation`` if given (its ``source`` is the file it belongs to, if
+    any), as recovery-file text."""
+    data: dict = {
         "version": RECOVERY_VERSION,
         "arm": dump(doc.arm),
         "pose": {n: float(v) for n, v in doc.pose.items()},
@@ -41,6 +47,12 @@ def encode(doc: Document, dump: Callable[[Arm], str]) -> str:
             for t in doc.targets
         ],
     }
+    if animation is not None:
+        if dump_animation is None:
+            raise ValueError("an animation needs dump_animation to be written")
+        source = animation.source
+        data["animation"] = {"file": str(source) if source is not None else None,
+                             "text": dump_animation(animation)}
     return yaml.safe_dump(data, sort_keys=False, width=100)
 
 
@@ -64,6 +76,25 @@ def decode(text: str, parse: Callable[[str], Arm], file: str = "<recovery>") -> 
     except (yaml.YAMLError, KeyError, TypeError, ValueError) as exc:
         raise ConfigError(f"damaged recovery file: {exc}", file=file) from None
     return Document(arm, pose.clip(arm.tree), targets)
+
+
+def decode_animation(text: str, arm: Arm, parse: Callable[[str, Arm], Animation],
+                     file: str = "<recovery>") -> Animation | None:
+    """The unsaved animation in recovery-file text, for ``arm`` (the recovered one), with
+    ``source`` set to the file it belongs to; None when the file keeps no animation. A damaged
+    entry raises :class:`ConfigError`."""
+    try:
+        data = yaml.safe_load(text)
+        entry = data.get("animation") if isinstance(data, dict) else None
+        if entry is None:
+            return None
+        animation = parse(str(entry["text"]), arm)
+        source = entry.get("file")
+    except RoboposeError as exc:
+        raise ConfigError(f"damaged animation in the recovery file: {exc}", file=file) from None
+    except (yaml.YAMLError, KeyError, TypeError, ValueError, AttributeError) as exc:
+        raise ConfigError(f"damaged animation in the recovery file: {exc}", file=file) from None
+    return replace(animation, source=Path(source) if source else None)
 
 
 def write_atomic(path: Path, text: str) -> None:

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
+from robopose.motion import Animation
 from robopose.ui import editing, posing
+from robopose.ui import timeline_files as tf
 from robopose.ui.camera import ViewPreset
 from robopose.ui.state import (
     Document,
@@ -15,6 +18,7 @@ from robopose.ui.state import (
     SolverStatus,
     framed,
 )
+from robopose.ui.timeline_panels import rebase
 
 AUTOSAVE_PERIOD = 10.0  # [s] between recovery-file writes while there are unsaved edits
 ZOOM_PER_STEP = 1.15
@@ -95,11 +99,14 @@ def save(state: EditorState) -> EditorState:
 
 
 def saved(state: EditorState, doc: Document) -> EditorState:
-    """The app wrote ``doc.arm``; it is the new saved state, and the recovery file goes."""
+    """The app wrote ``doc.arm``; it is the new saved state, and the recovery file goes (unless
+    the animation is still unsaved: then it is rewritten at the next tick)."""
     doc = replace(state.doc, arm=doc.arm)
     out = replace(state, doc=doc, saved=doc, path=doc.arm.source or state.path,
                   message=f"saved {doc.arm.source or state.path}")
     if state.recovery is not None:
+        if unsaved_animation(out) is not None:
+            return replace(out, last_autosave=-math.inf)
         out = replace(out, effects=(*out.effects, Effect(EffectKind.DISCARD, state.recovery)))
     return out
 
@@ -108,18 +115,32 @@ def failed(state: EditorState, message: str) -> EditorState:
     return replace(state, message=message)
 
 
+def unsaved_animation(state: EditorState) -> Animation | None:
+    """The animation on the timeline when it has unsaved edits (``source``: its file, if any)."""
+    ts = state.timeline
+    if ts is None or not ts.dirty:
+        return None
+    return replace(ts.animation, source=ts.path)
+
+
 def tick(state: EditorState, now: float) -> EditorState:
-    """Autosave to the recovery file when there is unsaved work and the period has passed."""
+    """Autosave to the recovery file when there is unsaved work (the document, or the
+    animation) and the period has passed; never in the middle of a drag."""
     if state.recovery is None or now - state.last_autosave < AUTOSAVE_PERIOD:
         return state
-    if state.doc == state.saved or state.drag is not None:
+    animation = unsaved_animation(state)
+    dragging = state.drag is not None or (state.timeline is not None
+                                          and state.timeline.drag is not None)
+    if (state.doc == state.saved and animation is None) or dragging:
         return replace(state, last_autosave=now)
-    effect = Effect(EffectKind.AUTOSAVE, state.recovery, doc=state.doc)
+    effect = Effect(EffectKind.AUTOSAVE, state.recovery, doc=state.doc, animation=animation)
     return replace(state, effects=(*state.effects, effect), last_autosave=now)
 
 
-def offer_restore(state: EditorState, doc: Document) -> EditorState:
-    return replace(state, pending_restore=doc, question=Question.RESTORE)
+def offer_restore(state: EditorState, doc: Document,
+                  animation: Animation | None = None) -> EditorState:
+    return replace(state, pending_restore=doc, pending_animation=animation,
+                   question=Question.RESTORE)
 
 
 # -- questions and quitting ------------------------------------------------------------------
@@ -146,10 +167,16 @@ def answer(state: EditorState, yes: bool) -> EditorState:
     if question is Question.QUIT:
         return _quit(state) if yes else replace(state, message="quit cancelled")
     if question is Question.RESTORE:
-        doc, state = state.pending_restore, replace(state, pending_restore=None)
+        doc, animation = state.pending_restore, state.pending_animation
+        state = replace(state, pending_restore=None, pending_animation=None)
         if yes and doc is not None:
             out = posing.commit(state, doc, "restored the unsaved work")
-            return replace(_settle(out, doc), solver=SolverStatus())
+            out = replace(_settle(out, doc), solver=SolverStatus())
+            if animation is not None and out.timeline is not None:
+                ts = tf.restored(rebase(out.timeline, doc.arm), animation)
+                out = replace(out, timeline=ts, message="restored the unsaved work and "
+                              "the unsaved animation")
+            return out
         if state.recovery is not None:
             return replace(state, effects=(*state.effects,
                                            Effect(EffectKind.DISCARD, state.recovery)))

@@ -13,6 +13,7 @@ from enum import Enum
 from pathlib import Path
 
 from robopose.model import Arm, JointTree, Pose
+from robopose.motion import Animation
 from robopose.ui.camera import Camera
 from robopose.ui.geometry import default_camera, reach_points
 from robopose.ui.hardware_state import HardwareState, SidePage
@@ -150,7 +151,7 @@ class Question(Enum):
 
 class EffectKind(Enum):
     SAVE = "save"  # write ``arm`` to ``path`` as an arm config
-    AUTOSAVE = "autosave"  # write ``doc`` to the recovery file ``path``
+    AUTOSAVE = "autosave"  # write ``doc`` (and ``animation``) to the recovery file ``path``
     DISCARD = "discard"  # delete the recovery file ``path``
 
 
@@ -162,6 +163,7 @@ class Effect:
     path: Path
     arm: Arm | None = None
     doc: Document | None = None
+    animation: Animation | None = None  # an unsaved animation; ``source``: its file, if any
 
 
 @dataclass(frozen=True)
@@ -215,6 +217,7 @@ class EditorState:
     recovery: Path | None = None
     last_autosave: float = 0.0  # [s] clock time of the last autosave
     pending_restore: Document | None = None
+    pending_animation: Animation | None = None  # the recovery file's unsaved animation
     timeline: TimelineState | None = None  # set by initial_state
     hardware: HardwareState = field(default_factory=HardwareState)
     side: SidePage = SidePage.POSE

@@ -16,12 +16,13 @@ from typing import Protocol
 
 from robopose.errors import RoboposeError
 from robopose.model import Arm
-from robopose.motion import Animation
+from robopose.motion import Animation, Timeline
 from robopose.ui.timeline_state import (
     FileEffect,
     FileEffectKind,
     TimelineQuestion,
     TimelineState,
+    edited,
     new_animation,
     with_animation,
 )
@@ -230,6 +231,15 @@ def opened(state: TimelineState, animation: Animation, path: Path) -> TimelineSt
                            message=f"opened {path}: {len(animation.timeline)} key frames, "
                                    f"{animation.duration:.2f} s")
     return _remember(state, Path(path))
+
+
+def restored(state: TimelineState, animation: Animation) -> TimelineState:
+    """``state`` with the unsaved ``animation`` of a recovery file, as one undo step; it belongs
+    to the file ``animation.source`` (None: never saved) and stays unsaved."""
+    path = animation.source
+    saved = state.saved if path is not None and path == state.path else \
+        animation.with_timeline(Timeline(state.arm.tree))  # what the disk holds is not known
+    return edited(state, animation, "restored the unsaved animation", path=path, saved=saved)
 
 
 def saved(state: TimelineState, animation: Animation) -> TimelineState:

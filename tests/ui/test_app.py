@@ -6,6 +6,7 @@ import numpy as np
 import pygame
 
 from robopose.config import dump_arm, parse_arm, save_arm
+from robopose.config.animation_file import dump_animation, parse_animation
 from robopose.config.source import Document as Source
 from robopose.model import forward
 from robopose.ui import recovery
@@ -22,6 +23,12 @@ class Storage:
 
     def parse_arm(self, text):
         return parse_arm(Source(text, "<test>"))
+
+    def dump_animation(self, animation):
+        return dump_animation(animation)
+
+    def parse_animation(self, text, arm):
+        return parse_animation(Source(text, "<test>"), arm)
 
 
 class FakeClock:
@@ -117,6 +124,29 @@ def test_a_recovery_file_is_offered_at_start(figure_state, tmp_path):
                  before_frame=script)
     assert [n for n, _ in result.state.library] == ["wave", "lean"]
     assert result.state.dirty
+
+
+def test_an_unsaved_animation_survives_a_crash(figure_state, tmp_path):
+    from robopose.ui import session
+    from robopose.ui import timeline_edit as te
+
+    rec = tmp_path / ".figure.recovery.yaml"
+    s = replace(figure_state, recovery=rec)
+    ts = te.apply_timeline(s.timeline, te.AddKey(s.tree.pose(waist=0.3)))
+    ts = te.apply_timeline(te.apply_timeline(ts, te.Scrub(1.0)), te.AddKey(s.tree.pose()))
+    edited = replace(s, timeline=replace(ts, path=tmp_path / "dance.yaml"))
+    perform(session.tick(edited, 100.0), Storage())  # then the editor dies
+    assert rec.exists()
+
+    def script(frame, state):
+        if frame == 1:
+            post(pygame.KEYDOWN, key=pygame.K_y, mod=0, unicode="")
+
+    result = run(s, storage=Storage(), max_frames=3, clock=FakeClock(), fps=None,
+                 before_frame=script)
+    back = result.state.timeline
+    assert back.animation == edited.timeline.animation and len(back.timeline) == 2
+    assert back.path == tmp_path / "dance.yaml" and back.dirty
 
 
 def test_failed_save_is_a_message(figure_state, tmp_path):

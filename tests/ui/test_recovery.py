@@ -1,16 +1,30 @@
 """The recovery file round trip, with the real config writer and reader."""
 
+from pathlib import Path
+
 import pytest
 
 from robopose.config import dump_arm, parse_arm
+from robopose.config.animation_file import dump_animation, parse_animation
 from robopose.config.source import Document as Source
 from robopose.errors import ConfigError
+from robopose.motion import Animation, Loop, Timeline
 from robopose.ui import recovery
 from robopose.ui.state import Target
 
 
 def parse(text):
     return parse_arm(Source(text, "<test>"))
+
+
+def parse_anim(text, arm):
+    return parse_animation(Source(text, "<test>"), arm)
+
+
+def two_keys(tree, source=None):
+    timeline = Timeline(tree).add_pose(0.0, tree.pose(waist=0.2)).add_pose(
+        1.5, tree.pose(l_elbow=-0.4))
+    return Animation(Path("figure.yaml"), timeline, Loop.infinite(), source=source)
 
 
 def test_round_trip(figure_state, tmp_path):
@@ -35,3 +49,33 @@ def test_damaged_files_raise_config_errors():
 def test_recovery_path(tmp_path):
     assert recovery.recovery_path(tmp_path / "arm.yaml", "x") == tmp_path / ".arm.recovery.yaml"
     assert recovery.recovery_path(None, "x").name == "x.recovery.yaml"
+
+
+def test_an_unsaved_animation_round_trips_with_its_file(figure_state, tmp_path):
+    doc = figure_state.doc
+    animation = two_keys(doc.tree, source=tmp_path / "dance.yaml")
+    text = recovery.encode(doc, dump_arm, animation, dump_animation)
+    back = recovery.decode(text, parse)
+    again = recovery.decode_animation(text, back.arm, parse_anim)
+    assert again == animation and again.source == tmp_path / "dance.yaml"
+    assert again.tree == back.tree
+    never_saved = recovery.encode(doc, dump_arm, two_keys(doc.tree), dump_animation)
+    assert recovery.decode_animation(never_saved, back.arm, parse_anim).source is None
+
+
+def test_a_file_without_an_animation_still_reads(figure_state):
+    doc = figure_state.doc
+    text = recovery.encode(doc, dump_arm)  # the layout files had before animations were kept
+    assert "animation" not in text
+    assert recovery.decode(text, parse).pose == doc.pose
+    assert recovery.decode_animation(text, doc.arm, parse_anim) is None
+
+
+def test_a_damaged_animation_is_a_config_error(figure_state):
+    doc = figure_state.doc
+    text = recovery.encode(doc, dump_arm, two_keys(doc.tree), dump_animation)
+    broken = text.replace("keyframes:", "keyframes: 7\n  was:")
+    assert broken != text
+    assert recovery.decode(broken, parse).pose == doc.pose  # the document is still there
+    with pytest.raises(ConfigError, match="damaged animation"):
+        recovery.decode_animation(broken, doc.arm, parse_anim)

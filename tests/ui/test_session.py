@@ -107,6 +107,51 @@ def test_restore_offer(planar_state, tmp_path):
     assert [e.kind for e in no.effects] == [EffectKind.DISCARD]
 
 
+def keyed(state, path=None):
+    """``state`` with an unsaved key frame on the timeline (the animation belongs to ``path``)."""
+    from robopose.ui import timeline_edit as te
+
+    ts = replace(state.timeline, path=path)
+    ts = te.apply_timeline(ts, te.AddKey(state.tree.pose(j1=0.4)))
+    assert ts.dirty
+    return replace(state, timeline=ts)
+
+
+def test_autosave_keeps_an_unsaved_animation(planar_state, tmp_path):
+    s = replace(planar_state, recovery=tmp_path / "r.yaml")
+    s = keyed(s, tmp_path / "wave.yaml")
+    (effect,) = session.tick(s, 100.0).effects  # the arm is saved; the animation is not
+    assert effect.kind is EffectKind.AUTOSAVE and effect.doc == s.doc
+    assert effect.animation == s.timeline.animation
+    assert effect.animation.source == tmp_path / "wave.yaml"
+    dragging = replace(s, timeline=replace(s.timeline, drag=object()))
+    assert session.tick(dragging, 100.0).effects == ()
+    nudged = posing.nudge(replace(planar_state, recovery=tmp_path / "r.yaml", selected="j1"), 1,
+                          False)
+    assert session.tick(nudged, 100.0).effects[0].animation is None  # a saved animation
+
+
+def test_restoring_brings_the_animation_back(planar_state, tmp_path):
+    wanted = keyed(planar_state, tmp_path / "wave.yaml").timeline.animation
+    wanted = replace(wanted, source=tmp_path / "wave.yaml")
+    other = replace(planar_state.doc, pose=planar_state.tree.pose(j1=0.7))
+    s = session.offer_restore(replace(planar_state, recovery=tmp_path / "r.yaml"), other, wanted)
+    yes = session.answer(s, True)
+    ts = yes.timeline
+    assert yes.doc == other and ts.animation == wanted and ts.path == tmp_path / "wave.yaml"
+    assert ts.dirty and ts.undo[-1] == planar_state.timeline.animation
+    assert yes.pending_animation is None and "animation" in yes.message
+    no = session.answer(s, False)
+    assert no.timeline.animation == planar_state.timeline.animation
+
+
+def test_saving_the_arm_keeps_the_recovery_of_an_unsaved_animation(planar_state, tmp_path):
+    s = keyed(replace(planar_state, recovery=tmp_path / "r.yaml", last_autosave=99.0))
+    out = session.saved(s, s.doc)
+    assert out.effects == ()  # the recovery file stays, and is rewritten at the next tick
+    assert session.tick(out, 100.0).effects[0].kind is EffectKind.AUTOSAVE
+
+
 def test_cancel_closes_things_in_order(planar_state):
     from robopose.ui.state import Entry, EntryPurpose
 
