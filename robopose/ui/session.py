@@ -107,7 +107,8 @@ def saved(state: EditorState, doc: Document) -> EditorState:
     if state.recovery is not None:
         if unsaved_animation(out) is not None:
             return replace(out, last_autosave=-math.inf)
-        out = replace(out, effects=(*out.effects, Effect(EffectKind.DISCARD, state.recovery)))
+        out = replace(out, effects=(*out.effects, Effect(EffectKind.DISCARD, state.recovery)),
+                      recovery_written=False)
     return out
 
 
@@ -125,16 +126,24 @@ def unsaved_animation(state: EditorState) -> Animation | None:
 
 def tick(state: EditorState, now: float) -> EditorState:
     """Autosave to the recovery file when there is unsaved work (the document, or the
-    animation) and the period has passed; never in the middle of a drag."""
+    animation) and the period has passed; never in the middle of a drag. Once everything is
+    saved (the arm and the animation, each its own way), a recovery file written earlier goes."""
     if state.recovery is None or now - state.last_autosave < AUTOSAVE_PERIOD:
         return state
     animation = unsaved_animation(state)
     dragging = state.drag is not None or (state.timeline is not None
                                           and state.timeline.drag is not None)
-    if (state.doc == state.saved and animation is None) or dragging:
+    if dragging:
         return replace(state, last_autosave=now)
+    if state.doc == state.saved and animation is None:
+        if not state.recovery_written:
+            return replace(state, last_autosave=now)
+        effect = Effect(EffectKind.DISCARD, state.recovery)
+        return replace(state, effects=(*state.effects, effect), last_autosave=now,
+                       recovery_written=False)
     effect = Effect(EffectKind.AUTOSAVE, state.recovery, doc=state.doc, animation=animation)
-    return replace(state, effects=(*state.effects, effect), last_autosave=now)
+    return replace(state, effects=(*state.effects, effect), last_autosave=now,
+                   recovery_written=True)
 
 
 def offer_restore(state: EditorState, doc: Document,

@@ -216,6 +216,7 @@ class EditorState:
     quit: bool = False
     recovery: Path | None = None
     last_autosave: float = 0.0  # [s] clock time of the last autosave
+    recovery_written: bool = False  # an autosave went out since the recovery file was deleted
     pending_restore: Document | None = None
     pending_animation: Animation | None = None  # the recovery file's unsaved animation
     timeline: TimelineState | None = None  # set by initial_state

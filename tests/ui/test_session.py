@@ -161,3 +161,14 @@ def test_cancel_closes_things_in_order(planar_state):
     s = session.cancel(s)
     assert not s.help
     assert session.toggle_help(s).help
+
+
+def test_the_recovery_file_goes_once_everything_is_saved(planar_state, tmp_path):
+    s = keyed(replace(planar_state, recovery=tmp_path / "r.yaml"))
+    s = session.tick(s, 100.0)
+    assert s.effects[0].kind is EffectKind.AUTOSAVE and s.recovery_written
+    ts = s.timeline
+    saved = replace(s, effects=(), timeline=replace(ts, saved=ts.animation))  # Ctrl+E went out
+    (effect,) = session.tick(saved, 110.0).effects
+    assert effect.kind is EffectKind.DISCARD
+    assert session.tick(session.tick(saved, 110.0), 120.0).effects == (effect,)  # only once
