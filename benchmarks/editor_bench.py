@@ -124,12 +124,15 @@ def measure_playback(frames: int, live: bool) -> tuple[float, float]:
     arm = load_arm(ROOT / "configs" / "openmanipulator_x.yaml")
     animation = load_animation(ROOT / "examples" / "omx_wave.yaml", arm).with_loop(Loop.infinite())
     state = initial_state(arm, layout=LAYOUT)
+    # The servos start at the first key, so live mode's soft start (the playhead waits for it)
+    # takes a frame or two and every measured frame plays.
+    state = replace(state, doc=replace(state.doc, pose=animation.first_pose.clip(arm.tree)))
     timeline = initial_timeline(arm, animation)
     timeline = replace(timeline, playback=replace(timeline.playback, playing=True))
     requests = ((Request(RequestKind.CONNECT, port="sim://"), Request(RequestKind.LIVE, on=True))
                 if live else ())
     state = replace(state, timeline=timeline, hardware=HardwareState(requests=requests))
-    hardware = HardwareSession(arm, SimPorts(arm)) if live else None
+    hardware = HardwareSession(arm, SimPorts(arm, animation.first_pose)) if live else None
     walls: list[float] = []
     result = run(state, max_frames=frames + 10, clock=time.process_time, fps=None,
                  before_frame=lambda k, s: walls.append(time.perf_counter()),
@@ -137,6 +140,7 @@ def measure_playback(frames: int, live: bool) -> tuple[float, float]:
     if live:
         hw = result.state.hardware
         assert hw.live and hw.status is LinkStatus.CONNECTED, hw.fault or hw.check
+        assert not hw.settling and result.state.timeline.playhead > 0.5 * frames * 1e-3
     wall = statistics.median(np.diff(walls[10:])) * 1e3
     return statistics.median(result.frame_times[10:]) * 1e3, wall
 

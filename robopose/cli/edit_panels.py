@@ -26,11 +26,12 @@ def add_panel_options(parser: argparse.ArgumentParser) -> None:
 
 
 class SimPorts:
-    """``sim://`` → a simulated bus for ``arm`` in real time, its servos at the ``rest`` pose,
-    registered under a fresh name for as long as the editor holds it."""
+    """``sim://`` → a simulated bus for ``arm`` in real time, its servos at ``start`` (default:
+    the ``rest`` pose), registered under a fresh name for as long as the editor holds it."""
 
-    def __init__(self, arm) -> None:
+    def __init__(self, arm, start=None) -> None:
         self.arm = arm
+        self.start = start
 
     def __call__(self, port: str):
         from robopose.ui.hardware_ports import PortLease
@@ -40,8 +41,9 @@ class SimPorts:
             return PortLease(port)
         import robopose.sim as sim
 
-        rest = self.arm.named_pose("rest").clip(self.arm.tree).as_dict()
-        bus = sim.SimBus.from_arm(self.arm, joint_values=rest, clock=sim.RealClock())
+        start = self.start if self.start is not None else self.arm.named_pose("rest")
+        values = start.clip(self.arm.tree).as_dict()
+        bus = sim.SimBus.from_arm(self.arm, joint_values=values, clock=sim.RealClock())
         name = f"edit-{os.getpid()}-{next(_names)}"
         url = sim.register(name, bus)
         return PortLease(url, 1.0, lambda: sim.unregister(name))  # no USB adapter: 1 ms
