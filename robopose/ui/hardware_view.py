@@ -95,7 +95,7 @@ def draw_hardware_panel(surface: pygame.Surface, hs: HardwareState, tree: JointT
         y += 6
     if hs.servos:
         y = _table(surface, hs, tree, x, y, w, theme)
-    mode = ("LIVE: soft start to the screen (playback waits)" if hs.live and hs.settling else
+    mode = ("LIVE: soft start, the playback waits" if hs.live and hs.settling else
             "LIVE: the arm follows the screen" if hs.live else
             f"teach: {', '.join(hs.taught)} free to move by hand" if hs.taught else
             "playing on the bus: " + hs.progress if hs.playing else "idle")
