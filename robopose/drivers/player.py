@@ -72,7 +72,8 @@ class PlaybackReport:
     """The outcome of a run: timing, stream counters, how long each phase lasted [s], whether
     it was interrupted (a soft stop), ``halted`` (an emergency stop from another thread),
     ``refused`` (a stop was requested before the run began, so nothing moved; ``halted`` is
-    then true too), and the fault that ended it (``None`` when it ended normally)."""
+    then true too), ``held`` (a further stop request while it was stopping held the arm at
+    once), and the fault that ended it (``None`` when it ended normally)."""
 
     timing: TimingStats
     stream: StreamReport
@@ -81,6 +82,7 @@ class PlaybackReport:
     fault: BusError | None
     halted: bool = False
     refused: bool = False
+    held: bool = False
 
     @property
     def ok(self) -> bool:
@@ -103,7 +105,11 @@ class PlaybackReport:
             f"tracking  worst {worst:.4g} {unit} ({joint}), present vs the previous tick's goal",
         ]
         if self.interrupted:
-            lines.append("stopped   interrupted: blended to the exit pose")
+            last = self.phases[-1][0] if self.phases else None
+            how = ("held where it was on a second stop request" if self.held else
+                   {Phase.SOFT_STOP: "blended to the exit pose",
+                    Phase.BRAKE: "braked to rest"}.get(last, "held where it was"))
+            lines.append(f"stopped   interrupted: {how}")
         if self.refused:
             lines.append("stopped   before the run began: a stop was already requested, nothing moved")
         elif self.halted:
@@ -125,6 +131,7 @@ class _Run:
         self.interrupted = False
         self.halted = False
         self.refused = False
+        self.held = False
         self._acted_on = 0  # stop requests this run already answered (by starting a soft stop)
 
     def stopping(self) -> bool:
@@ -195,7 +202,7 @@ def _animation_targets(animation: Animation, rate: float, speed: float):
 def _finish(run: _Run, streamer: Streamer, options: PlayOptions, fault: BusError | None) -> PlaybackReport:
     streamer.stop(options.end)
     return PlaybackReport(run.pacer.stats(), streamer.report(), tuple(run.phases), run.interrupted,
-                          fault, run.halted or run.refused, run.refused)
+                          fault, run.halted or run.refused, run.refused, run.held)
 
 
 def _start(run: _Run, streamer: Streamer, base: Pose) -> Pose | None:
@@ -226,14 +233,16 @@ def _soft_stop(run: _Run, streamer: Streamer, options: PlayOptions, rest: Pose |
         plan = plan_transition(streamer.link.arm, streamer.commanded(), rest,
                                speed_fraction=options.transition_speed)
         run.transition(Phase.SOFT_STOP, plan)
-    if run.stopping():
+    if run.stopping() and not run.halted:
         streamer.hold()
+        run.held = True
 
 
 def play(streamer: Streamer, animation: Animation, options: PlayOptions | None = None,
          on_progress: Callable[[Progress], None] | None = None) -> PlaybackReport:
     """Play ``animation`` on the arm behind ``streamer``: start without moving, soft start to
-    the first frame, the animation, soft stop to the exit pose, then hold or release."""
+    the first frame, the animation, braking and soft stop to the exit pose, then hold or
+    release. A stop requested before the run refuses it (``PlaybackReport.refused``)."""
     options = options or PlayOptions()
     arm = streamer.link.arm
     if options.loop is not None:
@@ -267,7 +276,8 @@ def play(streamer: Streamer, animation: Animation, options: PlayOptions | None =
 def move_to(streamer: Streamer, goal: Pose, options: PlayOptions | None = None,
             on_progress: Callable[[Progress], None] | None = None) -> PlaybackReport:
     """Go to ``goal`` safely: start without moving, one planned transition within the caps,
-    then hold or release. A stop request holds the arm where it is."""
+    then hold or release. A stop request brakes to rest within the acceleration caps where
+    the arm is; a second one holds it at once. A stop requested before the move refuses it."""
     options = options or PlayOptions()
     arm = streamer.link.arm
     run = _Run(streamer, streamer.options.rate_hz, on_progress)
@@ -279,8 +289,12 @@ def move_to(streamer: Streamer, goal: Pose, options: PlayOptions | None = None,
             return _finish(run, streamer, options, None)
         plan = plan_transition(arm, present, goal, speed_fraction=options.transition_speed)
         run.transition(Phase.MOVE, plan)
-        if run.stopping():
-            streamer.hold()
+        if run.stopping() and not run.halted:
+            run.act_on_stop_requests()
+            _brake(run, streamer)
+            if run.stopping() and not run.halted:
+                streamer.hold()
+                run.held = True
     except BusError as exc:
         fault = exc
     except BaseException:

@@ -269,7 +269,8 @@ def test_a_soft_stop_from_full_speed_never_steps_over_the_acceleration_cap(omx, 
     streamer = Streamer(link, StreamOptions(rate_hz=RATE), clock)
     rec = Commanded(streamer, sim_bus, {Phase.ANIMATION: 70})
     report = play(streamer, _full_speed(omx), on_progress=rec)
-    assert report.interrupted and report.ok and report.stream.clamps.total == 0
+    assert report.interrupted and not report.held and report.ok
+    assert report.stream.clamps.total == 0 and "blended to the exit pose" in report.format()
     assert [p for p, _ in report.phases] == [Phase.SOFT_START, Phase.ANIMATION, Phase.BRAKE,
                                             Phase.SOFT_STOP]
     # 2 rad/s at 8 rad/s² takes 0.25 s to stop; the gripper (0.02 at 0.2) needs 0.1 s.
@@ -292,7 +293,7 @@ def test_a_second_ctrl_c_while_braking_holds_within_one_tick(omx, connect):
     streamer = Streamer(link, StreamOptions(rate_hz=RATE), clock)
     rec = Commanded(streamer, sim_bus, {Phase.ANIMATION: 70, Phase.BRAKE: 5})
     report = play(streamer, _full_speed(omx), on_progress=rec)
-    assert report.interrupted and report.ok
+    assert report.interrupted and report.held and report.ok
     assert [p for p, _ in report.phases][-1] is Phase.BRAKE
     assert dict(report.phases)[Phase.BRAKE] == pytest.approx(0.05, abs=0.011)
     held = [sim_bus[i].get("Present Position") for i in link.ids]
@@ -341,3 +342,34 @@ def test_move_to_refuses_after_a_stop_request(omx, connect):
     streamer.request_stop()
     report = move_to(streamer, omx.named_pose("home"))
     assert report.refused and report.phases == () and _goals(sim_bus, link) == before
+
+
+def test_ctrl_c_during_a_move_brakes_to_rest_within_the_caps(omx, connect):
+    link, sim_bus, clock = connect(omx)
+    streamer = Streamer(link, StreamOptions(rate_hz=RATE), clock)
+    goal = omx.named_pose("rest").replace(joint1=1.5)
+    rec = Commanded(streamer, sim_bus, {Phase.MOVE: 60})
+    report = move_to(streamer, goal, PlayOptions(transition_speed=1.0), on_progress=rec)
+    assert report.interrupted and not report.held and report.ok
+    assert [p for p, _ in report.phases] == [Phase.MOVE, Phase.BRAKE]
+    assert "interrupted: braked to rest" in report.format()
+    step = np.diff(np.array(rec.goals)[rec.phases.index(Phase.BRAKE) - 2:], axis=0)
+    caps = np.array([s.spec.max_acceleration for s in link.servos])
+    assert np.abs(step[0, 0]) > 10 * caps[0] / RATE**2  # it was moving fast
+    assert np.all(np.abs(np.diff(step, axis=0)) <= caps / RATE**2 * (1 + 1e-9))
+    stopped = link.read_pose()["joint1"]
+    assert 0.0 < stopped < 1.5 - 0.01
+    sim_bus.step(1.0)
+    assert link.read_pose()["joint1"] == pytest.approx(stopped, abs=0.005)  # at rest there
+
+
+def test_a_second_ctrl_c_during_a_move_holds_at_once(omx, connect):
+    link, sim_bus, clock = connect(omx)
+    streamer = Streamer(link, StreamOptions(rate_hz=RATE), clock)
+    rec = Commanded(streamer, sim_bus, {Phase.MOVE: 60, Phase.BRAKE: 3})
+    report = move_to(streamer, omx.named_pose("rest").replace(joint1=1.5),
+                     PlayOptions(transition_speed=1.0), on_progress=rec)
+    assert report.interrupted and report.held
+    assert "held where it was on a second stop request" in report.format()
+    assert [sim_bus[i].get("Goal Position") for i in link.ids] == [
+        sim_bus[i].get("Present Position") for i in link.ids]
