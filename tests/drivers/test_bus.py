@@ -143,7 +143,10 @@ class LateFirstReply:
 
 
 def test_a_late_reply_never_passes_for_the_next_one():
-    server = LateFirstReply(delay=0.008)  # the host gives up after 2·1 + 2 ms
+    # The host gives up after 2·1 + 2 ms and then waits as long again before its retry: a reply
+    # 6 ms late lands mid-wait. (At 8 ms it would race the retry itself, which no wait can tell
+    # from the retry's own reply.)
+    server = LateFirstReply(delay=0.006)
     try:
         dyn = DynamixelBus(server.path, latency_timer_ms=1, retries=2).connect()
         ping = dyn.ping(11)
