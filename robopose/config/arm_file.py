@@ -125,7 +125,24 @@ def _narrowed(tree: JointTree, servos: list[tuple[Node, ServoSpec]]) -> JointTre
     return tree
 
 
-def _pose(tree: JointTree, name: str, node: Node) -> Pose:
+def _check_servo_map(servos: list[tuple[Node, ServoSpec]], bus: BusSpec) -> None:
+    """Unique IDs and one protocol on the bus, each complaint at the servo's own line."""
+    users: dict[int, str] = {}
+    for node, servo in servos:
+        if servo.id in users:
+            raise node["id"].error(
+                f"servo id {servo.id} is used by joints {users[servo.id]!r} and {servo.joint!r}"
+            )
+        users[servo.id] = servo.joint
+        protocol = servo.servo_model.protocol
+        if protocol != bus.protocol:
+            raise node["model"].error(
+                f"servo {servo.id} ({servo.model}) speaks protocol {protocol}, "
+                f"the bus is protocol {bus.protocol}"
+            )
+
+
+def _pose(tree: JointTree, node: Node) -> Pose:
     values = {}
     for joint, value_node in node.items():
         if joint not in tree:
@@ -187,6 +204,7 @@ def parse_arm(doc: Document, base_dir: Path | None = None) -> Arm:
             baudrate=node["baudrate"].as_int() if node.has("baudrate") else 1_000_000,
             protocol=node["protocol"].as_int(choices=(1, 2)) if node.has("protocol") else 2,
         ))
+    _check_servo_map(servos, bus)
 
     mirror = []
     for node in root["mirror"].list() if root.get("mirror") else []:
@@ -203,7 +221,7 @@ def parse_arm(doc: Document, base_dir: Path | None = None) -> Arm:
     poses = []
     if root.get("poses"):
         for name, node in root["poses"].items():
-            poses.append((name, _pose(tree, name, node)))
+            poses.append((name, _pose(tree, node)))
 
     name = root["name"].as_str() if root.get("name") else default_name
     return _located(root.get("servos") or root, lambda: Arm(
