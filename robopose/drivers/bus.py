@@ -171,16 +171,19 @@ class DynamixelBus(GroupTransactions):
 
         Raises :class:`ServoTimeout` when no valid reply arrives through every retry.
         """
-        port, ph = self._handles()
+        self._handles()
         result = COMM_RX_TIMEOUT
         for attempt in range(self.retries + 1):
             with self.lock:
                 try:
-                    data, result, error = ph.readTxRx(port, servo_id, reg.address, reg.size)
+                    data, result, error = self.read_tx_rx(servo_id, reg)
                 finally:
                     self._done()
-            if result == COMM_SUCCESS and len(data) >= reg.size:
-                return reg.decode(little_endian(data[:reg.size])), interpret_status(self.protocol, error)
+            if result == COMM_SUCCESS and data is None:
+                raise ServoFault(servo_id, error, f"reading {reg.name}: "
+                                 f"{interpret_status(self.protocol, error).command}")
+            if result == COMM_SUCCESS:
+                return reg.decode(little_endian(data)), interpret_status(self.protocol, error)
             if result not in TRANSIENT and result != COMM_SUCCESS:
                 break
             if attempt < self.retries:

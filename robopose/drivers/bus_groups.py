@@ -5,6 +5,12 @@ answer.
 The driver reads each status packet itself through the SDK's packet handler rather than through
 ``GroupSyncRead``, which throws the status error byte away; so every servo's Alert bit is seen
 on every group read. Protocol 1.0 has no sync read, so there a group read goes servo by servo.
+
+The SDK's ``readRx``/``readTxRx`` slice the wanted number of bytes out of whatever status packet
+came back with the right ID, whatever its length: a late ping reply, or a bare error status
+whose CRC bytes then pass for data. :meth:`GroupTransactions.read_reply` takes the packet from
+the SDK's ``rxPacket`` (which checks the framing and CRC) and accepts it only when its LEN field
+declares exactly the bytes asked for.
 """
 
 from __future__ import annotations
@@ -13,9 +19,9 @@ import threading
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
-from dynamixel_sdk import COMM_SUCCESS
+from dynamixel_sdk import COMM_RX_CORRUPT, COMM_SUCCESS
 
-from robopose.drivers.registers import Register
+from robopose.drivers.registers import Register, interpret_status
 from robopose.errors import BusError
 
 BROADCAST = 0xFE
@@ -29,6 +35,17 @@ class SyncResult:
     values: dict[int, int] = field(default_factory=dict)
     errors: dict[int, int] = field(default_factory=dict)
     missing: list[int] = field(default_factory=list)
+
+
+def status_params(protocol: int, packet: Sequence[int]) -> list[int]:
+    """The parameter bytes of a status packet as the SDK's ``rxPacket`` returns it, as many
+    as its LEN field declares (Protocol 2.0: LEN counts instruction, error and CRC; 1.0: error
+    and checksum)."""
+    if protocol == 2:
+        count = (packet[5] | packet[6] << 8) - 4
+        return list(packet[9:9 + count])
+    count = packet[3] - 2
+    return list(packet[5:5 + count])
 
 
 def little_endian(data: Sequence[int]) -> int:
@@ -91,28 +108,55 @@ class GroupTransactions:
                 self._done()
         return out
 
-    def _read_one_into(self, reg: Register, servo_id: int, out: SyncResult) -> None:
+    def read_reply(self, servo_id: int, size: int) -> tuple[list[int] | None, int, int]:
+        """Receive ``servo_id``'s status to a read of ``size`` bytes (the request already sent):
+        ``(data, result, error)``. ``data`` is ``None`` unless the packet carries exactly
+        ``size`` bytes; a packet of another length is ``COMM_RX_CORRUPT``, except a bare status
+        that reports a refused instruction, which is ``COMM_SUCCESS`` so the refusal is seen."""
+        port, ph = self._port, self._ph
+        while True:
+            packet, result = ph.rxPacket(port, False) if self.protocol == 2 else ph.rxPacket(port)
+            if result != COMM_SUCCESS or packet[2 if self.protocol == 1 else 4] == servo_id:
+                break
+        if result != COMM_SUCCESS:
+            return None, result, 0
+        error = packet[4 if self.protocol == 1 else 8]
+        params = status_params(self.protocol, packet)
+        if len(params) == size:
+            return params, COMM_SUCCESS, error
+        if not params and interpret_status(self.protocol, error).command:
+            return None, COMM_SUCCESS, error
+        return None, COMM_RX_CORRUPT, error
+
+    def read_tx_rx(self, servo_id: int, reg: Register) -> tuple[list[int] | None, int, int]:
+        """One Read of ``reg`` from ``servo_id`` (lock held by the caller): see :meth:`read_reply`."""
         port, ph = self._handles()
+        result = ph.readTx(port, servo_id, reg.address, reg.size)
+        if result != COMM_SUCCESS:
+            return None, result, 0
+        return self.read_reply(servo_id, reg.size)
+
+    def _read_one_into(self, reg: Register, servo_id: int, out: SyncResult) -> None:
         with self.lock:
             try:
-                data, result, error = ph.readTxRx(port, servo_id, reg.address, reg.size)
+                data, result, error = self.read_tx_rx(servo_id, reg)
             finally:
                 self._done()
-        if result == COMM_SUCCESS and len(data) >= reg.size:
-            out.values[servo_id] = reg.decode(little_endian(data[:reg.size]))
+        if result == COMM_SUCCESS and data is not None:
+            out.values[servo_id] = reg.decode(little_endian(data))
             out.errors[servo_id] = error
         else:
             out.missing.append(servo_id)
 
     def _sync_rx(self, reg: Register, ids: Sequence[int], out: SyncResult) -> None:
-        port, ph = self._port, self._ph
+        port = self._port
         failed = False
         for servo_id in ids:
             if failed:  # a timeout zeroes the SDK's timer; give the next reply its own window
                 port.setPacketTimeout(reg.size + 11)
-            data, result, error = ph.readRx(port, servo_id, reg.size)
-            if result == COMM_SUCCESS and len(data) >= reg.size:
-                out.values[servo_id] = reg.decode(little_endian(data[:reg.size]))
+            data, result, error = self.read_reply(servo_id, reg.size)
+            if result == COMM_SUCCESS and data is not None:
+                out.values[servo_id] = reg.decode(little_endian(data))
                 out.errors[servo_id] = error
             else:
                 out.missing.append(servo_id)

@@ -155,3 +155,57 @@ def test_a_late_reply_never_passes_for_the_next_one():
         server.close()
     assert dyn.retry_count >= 1
     assert (ping.model_number, ping.firmware) == (1020, 46)
+
+
+def _status2(servo_id: int, params: list[int], error: int = 0) -> bytes:
+    from dynamixel_sdk import PacketHandler
+
+    body = [0xFF, 0xFF, 0xFD, 0x00, servo_id, (len(params) + 4) & 0xFF, 0, 0x55, error, *params]
+    crc = PacketHandler(2.0).updateCRC(0, body, len(body))
+    return bytes([*body, crc & 0xFF, crc >> 8])
+
+
+def _late_before_next_reply(dyn, stale: bytes, times: int = 1) -> None:
+    """Put ``stale`` in front of the sim's next ``times`` replies, as a reply to an earlier
+    request that arrives only after the next request went out."""
+    ser = dyn._port.ser
+    write = ser.write
+    left = [times]
+
+    def late_write(data):
+        count = write(data)
+        if left[0] > 0:
+            left[0] -= 1
+            ser._rx[:0] = stale
+        return count
+
+    ser.write = late_write
+
+
+@pytest.mark.parametrize("stale_params", [[0xFC, 0x03, 0x2E], [], [0x10, 0x20]],
+                         ids=["late ping reply", "bare status", "two bytes"])
+def test_a_reply_of_the_wrong_length_is_not_data(bus, stale_params):
+    dyn, sim_bus = bus
+    sim_bus[12].set("Goal Position", 2100)
+    _late_before_next_reply(dyn, _status2(12, stale_params))
+    assert dyn.read(12, X_SERIES.torque_enable) == 0  # not 0xFC, nor a CRC byte
+    assert dyn.retry_count == 1
+    _late_before_next_reply(dyn, _status2(12, stale_params))
+    assert dyn.read(12, X_SERIES.goal_position) == 2100
+
+
+def test_a_bare_refusal_is_a_fault_not_data(bus):
+    dyn, _ = bus
+    _late_before_next_reply(dyn, _status2(12, [], error=0x07))  # Access Error, no data
+    with pytest.raises(ServoFault, match="reading Torque Enable"):
+        dyn.read(12, X_SERIES.torque_enable)
+
+
+def test_wrong_length_replies_in_a_group_read_are_re_read(bus):
+    dyn, sim_bus = bus
+    # 2 bytes where 4 were asked for: with its CRC, as many bytes as the SDK slices out
+    _late_before_next_reply(dyn, _status2(11, [0x01, 0x02]))
+    result = dyn.read_group(X_SERIES.present_position, IDS)
+    assert result.missing == []
+    assert result.values == {i: sim_bus[i].get("Present Position") for i in IDS}
+    assert dyn.retry_count >= 1
