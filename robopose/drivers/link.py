@@ -5,6 +5,11 @@ and reads each servo's position limits and operating mode; anything missing or m
 reported in one :class:`~robopose.errors.ServoMismatch` and nothing moves. The limits used
 afterwards are the tree's (already narrowed by the config's servo limits) intersected with the
 servo's own Min/Max Position Limit registers.
+
+The config's ``direction`` and ``offset`` are the whole calibration. A servo whose own
+calibration registers are set (Homing Offset ≠ 0, or Drive Mode's reverse bit) is refused at
+connect: the two would compose silently, mirroring or shifting every goal (a reversed servo under
+``direction: -1`` would turn the way the config was written to undo).
 """
 
 from __future__ import annotations
@@ -16,6 +21,7 @@ import numpy as np
 
 from robopose.drivers.bus import DynamixelBus
 from robopose.drivers.registers import (
+    DRIVE_MODE_REVERSE,
     OPERATING_MODE_NAMES,
     POSITION_MODE,
     POSITION_MODES,
@@ -117,8 +123,12 @@ class ArmLink:
             mode = POSITION_MODE
             if table.operating_mode is not None:
                 mode = self.bus.read(spec.id, table.operating_mode)
+            calibrated = self._servo_calibration(spec, table)
         except BusError as exc:
             problems.append(f"{who}: {exc}")
+            return None
+        if calibrated:
+            problems.append(f"{who}: {calibrated}")
             return None
         if table.operating_mode is None and low == 0 and high == 0:
             problems.append(f"{who}: in wheel mode (both angle limits 0); robopose needs joint mode")
@@ -144,6 +154,21 @@ class ArmLink:
             span = tree_range
             tick_low, tick_high = joint_range_to_ticks(*span, spec, model)
         return ServoLink(spec, model, table, index, span[0], span[1], tick_low, tick_high, mode, firmware)
+
+    def _servo_calibration(self, spec: ServoSpec, table: RegisterTable) -> str:
+        """Why the servo's own calibration registers stop robopose from driving it, or ''."""
+        found = []
+        if table.homing_offset is not None:
+            homing = self.bus.read(spec.id, table.homing_offset)
+            if homing:
+                found.append(f"Homing Offset is {homing} ticks")
+        if table.drive_mode is not None and self.bus.read(spec.id, table.drive_mode) & DRIVE_MODE_REVERSE:
+            found.append("Drive Mode has the reverse bit (0) set")
+        if not found:
+            return ""
+        return (f"{' and '.join(found)}; robopose calibrates through the config "
+                f"(servos.{spec.joint}.direction and .offset), so set Homing Offset to 0 and clear "
+                "Drive Mode bit 0 (torque off), and put the calibration in the config")
 
     def close(self) -> None:
         self.bus.close()

@@ -18,6 +18,7 @@ POSITION_MODES = (POSITION_MODE, EXTENDED_POSITION_MODE, CURRENT_POSITION_MODE)
 OPERATING_MODE_NAMES = {0: "current", 1: "velocity", 3: "position", 4: "extended position",
                         5: "current-based position", 16: "PWM"}
 WATCHDOG_UNIT_S = 0.020  # Bus Watchdog counts in 20 ms steps
+DRIVE_MODE_REVERSE = 0x01  # X series Drive Mode bit 0: Present/Goal Position mirrored
 
 
 @dataclass(frozen=True)
@@ -59,6 +60,8 @@ class RegisterTable:
     bus_watchdog: Register | None
     goal_position: Register
     present_position: Register
+    drive_mode: Register | None = None
+    homing_offset: Register | None = None
 
 
 X_SERIES = RegisterTable(
@@ -76,6 +79,8 @@ X_SERIES = RegisterTable(
     bus_watchdog=Register("Bus Watchdog", 98, 1, signed=True),
     goal_position=Register("Goal Position", 116, 4, signed=True),
     present_position=Register("Present Position", 132, 4, signed=True),
+    drive_mode=Register("Drive Mode", 10, 1),
+    homing_offset=Register("Homing Offset", 20, 4, signed=True),
 )
 
 AX_SERIES = RegisterTable(

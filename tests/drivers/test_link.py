@@ -1,6 +1,7 @@
 """ArmLink: the connect check, the limits in force, torque on without a jump."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -116,3 +117,96 @@ def test_send_goals_stays_in_tick_range(omx, simbus):
     ticks = link.send_goals(np.full(len(link.servos), 100.0))
     assert np.all(ticks <= [s.tick_high for s in link.servos])
     link.close()
+
+
+def _calibrated(arm, seed):
+    """``arm`` with a seeded, non-zero offset [rad] and direction on every servo, kept small
+    enough that the servo still reaches most of its joint's range."""
+    import dataclasses
+
+    rng = np.random.default_rng(seed)
+    servos = tuple(dataclasses.replace(s, offset=float(rng.uniform(-0.3, 0.3)),
+                                       direction=int(rng.choice([-1, 1])))
+                   for s in arm.servos)
+    return dataclasses.replace(arm, servos=servos)
+
+
+CONFIG_NAMES = ["openmanipulator_x", "planar_branching", "phantomx_pincher", "planar_3link"]
+
+
+@pytest.mark.parametrize("calibrate", [False, True], ids=["as bundled", "offset and direction"])
+@pytest.mark.parametrize("name", CONFIG_NAMES)
+def test_a_commanded_value_is_measured_back_within_a_tick(name, calibrate, connect):
+    """Every bundled config, end to end: joint value → goal ticks → the simulated servo moves →
+    Present Position → joint value; and the raw ticks are the config's formula."""
+    from robopose.config import load_arm
+
+    arm = load_arm(Path(__file__).resolve().parents[2] / "configs" / f"{name}.yaml")
+    if calibrate:
+        arm = _calibrated(arm, seed=len(name))
+    link, sim_bus, _ = connect(arm)
+    link.torque_on()
+    rng = np.random.default_rng(7)
+    per_tick = link.ticks.joint_per_tick
+    for _ in range(3):
+        wanted = rng.uniform(link.lower(), link.upper())
+        link.send_goals(wanted)
+        sim_bus.step(30.0)
+        measured = link.read_present()
+        assert np.all(np.abs(measured - wanted) <= 0.5 * per_tick + 1e-12), (wanted, measured)
+        for s, q in zip(link.servos, wanted):
+            m = s.model
+            tick = m.zero_tick + (s.spec.direction * s.spec.ratio * q + s.spec.offset) / m.rad_per_tick
+            assert abs(sim_bus[s.id].get("Present Position") - tick) <= 0.5 + 1e-9
+
+
+@pytest.mark.parametrize("name", CONFIG_NAMES)
+def test_limits_in_force_are_the_tree_and_the_registers(name, simbus):
+    from robopose.config import load_arm
+
+    arm = _calibrated(load_arm(Path(__file__).resolve().parents[2] / "configs" / f"{name}.yaml"), 3)
+    sim_bus, url = simbus(arm)
+    registers = {}
+    for spec in arm.servos:
+        m = spec.servo_model
+        span = m.max_tick - m.min_tick
+        registers[spec.id] = (m.min_tick + span // 5, m.max_tick - span // 4)
+    names = ("CW Angle Limit", "CCW Angle Limit") if arm.bus.protocol == 1 else \
+        ("Min Position Limit", "Max Position Limit")
+    for servo_id, (low, high) in registers.items():
+        sim_bus[servo_id].set(names[0], low)
+        sim_bus[servo_id].set(names[1], high)
+    link = _link(arm, url).connect()
+    for s in link.servos:
+        low, high = registers[s.id]
+        m, spec = s.model, s.spec
+        ends = sorted(((t - m.zero_tick) * m.rad_per_tick - spec.offset) / (spec.direction * spec.ratio)
+                      for t in (low, high))
+        i = arm.tree.index(s.joint)
+        lo, hi = max(arm.tree.lower[i], ends[0]), min(arm.tree.upper[i], ends[1])
+        assert (s.lower, s.upper) == pytest.approx((lo, hi), abs=1e-12), s.joint
+        assert low <= s.tick_low <= s.tick_high <= high
+
+
+@pytest.mark.parametrize("item, value, says", [
+    ("Homing Offset", 1024, "Homing Offset is 1024 ticks"),
+    ("Homing Offset", -7, "Homing Offset is -7 ticks"),
+    ("Drive Mode", 1, "reverse bit"),
+    ("Drive Mode", 5, "reverse bit"),
+])
+def test_a_servo_calibrated_in_its_own_registers_is_refused(item, value, says, simbus):
+    from robopose.config import load_arm
+
+    arm = load_arm(Path(__file__).resolve().parents[2] / "configs" / "planar_branching.yaml")
+    sim_bus, url = simbus(arm)
+    sim_bus[8].set(item, value)  # r_elbow, direction -1 in the config
+    seen = _writes(sim_bus)
+    with pytest.raises(ServoMismatch, match=rf"id 8 \(joint r_elbow\): .*{says}.*servos.r_elbow.direction"):
+        _link(arm, url).connect()
+    assert set(seen) <= {0x01, 0x02}
+
+
+def test_time_based_profile_alone_is_accepted(omx, simbus):
+    sim_bus, url = simbus(omx)
+    sim_bus[12].set("Drive Mode", 4)  # time-based profile, not reversed
+    assert _link(omx, url).connect().link_for("joint2").id == 12
