@@ -10,3 +10,6 @@ servos:
   joint4: {id: 14, model: XM430-W350, max_velocity: 2.5, max_acceleration: 10.0}
   gripper: {id: 15, model: XM430-W350, ratio: 100.0, max_velocity: 0.02, max_acceleration: 0.2}
 bus: {port: null, baudrate: 1000000, protocol: 2}
+poses:
+  home: {joint1: 0.0, joint2: -1.05, joint3: 0.35, joint4: 0.70, gripper: 0.0}
+  rest: {joint1: 0.0, joint2: -1.2, joint3: 1.3, joint4: 0.0, gripper: 0.0}

@@ -34,11 +34,15 @@ def _limits(lower: float, upper: float, unit: str) -> str:
     return f"[{lower:+.4g}, {upper:+.4g}] {unit}"
 
 
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
 def summary(arm: Arm) -> str:
     """A human-readable description of the arm: joints, effectors, servos, bus."""
     tree = arm.tree
-    lines = [f"{arm.name}: {len(tree)} joints, {len(tree.effectors)} effectors, "
-             f"{len(arm.servos)} servos"]
+    lines = [f"{arm.name}: {_count(len(tree), 'joint')}, {_count(len(tree.effectors), 'effector')}, "
+             f"{_count(len(arm.servos), 'servo')}"]
     lines.append("joints:")
     width = max(len(n) for n in tree.names)
     for joint in tree.joints:

@@ -6,7 +6,9 @@ import argparse
 import os
 from pathlib import Path
 
-BUNDLED = Path(__file__).resolve().parents[2] / "configs" / "openmanipulator_x.yaml"
+# A copy of configs/openmanipulator_x.yaml that ships inside the package (configs/ does not), so
+# `robopose edit` without a config works from any directory; tests keep the two identical.
+BUNDLED = Path(__file__).resolve().parent / "openmanipulator_x.yaml"
 VIEWS = ("front", "side", "top", "iso", "perspective")
 
 

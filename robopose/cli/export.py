@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from robopose.errors import RoboposeError
 
@@ -36,6 +37,9 @@ def run(args: argparse.Namespace) -> int:
         raise ExportError(f"--rate must be positive, got {args.rate:g}")
     if not args.out.lower().endswith((".csv", ".json")):
         raise ExportError(f"--out {args.out!r}: the file name must end in .csv or .json")
+    folder = Path(args.out).parent
+    if not folder.is_dir():
+        raise ExportError(f"--out {args.out!r}: no such directory {str(folder)!r}")
     arm = load_arm(args.config)
     animation = load_animation(args.animation, arm)
     times, q = animation.sample_uniform(args.rate)

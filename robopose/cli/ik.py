@@ -30,7 +30,8 @@ def register(subparsers) -> argparse.ArgumentParser:
         help="solve inverse kinematics for effector targets",
         description="Move effectors to target points with the CCD solver and print the joint "
         "values. Without --target, a demo: the targets are where the arm's 'home' pose puts "
-        "its effectors, solved from the zero pose.",
+        "its effectors, solved from the zero pose (the config must name a 'home' pose). Exit 1 "
+        "when a target is not reached.",
     )
     parser.add_argument("config", help="arm config file (.yaml or .urdf)")
     parser.add_argument("--target", action="append", default=[], metavar="EFFECTOR=X,Y,Z",
@@ -53,6 +54,10 @@ def run(args: argparse.Namespace) -> int:
     start = arm.named_pose(args.start) if args.start else tree.zero_pose()
     if args.target:
         targets = dict(parse_target(t) for t in args.target)
+    elif "home" not in dict(arm.poses):
+        # The default home is the zero pose, where the solve would start: nothing to show.
+        raise TargetError(f"{args.config} has no 'home' pose for the demo; give "
+                          f"--target EFFECTOR=X,Y,Z (effectors: {', '.join(tree.effector_names)})")
     else:
         home = forward(tree, arm.named_pose("home"))
         targets = {name: tuple(float(v) for v in home[name]) for name in tree.effector_names}

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from robopose.errors import RoboposeError
@@ -21,6 +22,7 @@ EXIT_OK = 0
 EXIT_FAILED = 1  # the command ran and found a problem (a limit exceeded, a fault)
 EXIT_BAD_INPUT = 2  # a bad file or argument, reported without a traceback
 EXIT_INTERRUPTED = 130
+_PATH_ERRORS = (FileNotFoundError, PermissionError, IsADirectoryError, NotADirectoryError, FileExistsError)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -41,13 +43,26 @@ def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return int(args._run(args) or EXIT_OK)
+        code = int(args._run(args) or EXIT_OK)
+        sys.stdout.flush()  # a closed pipe shows here, inside the handlers below, not at exit
+        return code
     except RoboposeError as exc:
         print(f"robopose {args.command}: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print(f"robopose {args.command}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        # The reader went away (`robopose check ... | head`): stop quietly, and point stdout at
+        # /dev/null so the interpreter's final flush does not fail again.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_FAILED
+    except OSError as exc:
+        # A file that could not be written or read (a missing directory, no permission): the
+        # path is a bad argument. Any other OS error is a fault met while running.
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"robopose {args.command}: {where}{exc.strerror or exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT if isinstance(exc, _PATH_ERRORS) else EXIT_FAILED
 
 
 if __name__ == "__main__":

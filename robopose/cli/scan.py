@@ -4,6 +4,7 @@ position, limits and hardware error."""
 from __future__ import annotations
 
 import argparse
+import sys
 
 DEFAULT_BAUDS = (1_000_000,)
 
@@ -34,7 +35,7 @@ def register(subparsers) -> argparse.ArgumentParser:
         description="Find every servo answering on PORT (a device, a pty, or a URL such as "
                     "'sim://demo?config=configs/openmanipulator_x.yaml') and print its ID, model, "
                     "firmware, baud rate, position, limits and hardware error. Exit 0 when any "
-                    "servo answered, 1 when none did.",
+                    "servo answered, 1 when none did or the port cannot be opened.",
     )
     parser.add_argument("--port", required=True, help="serial port or URL")
     parser.add_argument("--baud", type=int, nargs="+", default=list(DEFAULT_BAUDS), metavar="BPS",
@@ -48,8 +49,13 @@ def register(subparsers) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     from robopose.drivers.scan import scan
+    from robopose.errors import BusError
 
-    found = scan(args.port, args.baud, args.protocol, _ids(args.ids))
+    try:
+        found = scan(args.port, args.baud, args.protocol, _ids(args.ids))
+    except BusError as exc:  # as for play and move: a port that cannot be opened is a fault
+        print(f"robopose scan: {exc}", file=sys.stderr)
+        return 1
     for servo in found:
         print(servo.format())
     tried = ", ".join(f"{b} bit/s" for b in args.baud)

@@ -36,3 +36,8 @@ def test_python_dash_m_runs_the_cli():
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stderr
     assert "Planar 3-link arm" in done.stdout
+
+
+def test_summary_counts_are_singular_for_one(capsys):
+    assert main(["check", str(CONFIGS / "planar_3link.yaml")]) == 0
+    assert capsys.readouterr().out.startswith("Planar 3-link arm: 3 joints, 1 effector, 3 servos\n")

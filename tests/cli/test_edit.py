@@ -39,3 +39,11 @@ def test_bad_arguments_are_clean_errors(capsys):
     assert main(["edit", "--frames", "1", "--size", "100x100"]) == 2
     assert "at least 640x400" in capsys.readouterr().err
     assert main(["edit", "missing.yaml", "--frames", "1"]) == 2
+
+
+def test_the_bundled_arm_ships_inside_the_package_and_matches_configs():
+    import robopose
+
+    package = Path(robopose.__file__).resolve().parent
+    assert BUNDLED.is_relative_to(package)  # configs/ is not installed; the package is
+    assert BUNDLED.read_text() == (ROOT / "configs" / "openmanipulator_x.yaml").read_text()

@@ -23,3 +23,9 @@ def test_export_writes_every_joint_at_the_rate(tmp_path, suffix, reader, capsys)
 def test_export_refuses_an_unknown_format(tmp_path, capsys):
     assert main(["export", CONFIG, WAVE, "--out", str(tmp_path / "x.txt")]) == 2
     assert "must end in .csv or .json" in capsys.readouterr().err
+
+
+def test_export_into_a_missing_directory_names_it(tmp_path, capsys):
+    out = tmp_path / "no" / "x.csv"
+    assert main(["export", CONFIG, WAVE, "--out", str(out)]) == 2
+    assert f"no such directory '{tmp_path / 'no'}'" in capsys.readouterr().err

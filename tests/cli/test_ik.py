@@ -44,3 +44,15 @@ def test_steps_runs_plain_sweeps(capsys):
     assert main(["ik", str(CONFIGS / "planar_3link.yaml"), "--steps", "2",
                  "--target", "tip=0.2,0.3,0"]) in (0, 1)
     assert "after 2 iterations" in capsys.readouterr().out
+
+
+def test_demo_without_a_home_pose_asks_for_targets(capsys):
+    assert main(["ik", str(CONFIGS / "openmanipulator_x.urdf")]) == 2
+    err = capsys.readouterr().err
+    assert "has no 'home' pose for the demo" in err and "effectors: end_effector, gripper" in err
+
+
+def test_demo_on_the_urdf_config_solves_its_home_pose(capsys):
+    assert main(["ik", str(CONFIGS / "openmanipulator_x_urdf.yaml")]) == 0
+    out = capsys.readouterr().out
+    assert "converged after 0 iterations" not in out and "NOT" not in out

@@ -47,3 +47,10 @@ def test_scan_of_an_empty_bus_exits_1(capsys):
 def test_bad_id_ranges_exit_2(capsys):
     assert main(["scan", "--port", "sim://x", "--ids", "5-300"]) == 2
     assert "not within 0..252" in capsys.readouterr().err
+
+
+def test_a_port_that_cannot_be_opened_is_a_fault_as_for_play(tmp_path, capsys):
+    missing = tmp_path / "ttyUSB9"
+    assert main(["scan", "--port", str(missing)]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith(f"robopose scan: cannot open port '{missing}'") and "Traceback" not in err

@@ -1,0 +1,27 @@
+# ROBOTIS OpenMANIPULATOR-X (RM-X52-TNM): four XM430-W350 in the arm, one in the gripper.
+# Kinematics from the manufacturer's URDF; angles in rad, lengths in m.
+version: 1
+name: OpenMANIPULATOR-X
+joints:
+  - {name: joint1, type: revolute, axis: [0, 0, 1], xyz: [0.012, 0, 0], limits: [-3.14159, 3.14159]}
+  - {name: joint2, parent: joint1, type: revolute, axis: [0, 1, 0], xyz: [0, 0, 0.0595], limits: [-1.5, 1.5]}
+  - {name: joint3, parent: joint2, type: revolute, axis: [0, 1, 0], xyz: [0.024, 0, 0.128], limits: [-1.5, 1.4]}
+  - {name: joint4, parent: joint3, type: revolute, axis: [0, 1, 0], xyz: [0.124, 0, 0], limits: [-1.7, 1.97]}
+  - {name: gripper, parent: joint4, type: prismatic, axis: [0, 1, 0], xyz: [0.0817, 0.021, 0], limits: [-0.010, 0.019]}
+effectors:
+  - {name: end_effector, joint: joint4, point: [0.126, 0, 0]}
+  - {name: gripper, joint: gripper, point: [0, 0, 0]}
+servos:
+  joint1: {id: 11, model: XM430-W350, max_velocity: 2.0, max_acceleration: 8.0}
+  joint2: {id: 12, model: XM430-W350, max_velocity: 2.0, max_acceleration: 8.0}
+  joint3: {id: 13, model: XM430-W350, max_velocity: 2.0, max_acceleration: 8.0}
+  joint4: {id: 14, model: XM430-W350, max_velocity: 2.5, max_acceleration: 10.0}
+  # The gripper's fingers travel about 1 cm per 1 rad of the servo horn.
+  gripper: {id: 15, model: XM430-W350, ratio: 100.0, max_velocity: 0.02, max_acceleration: 0.2}
+bus:
+  port: null          # null: the simulated bus; a real arm: /dev/ttyUSB0 (U2D2)
+  baudrate: 1000000
+  protocol: 2
+poses:
+  home: {joint1: 0.0, joint2: -1.05, joint3: 0.35, joint4: 0.70, gripper: 0.0}
+  rest: {joint1: 0.0, joint2: -1.2, joint3: 1.3, joint4: 0.0, gripper: 0.0}
