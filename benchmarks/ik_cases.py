@@ -1,4 +1,5 @@
-"""The arms the IK benchmark runs on, built in code so it does not depend on config files.
+"""The arms the IK benchmark runs on, built in code so it does not depend on config files, except
+``omx2``, which is the bundled OpenMANIPULATOR-X config exactly as the editor loads it.
 
 Each case is a :class:`~robopose.model.JointTree` plus, for serial chains, the same kinematics as
 an ikpy chain (URDF-style links) so both solvers see identical arms.
@@ -8,10 +9,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
 from robopose.model import Effector, Joint, JointKind, JointTree
+
+CONFIGS = Path(__file__).resolve().parent.parent / "configs"
 
 
 @dataclass(frozen=True)
@@ -35,6 +39,15 @@ def openmanipulator_x() -> Case:
     ]
     tree = JointTree(joints, [Effector("end_effector", "joint4", (0.126, 0.0, 0.0))])
     return Case("omx", tree, ("end_effector",), True)
+
+
+def openmanipulator_x_both() -> Case:
+    """The bundled OpenMANIPULATOR-X config as loaded (servo-clipped limits, gripper slide), both
+    effectors targeted, as users place targets in the editor."""
+    from robopose import load_arm
+
+    tree = load_arm(CONFIGS / "openmanipulator_x.yaml").tree
+    return Case("omx2", tree, ("end_effector", "gripper"), False)
 
 
 def planar_chain() -> Case:
@@ -80,7 +93,9 @@ def scara() -> Case:
     return Case("scara", tree, ("tool",), True)
 
 
-CASES = {c.name: c for c in (openmanipulator_x(), planar_chain(), planar_tree(), scara())}
+CASES = {
+    c.name: c for c in (openmanipulator_x(), planar_chain(), planar_tree(), scara(), openmanipulator_x_both())
+}
 
 
 def ikpy_chain(tree: JointTree, effector: str):

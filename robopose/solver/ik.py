@@ -10,7 +10,7 @@ from typing import NamedTuple
 
 from robopose.model import JointTree, Pose
 from robopose.solver.ccd import sweep_root_first, sweep_tip_first
-from robopose.solver.kernel import Kernel, Vec3, kernel_for
+from robopose.solver.kernel import REVOLUTE, Kernel, Vec3, kernel_for
 from robopose.solver.polish import polish
 from robopose.solver.problem import Problem
 
@@ -168,17 +168,22 @@ def solve(
     if worst <= tol:
         return _result(tree, problem, start, e, tol, 0, 0)
     warm = polish_steps is not None and worst <= warm_radius * tree.reach
-    plan = _plan(kernel, problem, ordering, warm, restarts)
+    flip = _flip_joint(kernel, problem)
+    plan = _plan(kernel, problem, ordering, warm, restarts, flip is not None)
     rng: random.Random | None = None
     best_q, best_cost, best_e, iterations, repeats = start, math.inf, e, 0, 0
     tried = 0
-    for from_start, number in plan:
+    for seed_from, number in plan:
         tried += 1
-        if from_start:
+        if seed_from is _Seed.START:
             q = list(start)
         else:
             rng = rng or random.Random(seed)
             q = _random_pose(kernel, rng)
+            if seed_from is _Seed.TURNED:
+                q[flip] = _half_turn(kernel, flip, best_q[flip])
+            elif seed_from is _Seed.NEAR_BEST:
+                q = _near(kernel, best_q, rng)
         used = 0
         if polish_steps is None:
             used, e = _ccd(kernel, problem, q, _sweep(ordering, number), tol, max_iterations, 1e-12)
@@ -188,7 +193,8 @@ def solve(
                 budget = min(ccd_sweeps, max_iterations)
                 used, _ = _ccd(kernel, problem, q, _sweep(ordering, number), tol, budget, 0.05)
             budget = min(polish_steps, max_iterations - used)
-            cost, worst, steps, e = polish(kernel, problem, q, tol, budget, frames if number < 0 else None)
+            known = frames if number < 0 and seed_from is _Seed.START else None
+            cost, worst, steps, e = polish(kernel, problem, q, tol, budget, known)
             used += steps
         iterations += used
         if worst <= tol:
@@ -196,28 +202,66 @@ def solve(
             break
         if cost < best_cost * (1.0 - SAME_ERROR):
             best_q, best_cost, best_e, repeats = q, cost, e, 0
-        elif cost <= best_cost * (1.0 + SAME_ERROR):
+        elif seed_from is not _Seed.NEAR_BEST and cost <= best_cost * (1.0 + SAME_ERROR):
+            # Only independent starts count: those near the best pose often fall back into it.
             repeats += 1  # the same closest pose again: most likely the target is out of reach
             if repeats >= REPEATS_TO_GIVE_UP:
                 break
     return _result(tree, problem, best_q, best_e, tol, iterations, tried - 1)
 
 
-def _plan(kernel: Kernel, problem: Problem, ordering: Ordering, warm: bool, restarts: int):
-    """The attempts of :func:`solve`: ``(from the start pose?, number)``; number −1 only polishes.
+class _Seed(Enum):
+    """Where an attempt of :func:`solve` starts."""
 
-    The number picks the sweep order (see :func:`_sweep`). Made lazily, so the common case of a
-    first attempt that converges pays for nothing else.
+    START = "start"
+    """The caller's start pose."""
+    RANDOM = "random"
+    """A uniformly random in-limit pose."""
+    TURNED = "turned"
+    """A random pose whose root joint is half a turn from where the best attempt left it."""
+    NEAR_BEST = "near best"
+    """The best pose so far with every joint moved by a random fraction of its range."""
+
+
+#: The kinds of restart, in turn.
+RESTART_CYCLE = (_Seed.TURNED, _Seed.NEAR_BEST)
+
+
+def _plan(kernel: Kernel, problem: Problem, ordering: Ordering, warm: bool, restarts: int, turn: bool):
+    """The attempts of :func:`solve`: ``(where it starts, number)``; number −1 only polishes.
+
+    The number picks the sweep order (see :func:`_sweep`). With ``turn``, every other restart
+    starts with the root joint turned half a turn from the best pose and only polishes: a CCD
+    sweep would turn the root back to face the targets, into the basin the earlier attempts
+    fell into. Made lazily, so the common case of a first attempt that converges pays for
+    nothing else.
     """
     if warm:
-        yield True, -1
-    yield True, 0
+        yield _Seed.START, -1
+    yield _Seed.START, 0
     if ordering is Ordering.ALTERNATE:
-        yield True, 1
+        yield _Seed.START, 1
     if problem.unreachable(kernel):
         return
+    cycle = RESTART_CYCLE if turn else tuple(_Seed.RANDOM if s is _Seed.TURNED else s for s in RESTART_CYCLE)
     for n in range(2, 2 + restarts):
-        yield False, n
+        kind = cycle[(n - 2) % len(cycle)]
+        yield kind, n if kind is _Seed.RANDOM else -1
+
+
+def _flip_joint(kernel: Kernel, problem: Problem) -> int | None:
+    """The first active revolute joint with room to turn half a turn, if there is one."""
+    for j in problem.active:
+        if kernel.kind[j] == REVOLUTE and kernel.upper[j] - kernel.lower[j] >= math.pi:
+            return j
+    return None
+
+
+def _half_turn(kernel: Kernel, j: int, value: float) -> float:
+    """``value`` [rad] turned by π, whichever way stays inside joint ``j``'s limits."""
+    lo, hi = kernel.lower[j], kernel.upper[j]
+    turned = value + math.pi if value + math.pi <= hi else value - math.pi
+    return min(max(turned, lo), hi)
 
 
 def _random_pose(kernel: Kernel, rng: random.Random) -> list[float]:
@@ -228,4 +272,17 @@ def _random_pose(kernel: Kernel, rng: random.Random) -> list[float]:
         if lo2 > hi2:  # a range entirely beyond ±π
             lo2, hi2 = lo, min(hi, lo + 2 * math.pi)
         q.append(rng.uniform(lo2, hi2) if hi2 > lo2 else lo2)
+    return q
+
+
+#: Standard deviation of a :attr:`_Seed.NEAR_BEST` move, as a fraction of the joint's range.
+NEAR_SPREAD = 0.3
+
+
+def _near(kernel: Kernel, best: list[float], rng: random.Random) -> list[float]:
+    """``best`` with each joint moved by a normal step of ``NEAR_SPREAD`` × its range, clipped."""
+    q = []
+    for v, lo, hi in zip(best, kernel.lower, kernel.upper):
+        span = min(hi, v + math.pi) - max(lo, v - math.pi)
+        q.append(min(max(v + rng.gauss(0.0, NEAR_SPREAD * span), lo), hi))
     return q

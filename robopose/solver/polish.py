@@ -9,6 +9,7 @@ step points outwards is frozen and the step recomputed, and the rest is clamped.
 
 from __future__ import annotations
 
+import math
 from operator import mul
 
 import numpy as np
@@ -18,6 +19,7 @@ from robopose.solver.problem import Problem
 
 #: A step whose linear model gains less than this fraction of the error ends the polish.
 STATIONARY = 1e-8
+TAU = 2.0 * math.pi
 #: Damping of the first step, relative to the mean squared Jacobian column.
 INITIAL_DAMPING = 1e-4
 
@@ -124,6 +126,18 @@ def _drop_still_rows(r: list[float], cols: list[list[float]]):
     return [r[i] for i in keep], [[c[i] for i in keep] for c in cols]
 
 
+def _wraps(kind: int, v: float, lower: float, upper: float) -> bool:
+    """True when revolute ``v`` [rad], past a bound, is a whole turn from a value inside the limits.
+
+    A servo's range is often a little under a turn: the way past one bound then ends just inside
+    the other, which the pose takes instead of stopping on the bound.
+    """
+    if kind != REVOLUTE:
+        return False
+    shifted = v + TAU if v < lower else v - TAU
+    return lower <= shifted <= upper
+
+
 def _linear_gain(r: list[float], cols: list[list[float]], free: list[int], dq: list[float]) -> float:
     """How much the linearised error ``|r − J dq|²`` falls below ``|r|²`` for the step ``dq``."""
     left = list(r)
@@ -197,8 +211,9 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                     break
                 pinned = [
                     f for f, d in zip(free, dq)
-                    if (d < 0.0 and q[active[f]] <= lower[active[f]])
-                    or (d > 0.0 and q[active[f]] >= upper[active[f]])
+                    if ((d < 0.0 and q[active[f]] <= lower[active[f]])
+                        or (d > 0.0 and q[active[f]] >= upper[active[f]]))
+                    and not _wraps(kind[active[f]], q[active[f]] + d, lower[active[f]], upper[active[f]])
                 ]  # fmt: skip
                 if not pinned:
                     break
@@ -213,7 +228,11 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
             for f, d in zip(free, dq):
                 j = active[f]
                 v = q[j] + d
-                trial[j] = lower[j] if v < lower[j] else upper[j] if v > upper[j] else v
+                if v < lower[j]:
+                    v = v + TAU if _wraps(kind[j], v, lower[j], upper[j]) else lower[j]
+                elif v > upper[j]:
+                    v = v - TAU if _wraps(kind[j], v, lower[j], upper[j]) else upper[j]
+                trial[j] = v
             if rejected and mu <= 1e-2 and _linear_gain(r, cols, free, dq) <= STATIONARY * cost:
                 # Even the linear model sees no way down: a saddle, a limit or the closest point.
                 stationary = True

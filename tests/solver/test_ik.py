@@ -1,6 +1,7 @@
 """The public solver API: solve and step on serial, branching and prismatic arms."""
 
 import math
+import random
 
 import numpy as np
 import pytest
@@ -11,6 +12,8 @@ import robopose
 from robopose.errors import ModelError, UnknownNameError
 from robopose.model import Effector, Joint, JointKind, JointTree, Pose, forward
 from robopose.solver import IKResult, Ordering, solve, step
+from robopose.solver.ik import _half_turn, _near
+from robopose.solver.kernel import REVOLUTE, kernel_for
 
 # Reachable by construction; the benchmark shows no misses in thousands of such targets, so a
 # miss here is a regression, not bad luck.
@@ -205,3 +208,45 @@ def test_alternate_ordering_rescues_a_straight_arm_saddle(arms):
     assert not stuck.converged
     rescued = solve(tree, tree.zero_pose(), targets)
     assert rescued.converged and rescued.restarts == 1
+
+
+def _omx_with_yaw_upper(tree, upper):
+    yaw = tree.joints[0]
+    joints = [Joint(yaw.name, None, origin_xyz=yaw.origin_xyz, lower=yaw.lower, upper=upper)]
+    joints += tree.joints[1:]
+    return JointTree(joints, list(tree.effectors))
+
+
+@pytest.mark.parametrize("yaw_upper", [math.pi, 3.14005867])  # the config's servo-clipped bound
+def test_both_omx_effectors_are_reached_from_zero(arms, yaw_upper):
+    """Both OpenMANIPULATOR-X effectors fix the yaw's half turn by the gripper's sideways offset;
+    the arm facing the targets but on the wrong side is a strong local minimum that random
+    restarts followed by CCD rarely leave. Before the half-turn restarts, 5 of these failed."""
+    tree = _omx_with_yaw_upper(arms["omx"], yaw_upper)
+    rng = np.random.default_rng(2024)
+    missed = []
+    for i in range(300):
+        goal = forward(tree, rng.uniform(tree.lower, tree.upper))
+        targets = {n: goal[n] for n in ("end_effector", "gripper")}
+        result = solve(tree, tree.zero_pose(), targets, tol=1e-6 * tree.reach)
+        assert within(tree, result.pose)
+        if not result.converged:
+            missed.append(i)
+    assert missed == []
+
+
+def test_restart_seeds_stay_inside_the_limits(arms):
+    """Half-turned and perturbed restart poses are in the limits, also for continuous joints."""
+    for name, tree in arms.items():
+        kernel = kernel_for(tree)
+        rng = random.Random(7)
+        lo, hi = np.maximum(tree.lower, -10.0), np.minimum(tree.upper, 10.0)
+        for _ in range(50):
+            best = [rng.uniform(a, b) for a, b in zip(lo, hi)]
+            assert within(tree, Pose(tree.names, _near(kernel, best, rng))), name
+            for j in range(len(tree)):
+                if kernel.kind[j] == REVOLUTE:
+                    turned = _half_turn(kernel, j, best[j])
+                    assert tree.lower[j] <= turned <= tree.upper[j], name
+                    if tree.upper[j] - tree.lower[j] >= 2 * math.pi:
+                        assert math.cos(turned - best[j]) == pytest.approx(-1.0)

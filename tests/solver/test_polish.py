@@ -1,10 +1,13 @@
 """The damped least-squares polish: its small linear algebra, convergence and limits."""
 
+import math
+
 import numpy as np
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from robopose.model import forward
+from robopose.model import Effector, Joint, JointTree, forward
 from robopose.solver.kernel import kernel_for
 from robopose.solver.polish import _cholesky_solve, _damped_step, polish
 from robopose.solver.problem import Problem
@@ -59,3 +62,17 @@ def test_polish_holds_the_limits_against_a_target_beyond_them(arms):
     _, worst, _, _ = polish(kernel, problem, q, 1e-9, 50)
     assert all(lo <= v <= hi for v, lo, hi in zip(q, tree.lower, tree.upper))
     assert 0.0298 - 1e-4 <= worst < 0.1
+
+
+def test_polish_passes_the_gap_of_a_joint_that_turns_almost_fully():
+    """A yaw limited to [−π, π − 0.01] (a servo's range): the way to a target just past the upper
+    bound is through the gap, which the polish takes as a value just above the lower bound."""
+    yaw = Joint("yaw", None, lower=-math.pi, upper=math.pi - 0.01)
+    tree = JointTree([yaw], [Effector("tip", "yaw", (1, 0, 0))])
+    kernel = kernel_for(tree)
+    goal = math.pi + 0.05
+    problem = Problem(tree, kernel, {"tip": (math.cos(goal), math.sin(goal), 0.0)})
+    q = [math.pi - 0.01]
+    _, worst, _, _ = polish(kernel, problem, q, 1e-9, 30)
+    assert worst <= 1e-9
+    assert q[0] == pytest.approx(goal - 2 * math.pi)
