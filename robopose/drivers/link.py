@@ -22,6 +22,7 @@ import numpy as np
 from robopose.drivers.bus import DynamixelBus
 from robopose.drivers.registers import (
     DRIVE_MODE_REVERSE,
+    EXTENDED_RANGE,
     OPERATING_MODE_NAMES,
     POSITION_MODE,
     POSITION_MODES,
@@ -37,7 +38,9 @@ from robopose.model.servo_models import MODELS_BY_NUMBER
 @dataclass(frozen=True)
 class ServoLink:
     """One connected servo: its spec and model, where its joint sits in the tree (``index``),
-    the limits in force [rad or m] and the goal range they allow [ticks]."""
+    the limits in force [rad or m], the goal range they allow [ticks] and the goal range the
+    servo itself accepts (``hard_low``/``hard_high`` [ticks]: its position limit registers, or
+    the extended range in modes 4 and 5)."""
 
     spec: ServoSpec
     model: ServoModel
@@ -49,6 +52,8 @@ class ServoLink:
     tick_high: int
     operating_mode: int
     firmware: int
+    hard_low: int
+    hard_high: int
 
     @property
     def id(self) -> int:
@@ -110,7 +115,8 @@ class ArmLink:
         self.servos = tuple(links)
         self.ids = [s.id for s in links]
         self.ticks = TickMap([s.spec for s in links], [s.model for s in links],
-                             [s.tick_low for s in links], [s.tick_high for s in links])
+                             [s.tick_low for s in links], [s.tick_high for s in links],
+                             [s.hard_low for s in links], [s.hard_high for s in links])
         return self
 
     def _inspect(self, spec: ServoSpec, firmware: int, problems: list[str]) -> ServoLink | None:
@@ -150,10 +156,13 @@ class ArmLink:
                 return None
             tick_low, tick_high = joint_range_to_ticks(*span, spec, model)
             tick_low, tick_high = max(tick_low, low), min(tick_high, high)
+            hard = (low, high)
         else:  # extended modes ignore the limit registers
             span = tree_range
             tick_low, tick_high = joint_range_to_ticks(*span, spec, model)
-        return ServoLink(spec, model, table, index, span[0], span[1], tick_low, tick_high, mode, firmware)
+            hard = EXTENDED_RANGE
+        return ServoLink(spec, model, table, index, span[0], span[1], tick_low, tick_high, mode,
+                         firmware, *hard)
 
     def _servo_calibration(self, spec: ServoSpec, table: RegisterTable) -> str:
         """Why the servo's own calibration registers stop robopose from driving it, or ''."""
@@ -238,7 +247,12 @@ class ArmLink:
 
     def torque_on(self, joints: Sequence[str] | None = None) -> np.ndarray:
         """Enable torque without moving: Goal Position := Present Position first, then Torque
-        Enable. Returns the present positions [rad or m, link order] the servos now hold."""
+        Enable. Returns the present positions [rad or m, link order] the servos now hold.
+
+        A servo that stands outside the goal range it accepts (moved there by hand) would refuse
+        that goal and, torque on, run to whatever goal it held before; so then nothing is written
+        and :class:`BusError` names the servos. Standing outside the limits in force but inside
+        that range is fine: goals may lead back from there (:meth:`TickMap.lead_in_from`)."""
         chosen = {s.id for s in self.select(joints)}
         table = self.table
         result = self.bus.read_group(table.present_position, self.ids)
@@ -246,6 +260,14 @@ class ArmLink:
             first = next(s for s in self.servos if s.id == result.missing[0])
             raise ServoTimeout(first.id, f"reading Present Position of joint {first.joint!r} "
                                          "before torque on")
+        outside = [f"id {s.id} (joint {s.joint}) is at {result.values[s.id]} ticks, outside "
+                   f"{s.hard_low}..{s.hard_high}" for s in self.servos
+                   if s.id in chosen and not s.hard_low <= result.values[s.id] <= s.hard_high]
+        if outside:
+            raise BusError("torque stays off: " + "; ".join(outside) + ". The servo would refuse "
+                           "Goal Position there and run to an earlier goal; move the joint back "
+                           "inside its position limits by hand")
+        self.ticks.lead_in_from(np.array([result.values[i] for i in self.ids]))
         self.bus.sync_write(table.goal_position, [(i, result.values[i]) for i in self.ids if i in chosen])
         for servo_id in self.ids:
             if servo_id in chosen:

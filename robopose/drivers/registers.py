@@ -18,6 +18,7 @@ POSITION_MODES = (POSITION_MODE, EXTENDED_POSITION_MODE, CURRENT_POSITION_MODE)
 OPERATING_MODE_NAMES = {0: "current", 1: "velocity", 3: "position", 4: "extended position",
                         5: "current-based position", 16: "PWM"}
 WATCHDOG_UNIT_S = 0.020  # Bus Watchdog counts in 20 ms steps
+EXTENDED_RANGE = (-1_048_575, 1_048_575)  # Goal Position range in modes 4 and 5 [ticks]
 DRIVE_MODE_REVERSE = 0x01  # X series Drive Mode bit 0: Present/Goal Position mirrored
 
 

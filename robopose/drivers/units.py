@@ -58,17 +58,33 @@ def intersect(a: tuple[float, float], b: tuple[float, float]) -> tuple[float, fl
 class TickMap:
     """Joint values ↔ ticks for several servos at once (arrays in the given servo order).
 
-    ``tick_low``/``tick_high`` [ticks] bound every goal :meth:`to_ticks` produces.
+    ``tick_low``/``tick_high`` [ticks] bound every goal :meth:`to_ticks` produces: the range
+    the limits in force allow, widened by :meth:`lead_in_from` to take in where a servo stands
+    outside it, but never past ``hard_low``/``hard_high`` [ticks] (what the servo accepts;
+    default: the limits' range).
     """
 
     def __init__(self, specs: Sequence[ServoSpec], models: Sequence[ServoModel],
-                 tick_low: Sequence[int], tick_high: Sequence[int]) -> None:
+                 tick_low: Sequence[int], tick_high: Sequence[int],
+                 hard_low: Sequence[int] | None = None, hard_high: Sequence[int] | None = None) -> None:
         rad = np.array([m.rad_per_tick for m in models], dtype=float)
         self._scale = np.array([s.direction * s.ratio for s in specs], dtype=float) / rad
         self._bias = np.array([m.zero_tick for m in models], dtype=float) + \
             np.array([s.offset for s in specs], dtype=float) / rad
-        self.tick_low = np.array(tick_low, dtype=np.int64)
-        self.tick_high = np.array(tick_high, dtype=np.int64)
+        self.strict_low = np.array(tick_low, dtype=np.int64)
+        self.strict_high = np.array(tick_high, dtype=np.int64)
+        self.hard_low = self.strict_low if hard_low is None else np.array(hard_low, dtype=np.int64)
+        self.hard_high = self.strict_high if hard_high is None else np.array(hard_high, dtype=np.int64)
+        self.tick_low = self.strict_low.copy()
+        self.tick_high = self.strict_high.copy()
+
+    def lead_in_from(self, ticks: np.ndarray) -> None:
+        """Let goals reach back to ``ticks`` [ticks] (where the servos stand now) when that is
+        outside the limits' range, so a command limiter can lead a servo in at its capped speed
+        instead of the clamp snapping it to the edge; always within the hard range."""
+        ticks = np.asarray(ticks, dtype=np.int64)
+        self.tick_low = np.maximum(np.minimum(self.strict_low, ticks), self.hard_low)
+        self.tick_high = np.minimum(np.maximum(self.strict_high, ticks), self.hard_high)
 
     def to_ticks(self, q: np.ndarray) -> np.ndarray:
         """Goal positions [ticks, int64] for joint values ``q`` [rad or m], kept in range."""

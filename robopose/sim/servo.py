@@ -107,6 +107,11 @@ class SimServo:
         if start < self.inputs_end:
             self.version += 1
 
+    def turn_by_hand(self, present: int) -> None:
+        """Turn the horn by hand until Present Position reads ``present`` [ticks], as a person
+        posing a limp arm does (no limit registers stop a hand); the servo is then at rest there."""
+        self._place(int(present))
+
     def has(self, name: str) -> bool:
         return name in self.table
 

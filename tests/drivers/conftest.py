@@ -75,3 +75,42 @@ def bus(omx, simbus):
     dyn = DynamixelBus(url, latency_timer_ms=0.5, retries=2).connect()
     yield dyn, sim_bus
     dyn.close()
+
+
+def _goal_writes(sim_bus, address: int, size: int) -> list[tuple[int, int]]:
+    """Record every ``(id, ticks)`` the host asks a servo to take as Goal Position (register at
+    ``address``, ``size`` bytes): Write, Reg Write and Sync Write on either protocol, accepted
+    or not. Returns the list the recording appends to."""
+    seen: list[tuple[int, int]] = []
+
+    def value(data: bytes) -> int:
+        raw = int.from_bytes(data, "little")
+        return raw - (1 << 8 * size) if size == 4 and raw >> 31 else raw
+
+    def record(tr) -> None:
+        req = tr.request
+        if req[:3] == b"\xff\xff\xfd":
+            servo_id, inst, params, wide = req[4], req[7], req[8:-2], 2
+        else:
+            servo_id, inst, params, wide = req[2], req[4], req[5:-1], 1
+        start = int.from_bytes(params[:wide], "little")
+        if inst in (0x03, 0x04):  # write, reg write
+            data = params[wide:]
+            if start <= address and address + size <= start + len(data):
+                seen.append((servo_id, value(data[address - start:address - start + size])))
+        elif inst == 0x83:  # sync write: address, length, then (id, data) per servo
+            length = int.from_bytes(params[wide:2 * wide], "little")
+            body = params[2 * wide:]
+            if start <= address and address + size <= start + length:
+                for k in range(0, len(body) - length + 1, length + 1):
+                    chunk = body[k + 1:k + 1 + length]
+                    seen.append((body[k], value(chunk[address - start:address - start + size])))
+
+    sim_bus.listeners.append(record)
+    return seen
+
+
+@pytest.fixture
+def goal_writes():
+    """``goal_writes(sim_bus, address, size)``: see :func:`_goal_writes`."""
+    return _goal_writes

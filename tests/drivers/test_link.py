@@ -210,3 +210,37 @@ def test_time_based_profile_alone_is_accepted(omx, simbus):
     sim_bus, url = simbus(omx)
     sim_bus[12].set("Drive Mode", 4)  # time-based profile, not reversed
     assert _link(omx, url).connect().link_for("joint2").id == 12
+
+
+@pytest.mark.parametrize("arm_name", ["omx", "pincher"])
+def test_torque_on_outside_the_position_limits_is_refused_without_a_write(arm_name, request, simbus,
+                                                                          goal_writes):
+    """Moved by hand past the Max Position Limit: Goal := Present would be refused and the servo
+    would run to its stale goal, so torque stays off and nothing is written."""
+    arm = request.getfixturevalue(arm_name)
+    spec = arm.servos[1]
+    high = spec.servo_model.max_tick - 200
+    sim_bus, url = simbus(arm, goals={spec.id: spec.servo_model.zero_tick - 100})
+    link = _link(arm, url).connect()
+    table = link.table
+    sim_bus[spec.id].set(table.max_position.name, high)
+    link.close()
+    link.connect()
+    sim_bus[spec.id].turn_by_hand(high + 50)
+    seen = goal_writes(sim_bus, table.goal_position.address, table.goal_position.size)
+    with pytest.raises(BusError, match=rf"torque stays off: id {spec.id} \(joint {spec.joint}\) "
+                                       rf"is at {high + 50} ticks, outside 0\.\.{high}"):
+        link.torque_on()
+    assert seen == []
+    assert all(sim_bus[i].get("Torque Enable") == 0 for i in link.ids)
+
+
+def test_torque_on_past_the_tree_limits_leads_in_rather_than_snapping(omx, simbus):
+    sim_bus, url = simbus(omx, joint_values={"joint2": 2.0})  # tree limit 1.5, registers 0..4095
+    link = _link(omx, url).connect()
+    present = link.torque_on()
+    k = link.ids.index(12)
+    assert present[k] == pytest.approx(2.0, abs=0.002)
+    # a goal just inside where it stands is sent as such, not the limit's edge
+    sent = link.send_goals(present - 0.01)
+    assert sent[k] == sim_bus[12].get("Goal Position") > link.link_for("joint2").tick_high

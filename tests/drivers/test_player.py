@@ -373,3 +373,59 @@ def test_a_second_ctrl_c_during_a_move_holds_at_once(omx, connect):
     assert "held where it was on a second stop request" in report.format()
     assert [sim_bus[i].get("Goal Position") for i in link.ids] == [
         sim_bus[i].get("Present Position") for i in link.ids]
+
+
+def _start_outside_the_limits_in_force(arm, connect, goal_writes, data):
+    """Narrowed limit registers on every other servo, a start anywhere the registers allow (also
+    past the tree's limits), stale goals: every Goal Position the host ever asks for — accepted
+    by the servo or not — is inside the registers and within a capped step of the last."""
+    tree = arm.tree
+    registers, start = {}, {}
+    for k, spec in enumerate(arm.servos):
+        m = spec.servo_model
+        quarter = (m.max_tick - m.min_tick) // 4
+        low, high = (m.min_tick + quarter, m.max_tick - quarter) if k % 2 else (m.min_tick, m.max_tick)
+        registers[spec.id] = (low, high)
+        start[spec.id] = data.draw(st.integers(low, high), label=f"start {spec.id}")
+    stale = {s.id: data.draw(st.integers(*registers[s.id]), label=f"goal {s.id}") for s in arm.servos}
+    link, sim_bus, clock = connect(arm, positions=start, goals=stale)
+    names = ("CW Angle Limit", "CCW Angle Limit") if arm.bus.protocol == 1 else \
+        ("Min Position Limit", "Max Position Limit")
+    for servo_id, (low, high) in registers.items():
+        sim_bus[servo_id].set(names[0], low)
+        sim_bus[servo_id].set(names[1], high)
+    link.close()
+    link.connect()  # the limits are read at connect
+    seen = goal_writes(sim_bus, link.table.goal_position.address, link.table.goal_position.size)
+    animation = _animation(arm, data.draw(animations(tree)))
+    stop_at = data.draw(st.one_of(st.none(), st.integers(1, 300)), label="Ctrl-C at tick")
+    streamer = Streamer(link, StreamOptions(rate_hz=RATE), clock)
+    ticks = [0]
+
+    def progress(_):
+        ticks[0] += 1
+        if ticks[0] == stop_at:
+            streamer.request_stop()
+
+    report = play(streamer, animation, PlayOptions(transition_speed=1.0), on_progress=progress)
+    assert report.ok or report.stopped, report.fault
+    assert seen
+    last = dict(start)
+    caps = dict(zip(link.ids, link.velocity_caps() / RATE / link.ticks.joint_per_tick))
+    for servo_id, goal in seen:
+        low, high = registers[servo_id]
+        assert low <= goal <= high, (servo_id, goal, registers[servo_id])
+        assert abs(goal - last[servo_id]) <= caps[servo_id] + 1.0, (servo_id, goal, last[servo_id])
+        last[servo_id] = goal
+
+
+@settings(max_examples=10, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_no_goal_outside_the_registers_nor_a_jump_from_any_start(omx, connect, goal_writes, data):
+    _start_outside_the_limits_in_force(omx, connect, goal_writes, data)
+
+
+@settings(max_examples=5, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_no_goal_outside_the_registers_nor_a_jump_on_protocol_1(pincher, connect, goal_writes, data):
+    _start_outside_the_limits_in_force(pincher, connect, goal_writes, data)

@@ -35,6 +35,16 @@ def test_stale_goal_does_not_move_until_torque_is_on():
     assert servo.present_position == 3000
 
 
+def test_a_hand_turns_the_horn_past_the_limits_and_it_stays_there():
+    servo = SimServo("XL430-W250", position=2048, goal=1000)
+    servo.set("Max Position Limit", 3000)
+    servo.set("Homing Offset", 100)
+    servo.turn_by_hand(3200)
+    servo.advance(1.0)
+    assert servo.present_position == 3200 == servo.get("Present Position")
+    assert servo.get("Goal Position") == 1000  # the stale goal is untouched
+
+
 def test_write_spanning_several_items_is_atomic():
     servo = SimServo("XL430-W250")
     # Profile Acceleration, Profile Velocity, Goal Position in one write; goal over the limit
