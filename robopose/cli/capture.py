@@ -1,7 +1,8 @@
 """``robopose capture CONFIG``: teach mode — release joints, move them by hand, capture poses.
 
-Each Enter captures the measured pose (and saves it with ``--save``); ``q`` quits. With
-``--once``, or when input is not a terminal, one pose is captured at once.
+Each Enter captures the measured pose (and saves it with ``--save``); ``q`` quits. Piped input
+works the same, one capture per line, until ``q`` or its end. With ``--once`` one pose is
+captured at once, without reading input.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from robopose.cli.paths import require_folder
 from robopose.cli.play import EXIT_FAULT, add_bus_options, open_session
 
 
@@ -18,8 +20,9 @@ def register(subparsers) -> argparse.ArgumentParser:
         "capture",
         help="teach mode: release joints, move them by hand, capture poses",
         description="Release torque on some joints (--joints, default all), let them be moved by "
-                    "hand, and read the arm back as a pose on every Enter ('q' quits). --save adds "
-                    "the poses to a poses file or to an animation file's pose library.",
+                    "hand, and read the arm back as a pose on every Enter, or every line of piped "
+                    "input ('q' or the end of input quits). --save adds the poses to a poses file "
+                    "or to an animation file's pose library.",
     )
     parser.add_argument("config", help="arm config file (.yaml or .urdf)")
     add_bus_options(parser)
@@ -81,9 +84,12 @@ def run(args: argparse.Namespace) -> int:
     from robopose.drivers import EndAction, capture_pose, release
     from robopose.errors import BusError
 
+    if args.save:
+        require_folder(args.save, "--save")
     arm = load_arm(args.config)
     joints = [j.strip() for j in args.joints.split(",") if j.strip()] if args.joints else None
     interactive = not args.once and sys.stdin.isatty()
+    piped = not args.once and not interactive
     try:
         with open_session(arm, args) as session:
             link = session.link
@@ -92,15 +98,19 @@ def run(args: argparse.Namespace) -> int:
             try:
                 while True:
                     if interactive:
-                        answer = input("Enter: capture, q: quit > ").strip().lower()
-                        if answer == "q":
+                        answer = input("Enter: capture, q: quit > ")
+                    elif piped:
+                        answer = sys.stdin.readline()
+                        if not answer:  # the end of the input
                             break
+                    if not args.once and answer.strip().lower() == "q":
+                        break
                     pose = capture_pose(link)
                     print(_format(pose, arm))
                     if args.save:
                         used = save_pose(Path(args.save), args.name, pose, arm)
                         print(f"saved as {used!r} in {args.save}")
-                    if not interactive:
+                    if args.once:
                         break
             except (KeyboardInterrupt, EOFError):
                 print()

@@ -6,6 +6,7 @@ import argparse
 import math
 from dataclasses import replace
 
+from robopose.cli.paths import require_folder
 from robopose.model import Arm
 
 
@@ -96,6 +97,8 @@ def _preflight(arm: Arm, args: argparse.Namespace) -> int:
     from robopose.config.animation_file import load_animation, save_animation
     from robopose.motion import check, retime
 
+    if args.retime:
+        require_folder(args.retime, "--retime")
     animation = load_animation(args.animation, arm)
     named = animation.resolved_arm_path
     if arm.source is not None and named.resolve() != Path(arm.source).resolve():

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
+from robopose.cli.paths import require_folder
 from robopose.errors import RoboposeError
 
 
@@ -37,9 +37,7 @@ def run(args: argparse.Namespace) -> int:
         raise ExportError(f"--rate must be positive, got {args.rate:g}")
     if not args.out.lower().endswith((".csv", ".json")):
         raise ExportError(f"--out {args.out!r}: the file name must end in .csv or .json")
-    folder = Path(args.out).parent
-    if not folder.is_dir():
-        raise ExportError(f"--out {args.out!r}: no such directory {str(folder)!r}")
+    require_folder(args.out, "--out")
     arm = load_arm(args.config)
     animation = load_animation(args.animation, arm)
     times, q = animation.sample_uniform(args.rate)

@@ -40,22 +40,25 @@ def register(subparsers) -> argparse.ArgumentParser:
 
 
 class ProgressBar:
-    """A one-line text progress bar redrawn in place on ``stream``."""
+    """A one-line text progress bar redrawn in place on ``stream`` when it is a terminal."""
 
     def __init__(self, stream: TextIO, label: str = "frames", width: int = 30) -> None:
         self._stream = stream
         self._label = label
         self._width = width
         self._start = time.monotonic()
+        self._tty = stream.isatty()
 
     def __call__(self, done: int, total: int) -> None:
         filled = int(self._width * done / max(total, 1))
         bar = "#" * filled + "." * (self._width - filled)
         elapsed = time.monotonic() - self._start
         rate = done / elapsed if elapsed > 0 else 0.0
-        self._stream.write(f"\r[{bar}] {done}/{total} {self._label} ({rate:.1f}/s)")
-        if done >= total:
-            self._stream.write("\n")
+        line = f"[{bar}] {done}/{total} {self._label} ({rate:.1f}/s)"
+        if self._tty:
+            self._stream.write(f"\r{line}" + ("\n" if done >= total else ""))
+        elif done >= total:  # a log or a pipe gets the last state only, not every redraw
+            self._stream.write(f"{line}\n")
         self._stream.flush()
 
 

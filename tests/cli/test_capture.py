@@ -1,6 +1,8 @@
 """robopose capture: teach mode on the simulated bus, saving into poses and animation files."""
 
+import io
 import shutil
+import sys
 from pathlib import Path
 
 import yaml
@@ -42,3 +44,21 @@ def test_capture_into_an_animation_files_pose_library(tmp_path):
 def test_capture_of_an_unknown_joint_exits_2(capsys):
     assert main(["capture", OMX, "--virtual", "--once", "--joints", "elbow"]) == 2
     assert "unknown joint with a servo 'elbow'" in capsys.readouterr().err
+
+
+def test_saving_into_a_missing_directory_is_refused_before_the_bus_opens(tmp_path, capsys):
+    out = tmp_path / "missing" / "poses.yaml"
+    assert main(["capture", OMX, "--virtual", "--once", "--save", str(out)]) == 2
+    captured = capsys.readouterr()
+    assert f"--save '{out}': no such directory" in captured.err and "released" not in captured.out
+
+
+def test_piped_input_captures_one_pose_per_line_until_q(tmp_path, monkeypatch, capsys):
+    poses = tmp_path / "poses.yaml"
+    monkeypatch.setattr(sys, "stdin", io.StringIO("\n\nq\n\n"))
+    assert main(["capture", OMX, "--virtual", "--save", str(poses), "--name", "p"]) == 0
+    assert list(yaml.safe_load(poses.read_text())["poses"]) == ["p", "p_2"]
+    monkeypatch.setattr(sys, "stdin", io.StringIO("\n"))  # the end of input ends it too
+    assert main(["capture", OMX, "--virtual", "--save", str(poses), "--name", "p"]) == 0
+    assert list(yaml.safe_load(poses.read_text())["poses"]) == ["p", "p_2", "p_3"]
+    assert capsys.readouterr().out.count("saved as") == 3

@@ -79,3 +79,11 @@ def test_the_config_given_wins_over_the_animations_arm(tmp_path, capsys):
     code = main(["check", str(planar), str(path), "--rate", "50"])
     out = capsys.readouterr().out
     assert code == 1 and "note: the animation names the arm" in out and "50 Hz" in out
+
+
+def test_retime_into_a_missing_directory_names_it(tmp_path, capsys):
+    out = tmp_path / "missing" / "fixed.yaml"
+    code = main(["check", str(CONFIGS / "openmanipulator_x.yaml"),
+                 str(CONFIGS.parent / "examples" / "omx_wave.yaml"), "--retime", str(out)])
+    assert code == 2
+    assert f"--retime '{out}': no such directory '{out.parent}'" in capsys.readouterr().err

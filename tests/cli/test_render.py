@@ -45,14 +45,28 @@ def test_bad_size_is_a_clean_error(tmp_path, capsys):
     assert "1280x720" in capsys.readouterr().err
 
 
+class Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
 def test_progress_bar_redraws_in_place_and_ends_the_line():
-    stream = io.StringIO()
+    stream = Terminal()
     bar = ProgressBar(stream, width=10)
     bar(5, 10)
     bar(10, 10)
     text = stream.getvalue()
     assert "\r[#####.....] 5/10 frames" in text
     assert text.endswith("\n") and "[##########] 10/10" in text
+
+
+def test_progress_bar_off_a_terminal_writes_only_the_last_state():
+    stream = io.StringIO()
+    bar = ProgressBar(stream, width=10)
+    bar(5, 10)
+    assert stream.getvalue() == ""
+    bar(10, 10)
+    assert stream.getvalue().startswith("[##########] 10/10 frames") and "\r" not in stream.getvalue()
 
 
 def test_writes_an_mp4(tmp_path, capsys):
