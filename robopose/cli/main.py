@@ -35,13 +35,15 @@ def build_parser() -> argparse.ArgumentParser:
     for name in COMMANDS:
         module = importlib.import_module(f"robopose.cli.{name}")
         command = module.register(sub)
-        command.set_defaults(_run=module.run)
+        command.set_defaults(_run=module.run, _parser=command)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    if extra:  # reported by the subcommand, with its usage, rather than by the top parser
+        args._parser.error(f"unrecognized arguments: {' '.join(extra)}")
     try:
         code = int(args._run(args) or EXIT_OK)
         sys.stdout.flush()  # a closed pipe shows here, inside the handlers below, not at exit

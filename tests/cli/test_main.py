@@ -44,3 +44,12 @@ def test_rendering_into_a_file_instead_of_a_directory_is_bad_input(tmp_path, cap
                  "--out", str(taken), "--fps", "1", "--size", "64x48"]) == EXIT_BAD_INPUT
     err = capsys.readouterr().err
     assert err.startswith(f"robopose render: {taken}: ") and "Traceback" not in err
+
+
+def test_an_extra_argument_is_reported_with_the_subcommands_usage(capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["check", "arm.yaml", "anim.yaml", "extra.yaml"])
+    assert stop.value.code == EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert err.startswith("usage: robopose check ")
+    assert "robopose check: error: unrecognized arguments: extra.yaml" in err
