@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 from pathlib import Path
 
 # A copy of configs/openmanipulator_x.yaml that ships inside the package (configs/ does not), so
@@ -84,13 +85,30 @@ def save_path(config: Path | None, explicit: Path | None) -> Path:
     return config
 
 
+def no_display() -> bool:
+    """True on Linux when neither X11 nor Wayland is reachable and no SDL driver is chosen.
+
+    SDL then falls back to its offscreen driver: the editor would run with no window to see,
+    and without --frames it would never end."""
+    if not sys.platform.startswith("linux") or os.environ.get("SDL_VIDEODRIVER"):
+        return False
+    return not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
 def run(args: argparse.Namespace) -> int:
-    if args.frames is not None and not args.window:
+    from robopose.errors import RoboposeError
+
+    headless = args.frames is not None and not args.window
+    if not headless and no_display():
+        raise RoboposeError("no display to open the window on (DISPLAY is not set); run it in a "
+                            "desktop session, or give --frames N for a headless run")
+    if args.play and args.animation is None:
+        raise RoboposeError("--play needs --animation FILE")
+    if headless:
         os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
     os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 
     from robopose.config import load_arm
-    from robopose.errors import RoboposeError
     from robopose.ui.app import run as run_editor
     from robopose.ui.camera import ViewPreset
     from robopose.ui.recovery import recovery_path

@@ -1,10 +1,11 @@
 """``robopose edit``: headless frames and screenshots, save paths, errors."""
 
+import sys
 from pathlib import Path
 
 import pygame
 
-from robopose.cli.edit import BUNDLED, save_path
+from robopose.cli.edit import BUNDLED, no_display, save_path
 from robopose.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -47,3 +48,19 @@ def test_the_bundled_arm_ships_inside_the_package_and_matches_configs():
     package = Path(robopose.__file__).resolve().parent
     assert BUNDLED.is_relative_to(package)  # configs/ is not installed; the package is
     assert BUNDLED.read_text() == (ROOT / "configs" / "openmanipulator_x.yaml").read_text()
+
+
+def test_without_a_display_a_windowed_run_is_refused(monkeypatch, capsys):
+    for name in ("DISPLAY", "WAYLAND_DISPLAY", "SDL_VIDEODRIVER"):
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setattr(sys, "platform", "linux")
+    assert main(["edit"]) == 2
+    assert main(["edit", "--frames", "1", "--window"]) == 2
+    assert "no display to open the window on" in capsys.readouterr().err
+    monkeypatch.setenv("DISPLAY", ":99")
+    assert not no_display()
+
+
+def test_play_without_an_animation_is_refused(capsys):
+    assert main(["edit", "--play", "--frames", "1"]) == 2
+    assert "--play needs --animation FILE" in capsys.readouterr().err
