@@ -26,6 +26,7 @@ from robopose.drivers.registers import (
     OPERATING_MODE_NAMES,
     POSITION_MODE,
     POSITION_MODES,
+    Register,
     RegisterTable,
     register_table,
 )
@@ -275,20 +276,37 @@ class ArmLink:
         return self.ticks.to_joint(np.array([result.values[i] for i in self.ids], dtype=float))
 
     def torque_off(self, joints: Sequence[str] | None = None) -> None:
-        """Release torque on ``joints`` (all by default): they can be moved by hand."""
-        for link in self.select(joints):
-            self.bus.write(link.id, self.table.torque_enable, 0)
+        """Release torque on ``joints`` (all by default): they can be moved by hand. Reaches
+        every servo even when one is silent (see :meth:`_set_all`)."""
+        self._set_all(self.table.torque_enable, 0, [s.id for s in self.select(joints)])
 
     def set_watchdog(self, timeout_s: float) -> bool:
         """Arm (``timeout_s`` > 0 [s]) or disarm (0) the servos' Bus Watchdog; ``False`` when
-        the family has none (Protocol 1.0)."""
+        the family has none (Protocol 1.0). Reaches every servo even when one is silent."""
         reg = self.table.bus_watchdog
         if reg is None:
             return False
         units = 0 if timeout_s <= 0 else max(1, min(127, round(timeout_s / 0.020)))
-        for servo_id in self.ids:
-            self.bus.write(servo_id, reg, units)
+        self._set_all(reg, units, self.ids)
         return True
+
+    def _set_all(self, reg: Register, value: int, ids: Sequence[int]) -> None:
+        """Write ``value`` to ``reg`` on every servo of ``ids``, each confirmed by its status.
+
+        A stop must reach every servo: the first silent servo used to raise and leave the ones
+        after it armed or under torque. So every servo is written (a servo that stopped
+        answering usually still obeys), and only then the first failure is raised, naming the
+        others that failed too."""
+        failed: list[BusError] = []
+        for servo_id in ids:
+            try:
+                self.bus.write(servo_id, reg, value)
+            except BusError as exc:
+                failed.append(exc)
+        if len(failed) == 1:
+            raise failed[0]
+        if failed:
+            raise BusError("; ".join(str(exc) for exc in failed))
 
     def send_goals(self, values: np.ndarray) -> np.ndarray:
         """Sync-write goals [rad or m, link order], within the servos' tick ranges; returns the

@@ -111,7 +111,10 @@ def _animation_targets(animation: Animation, rate: float, speed: float):
 
 
 def _finish(run: _Run, streamer: Streamer, options: PlayOptions, fault: BusError | None) -> PlaybackReport:
-    streamer.stop(options.end)
+    try:
+        streamer.stop(options.end)
+    except BusError as exc:  # e.g. a servo that went silent cannot confirm its release
+        fault = fault or exc
     return PlaybackReport(run.pacer.stats(), streamer.report(), tuple(run.phases), run.interrupted,
                           fault, run.halted or run.refused, run.refused, run.held)
 

@@ -266,14 +266,22 @@ class Streamer:
         as a stop request, so a later :meth:`start` refuses until :meth:`rearm`."""
         self.request_stop()
         with self._lock:
-            if self.state is StreamState.STREAMING:
-                self.hold()
-            if self.state in (StreamState.STREAMING, StreamState.FAULTED):
-                self._disarm_watchdog()
-                if end is EndAction.RELEASE:
-                    self.link.torque_off()
-            if self.state is StreamState.STREAMING:
-                self.state = StreamState.STOPPED
+            was = self.state
+            if was in (StreamState.STREAMING, StreamState.FAULTED):
+                # Stopped even if a servo stays silent below: no later command may go out.
+                if was is StreamState.STREAMING:
+                    self.state = StreamState.STOPPED
+                try:
+                    if was is StreamState.STREAMING:
+                        self.link.send_goals(self._present)
+                        self._goal = self._present.copy()
+                        self._previous_goal = self._goal
+                finally:
+                    try:
+                        self._disarm_watchdog()
+                    finally:
+                        if end is EndAction.RELEASE:
+                            self.link.torque_off()
 
     def __enter__(self) -> Streamer:
         self.start()

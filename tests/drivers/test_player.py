@@ -429,3 +429,18 @@ def test_no_goal_outside_the_registers_nor_a_jump_from_any_start(omx, connect, g
 @given(data=st.data())
 def test_no_goal_outside_the_registers_nor_a_jump_on_protocol_1(pincher, connect, goal_writes, data):
     _start_outside_the_limits_in_force(pincher, connect, goal_writes, data)
+
+
+def test_a_servo_that_cannot_confirm_its_release_is_the_reports_fault(omx, connect):
+    link, sim_bus, clock = connect(omx)
+    tree = omx.tree
+    animation = _animation(omx, [(0.0, [0.0] * len(tree), "linear"), (0.5, [0.2] * 4 + [0.0], "linear")])
+
+    def mute_at_the_release(tr):  # the first Write of Torque Enable (64) = 0
+        if tr.request[7] == 0x03 and tr.request[8] == 64 and tr.request[10] == 0:
+            sim_bus.mute(14)
+
+    sim_bus.listeners.append(mute_at_the_release)
+    report = play(Streamer(link, StreamOptions(), clock), animation, PlayOptions(end=EndAction.RELEASE))
+    assert not report.ok and "servo 14: writing Torque Enable" in str(report.fault)
+    assert all(sim_bus[i].get("Torque Enable") == 0 for i in link.ids)

@@ -244,3 +244,39 @@ def test_streaming_needs_a_connected_link(omx):
 
     with pytest.raises(BusError, match="connect"):
         Streamer(ArmLink(omx, DynamixelBus("sim://nothing")))
+
+
+@pytest.mark.parametrize("end", [EndAction.HOLD, EndAction.RELEASE])
+def test_a_servo_muted_mid_stop_does_not_keep_the_others_armed_or_under_torque(omx, connect, end):
+    link, sim_bus, clock = connect(omx)
+    streamer = Streamer(link, StreamOptions(), clock)
+    start = streamer.start()
+    for _ in range(5):
+        _tick(streamer, clock, start.replace(joint1=0.5))
+    stopping = [False]
+
+    def mute_at_the_hold(tr):  # the hold is the stop's Sync Write of Goal Position
+        if stopping[0] and tr.request[7] == 0x83 and tr.request[8] == 116:
+            sim_bus.mute(13)
+
+    sim_bus.listeners.append(mute_at_the_hold)
+    stopping[0] = True
+    if end is EndAction.RELEASE:
+        with pytest.raises(BusError, match=r"servo 13: writing Torque Enable"):
+            streamer.stop(end)
+    else:
+        streamer.stop(end)  # the disarm is best effort: 13 is silent but obeys
+    assert streamer.state is StreamState.STOPPED
+    assert all(sim_bus[i].get("Bus Watchdog") == 0 for i in link.ids)  # a muted servo still obeys
+    torque = 0 if end is EndAction.RELEASE else 1
+    assert all(sim_bus[i].get("Torque Enable") == torque for i in link.ids)
+    with pytest.raises(BusError, match="the stream is stopped"):
+        streamer.command(start)
+    sim_bus.step(1.0)  # nothing wedged: a new session drives every servo
+    stopping[0] = False
+    sim_bus.unmute(13)
+    streamer.rearm()
+    again = streamer.start()
+    _tick(streamer, clock, again.replace(joint1=again["joint1"] - 0.01))
+    assert sim_bus[11].get("Goal Position") == link.ticks.to_ticks(streamer.commanded().q[link.indices])[0]
+    streamer.stop()
