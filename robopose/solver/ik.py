@@ -148,9 +148,11 @@ def solve(
     enforced. When every target is within ``warm_radius × tree.reach`` of the start (a drag in
     the editor) the first attempt polishes straight away. An attempt that ends short of ``tol``
     [m] (default ``1e-5 × tree.reach``) is followed by one from the start with CCD sweeps (in
-    the other order for :attr:`Ordering.ALTERNATE`) and then by up to ``restarts`` attempts
-    from random in-limit poses (seeded by ``seed``, so a call is deterministic); the best pose
-    found is returned. ``max_iterations`` caps the sweeps plus steps of each attempt.
+    the other order for :attr:`Ordering.ALTERNATE`) and then by up to ``restarts`` attempts:
+    in turn from a random pose with the root joint half a turn from the best pose so far, from
+    the best pose with every joint moved at random, and from a random in-limit pose (seeded by
+    ``seed``, so a call is deterministic); the best pose found is returned. ``max_iterations``
+    caps the sweeps plus steps of each attempt.
 
     With ``polish_steps=None`` and ``restarts=0`` this is plain CCD: sweeps until converged, a
     fixed point, or ``max_iterations``. Joint limits always hold in the result. Unknown effector
@@ -203,8 +205,9 @@ def solve(
         if cost < best_cost * (1.0 - SAME_ERROR):
             best_q, best_cost, best_e, repeats = q, cost, e, 0
         elif seed_from is not _Seed.NEAR_BEST and cost <= best_cost * (1.0 + SAME_ERROR):
-            # Only independent starts count: those near the best pose often fall back into it.
-            repeats += 1  # the same closest pose again: most likely the target is out of reach
+            # The same closest pose again: most likely the target is out of reach. Attempts near
+            # the best pose do not count, since they often fall back into it when it is not.
+            repeats += 1
             if repeats >= REPEATS_TO_GIVE_UP:
                 break
     return _result(tree, problem, best_q, best_e, tol, iterations, tried - 1)
@@ -223,18 +226,20 @@ class _Seed(Enum):
     """The best pose so far with every joint moved by a random fraction of its range."""
 
 
-#: The kinds of restart, in turn.
-RESTART_CYCLE = (_Seed.TURNED, _Seed.NEAR_BEST)
+#: The kinds of restart, in turn. Measured on the two-effector OpenMANIPULATOR-X (docs/solver.md):
+#: this order solved all of 1,800 targets; half-turned and near-best alone did too but, rarely
+#: ending on the same closest pose twice, took 50 % longer to give up on an unreachable target.
+RESTART_CYCLE = (_Seed.TURNED, _Seed.NEAR_BEST, _Seed.RANDOM)
 
 
 def _plan(kernel: Kernel, problem: Problem, ordering: Ordering, warm: bool, restarts: int, turn: bool):
     """The attempts of :func:`solve`: ``(where it starts, number)``; number −1 only polishes.
 
-    The number picks the sweep order (see :func:`_sweep`). With ``turn``, every other restart
-    starts with the root joint turned half a turn from the best pose and only polishes: a CCD
-    sweep would turn the root back to face the targets, into the basin the earlier attempts
-    fell into. Made lazily, so the common case of a first attempt that converges pays for
-    nothing else.
+    The number picks the sweep order (see :func:`_sweep`). Restarts cycle through
+    :data:`RESTART_CYCLE`; the half-turned and near-best ones only polish, since a CCD sweep
+    would turn the root back to face the targets, into the basin earlier attempts fell into.
+    Without ``turn`` (no joint to turn) a random start takes the half-turned one's place. Made
+    lazily, so the common case of a first attempt that converges pays for nothing else.
     """
     if warm:
         yield _Seed.START, -1
