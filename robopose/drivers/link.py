@@ -269,11 +269,26 @@ class ArmLink:
                            "Goal Position there and run to an earlier goal; move the joint back "
                            "inside its position limits by hand")
         self.ticks.lead_in_from(np.array([result.values[i] for i in self.ids]))
-        self.bus.sync_write(table.goal_position, [(i, result.values[i]) for i in self.ids if i in chosen])
+        goals = [(i, result.values[i]) for i in self.ids if i in chosen]
+        self._sync_write_confirmed(table.goal_position, goals, "torque stays off")
         for servo_id in self.ids:
             if servo_id in chosen:
                 self.bus.write(servo_id, table.torque_enable, 1)
         return self.ticks.to_joint(np.array([result.values[i] for i in self.ids], dtype=float))
+
+    def _sync_write_confirmed(self, reg: Register, values: list[tuple[int, int]], refusal: str) -> None:
+        """Sync Write ``values`` (``(id, value)``) and read them back, sending once more when
+        one did not take: a Sync Write has no status, and one lost to noise must not pass for
+        done (before torque on, the servos would run to their stale goals). Raises
+        :class:`BusError` starting with ``refusal`` when it still did not take."""
+        wanted = dict(values)
+        for _ in range(2):
+            self.bus.sync_write(reg, values)
+            check = self.bus.read_group(reg, list(wanted))
+            wrong = [i for i in wanted if check.values.get(i) != wanted[i]]
+            if not wrong:
+                return
+        raise BusError(f"{refusal}: {reg.name} did not take on id " + ", ".join(map(str, wrong)))
 
     def torque_off(self, joints: Sequence[str] | None = None) -> None:
         """Release torque on ``joints`` (all by default): they can be moved by hand. Reaches

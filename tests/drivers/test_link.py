@@ -244,3 +244,28 @@ def test_torque_on_past_the_tree_limits_leads_in_rather_than_snapping(omx, simbu
     # a goal just inside where it stands is sent as such, not the limit's edge
     sent = link.send_goals(present - 0.01)
     assert sent[k] == sim_bus[12].get("Goal Position") > link.link_for("joint2").tick_high
+
+
+@pytest.mark.parametrize("arm_name", ["omx", "pincher"])
+def test_a_goal_write_lost_on_the_wire_before_torque_on_is_sent_again(arm_name, request, simbus):
+    arm = request.getfixturevalue(arm_name)
+    spec = arm.servos[0]
+    m = spec.servo_model
+    sim_bus, url = simbus(arm, goals={spec.id: m.zero_tick + 300})
+    link = _link(arm, url).connect()
+    ser = link.bus._port.ser
+    write, lost = ser.write, []
+
+    def noisy_write(data):  # the first Sync Write (0x83) arrives with a flipped byte
+        data = bytes(data)
+        inst = data[7] if data[:3] == b"\xff\xff\xfd" else data[4]
+        if inst == 0x83 and not lost:
+            lost.append(data)
+            data = data[:-1] + bytes([data[-1] ^ 0xFF])
+        return write(data)
+
+    ser.write = noisy_write
+    before = sim_bus[spec.id].get("Present Position")
+    link.torque_on()
+    sim_bus.step(2.0)
+    assert lost and sim_bus[spec.id].get("Present Position") == before
