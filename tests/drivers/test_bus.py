@@ -209,3 +209,21 @@ def test_wrong_length_replies_in_a_group_read_are_re_read(bus):
     assert result.missing == []
     assert result.values == {i: sim_bus[i].get("Present Position") for i in IDS}
     assert dyn.retry_count >= 1
+
+
+def test_a_late_ping_reply_is_not_data_on_protocol_1(pincher, simbus):
+    sim_bus, url = simbus(pincher)
+    dyn = DynamixelBus(url, 1_000_000, 1, latency_timer_ms=0.5).connect()
+    try:
+        sim_bus[3].set("Goal Position", 600)
+        body = [3, 2, 0]  # id 3, LEN 2: a ping's status, no parameters
+        stale = bytes([0xFF, 0xFF, *body, ~sum(body) & 0xFF])
+        _late_before_next_reply(dyn, stale)
+        from robopose.drivers.registers import AX_SERIES
+
+        assert dyn.read(3, AX_SERIES.torque_enable) == 0  # not the stale packet's checksum
+        assert dyn.retry_count == 1
+        _late_before_next_reply(dyn, stale)
+        assert dyn.read(3, AX_SERIES.goal_position) == 600
+    finally:
+        dyn.close()
