@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 
+from robopose.cli.paths import positive
 from robopose.errors import RoboposeError
 
 
@@ -38,7 +39,8 @@ def register(subparsers) -> argparse.ArgumentParser:
                         help="a target point [m] for an effector; repeat for several")
     parser.add_argument("--from", dest="start", default=None, metavar="POSE",
                         help="start from this named pose (default: the zero pose)")
-    parser.add_argument("--tol", type=float, default=None, help="tolerance [m]")
+    parser.add_argument("--tol", type=positive("metres"), default=None, metavar="M",
+                        help="tolerance [m] (default: the solver's)")
     parser.add_argument("--steps", type=int, default=None, metavar="N",
                         help="run only N plain CCD sweeps instead of solving to convergence")
     return parser

@@ -1,10 +1,27 @@
-"""Checks on output paths given on the command line, made before any work is done."""
+"""Checks on arguments given on the command line (numbers, output paths), made before any work."""
 
 from __future__ import annotations
 
+import argparse
+import math
 from pathlib import Path
 
 from robopose.errors import ConfigError
+
+
+def positive(unit: str):
+    """An argparse type: a finite number > 0 (``unit`` names it in the error)."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            value = math.nan
+        if not (math.isfinite(value) and value > 0):
+            raise argparse.ArgumentTypeError(f"expected a positive number of {unit}, got {text!r}")
+        return value
+
+    return parse
 
 
 def require_folder(path: str | Path, option: str) -> Path:

@@ -19,6 +19,8 @@ import threading
 from collections.abc import Iterator
 from dataclasses import dataclass
 
+from robopose.cli.paths import positive
+
 EXIT_FAULT = 1
 EXIT_INTERRUPTED = 130
 _names = itertools.count()
@@ -34,7 +36,7 @@ def add_bus_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--virtual", action="store_true",
                         help="on the simulated bus, run in virtual time: as fast as the computer "
                              "allows instead of in real time")
-    parser.add_argument("--rate", type=float, default=100.0, metavar="HZ",
+    parser.add_argument("--rate", type=positive("Hz"), default=100.0, metavar="HZ",
                         help="control rate [Hz] (default 100)")
     parser.add_argument("--end", choices=("hold", "release"), default="hold",
                         help="at the end, keep torque on (hold, default) or release it")

@@ -48,9 +48,14 @@ def register(subparsers) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
+    from robopose.drivers.bus import SDK_BAUD_RATES
     from robopose.drivers.scan import scan
-    from robopose.errors import BusError
+    from robopose.errors import BusError, ConfigError
 
+    unknown = [b for b in args.baud if b not in SDK_BAUD_RATES]
+    if unknown:
+        raise ConfigError(f"--baud {unknown[0]}: not a rate dynamixel-sdk can set; choose one of "
+                          f"{', '.join(map(str, SDK_BAUD_RATES))}")
     try:
         found = scan(args.port, args.baud, args.protocol, _ids(args.ids))
     except BusError as exc:  # as for play and move: a port that cannot be opened is a fault

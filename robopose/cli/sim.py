@@ -38,6 +38,17 @@ def _fraction(text: str) -> float:
     return value
 
 
+def _return_delay(text: str) -> int:
+    """Return Delay Time [2 µs units]: the register holds 0..254."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if not 0 <= value <= 254:
+        raise argparse.ArgumentTypeError(f"expected a whole number 0..254 (2 µs units), got {text!r}")
+    return value
+
+
 def register(subparsers) -> argparse.ArgumentParser:
     parser = subparsers.add_parser(
         "sim",
@@ -54,7 +65,7 @@ def register(subparsers) -> argparse.ArgumentParser:
     timing.add_argument("--virtual", dest="realtime", action="store_false",
                         help="answer at once; servo time advances by each transaction's wire time")
     parser.add_argument("--pose", metavar="NAME", help="start the servos at this named pose")
-    parser.add_argument("--return-delay", type=int, metavar="UNITS",
+    parser.add_argument("--return-delay", type=_return_delay, metavar="UNITS",
                         help="Return Delay Time of every servo [2 µs units, default 250]")
     parser.add_argument("--drop", type=_fraction, default=0.0, metavar="F",
                         help="share of replies that never arrive")

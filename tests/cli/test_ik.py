@@ -56,3 +56,10 @@ def test_demo_on_the_urdf_config_solves_its_home_pose(capsys):
     assert main(["ik", str(CONFIGS / "openmanipulator_x_urdf.yaml")]) == 0
     out = capsys.readouterr().out
     assert "converged after 0 iterations" not in out and "NOT" not in out
+
+
+def test_a_tolerance_that_is_not_positive_is_refused(capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["ik", str(CONFIGS / "planar_3link.yaml"), "--tol", "-1"])
+    assert stop.value.code == 2
+    assert "argument --tol: expected a positive number of metres" in capsys.readouterr().err

@@ -46,3 +46,12 @@ def test_move_to_values_and_release(capsys):
 def test_bad_targets_exit_2(target, message, capsys):
     assert main(["move", OMX, target, "--virtual"]) == 2
     assert message in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", ["move", "capture"])
+def test_a_bad_rate_is_refused_by_the_parser(command, capsys):
+    args = [command, OMX] + (["home"] if command == "move" else [])
+    with pytest.raises(SystemExit) as stop:
+        main([*args, "--virtual", "--rate", "0"])
+    assert stop.value.code == 2
+    assert "argument --rate: expected a positive number of Hz, got '0'" in capsys.readouterr().err

@@ -54,3 +54,8 @@ def test_a_port_that_cannot_be_opened_is_a_fault_as_for_play(tmp_path, capsys):
     assert main(["scan", "--port", str(missing)]) == 1
     err = capsys.readouterr().err
     assert err.startswith(f"robopose scan: cannot open port '{missing}'") and "Traceback" not in err
+
+
+def test_a_baud_rate_the_sdk_cannot_set_is_bad_input(capsys):
+    assert main(["scan", "--port", "sim://unused", "--baud", "1000000", "123"]) == 2
+    assert "--baud 123: not a rate dynamixel-sdk can set; choose one of 9600," in capsys.readouterr().err
