@@ -165,10 +165,13 @@ class GroupTransactions:
     def _fast_rx(self, reg: Register, ids: Sequence[int], out: SyncResult) -> None:
         port, ph = self._port, self._ph
         block = reg.size + 4  # error, id, data, crc per servo
-        data, result, _ = ph.fastSyncReadRx(port, BROADCAST, block * len(ids))
-        if result != COMM_SUCCESS or len(data) < block * len(ids):
+        packet, result = ph.rxPacket(port, True)
+        # LEN: the instruction, then a block per servo (the last block's CRC is the packet's)
+        if result != COMM_SUCCESS or packet[4] != BROADCAST or \
+                (packet[5] | packet[6] << 8) != 1 + block * len(ids):
             out.missing.extend(ids)
             return
+        data = packet[8:8 + block * len(ids)]
         wanted = set(ids)
         for k in range(len(ids)):
             chunk = data[k * block:(k + 1) * block]

@@ -227,3 +227,13 @@ def test_a_late_ping_reply_is_not_data_on_protocol_1(pincher, simbus):
         assert dyn.read(3, AX_SERIES.goal_position) == 600
     finally:
         dyn.close()
+
+
+def test_a_fast_sync_read_reply_of_the_wrong_length_is_re_read(bus):
+    dyn, sim_bus = bus
+    # a late reply to a fast read of servos 11 and 12 (the error byte of 11 is the status's)
+    blocks = [11, 0x01, 0x02, 0x03, 0x04, 0xAA, 0xBB, 0x00, 12, 0x05, 0x06, 0x07, 0x08]
+    _late_before_next_reply(dyn, _status2(0xFE, blocks))
+    result = dyn.read_group(X_SERIES.present_position, [11], fast=True)
+    assert result.values == {11: sim_bus[11].get("Present Position")}
+    assert dyn.retry_count == 1
