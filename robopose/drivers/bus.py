@@ -11,6 +11,7 @@ Sync Read, group reads with re-reads) are in :mod:`robopose.drivers.bus_groups`.
 
 from __future__ import annotations
 
+import os
 import threading
 import time
 from dataclasses import dataclass
@@ -78,7 +79,10 @@ class DynamixelBus(GroupTransactions):
         try:
             opened = port.openPort()
         except (serial.SerialException, ValueError, OSError) as exc:
-            raise BusError(f"cannot open port {self.port_name!r}: {exc}") from exc
+            # pyserial wraps the OS error in a message that repeats the port: keep the reason.
+            errno = getattr(exc, "errno", None)
+            reason = os.strerror(errno) if isinstance(errno, int) and errno > 0 else str(exc)
+            raise BusError(f"cannot open port {self.port_name!r}: {reason}") from exc
         if not opened:
             raise BusError(f"cannot open port {self.port_name!r} at {self.baudrate} bit/s")
         if self.latency_timer_ms is None:
