@@ -88,10 +88,17 @@ def _keyframes(tree: JointTree, library: PoseLibrary, node: Node | None) -> list
     return keys
 
 
+def _animation_root(doc: Document) -> Node:
+    """The checked top level of an animation file; an arm config given by mistake says so."""
+    root = doc.root
+    if isinstance(root.value, dict) and ("joints" in root.value or "urdf" in root.value):
+        raise root.error("this is an arm config, not an animation (it has 'joints' or 'urdf')")
+    return root.mapping(required=("version", "arm"), optional=_TOP[2:])
+
+
 def parse_animation(doc: Document, arm: Arm | None = None) -> Animation:
     """Build an :class:`Animation` from a parsed file; ``arm`` None loads the file's ``arm:``."""
-    root = doc.root
-    root.mapping(required=("version", "arm"), optional=_TOP[2:])
+    root = _animation_root(doc)
     version = root["version"].as_int()
     if version != FORMAT_VERSION:
         raise root["version"].error(f"unsupported version {version}; this robopose reads {FORMAT_VERSION}")
@@ -124,7 +131,7 @@ def load_animation(path: str | Path, arm: Arm | None = None) -> Animation:
 def load_animation_and_arm(path: str | Path) -> tuple[Animation, Arm]:
     """Load an animation file and the arm config it names."""
     doc = Document.load(path)
-    arm_node = doc.root.mapping(required=("version", "arm"), optional=_TOP[2:])["arm"]
+    arm_node = _animation_root(doc)["arm"]
     arm_path = Path(arm_node.as_str())
     resolved = arm_path if arm_path.is_absolute() else Path(doc.file).parent / arm_path
     if not resolved.is_file():

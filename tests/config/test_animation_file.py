@@ -159,3 +159,9 @@ def test_masked_keys_and_holds_survive_the_file(tmp_path):
     grip = [k for k in animation.timeline.keys if k.pose == "grip"]
     assert grip and grip[0].hold == 0.3 and grip[0].interpolation is Interpolation.EASE
     assert animation.library["grip"].names == ("gripper",)
+
+
+def test_an_arm_config_given_as_the_animation_says_so():
+    arm = load_arm(CONFIGS / "planar_3link.yaml")
+    with pytest.raises(ConfigError, match="this is an arm config, not an animation"):
+        load_animation(CONFIGS / "planar_3link.yaml", arm)
