@@ -8,7 +8,10 @@ means the shapes overlap (see :mod:`robopose.collision.geometry` for what depth 
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -47,6 +50,10 @@ class Contact:
         return f"{self.shape_first} and {self.shape_second} {self.distance * 1000:.1f} mm apart"
 
 
+def _point(v: np.ndarray) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
 class CollisionChecker:
     """The collision queries of one arm (``tree`` and ``spec``), built once and reused."""
 
@@ -57,7 +64,8 @@ class CollisionChecker:
         self.kinematics = BatchKinematics.of(tree)
         self.shapes: LinkShapes = resolve(tree, spec)
         self.index: PairIndex = build_pairs(tree, spec, self.shapes)
-        self.floor = spec.floor
+        # Floor pairs exist only when the spec has a floor, so -inf is never measured against.
+        self.floor: float = spec.floor if spec.floor is not None else -math.inf
         world = [origin_transform(b.box.xyz, b.box.rpy) for b in spec.boxes]
         self.world_boxes = np.array(world).reshape(-1, 4, 4)
         self.box_half = np.concatenate(
@@ -168,7 +176,7 @@ class CollisionChecker:
         for d in exact:
             best = np.minimum(best, d.min(axis=1))
         middle = 0.5 * (a + b)
-        bounds = []
+        bounds: list[tuple[Callable[..., Any], np.ndarray, np.ndarray, np.ndarray]] = []
         if len(ix.cc):
             i, j = ix.cc[:, 0], ix.cc[:, 1]
             gap = self._middle_gaps(middle)
@@ -349,7 +357,8 @@ class CollisionChecker:
             best = int(group[np.argmin(dist[group])])
             if margin is not None and dist[best] > margin:
                 continue
-            out.append(Contact(*self.pairs[k], *self._labels[best], float(dist[best]),
-                               tuple(map(float, pa[best])), tuple(map(float, pb[best]))))
+            (first, second), (shape_first, shape_second) = self.pairs[k], self._labels[best]
+            out.append(Contact(first, second, shape_first, shape_second, float(dist[best]),
+                               _point(pa[best]), _point(pb[best])))
         return sorted(out, key=lambda c: c.distance)
 

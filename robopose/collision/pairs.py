@@ -40,13 +40,18 @@ def build_pairs(tree: JointTree, spec: CollisionSpec, shapes: LinkShapes) -> Pai
     bodies = (*links, *world)
     allowed = {p.key for p in spec.allowed}
     n_links, n_link_boxes = len(links), len(shapes.box_link)
-    caps_of = [np.flatnonzero(shapes.capsule_link == i) for i in range(n_links)]
-    boxes_of = [list(np.flatnonzero(shapes.box_link == i)) for i in range(n_links)]
+    caps_of: list[list[int]] = [np.flatnonzero(shapes.capsule_link == i).tolist() for i in range(n_links)]
+    boxes_of: list[list[int]] = [np.flatnonzero(shapes.box_link == i).tolist() for i in range(n_links)]
     floor = spec.floor is not None
     world_box = {b.name: n_link_boxes + k for k, b in enumerate(spec.boxes)}
     parent = [-1, *(int(p) + 1 for p in tree.parent_indices)]  # frame index of each link's parent
     pairs: list[tuple[int, int]] = []
-    cc, cb, cf, bf, bb = [], [], [], [], []
+    # Rows of (shape, shape or body, pair) indices, as plain ints or numpy integers.
+    cc: list[tuple[int, ...]] = []
+    cb: list[tuple[int, ...]] = []
+    cf: list[tuple[int, ...]] = []
+    bf: list[tuple[int, ...]] = []
+    bb: list[tuple[int, ...]] = []
 
     def add(first: int, second: int) -> int | None:
         if frozenset((bodies[first], bodies[second])) in allowed:

@@ -11,9 +11,10 @@ from __future__ import annotations
 
 import itertools
 import math
+from typing import cast
 
 from robopose.model import JointKind, JointTree
-from robopose.model.transforms import Mat3, mat3_apply, mat3_mul
+from robopose.model.transforms import Mat3, Vec3, mat3_apply, mat3_mul
 
 _IDENTITY: Mat3 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
 _REVOLUTE, _PRISMATIC = JointKind.REVOLUTE, JointKind.PRISMATIC
@@ -121,9 +122,9 @@ class SinglePose:
         self.joints = []
         for i, joint in enumerate(tree.joints):
             origin = tree.origins[i]
-            r0 = tuple(float(v) for v in origin[:3, :3].ravel())
-            t0 = tuple(float(v) for v in origin[:3, 3])
-            axis = tuple(float(v) for v in tree.axes[i])
+            r0 = cast(Mat3, tuple(float(v) for v in origin[:3, :3].ravel()))
+            t0 = cast(Vec3, tuple(float(v) for v in origin[:3, 3]))
+            axis = cast(Vec3, tuple(float(v) for v in tree.axes[i]))
             column = next((k for k in range(3) if abs(axis[k]) == 1.0), None)
             axial = (column, axis[column]) if r0 == _IDENTITY and column is not None else None
             shift = mat3_apply(r0, axis)
@@ -176,7 +177,7 @@ class SinglePose:
     def _ends(self, q) -> list:
         """Per capsule: world start, end, radius, bounding-sphere centre and reach."""
         frames = self._frames(q.tolist() if hasattr(q, "tolist") else [float(v) for v in q])
-        ends = []
+        ends: list[tuple] = []
         append = ends.append
         for frame, a, b, radius, reach in self.capsules:
             r, t = frames[frame]
