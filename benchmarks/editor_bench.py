@@ -121,10 +121,10 @@ def measure_playback(frames: int, live: bool) -> tuple[float, float]:
     from robopose.cli.edit_panels import SimPorts
     from robopose.config.animation_file import load_animation
     from robopose.motion import Loop
-    from robopose.ui.hardware_session import HardwareSession
-    from robopose.ui.hardware_state import HardwareState, LinkStatus, Request, RequestKind
-    from robopose.ui.timeline_runtime import PanelRuntime
-    from robopose.ui.timeline_state import initial_timeline
+    from robopose.ui.hardware.session import HardwareSession
+    from robopose.ui.hardware.state import HardwareState, LinkStatus, Request, RequestKind
+    from robopose.ui.runner import PanelRuntime
+    from robopose.ui.timeline.state import initial_timeline
 
     arm = load_arm(ROOT / "configs" / "openmanipulator_x.yaml")
     animation = load_animation(ROOT / "examples" / "omx_wave.yaml", arm).with_loop(Loop.infinite())

@@ -29,10 +29,10 @@ import pygame
 
 from robopose.config import load_arm
 from robopose.config.animation_file import load_animation
-from robopose.ui.draw import draw_scene
-from robopose.ui.geometry import Scene
-from robopose.ui.render import RenderSettings, frame_times, framed_camera
-from robopose.ui.style import DrawOptions
+from robopose.ui.draw.geometry import Scene
+from robopose.ui.draw.render import RenderSettings, frame_times, framed_camera
+from robopose.ui.draw.scene import draw_scene
+from robopose.ui.draw.style import DrawOptions
 
 ROOT = Path(__file__).resolve().parents[1]
 SIZE = (1280, 720)

@@ -110,9 +110,9 @@ def run(args: argparse.Namespace) -> int:
 
     from robopose.config import load_arm
     from robopose.ui.app import run as run_editor
-    from robopose.ui.camera import ViewPreset
-    from robopose.ui.recovery import recovery_path
-    from robopose.ui.render import parse_size
+    from robopose.ui.draw.camera import ViewPreset
+    from robopose.ui.draw.render import parse_size
+    from robopose.ui.editor.recovery import recovery_path
     from robopose.ui.state import Layout, initial_state
 
     if args.frames is not None and args.frames < 1:

@@ -34,8 +34,8 @@ class SimPorts:
         self.start = start
 
     def __call__(self, port: str):
-        from robopose.ui.hardware_ports import PortLease
-        from robopose.ui.hardware_state import SIM_PORT
+        from robopose.ui.hardware.ports import PortLease
+        from robopose.ui.hardware.state import SIM_PORT
 
         if port != SIM_PORT:
             return PortLease(port)
@@ -67,10 +67,10 @@ def with_panels(state, arm, args: argparse.Namespace):
     """``state`` with the panels set up from the arguments, and the runtime that serves them."""
     from dataclasses import replace
 
-    from robopose.ui.hardware_session import HardwareSession
-    from robopose.ui.hardware_state import SIM_PORT, HardwareState, Request, RequestKind, SidePage
-    from robopose.ui.timeline_files import OpenFile, read_recent, recent_path
-    from robopose.ui.timeline_runtime import PanelRuntime
+    from robopose.ui.hardware.session import HardwareSession
+    from robopose.ui.hardware.state import SIM_PORT, HardwareState, Request, RequestKind, SidePage
+    from robopose.ui.runner import PanelRuntime
+    from robopose.ui.timeline.files import OpenFile, read_recent, recent_path
 
     recent_file = recent_path()
     timeline = replace(state.timeline, recent=read_recent(recent_file), recent_file=recent_file)
@@ -87,9 +87,9 @@ def with_panels(state, arm, args: argparse.Namespace):
     files = AnimationFiles()
     if args.animation is not None:
         from robopose.errors import RoboposeError
-        from robopose.ui import timeline_edit as te
         from robopose.ui.commands import apply
-        from robopose.ui.timeline_files import perform_files
+        from robopose.ui.timeline import edit as te
+        from robopose.ui.timeline.files import perform_files
 
         timeline = perform_files(apply(state, OpenFile(args.animation)).timeline, files)
         if timeline.path is None:  # the file did not open: say why, as the loader put it

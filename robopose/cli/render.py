@@ -76,9 +76,9 @@ def run(args: argparse.Namespace) -> int:
 
     from robopose.config import load_arm
     from robopose.config.animation_file import load_animation
-    from robopose.ui.camera import ViewPreset
-    from robopose.ui.render import RenderSettings, parse_size, render_frames
-    from robopose.ui.style import DrawOptions
+    from robopose.ui.draw.camera import ViewPreset
+    from robopose.ui.draw.render import RenderSettings, parse_size, render_frames
+    from robopose.ui.draw.style import DrawOptions
 
     options.fps(args.fps)
     width, height = options.frame_size(*parse_size(args.size))

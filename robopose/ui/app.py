@@ -20,14 +20,14 @@ from robopose.errors import RoboposeError
 from robopose.model import Arm
 from robopose.motion import Animation
 from robopose.ui import commands as c
-from robopose.ui import recovery
 from robopose.ui.commands import apply
+from robopose.ui.editor import recovery
 from robopose.ui.input import InputMapper
 from robopose.ui.state import Document, EditorState, EffectKind
 from robopose.ui.view import draw_editor
 
 if TYPE_CHECKING:
-    from robopose.ui.timeline_runtime import PanelRuntime
+    from robopose.ui.runner import PanelRuntime
 
 Clock = Callable[[], float]
 

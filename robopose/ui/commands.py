@@ -11,8 +11,9 @@ from dataclasses import dataclass
 from enum import Enum
 
 from robopose.motion import Animation
-from robopose.ui import editing, posing, session, timeline_panels
-from robopose.ui.camera import ViewPreset
+from robopose.ui import spine as timeline_panels
+from robopose.ui.draw.camera import ViewPreset
+from robopose.ui.editor import editing, posing, session
 from robopose.ui.state import Document, EditorState, EntryPurpose
 
 
@@ -277,7 +278,7 @@ def _double(state: EditorState, c: DoubleClick) -> EditorState:
     if c.button is Button.LEFT:
         return posing.add_target(state, c.x, c.y)
     if c.button is Button.RIGHT:
-        from robopose.ui.picking import target_at
+        from robopose.ui.editor.picking import target_at
 
         return posing.remove_target(state, target_at(state.camera, state.doc, c.x, c.y))
     return state
@@ -333,7 +334,7 @@ def apply(state: EditorState, command: Command) -> EditorState:
     """The state after ``command``. Never raises for user mistakes: they become a message.
 
     The timeline and hardware panels see each command first (see
-    :mod:`robopose.ui.timeline_panels`)."""
+    :mod:`robopose.ui.spine`)."""
     if state.timeline is not None:
         routed = timeline_panels.route(state, command)
         if routed is not None:

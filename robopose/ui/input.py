@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import pygame
 
 from robopose.ui import commands as c
-from robopose.ui.camera import ViewPreset
+from robopose.ui.draw.camera import ViewPreset
 from robopose.ui.state import EditorState, EntryPurpose
 
 DOUBLE_CLICK_S = 0.35  # [s] the most time between the two presses of a double-click
@@ -133,7 +133,7 @@ class InputMapper:
         return [c.Press(x, y, button, self._shift)]
 
     def _key(self, event, state: EditorState) -> list:
-        from robopose.ui.timeline_keys import panel_keys
+        from robopose.ui.timeline.keys import panel_keys
 
         panel = panel_keys(event, state)  # the timeline and hardware panels' keys, Esc's stop
         if panel is not None:

@@ -14,10 +14,10 @@ from pathlib import Path
 
 from robopose.model import Arm, JointTree, Pose
 from robopose.motion import Animation
-from robopose.ui.camera import Camera
-from robopose.ui.geometry import default_camera, reach_points
-from robopose.ui.hardware_state import HardwareState, SidePage
-from robopose.ui.timeline_state import Focus, TimelineQuestion, TimelineState, initial_timeline
+from robopose.ui.draw.camera import Camera
+from robopose.ui.draw.geometry import default_camera, reach_points
+from robopose.ui.hardware.state import HardwareState, SidePage
+from robopose.ui.timeline.state import Focus, TimelineQuestion, TimelineState, initial_timeline
 
 PANEL_WIDTH = 300  # [px] the side panel on the right
 STATUS_HEIGHT = 28  # [px] the status bar at the bottom

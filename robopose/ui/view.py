@@ -10,17 +10,17 @@ from functools import lru_cache
 import pygame
 
 from robopose.model import JointKind
-from robopose.ui import primitives as pr
-from robopose.ui.collisions import look
-from robopose.ui.draw import draw_scene
-from robopose.ui.editing import display_value
-from robopose.ui.geometry import Scene
+from robopose.ui.draw import primitives as pr
+from robopose.ui.draw.geometry import Scene
+from robopose.ui.draw.scene import draw_scene
+from robopose.ui.draw.style import DEFAULT_OPTIONS, DEFAULT_THEME, DrawOptions, Theme
+from robopose.ui.editor.collisions import look
+from robopose.ui.editor.editing import display_value
+from robopose.ui.editor.view import draw_panel, draw_status
 from robopose.ui.input import HELP
-from robopose.ui.panel import draw_panel, draw_status
+from robopose.ui.panels import draw_panels, draw_viewport_extras
 from robopose.ui.state import DragKind, EditorState
-from robopose.ui.style import DEFAULT_OPTIONS, DEFAULT_THEME, DrawOptions, Theme
-from robopose.ui.timeline_keys import PANEL_HELP
-from robopose.ui.timeline_window import draw_panels, draw_viewport_extras
+from robopose.ui.timeline.keys import PANEL_HELP
 
 VIEW_OPTIONS = DrawOptions(unit=1.0)  # the window keeps one size of lines and text
 

@@ -9,8 +9,8 @@ from robopose.config import dump_arm, parse_arm, save_arm
 from robopose.config.animation_file import dump_animation, parse_animation
 from robopose.config.source import Document as Source
 from robopose.model import forward
-from robopose.ui import recovery
 from robopose.ui.app import perform, run
+from robopose.ui.editor import recovery
 from robopose.ui.state import Question
 
 
@@ -78,7 +78,7 @@ def test_double_click_then_drag_moves_the_arm(planar_state):
 
 
 def test_quit_with_unsaved_changes_asks_first(figure_state):
-    from robopose.ui import editing
+    from robopose.ui.editor import editing
 
     dirty = editing.save_pose(figure_state, "x")
 
@@ -94,7 +94,7 @@ def test_quit_with_unsaved_changes_asks_first(figure_state):
 
 
 def test_save_and_autosave_effects_write_files(figure_state, tmp_path):
-    from robopose.ui import editing, session
+    from robopose.ui.editor import editing, session
 
     config, rec = tmp_path / "figure.yaml", tmp_path / ".figure.recovery.yaml"
     s = replace(figure_state, path=config, recovery=rec)
@@ -109,7 +109,7 @@ def test_save_and_autosave_effects_write_files(figure_state, tmp_path):
 
 
 def test_a_recovery_file_is_offered_at_start(figure_state, tmp_path):
-    from robopose.ui import editing
+    from robopose.ui.editor import editing
 
     rec = tmp_path / ".figure.recovery.yaml"
     newer = editing.save_pose(figure_state, "lean").doc
@@ -127,8 +127,8 @@ def test_a_recovery_file_is_offered_at_start(figure_state, tmp_path):
 
 
 def test_an_unsaved_animation_survives_a_crash(figure_state, tmp_path):
-    from robopose.ui import session
-    from robopose.ui import timeline_edit as te
+    from robopose.ui.editor import session
+    from robopose.ui.timeline import edit as te
 
     rec = tmp_path / ".figure.recovery.yaml"
     s = replace(figure_state, recovery=rec)
@@ -150,7 +150,7 @@ def test_an_unsaved_animation_survives_a_crash(figure_state, tmp_path):
 
 
 def test_failed_save_is_a_message(figure_state, tmp_path):
-    from robopose.ui import session
+    from robopose.ui.editor import session
 
     s = replace(figure_state, path=tmp_path / "missing" / "dir" / "x.yaml")
     blocked = tmp_path / "missing"

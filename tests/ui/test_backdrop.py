@@ -3,10 +3,10 @@
 import pygame
 import pytest
 
-from robopose.ui.backdrop import backdrop, grid_plane, nice_step
-from robopose.ui.camera import ViewPreset
-from robopose.ui.geometry import default_camera
-from robopose.ui.style import DEFAULT_THEME
+from robopose.ui.draw.backdrop import backdrop, grid_plane, nice_step
+from robopose.ui.draw.camera import ViewPreset
+from robopose.ui.draw.geometry import default_camera
+from robopose.ui.draw.style import DEFAULT_THEME
 
 
 def test_nice_steps():

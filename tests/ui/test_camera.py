@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from robopose.errors import RoboposeError
-from robopose.ui.camera import Camera, Projection, ViewPreset, camera_along, plane_normal
+from robopose.ui.draw.camera import Camera, Projection, ViewPreset, camera_along, plane_normal
 
 W, H = 800, 600
 

@@ -7,19 +7,19 @@ import numpy as np
 import pygame
 
 from robopose.motion import Animation, Timeline
-from robopose.ui import posing
 from robopose.ui.app import run
-from robopose.ui.camera import ViewPreset
-from robopose.ui.collisions import AVOID_MARGIN, checker_for, clearance_text, look
 from robopose.ui.commands import ToggleAvoidance
-from robopose.ui.geometry import arm_geometry
+from robopose.ui.draw.camera import ViewPreset
+from robopose.ui.draw.geometry import arm_geometry
+from robopose.ui.draw.style import DEFAULT_THEME
+from robopose.ui.editor import posing
+from robopose.ui.editor.collisions import AVOID_MARGIN, checker_for, clearance_text, look
+from robopose.ui.editor.session import fit_view
+from robopose.ui.editor.view import status_parts
 from robopose.ui.input import HELP, InputMapper
-from robopose.ui.panel import status_parts
-from robopose.ui.session import fit_view
+from robopose.ui.spine import strip_layout
 from robopose.ui.state import Layout, Target, initial_state
-from robopose.ui.style import DEFAULT_THEME
-from robopose.ui.timeline_panels import strip_layout
-from robopose.ui.timeline_state import initial_timeline
+from robopose.ui.timeline.state import initial_timeline
 from robopose.ui.view import draw_editor
 
 from .test_app import FakeClock, post

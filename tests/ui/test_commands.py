@@ -3,8 +3,8 @@
 import pytest
 
 from robopose.ui import commands as c
-from robopose.ui.camera import ViewPreset
 from robopose.ui.commands import apply
+from robopose.ui.draw.camera import ViewPreset
 from robopose.ui.state import EntryPurpose, Question
 
 
@@ -94,8 +94,9 @@ def test_editor_logic_imports_no_pygame():
     import subprocess
     import sys
 
-    modules = ["state", "commands", "posing", "session", "editing", "structure", "picking",
-               "camera", "geometry", "style", "recovery"]
+    modules = ["state", "commands", "editor.posing", "editor.session", "editor.editing",
+               "editor.structure", "editor.picking", "draw.camera", "draw.geometry", "draw.style",
+               "editor.recovery"]
     code = "; ".join(f"import robopose.ui.{m}" for m in modules)
     code += "; import sys; print('pygame' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

@@ -5,10 +5,10 @@ import pygame
 import pytest
 
 from robopose.model import forward
-from robopose.ui.camera import ViewPreset
-from robopose.ui.draw import draw_scene
-from robopose.ui.geometry import Scene, default_camera, reach_points
-from robopose.ui.style import DEFAULT_THEME, DrawOptions
+from robopose.ui.draw.camera import ViewPreset
+from robopose.ui.draw.geometry import Scene, default_camera, reach_points
+from robopose.ui.draw.scene import draw_scene
+from robopose.ui.draw.style import DEFAULT_THEME, DrawOptions
 
 
 def render(tree, scene, view=None, options=None, size=(320, 240)):

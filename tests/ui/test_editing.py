@@ -6,7 +6,7 @@ from dataclasses import replace
 import pytest
 
 from robopose.model import JointKind
-from robopose.ui import editing, posing
+from robopose.ui.editor import editing, posing
 from robopose.ui.state import EntryPurpose, Question
 
 

@@ -6,7 +6,7 @@ import pygame
 import pytest
 
 from robopose.errors import RoboposeError
-from robopose.ui.encoders import GifWriter, Mp4Writer
+from robopose.ui.draw.encoders import GifWriter, Mp4Writer
 
 
 def frames(count, size=(64, 48)):

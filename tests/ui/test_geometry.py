@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from robopose.model import Effector, Joint, JointKind, JointTree, forward
-from robopose.ui.camera import ViewPreset
-from robopose.ui.geometry import LimitSide, arm_geometry, default_camera, planar_normal
+from robopose.ui.draw.camera import ViewPreset
+from robopose.ui.draw.geometry import LimitSide, arm_geometry, default_camera, planar_normal
 
 
 def test_positions_and_links_of_a_planar_arm(planar):

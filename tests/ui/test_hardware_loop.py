@@ -11,11 +11,11 @@ import pytest
 from robopose.config.animation_file import load_animation
 from robopose.motion import Animation, Timeline, check
 from robopose.ui.app import run
-from robopose.ui.hardware_session import HardwareSession
-from robopose.ui.hardware_state import HardwareState, LinkStatus, Request, RequestKind
+from robopose.ui.hardware.session import HardwareSession
+from robopose.ui.hardware.state import HardwareState, LinkStatus, Request, RequestKind
+from robopose.ui.runner import PanelRuntime
 from robopose.ui.state import Layout, initial_state
-from robopose.ui.timeline_runtime import PanelRuntime
-from robopose.ui.timeline_state import initial_timeline
+from robopose.ui.timeline.state import initial_timeline
 
 from .timeline_support import OMX_FILE, ROOT, SimPorts, omx_arm
 
@@ -170,7 +170,7 @@ def test_a_fault_in_the_sim_is_named_and_stops_streaming():
 
 def test_the_stop_button_is_a_click_away():
     rig = Rig()
-    from robopose.ui.hardware_state import stop_button_rect
+    from robopose.ui.hardware.state import stop_button_rect
 
     x, y, w, h = stop_button_rect(rig.state.layout.viewport)
     rig.events[20] = [lambda: pygame.event.post(pygame.event.Event(

@@ -7,8 +7,8 @@ import pytest
 from robopose.drivers import ArmLink, DynamixelBus
 from robopose.motion import Animation, Timeline
 from robopose.sim import BusTime
-from robopose.ui.hardware_playback import BusRun
-from robopose.ui.hardware_state import HardwareOptions, HardwareState
+from robopose.ui.hardware.playback import BusRun
+from robopose.ui.hardware.state import HardwareOptions, HardwareState
 
 from .timeline_support import SimPorts, omx_arm
 

@@ -9,10 +9,10 @@ import os
 import pytest
 
 from robopose.sim import BusTime, SimBus, VirtualClock
-from robopose.ui import hardware_state as hs
-from robopose.ui.hardware_ports import PortLease
-from robopose.ui.hardware_session import HardwareSession
-from robopose.ui.hardware_state import HardwareState, LinkStatus, apply_hardware
+from robopose.ui.hardware import state as hs
+from robopose.ui.hardware.ports import PortLease
+from robopose.ui.hardware.session import HardwareSession
+from robopose.ui.hardware.state import HardwareState, LinkStatus, apply_hardware
 from tests.drivers.scripted_port import scripted
 
 from .timeline_support import omx_arm

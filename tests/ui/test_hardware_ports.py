@@ -1,7 +1,7 @@
 """Port names and the connect check in plain words."""
 
 from robopose.errors import ServoMismatch
-from robopose.ui.hardware_ports import PortLease, describe_mismatch, system_ports
+from robopose.ui.hardware.ports import PortLease, describe_mismatch, system_ports
 
 
 def test_a_mismatch_reads_as_found_missing_and_mismatched():

@@ -7,9 +7,9 @@ import pytest
 
 from robopose.motion import Animation, Loop, Timeline
 from robopose.sim import BusTime
-from robopose.ui import hardware_state as hs
-from robopose.ui.hardware_session import HardwareSession
-from robopose.ui.hardware_state import CaptureTarget, HardwareState, LinkStatus, apply_hardware
+from robopose.ui.hardware import state as hs
+from robopose.ui.hardware.session import HardwareSession
+from robopose.ui.hardware.state import CaptureTarget, HardwareState, LinkStatus, apply_hardware
 
 from .timeline_support import SimPorts, omx_arm
 

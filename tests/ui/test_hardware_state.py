@@ -1,7 +1,7 @@
 """Hardware panel commands on states: they queue requests, never do I/O; stop is immediate."""
 
-from robopose.ui import hardware_state as hs
-from robopose.ui.hardware_state import (
+from robopose.ui.hardware import state as hs
+from robopose.ui.hardware.state import (
     HardwareState,
     LinkStatus,
     Request,

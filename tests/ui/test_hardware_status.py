@@ -3,7 +3,7 @@
 import pytest
 
 from robopose.drivers import ArmLink, DynamixelBus
-from robopose.ui.hardware_status import HEALTH, _load_value, initial_rows, read_health
+from robopose.ui.hardware.status import HEALTH, _load_value, initial_rows, read_health
 
 from .timeline_support import SimPorts, omx_arm
 

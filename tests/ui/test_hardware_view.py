@@ -3,10 +3,11 @@
 import pygame
 import pytest
 
-from robopose.ui.camera import Camera
-from robopose.ui.geometry import default_camera
-from robopose.ui.hardware_state import HardwareState, LinkStatus, ServoRow
-from robopose.ui.hardware_view import (
+from robopose.ui.draw.camera import Camera
+from robopose.ui.draw.geometry import default_camera
+from robopose.ui.draw.style import DEFAULT_THEME
+from robopose.ui.hardware.state import HardwareState, LinkStatus, ServoRow
+from robopose.ui.hardware.view import (
     MEASURED,
     draw_hardware_panel,
     draw_measured,
@@ -14,7 +15,6 @@ from robopose.ui.hardware_view import (
     in_rect,
     stop_button_rect,
 )
-from robopose.ui.style import DEFAULT_THEME
 
 from .timeline_support import omx_arm
 

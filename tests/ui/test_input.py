@@ -6,7 +6,7 @@ import pygame
 import pytest
 
 from robopose.ui import commands as c
-from robopose.ui.camera import ViewPreset
+from robopose.ui.draw.camera import ViewPreset
 from robopose.ui.input import DOUBLE_CLICK_S, HELP, InputMapper
 from robopose.ui.state import Entry, EntryPurpose, Question
 

@@ -6,8 +6,9 @@ import numpy as np
 import pygame
 
 from robopose.model import JointKind
-from robopose.ui import panel, posing
-from robopose.ui.style import DEFAULT_THEME
+from robopose.ui.draw.style import DEFAULT_THEME
+from robopose.ui.editor import posing
+from robopose.ui.editor import view as panel
 
 
 def test_value_and_limit_texts():

@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from robopose.ui.geometry import arm_geometry
-from robopose.ui.picking import (
+from robopose.ui.draw.geometry import arm_geometry
+from robopose.ui.editor.picking import (
     PICK_RADIUS,
     joint_at,
     link_joint_at,

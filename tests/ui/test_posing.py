@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from robopose.model import forward
-from robopose.ui import posing
-from robopose.ui.geometry import arm_geometry
+from robopose.ui.draw.geometry import arm_geometry
+from robopose.ui.editor import posing
 from robopose.ui.state import DragKind
 
 
@@ -61,7 +61,7 @@ def test_dragging_a_joint_like_a_knob_turns_it_and_is_one_undo_step(planar_state
 
 
 def test_drag_on_edge_on_axis_uses_sideways_motion(omx_state):
-    from robopose.ui.camera import ViewPreset
+    from robopose.ui.draw.camera import ViewPreset
 
     s = replace(omx_state, camera=omx_state.camera.with_view(ViewPreset.FRONT))
     x, y = screen_of_joint(s, "joint1")  # a vertical axis seen from the front
@@ -71,7 +71,7 @@ def test_drag_on_edge_on_axis_uses_sideways_motion(omx_state):
 
 
 def test_dragging_a_prismatic_joint_slides_it_along_its_axis(omx_state):
-    from robopose.ui.camera import ViewPreset
+    from robopose.ui.draw.camera import ViewPreset
 
     s = replace(omx_state, camera=omx_state.camera.with_view(ViewPreset.TOP))
     s = replace(s, doc=replace(s.doc, pose=s.tree.zero_pose()))

@@ -8,7 +8,7 @@ import pygame
 import pytest
 
 from robopose.errors import RoboposeError
-from robopose.ui.render import (
+from robopose.ui.draw.render import (
     RenderSettings,
     frame_times,
     iter_frames,

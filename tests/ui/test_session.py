@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robopose.ui import posing, session
-from robopose.ui.camera import ViewPreset
+from robopose.ui.draw.camera import ViewPreset
+from robopose.ui.editor import posing, session
 from robopose.ui.state import EffectKind, Question
 
 
@@ -46,7 +46,7 @@ def test_undo_redo_walks_the_history(planar_state):
 
 
 def test_undo_drops_selections_that_no_longer_exist(planar_state):
-    from robopose.ui import editing
+    from robopose.ui.editor import editing
 
     s = editing.add_child_joint(replace(planar_state, selected="j3"))
     assert s.selected == "j3_child"
@@ -54,7 +54,7 @@ def test_undo_drops_selections_that_no_longer_exist(planar_state):
 
 
 def test_save_asks_the_app_and_saved_clears_dirty(figure_state, tmp_path):
-    from robopose.ui import editing
+    from robopose.ui.editor import editing
 
     s = replace(figure_state, path=tmp_path / "fig.yaml", recovery=tmp_path / ".fig.rec")
     s = editing.save_pose(s, "pose2")
@@ -84,7 +84,7 @@ def test_autosave_only_with_unsaved_work_and_after_the_period(planar_state, tmp_
 
 
 def test_quit_asks_when_dirty(figure_state):
-    from robopose.ui import editing
+    from robopose.ui.editor import editing
 
     assert session.request_quit(figure_state).quit
     dirty = editing.save_pose(figure_state, "x")
@@ -109,7 +109,7 @@ def test_restore_offer(planar_state, tmp_path):
 
 def keyed(state, path=None):
     """``state`` with an unsaved key frame on the timeline (the animation belongs to ``path``)."""
-    from robopose.ui import timeline_edit as te
+    from robopose.ui.timeline import edit as te
 
     ts = replace(state.timeline, path=path)
     ts = te.apply_timeline(ts, te.AddKey(state.tree.pose(j1=0.4)))

@@ -4,7 +4,7 @@ import pytest
 
 from robopose.errors import ModelError
 from robopose.model import Arm, JointKind, MirrorPair, ServoSpec
-from robopose.ui import structure
+from robopose.ui.editor import structure
 
 
 def servoed(tree):

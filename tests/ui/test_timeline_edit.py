@@ -7,9 +7,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from robopose.motion import Interpolation
-from robopose.ui import timeline_edit as te
-from robopose.ui.timeline_layout import StripLayout
-from robopose.ui.timeline_state import TimelineDragKind, initial_timeline
+from robopose.ui.timeline import edit as te
+from robopose.ui.timeline.layout import StripLayout
+from robopose.ui.timeline.state import TimelineDragKind, initial_timeline
 
 from .timeline_support import OMX_FILE, omx_arm
 

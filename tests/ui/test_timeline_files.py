@@ -6,9 +6,9 @@ from pathlib import Path
 import pytest
 
 from robopose.config.animation_file import load_animation, save_animation
-from robopose.ui import timeline_edit as te
-from robopose.ui import timeline_files as tf
-from robopose.ui.timeline_state import FileEffectKind, TimelineQuestion, initial_timeline
+from robopose.ui.timeline import edit as te
+from robopose.ui.timeline import files as tf
+from robopose.ui.timeline.state import FileEffectKind, TimelineQuestion, initial_timeline
 
 from .timeline_support import OMX_FILE, omx_arm
 

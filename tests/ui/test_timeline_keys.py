@@ -4,14 +4,14 @@ import pygame
 import pytest
 
 from robopose.ui import commands as c
-from robopose.ui import hardware_state as hs
-from robopose.ui import timeline_edit as te
-from robopose.ui import timeline_files as tf
-from robopose.ui import timeline_panels as tp
-from robopose.ui.hardware_state import CaptureTarget
+from robopose.ui import spine as tp
+from robopose.ui.hardware import state as hs
+from robopose.ui.hardware.state import CaptureTarget
 from robopose.ui.input import HELP, InputMapper
 from robopose.ui.state import Entry, EntryPurpose, Question, initial_state
-from robopose.ui.timeline_keys import PANEL_HELP
+from robopose.ui.timeline import edit as te
+from robopose.ui.timeline import files as tf
+from robopose.ui.timeline.keys import PANEL_HELP
 
 from .timeline_support import omx_arm
 

@@ -4,7 +4,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from robopose.ui.timeline_layout import KEY_HIT_PX, StripLayout, StripZone, key_at, strip_for
+from robopose.ui.timeline.layout import KEY_HIT_PX, StripLayout, StripZone, key_at, strip_for
 
 
 def test_rows_from_top_to_bottom():

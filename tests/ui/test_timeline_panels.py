@@ -7,14 +7,14 @@ from pathlib import Path
 import pytest
 
 from robopose.ui import commands as c
-from robopose.ui import hardware_state as hs
-from robopose.ui import timeline_edit as te
-from robopose.ui import timeline_files as tf
-from robopose.ui import timeline_panels as tp
+from robopose.ui import spine as tp
 from robopose.ui.commands import apply
-from robopose.ui.hardware_state import SidePage, stop_button_rect
+from robopose.ui.hardware import state as hs
+from robopose.ui.hardware.state import SidePage, stop_button_rect
 from robopose.ui.state import EntryPurpose, Question, initial_state
-from robopose.ui.timeline_state import FileEffectKind, Focus, TimelineQuestion
+from robopose.ui.timeline import edit as te
+from robopose.ui.timeline import files as tf
+from robopose.ui.timeline.state import FileEffectKind, Focus, TimelineQuestion
 
 from .timeline_support import omx_arm
 
@@ -144,9 +144,9 @@ def test_panel_logic_imports_no_pygame():
     import subprocess
     import sys
 
-    modules = ["timeline_state", "timeline_edit", "timeline_files", "timeline_layout",
-               "timeline_panels", "hardware_state", "hardware_session", "hardware_playback",
-               "hardware_status"]
+    modules = ["timeline.state", "timeline.edit", "timeline.files", "timeline.layout",
+               "spine", "hardware.state", "hardware.session", "hardware.playback",
+               "hardware.status"]
     code = "; ".join(f"import robopose.ui.{m}" for m in modules)
     code += "; import sys; print('pygame' in sys.modules, 'robopose.sim' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

@@ -4,10 +4,10 @@ from dataclasses import replace
 
 import pygame
 
-from robopose.ui import timeline_edit as te
-from robopose.ui.render import RenderSettings
-from robopose.ui.timeline_render import RenderJob
-from robopose.ui.timeline_state import initial_timeline
+from robopose.ui.draw.render import RenderSettings
+from robopose.ui.timeline import edit as te
+from robopose.ui.timeline.render_job import RenderJob
+from robopose.ui.timeline.state import initial_timeline
 
 from .timeline_support import omx_arm
 

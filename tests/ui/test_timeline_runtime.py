@@ -5,15 +5,15 @@ from dataclasses import replace
 import pytest
 
 from robopose.config.animation_file import load_animation, save_animation
-from robopose.ui import hardware_state as hs
-from robopose.ui import timeline_files as tf
-from robopose.ui import timeline_panels as tp
+from robopose.ui import spine as tp
 from robopose.ui.commands import apply
-from robopose.ui.hardware_session import HardwareSession
-from robopose.ui.hardware_state import CaptureTarget, LinkStatus
-from robopose.ui.render import RenderSettings
+from robopose.ui.draw.render import RenderSettings
+from robopose.ui.hardware import state as hs
+from robopose.ui.hardware.session import HardwareSession
+from robopose.ui.hardware.state import CaptureTarget, LinkStatus
+from robopose.ui.runner import PanelRuntime
 from robopose.ui.state import initial_state
-from robopose.ui.timeline_runtime import PanelRuntime
+from robopose.ui.timeline import files as tf
 
 from .timeline_support import SimPorts, omx_arm
 
@@ -34,7 +34,7 @@ def keyed():
 
 
 def test_playhead_advances_by_the_clock_and_the_pose_follows():
-    from robopose.ui import timeline_edit as te
+    from robopose.ui.timeline import edit as te
 
     runtime = PanelRuntime()
     state = apply(replace(keyed(), timeline=replace(keyed().timeline, playhead=0.0)),

@@ -6,7 +6,7 @@ import pytest
 
 from robopose.errors import ModelError
 from robopose.motion import Animation, Timeline
-from robopose.ui.timeline_state import (
+from robopose.ui.timeline.state import (
     HISTORY_LIMIT,
     MIN_SPAN,
     clamp_playhead,
@@ -63,7 +63,7 @@ def test_marks_place_excesses_on_their_segment_with_the_joint():
 def test_span_grows_with_the_animation_and_freezes_during_a_drag():
     ts = initial_timeline(omx_arm(), animation(5.0))
     assert ts.span() == pytest.approx(5.0 * 1.1 + 0.25)
-    from robopose.ui.timeline_state import TimelineDrag, TimelineDragKind
+    from robopose.ui.timeline.state import TimelineDrag, TimelineDragKind
 
     dragging = replace(ts, drag=TimelineDrag(TimelineDragKind.PLAYHEAD, 0.0, ts.animation, 9.0))
     assert dragging.span() == 9.0

@@ -5,11 +5,11 @@ from dataclasses import replace
 import pygame
 import pytest
 
-from robopose.ui import timeline_edit as te
-from robopose.ui.style import DEFAULT_THEME
-from robopose.ui.timeline_layout import StripLayout, strip_for
-from robopose.ui.timeline_state import initial_timeline
-from robopose.ui.timeline_view import draw_timeline
+from robopose.ui.draw.style import DEFAULT_THEME
+from robopose.ui.timeline import edit as te
+from robopose.ui.timeline.layout import StripLayout, strip_for
+from robopose.ui.timeline.state import initial_timeline
+from robopose.ui.timeline.view import draw_timeline
 
 from .timeline_support import omx_arm
 

@@ -4,11 +4,11 @@ from dataclasses import replace
 
 import pygame
 
-from robopose.ui.hardware_state import LinkStatus, SidePage
-from robopose.ui.hardware_view import MEASURED
+from robopose.ui.draw.style import DEFAULT_THEME
+from robopose.ui.hardware.state import LinkStatus, SidePage
+from robopose.ui.hardware.view import MEASURED
+from robopose.ui.panels import draw_panels, draw_viewport_extras
 from robopose.ui.state import initial_state
-from robopose.ui.style import DEFAULT_THEME
-from robopose.ui.timeline_window import draw_panels, draw_viewport_extras
 
 from .timeline_support import omx_arm
 

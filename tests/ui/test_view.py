@@ -5,9 +5,9 @@ from dataclasses import replace
 import numpy as np
 import pygame
 
-from robopose.ui import posing
+from robopose.ui.draw.style import DEFAULT_THEME
+from robopose.ui.editor import posing
 from robopose.ui.state import Entry, EntryPurpose, Question
-from robopose.ui.style import DEFAULT_THEME
 from robopose.ui.view import draw_editor, scene_of
 
 
@@ -44,7 +44,7 @@ def test_help_question_and_entry_change_the_picture(planar_state):
 
 
 def test_many_joints_fit_in_the_panel(omx_state):
-    from robopose.ui import editing
+    from robopose.ui.editor import editing
 
     s = omx_state
     for _ in range(30):
@@ -54,7 +54,7 @@ def test_many_joints_fit_in_the_panel(omx_state):
 
 
 def test_dragged_joint_shows_its_value_by_the_cursor(planar_state):
-    from robopose.ui.geometry import arm_geometry
+    from robopose.ui.draw.geometry import arm_geometry
 
     geo = arm_geometry(planar_state.tree, planar_state.doc.pose)
     x, y = planar_state.camera.project(geo.positions[1])[0]

@@ -27,7 +27,7 @@ class SimPorts:
 
     def __call__(self, port):
         import robopose.sim as sim
-        from robopose.ui.hardware_ports import PortLease
+        from robopose.ui.hardware.ports import PortLease
 
         if port != "sim://":
             return PortLease(port)

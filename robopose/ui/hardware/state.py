@@ -1,7 +1,7 @@
 """The hardware panel's state and commands: plain frozen data, no pygame and no I/O.
 
 A command changes what the panel shows and queues a :class:`Request`; the app hands the
-requests to :class:`~robopose.ui.hardware_session.HardwareSession`, which talks to the bus
+requests to :class:`~robopose.ui.hardware.session.HardwareSession`, which talks to the bus
 through :mod:`robopose.drivers` (its streamer, player and link: one safety path) and reports
 back the next state. Stopping is the exception that cannot wait: :class:`Stop` clears live
 mode in the state at once, and the session holds the arm in the same frame.

@@ -18,12 +18,12 @@ from pathlib import Path
 from robopose.errors import RoboposeError
 from robopose.model import Arm
 from robopose.motion import Keyframe, PartialPose, PoseLibrary, Timeline
-from robopose.ui import hardware_state as hs
-from robopose.ui import timeline_edit as te
-from robopose.ui import timeline_files as tf
-from robopose.ui.hardware_state import SidePage, in_rect, stop_button_rect
-from robopose.ui.timeline_layout import StripLayout
-from robopose.ui.timeline_state import Focus, TimelineQuestion, TimelineState, with_animation
+from robopose.ui.hardware import state as hs
+from robopose.ui.hardware.state import SidePage, in_rect, stop_button_rect
+from robopose.ui.timeline import edit as te
+from robopose.ui.timeline import files as tf
+from robopose.ui.timeline.layout import StripLayout
+from robopose.ui.timeline.state import Focus, TimelineQuestion, TimelineState, with_animation
 
 # -- commands that need the editor's state ---------------------------------------------------
 

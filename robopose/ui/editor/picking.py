@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from robopose.ui.camera import Camera
-from robopose.ui.geometry import ArmGeometry
+from robopose.ui.draw.camera import Camera
+from robopose.ui.draw.geometry import ArmGeometry
 from robopose.ui.state import Document
 
 PICK_RADIUS = 14.0  # [px] how close the cursor must be to grab a joint or a target

@@ -6,9 +6,9 @@ import math
 from dataclasses import replace
 
 from robopose.motion import Animation
-from robopose.ui import editing, posing
-from robopose.ui import timeline_files as tf
-from robopose.ui.camera import ViewPreset
+from robopose.ui.draw.camera import ViewPreset
+from robopose.ui.editor import editing, posing
+from robopose.ui.spine import rebase
 from robopose.ui.state import (
     Document,
     EditorState,
@@ -18,7 +18,7 @@ from robopose.ui.state import (
     SolverStatus,
     framed,
 )
-from robopose.ui.timeline_panels import rebase
+from robopose.ui.timeline import files as tf
 
 AUTOSAVE_PERIOD = 10.0  # [s] between recovery-file writes while there are unsaved edits
 ZOOM_PER_STEP = 1.15

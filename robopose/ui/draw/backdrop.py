@@ -8,9 +8,9 @@ from functools import lru_cache
 import numpy as np
 import pygame
 
-from robopose.ui import primitives as pr
-from robopose.ui.camera import Camera
-from robopose.ui.style import Theme, mix
+from robopose.ui.draw import primitives as pr
+from robopose.ui.draw.camera import Camera
+from robopose.ui.draw.style import Theme, mix
 
 
 def nice_step(minimum: float) -> float:

@@ -1,4 +1,4 @@
-"""Draw the timeline strip from a :class:`~robopose.ui.timeline_state.TimelineState`.
+"""Draw the timeline strip from a :class:`~robopose.ui.timeline.state.TimelineState`.
 
 Key frames are diamonds on a time axis, holds thick bars, each segment a line in its
 interpolation's colour, pre-flight excesses red spans with the joint named, the playhead a
@@ -10,11 +10,11 @@ from __future__ import annotations
 import pygame
 
 from robopose.motion import Interpolation
-from robopose.ui import primitives as pr
-from robopose.ui.backdrop import nice_step
-from robopose.ui.style import Colour, Theme, mix
-from robopose.ui.timeline_layout import StripLayout
-from robopose.ui.timeline_state import TimelineState
+from robopose.ui.draw import primitives as pr
+from robopose.ui.draw.backdrop import nice_step
+from robopose.ui.draw.style import Colour, Theme, mix
+from robopose.ui.timeline.layout import StripLayout
+from robopose.ui.timeline.state import TimelineState
 
 TEXT = 17  # [px] font size on the strip
 

@@ -24,7 +24,7 @@ from robopose.drivers import (
 )
 from robopose.errors import BusError
 from robopose.motion import Animation
-from robopose.ui.hardware_state import HardwareOptions, HardwareState
+from robopose.ui.hardware.state import HardwareOptions, HardwareState
 
 
 class BusRun:

@@ -13,9 +13,9 @@ import numpy as np
 
 from robopose.model import JointKind
 from robopose.solver import step
-from robopose.ui.geometry import arm_geometry
-from robopose.ui.picking import joint_at, link_joint_at, nearest_effector, target_at
-from robopose.ui.solving import solve_targets
+from robopose.ui.draw.geometry import arm_geometry
+from robopose.ui.editor.picking import joint_at, link_joint_at, nearest_effector, target_at
+from robopose.ui.editor.solving import solve_targets
 from robopose.ui.state import (
     Document,
     Drag,

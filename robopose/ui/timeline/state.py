@@ -1,7 +1,7 @@
 """The timeline panel's state: an animation being edited, the playhead, playback, pre-flight marks.
 
-Plain frozen data over :mod:`robopose.motion`, no pygame. :mod:`robopose.ui.timeline_edit` turns
-one state into the next; :mod:`robopose.ui.timeline_view` draws it. Every edit of the animation
+Plain frozen data over :mod:`robopose.motion`, no pygame. :mod:`robopose.ui.timeline.edit` turns
+one state into the next; :mod:`robopose.ui.timeline.view` draws it. Every edit of the animation
 goes through :func:`edited`, which keeps the undo stack and recomputes the pre-flight marks, so
 no edit can skip either.
 """
@@ -24,7 +24,7 @@ from robopose.motion import (
     check,
 )
 from robopose.motion.collision_check import CollisionReport, check_collisions
-from robopose.ui.collisions import checker_for
+from robopose.ui.editor.collisions import checker_for
 
 HISTORY_LIMIT = 200  # undo steps kept
 MIN_SPAN = 2.0  # [s] the shortest stretch of time the strip shows

@@ -1,8 +1,8 @@
-"""Draw a :class:`~robopose.ui.geometry.Scene` through a camera onto a pygame Surface.
+"""Draw a :class:`~robopose.ui.draw.geometry.Scene` through a camera onto a pygame Surface.
 
 The one drawing routine shared by ``robopose render`` and the editor's viewport. It needs a
 Surface, not a window, so it runs headless. Widths scale with the surface (see
-:class:`~robopose.ui.style.DrawOptions`).
+:class:`~robopose.ui.draw.style.DrawOptions`).
 """
 
 from __future__ import annotations
@@ -12,11 +12,11 @@ import pygame
 
 from robopose.model import JointKind
 from robopose.model.collision_spec import base_link_name
-from robopose.ui import primitives as pr
-from robopose.ui.backdrop import backdrop
-from robopose.ui.camera import Camera
-from robopose.ui.geometry import ArmGeometry, LimitSide, Scene, arm_geometry
-from robopose.ui.style import DEFAULT_OPTIONS, DEFAULT_THEME, Colour, DrawOptions, Theme, mix
+from robopose.ui.draw import primitives as pr
+from robopose.ui.draw.backdrop import backdrop
+from robopose.ui.draw.camera import Camera
+from robopose.ui.draw.geometry import ArmGeometry, LimitSide, Scene, arm_geometry
+from robopose.ui.draw.style import DEFAULT_OPTIONS, DEFAULT_THEME, Colour, DrawOptions, Theme, mix
 
 ARC_RADIUS = 28.0  # [unit px] on-screen radius of a revolute joint's limit arc
 ARC_SEGMENTS = 32  # segments of a full circle of limit arc

@@ -1,6 +1,6 @@
 """Rendering the animation to PNG frames from the editor, a few frames per editor frame.
 
-The frames come from :func:`robopose.ui.render.iter_frames`, the renderer ``robopose render``
+The frames come from :func:`robopose.ui.draw.render.iter_frames`, the renderer ``robopose render``
 uses, and are named the same way; the editor keeps drawing between them, so the progress bar
 moves and STOP stays responsive.
 """
@@ -12,7 +12,7 @@ from pathlib import Path
 import pygame
 
 from robopose.motion import Animation
-from robopose.ui.render import FRAME_PATTERN, RenderSettings, frame_times, iter_frames
+from robopose.ui.draw.render import FRAME_PATTERN, RenderSettings, frame_times, iter_frames
 
 
 class RenderJob:

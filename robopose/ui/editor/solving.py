@@ -1,7 +1,7 @@
 """The editor's calls to the solver: the document's targets, kept clear of collisions.
 
 No pygame. With avoidance on (:attr:`EditorState.avoid`, and the arm has collision geometry)
-no solved pose comes closer than :data:`~robopose.ui.collisions.AVOID_MARGIN` to a collision
+no solved pose comes closer than :data:`~robopose.ui.editor.collisions.AVOID_MARGIN` to a collision
 while the pose on screen keeps that margin.
 """
 
@@ -12,8 +12,8 @@ import math
 import numpy as np
 
 from robopose.solver import IKResult, solve
-from robopose.ui.collisions import avoidance_for
-from robopose.ui.geometry import arm_geometry
+from robopose.ui.draw.geometry import arm_geometry
+from robopose.ui.editor.collisions import avoidance_for
 from robopose.ui.state import UNREACHABLE, Document, EditorState
 
 LIVE_ITERATIONS = 30  # solver budget per mouse move while a target is dragged
@@ -29,7 +29,7 @@ def _residuals(tree, pose, doc: Document) -> dict[str, float]:
 def solve_targets(state: EditorState, live: bool) -> tuple[IKResult, tuple[str, ...]]:
     """The solver's answer for the document's targets and the targets it left short only to
     stay clear of a collision. With avoidance on (``state.avoid`` and collision geometry) no
-    pose closer than :data:`~robopose.ui.collisions.AVOID_MARGIN` is taken when the current
+    pose closer than :data:`~robopose.ui.editor.collisions.AVOID_MARGIN` is taken when the current
     pose keeps it: the quick live solve's CCD sweeps may cross a shape, so it falls back to the
     full solve with restarts, and then to the current pose."""
     doc, tree = state.doc, state.tree

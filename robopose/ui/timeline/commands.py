@@ -1,5 +1,5 @@
 """The timeline panel's commands: small frozen dataclasses, applied by
-:func:`robopose.ui.timeline_edit.apply_timeline`. Times are [s]; poses are full poses of the
+:func:`robopose.ui.timeline.edit.apply_timeline`. Times are [s]; poses are full poses of the
 arm's tree."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 from robopose.model import Pose
 from robopose.motion import Interpolation
-from robopose.ui.timeline_layout import StripLayout
+from robopose.ui.timeline.layout import StripLayout
 
 
 @dataclass(frozen=True)

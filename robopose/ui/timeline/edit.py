@@ -1,5 +1,5 @@
 """``apply_timeline(state, command) -> state``: every timeline behaviour, no pygame (the
-commands are in :mod:`robopose.ui.timeline_commands`).
+commands are in :mod:`robopose.ui.timeline.commands`).
 
 Key frames are added from a pose the command carries (the editor's current pose, a library
 pose, or the interpolated pose under the playhead), retimed by dragging, deleted, given an
@@ -15,7 +15,7 @@ from dataclasses import replace
 from robopose.errors import ModelError, RoboposeError
 from robopose.model import Pose
 from robopose.motion import Interpolation, Loop, PartialPose, retime
-from robopose.ui.timeline_commands import (
+from robopose.ui.timeline.commands import (
     AddKey,
     AddLibraryKey,
     Advance,
@@ -38,8 +38,8 @@ from robopose.ui.timeline_commands import (
     ToggleOnion,
     TogglePlay,
 )
-from robopose.ui.timeline_layout import StripZone, key_at
-from robopose.ui.timeline_state import (
+from robopose.ui.timeline.layout import StripZone, key_at
+from robopose.ui.timeline.state import (
     SPEEDS,
     TimelineDrag,
     TimelineDragKind,
@@ -339,7 +339,7 @@ def apply_timeline(state: TimelineState, command: TimelineCommand) -> TimelineSt
     """The timeline state after ``command``; user mistakes become a message, never a raise."""
     handler = _HANDLERS.get(type(command))
     if handler is None:
-        from robopose.ui.timeline_files import apply_file_command
+        from robopose.ui.timeline.files import apply_file_command
 
         return apply_file_command(state, command)
     try:

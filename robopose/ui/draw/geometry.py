@@ -2,7 +2,7 @@
 
 :func:`arm_geometry` turns a tree and a pose into what the view draws: joint positions and
 world axes, link segments, prismatic rails, limit arcs and effector points [m]. The view projects
-them through a :class:`~robopose.ui.camera.Camera`; the editor's picking uses the same numbers.
+them through a :class:`~robopose.ui.draw.camera.Camera`; the editor's picking uses the same numbers.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import numpy as np
 
 from robopose.model import JointKind, JointTree, Pose, joint_frames
 from robopose.model.kinematics import effector_positions
-from robopose.ui.camera import Camera, ViewPreset, camera_along, plane_normal
+from robopose.ui.draw.camera import Camera, ViewPreset, camera_along, plane_normal
 
 ANGLE_TOL = 1e-3  # [rad] a revolute joint this close to a limit counts as at it
 LENGTH_TOL = 1e-4  # [m] same for prismatic joints

@@ -7,12 +7,12 @@ import math
 import pygame
 
 from robopose.model import JointKind
-from robopose.ui import primitives as pr
-from robopose.ui.collisions import clearance_text, look
-from robopose.ui.editing import display_value
-from robopose.ui.geometry import LimitSide, arm_geometry
+from robopose.ui.draw import primitives as pr
+from robopose.ui.draw.geometry import LimitSide, arm_geometry
+from robopose.ui.draw.style import Theme, mix
+from robopose.ui.editor.collisions import clearance_text, look
+from robopose.ui.editor.editing import display_value
 from robopose.ui.state import PANEL_WIDTH, STATUS_HEIGHT, EditorState
-from robopose.ui.style import Theme, mix
 
 ROW = 19  # [px] line height of the panel
 TEXT = 18  # [px] font size of the panel

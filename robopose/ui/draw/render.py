@@ -18,11 +18,11 @@ import pygame
 from robopose.errors import RoboposeError
 from robopose.model import JointTree, Pose
 from robopose.motion.bounds import MAX_SAMPLES, sample_count
-from robopose.ui.camera import Camera, ViewPreset
-from robopose.ui.draw import draw_scene
-from robopose.ui.encoders import FrameWriter, GifWriter, Mp4Writer
-from robopose.ui.geometry import Scene, default_camera, reach_points
-from robopose.ui.style import DEFAULT_OPTIONS, DEFAULT_THEME, DrawOptions, Theme
+from robopose.ui.draw.camera import Camera, ViewPreset
+from robopose.ui.draw.encoders import FrameWriter, GifWriter, Mp4Writer
+from robopose.ui.draw.geometry import Scene, default_camera, reach_points
+from robopose.ui.draw.scene import draw_scene
+from robopose.ui.draw.style import DEFAULT_OPTIONS, DEFAULT_THEME, DrawOptions, Theme
 
 Sampler = Callable[[float], Pose]
 Progress = Callable[[int, int], None]

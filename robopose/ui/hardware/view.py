@@ -1,6 +1,6 @@
 """Draw the hardware panel, the always-visible STOP button and the measured-pose ghost.
 
-Reads a :class:`~robopose.ui.hardware_state.HardwareState`, never changes it.
+Reads a :class:`~robopose.ui.hardware.state.HardwareState`, never changes it.
 """
 
 from __future__ import annotations
@@ -12,14 +12,14 @@ import numpy as np
 import pygame
 
 from robopose.model import JointKind, JointTree, Pose
-from robopose.ui import primitives as pr
-from robopose.ui.camera import Camera
-from robopose.ui.geometry import arm_geometry
-from robopose.ui.hardware_state import HardwareState, LinkStatus, in_rect, stop_button_rect
+from robopose.ui.draw import primitives as pr
+from robopose.ui.draw.camera import Camera
+from robopose.ui.draw.geometry import arm_geometry
+from robopose.ui.hardware.state import HardwareState, LinkStatus, in_rect, stop_button_rect
 
 __all__ = ["draw_hardware_panel", "draw_measured", "draw_stop_button", "in_rect",
            "stop_button_rect"]
-from robopose.ui.style import Theme, mix
+from robopose.ui.draw.style import Theme, mix
 
 ROW = 18  # [px]
 TEXT = 17  # [px]

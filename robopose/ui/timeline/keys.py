@@ -6,12 +6,12 @@ from __future__ import annotations
 import pygame
 
 from robopose.ui import commands as c
-from robopose.ui import hardware_state as hs
-from robopose.ui import timeline_edit as te
-from robopose.ui import timeline_files as tf
-from robopose.ui import timeline_panels as tp
-from robopose.ui.hardware_state import CaptureTarget
+from robopose.ui import spine as tp
+from robopose.ui.hardware import state as hs
+from robopose.ui.hardware.state import CaptureTarget
 from robopose.ui.state import EditorState, EntryPurpose
+from robopose.ui.timeline import edit as te
+from robopose.ui.timeline import files as tf
 
 # Every key of the two panels, for the help overlay.
 PANEL_HELP: tuple[tuple[str, str], ...] = (

@@ -7,7 +7,7 @@ from dataclasses import replace
 
 from robopose.errors import RoboposeError
 from robopose.model import Arm, JointKind
-from robopose.ui import posing, structure
+from robopose.ui.editor import posing, structure
 from robopose.ui.state import EditorState, Entry, EntryPurpose, Question, SolverStatus
 
 KIND_CYCLE = {

@@ -1,6 +1,6 @@
 """The hardware panel's connection to the bus: the one place in the editor that does bus I/O.
 
-:class:`HardwareSession` carries out a :class:`~robopose.ui.hardware_state.HardwareState`'s
+:class:`HardwareSession` carries out a :class:`~robopose.ui.hardware.state.HardwareState`'s
 requests through :mod:`robopose.drivers` and returns the next state, once per frame:
 
 - live mode streams the on-screen pose through a :class:`~robopose.drivers.Streamer` (torque on
@@ -37,15 +37,15 @@ from robopose.drivers import release as release_joints
 from robopose.errors import BusError, ServoMismatch
 from robopose.model import Arm, Pose
 from robopose.motion import Animation, Transition, check, plan_transition
-from robopose.ui.hardware_playback import BusRun
-from robopose.ui.hardware_ports import (
+from robopose.ui.hardware.playback import BusRun
+from robopose.ui.hardware.ports import (
     PortLease,
     PortResolver,
     describe_check,
     describe_mismatch,
     system_ports,
 )
-from robopose.ui.hardware_state import (
+from robopose.ui.hardware.state import (
     SIM_PORT,
     Captured,
     HardwareOptions,
@@ -54,7 +54,7 @@ from robopose.ui.hardware_state import (
     Request,
     RequestKind,
 )
-from robopose.ui.hardware_status import initial_rows, read_health
+from robopose.ui.hardware.status import initial_rows, read_health
 
 
 def _spawn_thread(work: Callable[[], None]) -> None:

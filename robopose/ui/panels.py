@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import pygame
 
-from robopose.ui.hardware_state import SidePage, stop_button_rect
-from robopose.ui.hardware_view import draw_hardware_panel, draw_measured, draw_stop_button
+from robopose.ui.draw.style import Theme
+from robopose.ui.hardware.state import SidePage, stop_button_rect
+from robopose.ui.hardware.view import draw_hardware_panel, draw_measured, draw_stop_button
 from robopose.ui.state import PANEL_WIDTH, STATUS_HEIGHT, EditorState
-from robopose.ui.style import Theme
-from robopose.ui.timeline_layout import StripLayout
-from robopose.ui.timeline_view import draw_timeline
+from robopose.ui.timeline.layout import StripLayout
+from robopose.ui.timeline.view import draw_timeline
 
 
 def draw_viewport_extras(viewport: pygame.Surface, state: EditorState, theme: Theme) -> None:

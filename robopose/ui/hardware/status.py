@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from robopose.drivers import ArmLink, Register
 from robopose.drivers.registers import hardware_error_names
 from robopose.errors import BusError
-from robopose.ui.hardware_state import ServoRow
+from robopose.ui.hardware.state import ServoRow
 
 
 @dataclass(frozen=True)

@@ -12,15 +12,15 @@ from __future__ import annotations
 from dataclasses import replace
 
 from robopose.errors import RoboposeError
-from robopose.ui import editing
-from robopose.ui import timeline_edit as te
-from robopose.ui import timeline_files as tf
-from robopose.ui.hardware_session import HardwareSession
-from robopose.ui.hardware_state import CaptureTarget
-from robopose.ui.render import RenderSettings
-from robopose.ui.timeline_panels import _timeline
-from robopose.ui.timeline_render import RenderJob
-from robopose.ui.timeline_state import FileEffectKind
+from robopose.ui.draw.render import RenderSettings
+from robopose.ui.editor import editing
+from robopose.ui.hardware.session import HardwareSession
+from robopose.ui.hardware.state import CaptureTarget
+from robopose.ui.spine import _timeline
+from robopose.ui.timeline import edit as te
+from robopose.ui.timeline import files as tf
+from robopose.ui.timeline.render_job import RenderJob
+from robopose.ui.timeline.state import FileEffectKind
 
 RENDER_FRAMES_PER_FRAME = 2
 MAX_FRAME_DT = 0.25  # [s] a longer pause (a file dialog, a stall) does not jump the playhead

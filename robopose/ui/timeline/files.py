@@ -1,7 +1,7 @@
 """Animation files in the timeline panel: open, save (atomic), save-as, recent files, the
 unsaved-changes prompt, and carrying out the file effects.
 
-The commands only ask for file work (:class:`~robopose.ui.timeline_state.FileEffect`);
+The commands only ask for file work (:class:`~robopose.ui.timeline.state.FileEffect`);
 :func:`perform_files` does it through an :class:`AnimationStorage` (the config layer's
 ``load_animation`` / ``save_animation``) and feeds the outcome back as a command.
 """
@@ -18,7 +18,7 @@ from robopose.config.files import read_text
 from robopose.errors import RoboposeError
 from robopose.model import Arm
 from robopose.motion import Animation, Timeline
-from robopose.ui.timeline_state import (
+from robopose.ui.timeline.state import (
     FileEffect,
     FileEffectKind,
     TimelineQuestion,
@@ -130,7 +130,7 @@ def read_recent(path: Path) -> tuple[Path, ...]:
 
 
 def write_recent(path: Path, recent: Sequence[Path]) -> None:
-    from robopose.ui.recovery import write_atomic
+    from robopose.ui.editor.recovery import write_atomic
 
     path.parent.mkdir(parents=True, exist_ok=True)
     write_atomic(path, "".join(f"{p}\n" for p in recent))
@@ -279,7 +279,7 @@ def apply_file_command(state: TimelineState, command) -> TimelineState:
 
 def perform_files(state: TimelineState, storage: AnimationStorage | None) -> TimelineState:
     """Do the pending open, save and remember effects; render effects stay for the app's
-    render job (see :mod:`robopose.ui.timeline_render`)."""
+    render job (see :mod:`robopose.ui.timeline.render_job`)."""
     effects = state.effects
     keep = tuple(e for e in effects if e.kind is FileEffectKind.RENDER)
     state = replace(state, effects=keep)

@@ -15,7 +15,7 @@ import numpy as np
 import pygame
 import pygame.gfxdraw
 
-from robopose.ui.style import Colour
+from robopose.ui.draw.style import Colour
 
 Point = tuple[float, float]
 
