@@ -20,7 +20,7 @@ from robopose.errors import (
     ServoFault,
     ServoTimeout,
 )
-from robopose.model import Arm, Effector, Joint, JointKind, JointTree, Pose, forward
+from robopose.model import Arm, Effector, Joint, JointKind, JointTree, Mimic, Pose, forward
 from robopose.solver import IKResult, Ordering, solve, step
 
 __version__ = "0.1.0"
@@ -35,6 +35,7 @@ __all__ = [
     "JointKind",
     "JointTree",
     "LimitError",
+    "Mimic",
     "ModelError",
     "Ordering",
     "Pose",

@@ -4,7 +4,7 @@ Depends on numpy only; every other layer of robopose builds on these types.
 """
 
 from robopose.model.arm import Arm, BusSpec, MirrorPair, ServoSpec
-from robopose.model.joint import Effector, Joint, JointKind
+from robopose.model.joint import Effector, Joint, JointKind, Mimic
 from robopose.model.kinematics import effector_positions, forward, joint_frames
 from robopose.model.pose import Pose
 from robopose.model.servo_models import SERVO_MODELS, ServoModel, servo_model
@@ -18,6 +18,7 @@ __all__ = [
     "Joint",
     "JointKind",
     "JointTree",
+    "Mimic",
     "MirrorPair",
     "Pose",
     "ServoModel",

@@ -34,6 +34,52 @@ def _vec3(value, what: str, owner: str, subject: str) -> Vec3:
 
 
 @dataclass(frozen=True)
+class Mimic:
+    """A follower joint's rule: its value is ``multiplier × value of joint + offset``.
+
+    URDF ``<mimic joint="" multiplier="" offset=""/>`` semantics: ``offset`` is in the
+    follower's unit [rad or m], ``multiplier`` is a finite non-zero number (so the leader
+    value that puts a follower at a given value always exists).
+    """
+
+    joint: str
+    multiplier: float = 1.0
+    offset: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.joint, str) or not self.joint:
+            raise ModelError(f"mimic: joint must be a joint name, got {self.joint!r}")
+        for what in ("multiplier", "offset"):
+            value = getattr(self, what)
+            if isinstance(value, bool):
+                raise ModelError(f"mimic of {self.joint!r}: {what} must be a number, got {value!r}")
+            try:
+                number = float(value)
+            except (TypeError, ValueError):
+                raise ModelError(
+                    f"mimic of {self.joint!r}: {what} must be a number, got {value!r}"
+                ) from None
+            if not math.isfinite(number):
+                raise ModelError(f"mimic of {self.joint!r}: {what} must be finite, got {value!r}")
+            object.__setattr__(self, what, number)
+        if self.multiplier == 0.0:
+            raise ModelError(f"mimic of {self.joint!r}: multiplier must not be 0")
+
+    def value(self, leader: float) -> float:
+        """The follower's value [rad or m] for the leader's value ``leader``."""
+        return self.multiplier * leader + self.offset
+
+    def leader(self, value: float) -> float:
+        """The leader's value that puts the follower at ``value``."""
+        return (value - self.offset) / self.multiplier
+
+    def then(self, outer: Mimic) -> Mimic:
+        """The rule of a joint that follows (by ``outer``) a joint following by this rule."""
+        return Mimic(self.joint, outer.multiplier * self.multiplier,
+                     outer.multiplier * self.offset + outer.offset)
+
+
+@dataclass(frozen=True)
 class Joint:
     """One joint of an arm.
 
@@ -42,6 +88,8 @@ class Joint:
     ``axis`` (revolute) or a translation of ``q`` [m] along it (prismatic). ``parent`` is the
     name of the parent joint, or ``None`` for a joint attached to the base. ``lower``/``upper``
     are the limits of ``q``; a revolute joint may have infinite limits (continuous).
+    ``mimic`` makes the joint a follower: its value is derived from another joint's, never
+    chosen on its own (see :class:`Mimic`).
     """
 
     name: str
@@ -52,6 +100,7 @@ class Joint:
     origin_rpy: Vec3 = (0.0, 0.0, 0.0)
     lower: float = -math.pi
     upper: float = math.pi
+    mimic: Mimic | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
@@ -82,6 +131,15 @@ class Joint:
             raise ModelError(f"joint {self.name!r}: a prismatic joint needs finite limits", self.name)
         object.__setattr__(self, "lower", lower)
         object.__setattr__(self, "upper", upper)
+        if self.mimic is not None:
+            if not isinstance(self.mimic, Mimic):
+                raise ModelError(f"joint {self.name!r}: mimic must be a Mimic, got {self.mimic!r}",
+                                 self.name)
+            if kind is JointKind.FIXED:
+                raise ModelError(f"joint {self.name!r}: a fixed joint cannot mimic another joint",
+                                 self.name)
+            if self.mimic.joint == self.name:
+                raise ModelError(f"joint {self.name!r}: mimics itself", self.name)
 
     @property
     def movable(self) -> bool:

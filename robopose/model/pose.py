@@ -18,13 +18,23 @@ class Pose(Mapping[str, float]):
 
     ``pose.q`` is a read-only float array in the tree's order; ``pose["elbow"]`` reads one
     value. A pose is immutable: :meth:`replace` and :meth:`clip` return new poses.
+
+    A pose made with ``tree=`` (as every pose the tree makes is) keeps the tree's mimic
+    joints consistent: its followers are filled from their leaders here and in every pose
+    :meth:`replace` and :meth:`with_q` derive from it. ``tree`` does not take part in equality.
     """
 
-    __slots__ = ("_index", "_names", "_q")
+    __slots__ = ("_index", "_names", "_q", "_tree")
 
-    def __init__(self, names: tuple[str, ...], q) -> None:
+    def __init__(self, names: tuple[str, ...], q, *, tree: JointTree | None = None) -> None:
         names = tuple(names)
         arr = np.array(q, dtype=float).reshape(-1)
+        if tree is not None and not tree.followers:
+            tree = None
+        if tree is not None:
+            if tree.names != names:
+                raise ModelError("pose joint names do not match its tree's")
+            arr = tree.complete(arr)
         if arr.shape != (len(names),):
             raise ModelError(f"pose has {arr.size} values for {len(names)} joints")
         if not np.all(np.isfinite(arr)):
@@ -33,6 +43,7 @@ class Pose(Mapping[str, float]):
         arr.setflags(write=False)
         self._names = names
         self._q = arr
+        self._tree = tree
         self._index = {n: i for i, n in enumerate(names)}
         if len(self._index) != len(names):
             raise ModelError("pose joint names must be unique")
@@ -40,6 +51,11 @@ class Pose(Mapping[str, float]):
     @property
     def names(self) -> tuple[str, ...]:
         return self._names
+
+    @property
+    def tree(self) -> JointTree | None:
+        """The tree whose followers this pose keeps consistent (None for a tree without any)."""
+        return self._tree
 
     @property
     def q(self) -> np.ndarray:
@@ -59,22 +75,29 @@ class Pose(Mapping[str, float]):
         return len(self._names)
 
     def replace(self, values: Mapping[str, float] | None = None, **named: float) -> Pose:
-        """A copy with some joints set; unknown names raise :class:`UnknownNameError`."""
+        """A copy with some joints set; unknown names raise :class:`UnknownNameError`.
+
+        With a tree, a follower named without its leader moves its leader
+        (:meth:`JointTree.assign`).
+        """
+        merged = {**(values or {}), **named}
+        for name in merged:
+            if name not in self._index:
+                raise UnknownNameError("joint", name, self._names)
+        if self._tree is not None:
+            return Pose(self._names, self._tree.assign(self._q, merged), tree=self._tree)
         q = self._q.copy()
-        for source in (values or {}, named):
-            for name, value in source.items():
-                if name not in self._index:
-                    raise UnknownNameError("joint", name, self._names)
-                q[self._index[name]] = float(value)
+        for name, value in merged.items():
+            q[self._index[name]] = float(value)
         return Pose(self._names, q)
 
     def with_q(self, q) -> Pose:
-        """A pose over the same joints with all values replaced."""
-        return Pose(self._names, q)
+        """A pose over the same joints with all values replaced (followers completed)."""
+        return Pose(self._names, q, tree=self._tree)
 
     def clip(self, tree: JointTree) -> Pose:
-        """This pose with every value clipped into ``tree``'s limits."""
-        return Pose(self._names, tree.clip(tree.check_pose(self)))
+        """This pose with every value clipped into ``tree``'s limits in force, complete."""
+        return Pose(self._names, tree.clip(tree.check_pose(self)), tree=tree)
 
     def as_dict(self) -> dict[str, float]:
         return {n: float(v) for n, v in zip(self._names, self._q)}

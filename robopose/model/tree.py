@@ -9,7 +9,8 @@ from functools import cached_property
 import numpy as np
 
 from robopose.errors import ModelError, UnknownNameError
-from robopose.model.joint import Effector, Joint, JointKind
+from robopose.model.joint import Effector, Joint, JointKind, Mimic
+from robopose.model.mimic import MimicMap, narrowed_limits, resolve
 from robopose.model.pose import Pose
 from robopose.model.transforms import origin_transform
 
@@ -55,6 +56,11 @@ class JointTree:
 
     Joints are kept in depth-first topological order: a joint's index is greater than its
     parent's, and the joints of a subtree are contiguous. Arrays exposed here are read-only.
+
+    Followers (joints with a :class:`~robopose.model.joint.Mimic`) are derived from the
+    independent joint that leads them: every pose the tree makes or checks has them filled in
+    (:meth:`complete`), and a leader's limits in :attr:`lower`/:attr:`upper` are narrowed so
+    that its followers stay inside theirs.
     """
 
     def __init__(self, joints: Iterable[Joint], effectors: Iterable[Effector] = ()) -> None:
@@ -77,6 +83,10 @@ class JointTree:
                 )
         self._effectors = effectors
         self._effector_index = {e.name: i for i, e in enumerate(effectors)}
+        self._rules = resolve(self._joints)
+        self._mimic_map = MimicMap.build(self.names, self._rules)
+        lower, upper = narrowed_limits(self._joints, self._rules)
+        self._lower, self._upper = _readonly(lower), _readonly(upper)
 
     # -- structure -----------------------------------------------------------------------
 
@@ -187,15 +197,100 @@ class JointTree:
         """Unit axis of each joint in its own frame, shape (N, 3)."""
         return _readonly(np.array([j.axis for j in self._joints], dtype=float))
 
-    @cached_property
+    @property
     def lower(self) -> np.ndarray:
-        """Lower limits [rad or m], shape (N,); −inf for continuous joints."""
-        return _readonly(np.array([j.lower for j in self._joints], dtype=float))
+        """Lower limits in force [rad or m], shape (N,); −inf for continuous joints.
+
+        A leader's are narrowed by its followers' (see :meth:`limits`).
+        """
+        return self._lower
+
+    @property
+    def upper(self) -> np.ndarray:
+        """Upper limits in force [rad or m], shape (N,); +inf for continuous joints."""
+        return self._upper
+
+    def limits(self, name: str) -> tuple[float, float]:
+        """The limits in force of joint ``name`` [rad or m].
+
+        For a leader: its own limits intersected with each follower's mapped back through the
+        follower's rule (a negative multiplier swaps them); for any other joint, its own.
+        """
+        i = self.index(name)
+        return float(self._lower[i]), float(self._upper[i])
+
+    # -- mimic joints ----------------------------------------------------------------------
 
     @cached_property
-    def upper(self) -> np.ndarray:
-        """Upper limits [rad or m], shape (N,); +inf for continuous joints."""
-        return _readonly(np.array([j.upper for j in self._joints], dtype=float))
+    def followers(self) -> tuple[str, ...]:
+        """Names of the joints that mimic another joint, in tree order."""
+        return tuple(self.names[i] for i in self._mimic_map.followers)
+
+    @cached_property
+    def independent(self) -> tuple[str, ...]:
+        """Names of the joints whose values are chosen (every joint but the followers), in tree order."""
+        return tuple(n for n in self.names if n not in self._rules)
+
+    @property
+    def mimic_map(self) -> MimicMap:
+        """Follower and leader indices with their rules, for code that fills q vectors itself."""
+        return self._mimic_map
+
+    def mimic(self, name: str) -> Mimic | None:
+        """Follower ``name``'s rule relative to the independent joint that drives it; None otherwise.
+
+        Chains are resolved: a follower of a follower gets the multipliers multiplied.
+        """
+        self.index(name)
+        return self._rules.get(name)
+
+    def leader_of(self, name: str) -> str | None:
+        """The independent joint that drives follower ``name``; None for an independent joint."""
+        rule = self.mimic(name)
+        return None if rule is None else rule.joint
+
+    def leader_value(self, name: str, value: float) -> float:
+        """The value [rad or m] of ``leader_of(name)`` that puts follower ``name`` at ``value``.
+
+        This is what dragging a follower in the editor moves; :meth:`move_joint` does it on a pose.
+        """
+        rule = self.mimic(name)
+        if rule is None:
+            raise ModelError(f"joint {name!r} is not a follower: it has no leader", name)
+        return rule.leader(float(value))
+
+    def complete(self, q: np.ndarray) -> np.ndarray:
+        """A copy of ``q`` [rad or m] (tree order) with every follower set from its leader."""
+        return self._mimic_map.complete(q)
+
+    def move_joint(self, pose: Pose, name: str, value: float) -> Pose:
+        """``pose`` with joint ``name`` moved to ``value`` [rad or m] as far as the limits allow.
+
+        A follower gets there by moving its leader (and so the leader's other followers); the
+        result is clipped into the limits in force and complete.
+        """
+        q = np.array(self.check_pose(pose), dtype=float)
+        rule = self.mimic(name)
+        if rule is None:
+            q[self.index(name)] = float(value)
+        else:
+            q[self.index(rule.joint)] = rule.leader(float(value))
+        return Pose(self.names, self.clip(q), tree=self)
+
+    def assign(self, q: np.ndarray, values: Mapping[str, float]) -> np.ndarray:
+        """A copy of ``q`` with the named joints set, then completed.
+
+        A follower named without its leader moves the leader to match it (the last such
+        follower wins); when its leader is named too, the leader's value stands.
+        """
+        out = np.array(q, dtype=float)
+        for name, value in values.items():
+            out[self.index(name)] = float(value)
+        for name, value in values.items():
+            rule = self._rules.get(name)
+            if rule is not None and rule.joint not in values:
+                out[self._index[rule.joint]] = rule.leader(float(value))
+        return self._mimic_map.complete(out)
 
     @cached_property
     def effector_joints(self) -> np.ndarray:
@@ -228,15 +323,22 @@ class JointTree:
     # -- poses -----------------------------------------------------------------------------
 
     def clip(self, q: np.ndarray) -> np.ndarray:
-        """``q`` clipped into the joint limits (a new array)."""
-        return np.clip(np.asarray(q, dtype=float), self.lower, self.upper)
+        """``q`` clipped into the limits in force, followers then completed (a new array)."""
+        clipped = np.clip(np.asarray(q, dtype=float), self._lower, self._upper)
+        return self._mimic_map.complete(clipped) if self._rules else clipped
 
     def zero_pose(self) -> Pose:
-        """Every joint at 0, or at its nearest limit where 0 is outside the limits."""
-        return Pose(self.names, self.clip(np.zeros(len(self))))
+        """Every joint at 0, or at its nearest limit where 0 is outside the limits.
+
+        Followers sit where their leaders put them.
+        """
+        return Pose(self.names, self.clip(np.zeros(len(self))), tree=self)
 
     def pose(self, values: Mapping[str, float] | None = None, **named: float) -> Pose:
-        """A pose from joint values by name; joints not given are at their zero-pose value."""
+        """A pose from joint values by name; joints not given are at their zero-pose value.
+
+        A follower given without its leader moves its leader (see :meth:`assign`).
+        """
         return self.zero_pose().replace(values, **named)
 
     def within_limits(self, pose: Pose, tol: float = 1e-9) -> bool:
@@ -245,7 +347,11 @@ class JointTree:
         return bool(np.all(q >= self.lower - tol) and np.all(q <= self.upper + tol))
 
     def check_pose(self, pose: Pose | np.ndarray) -> np.ndarray:
-        """The value array of ``pose``, after checking it belongs to this tree."""
+        """The value array of ``pose``, after checking it belongs to this tree.
+
+        Followers are set from their leaders (a new array when the tree has followers), so
+        kinematics never sees a follower that disagrees with its leader.
+        """
         if isinstance(pose, Pose):
             if pose.names != self.names:
                 missing = [n for n in self.names if n not in pose.names]
@@ -255,26 +361,30 @@ class JointTree:
                     + (f"; missing joints: {', '.join(missing)}" if missing else "")
                     + (f"; unknown joints: {', '.join(extra)}" if extra else "")
                 )
-            return pose.q
+            if not self._rules or pose.tree is self:
+                return pose.q
+            return self._mimic_map.complete(pose.q)
         q = np.asarray(pose, dtype=float)
         if q.shape != (len(self),):
             raise ModelError(f"pose has {q.size} values, the tree has {len(self)} joints")
-        return q
+        return self._mimic_map.complete(q) if self._rules else q
 
     # -- edits (used by the structure editor) ----------------------------------------------
 
     def replace_joint(self, name: str, /, **changes) -> JointTree:
-        """A new tree with joint ``name`` changed; renaming also renames children and effectors."""
+        """A new tree with joint ``name`` changed; renaming also renames children, effectors and
+        the followers' leader."""
         old = self.joint(name)
         new = replace(old, **changes)
         joints = []
         for j in self._joints:
             if j.name == name:
-                joints.append(new)
+                j = new
             elif j.parent == name and new.name != name:
-                joints.append(replace(j, parent=new.name))
-            else:
-                joints.append(j)
+                j = replace(j, parent=new.name)
+            if j.mimic is not None and j.mimic.joint == name and new.name != name:
+                j = replace(j, mimic=replace(j.mimic, joint=new.name))
+            joints.append(j)
         effectors = [
             replace(e, joint=new.name) if e.joint == name else e for e in self._effectors
         ]
