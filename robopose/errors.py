@@ -182,3 +182,15 @@ class MotionFault(BusError):
         self.joint = joint
         self.kind = kind
         super().__init__(f"servo {servo_id}: joint {joint!r}: {detail}; arm stopped")
+
+
+class WrongFileKind(ConfigError):
+    """An animation given where an arm config is expected, or an arm config where an animation
+    is. ``expected`` is ``"arm config"`` or ``"animation"``; ``arm`` is the arm config an
+    animation names (resolved against the animation's folder), when it names one."""
+
+    def __init__(self, message: str, *, file: str | None, line: int | None, expected: str,
+                 arm: str | None = None) -> None:
+        self.expected = expected
+        self.arm = arm
+        super().__init__(message, file=file, line=line)

@@ -25,7 +25,11 @@ def register(subparsers) -> argparse.ArgumentParser:
         "key. With --frames N it runs N frames without a visible window (unless --window) and "
         "--screenshot saves the last one.",
     )
-    parser.add_argument("config", nargs="?", default=None, help="arm config (.yaml or .urdf)")
+    parser.add_argument("config", nargs="?", default=None,
+                        help="arm config (.yaml or .urdf); an animation alone opens with the arm "
+                        "it names")
+    parser.add_argument("animation_file", nargs="?", default=None, type=Path, metavar="animation",
+                        help="animation to open on the timeline (as --animation)")
     parser.add_argument("--size", default="1280x800", help="window size WxH (default 1280x800)")
     parser.add_argument("--view", choices=VIEWS, default=None, help="initial view")
     parser.add_argument("--frames", type=int, default=None, metavar="N",
@@ -95,6 +99,51 @@ def no_display() -> bool:
     return not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
+class ConnectFailed(Exception):
+    """The connection asked for at start (``--connect``, ``--live``) did not come up."""
+
+
+def require_connected(state) -> None:
+    """Raise :class:`ConnectFailed` unless the hardware panel is connected, saying why not."""
+    from robopose.ui.hardware.state import LinkStatus
+
+    hardware = state.hardware
+    if hardware.status is not LinkStatus.CONNECTED:
+        detail = "; ".join(hardware.check)
+        detail = detail[:1].lower() + detail[1:] if detail else (
+            f"cannot connect to {hardware.port}: {hardware.message}")
+        raise ConnectFailed(detail)
+
+
+def connect_watch(args: argparse.Namespace):
+    """A ``before_frame`` hook that ends the run with :class:`ConnectFailed` when the connect
+    requested at start failed (the first frame carries the request out)."""
+
+    def check(frame: int, state) -> None:
+        if frame == 1:
+            require_connected(state)
+
+    return check if args.connect or args.live else None
+
+
+def _arm_and_animation(args: argparse.Namespace):
+    """The arm to open and the animation (or None): ``CONFIG [ANIMATION]``, ``--animation``,
+    or an animation alone, opened with the arm it names."""
+    from robopose.config import load_arm
+    from robopose.errors import RoboposeError, WrongFileKind
+
+    if args.animation_file is not None and args.animation is not None:
+        raise RoboposeError("give the animation once: as the second argument or --animation")
+    animation = args.animation_file if args.animation_file is not None else args.animation
+    config = Path(args.config) if args.config else None
+    try:
+        return config, load_arm(config or BUNDLED), animation
+    except WrongFileKind as exc:
+        if exc.expected != "arm config" or exc.arm is None or animation is not None:
+            raise
+        return Path(exc.arm), load_arm(exc.arm), config
+
+
 def run(args: argparse.Namespace) -> int:
     from robopose.errors import RoboposeError
 
@@ -102,13 +151,10 @@ def run(args: argparse.Namespace) -> int:
     if not headless and no_display():
         raise RoboposeError("no display to open the window on (DISPLAY is not set); run it in a "
                             "desktop session, or give --frames N for a headless run")
-    if args.play and args.animation is None:
-        raise RoboposeError("--play needs --animation FILE")
     if headless:
         os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
     os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 
-    from robopose.config import load_arm
     from robopose.ui.app import run as run_editor
     from robopose.ui.draw.camera import ViewPreset
     from robopose.ui.draw.render import parse_size
@@ -117,8 +163,9 @@ def run(args: argparse.Namespace) -> int:
 
     if args.frames is not None and args.frames < 1:
         raise RoboposeError(f"--frames must be at least 1, got {args.frames}")
-    config = Path(args.config) if args.config else None
-    arm = load_arm(config or BUNDLED)
+    config, arm, args.animation = _arm_and_animation(args)
+    if args.play and args.animation is None:
+        raise RoboposeError("--play needs an animation (CONFIG ANIMATION or --animation FILE)")
     width, height = parse_size(args.size)
     if width < 640 or height < 400:
         raise RoboposeError(f"the editor needs at least 640x400, got {width}x{height}")
@@ -131,8 +178,15 @@ def run(args: argparse.Namespace) -> int:
     from robopose.cli.edit_panels import with_panels
 
     state, runtime = with_panels(state, arm, args)
-    result = run_editor(state, storage=ConfigStorage(), max_frames=args.frames,
-                        screenshot=args.screenshot, runtime=runtime)
+    try:
+        result = run_editor(state, storage=ConfigStorage(), max_frames=args.frames,
+                            screenshot=args.screenshot, runtime=runtime,
+                            before_frame=connect_watch(args))
+        if (args.connect or args.live) and result.frames == 1:  # the hook never saw frame 1
+            require_connected(result.state)
+    except ConnectFailed as exc:  # as robopose play: one line, exit 1
+        print(f"robopose edit: {exc}", file=sys.stderr)
+        return 1
     if args.screenshot is not None:
         print(f"wrote {args.screenshot} after {result.frames} frames")
     return 0

@@ -13,7 +13,7 @@ import importlib
 import os
 import sys
 
-from robopose.errors import RoboposeError
+from robopose.errors import RoboposeError, WrongFileKind
 
 # Order is the order shown in ``robopose --help``.
 COMMANDS = ("check", "ik", "export", "render", "edit", "sim", "play", "move", "capture", "scan", "collisions")
@@ -48,6 +48,11 @@ def main(argv: list[str] | None = None) -> int:
         code = int(args._run(args) or EXIT_OK)
         sys.stdout.flush()  # a closed pipe shows here, inside the handlers below, not at exit
         return code
+    except WrongFileKind as exc:  # an animation for a config or the reverse: say how to call it
+        from robopose.cli.file_kinds import message
+
+        print(f"robopose {args.command}: {message(args.command, args, exc)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except RoboposeError as exc:
         print(f"robopose {args.command}: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT

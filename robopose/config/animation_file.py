@@ -36,7 +36,7 @@ from robopose.config.limits import (
     MAX_VALUE,
 )
 from robopose.config.source import Document, Node
-from robopose.errors import ConfigError, ModelError
+from robopose.errors import ConfigError, ModelError, WrongFileKind
 from robopose.model import Arm, JointTree
 from robopose.motion import Animation, Interpolation, Keyframe, Loop, PartialPose, PoseLibrary, Timeline
 from robopose.motion.timeline import MIN_SEGMENT
@@ -102,7 +102,8 @@ def _animation_root(doc: Document) -> Node:
     """The checked top level of an animation file; an arm config given by mistake says so."""
     root = doc.root
     if isinstance(root.value, dict) and ("joints" in root.value or "urdf" in root.value):
-        raise root.error("this is an arm config, not an animation (it has 'joints' or 'urdf')")
+        raise WrongFileKind("this is an arm config, not an animation (it has 'joints' or 'urdf')",
+                            file=doc.file, line=root.line, expected="animation")
     return root.mapping(required=("version", "arm"), optional=_TOP[2:])
 
 

@@ -44,7 +44,7 @@ from robopose.config.limits import (
 )
 from robopose.config.source import Document, Node
 from robopose.config.urdf_collision import load_urdf_robot, with_urdf_shapes
-from robopose.errors import ConfigError, ModelError
+from robopose.errors import ConfigError, ModelError, WrongFileKind
 from robopose.model import (
     Arm,
     BusSpec,
@@ -174,6 +174,12 @@ def _pose(tree: JointTree, node: Node) -> Pose:
 def parse_arm(doc: Document, base_dir: Path | None = None) -> Arm:
     """Build an :class:`Arm` from a parsed arm config; ``base_dir`` resolves ``urdf:`` paths."""
     root = doc.root
+    if isinstance(root.value, dict) and "keyframes" in root.value and "joints" not in root.value:
+        named = root.value.get("arm")  # an animation given by mistake says so, and whose arm
+        raise WrongFileKind("this is an animation, not an arm config (it has 'keyframes')",
+                            file=doc.file, line=root["keyframes"].line, expected="arm config",
+                            arm=str(Path(doc.file).parent / named) if isinstance(named, str)
+                            else None)
     root.mapping(required=("version",), optional=_TOP)
     version = root["version"].as_int(minimum=0, maximum=MAX_FORMAT_VERSION)
     if version != FORMAT_VERSION:

@@ -4,6 +4,7 @@ import sys
 from pathlib import Path
 
 import pygame
+import pytest
 
 from robopose.cli.edit import BUNDLED, no_display, save_path
 from robopose.cli.main import main
@@ -63,4 +64,67 @@ def test_without_a_display_a_windowed_run_is_refused(monkeypatch, capsys):
 
 def test_play_without_an_animation_is_refused(capsys):
     assert main(["edit", "--play", "--frames", "1"]) == 2
-    assert "--play needs --animation FILE" in capsys.readouterr().err
+    assert "--play needs an animation (CONFIG ANIMATION or --animation FILE)" in capsys.readouterr().err
+
+
+def _opened(monkeypatch):
+    """Replace the editor loop by one that records the state it was given."""
+    import robopose.ui.app as app
+
+    seen = {}
+
+    def fake_run(state, **kwargs):
+        seen["state"] = state
+        return app.RunResult(state, 1, [0.0])
+
+    monkeypatch.setattr(app, "run", fake_run)
+    return seen
+
+
+def test_edit_config_animation_opens_both(monkeypatch):
+    seen = _opened(monkeypatch)
+    config, wave = ROOT / "configs" / "openmanipulator_x.yaml", ROOT / "examples" / "omx_wave.yaml"
+    assert main(["edit", str(config), str(wave), "--frames", "1"]) == 0
+    state = seen["state"]
+    assert state.timeline.path == wave and state.doc.arm.source == config
+
+
+def test_edit_an_animation_alone_opens_it_with_the_arm_it_names(monkeypatch):
+    seen = _opened(monkeypatch)
+    wave = ROOT / "examples" / "omx_wave.yaml"
+    assert main(["edit", str(wave), "--frames", "1"]) == 0
+    state = seen["state"]
+    assert state.timeline.path == wave
+    assert state.doc.arm.source.resolve() == (ROOT / "configs" / "openmanipulator_x.yaml")
+    assert state.path.resolve() == ROOT / "configs" / "openmanipulator_x.yaml"  # Ctrl+S: the arm
+
+
+def test_edit_with_the_files_swapped_says_how_to_call_it(capsys):
+    wave, config = ROOT / "examples" / "omx_wave.yaml", ROOT / "configs" / "openmanipulator_x.yaml"
+    assert main(["edit", str(wave), str(config), "--frames", "1"]) == 2
+    assert "robopose edit takes the arm config first, then the animation" in capsys.readouterr().err
+
+
+def test_edit_refuses_the_animation_given_twice(capsys):
+    wave = str(ROOT / "examples" / "omx_wave.yaml")
+    assert main(["edit", str(ROOT / "configs" / "openmanipulator_x.yaml"), wave,
+                 "--animation", wave, "--frames", "1"]) == 2
+    assert "give the animation once" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("flag", ["--connect", "--live"])
+@pytest.mark.parametrize("frames", ["1", "5"])
+def test_connect_to_a_port_that_cannot_be_opened_exits_1_with_one_line(flag, frames, tmp_path,
+                                                                        capsys):
+    missing = tmp_path / "no-such-adapter"
+    code = main(["edit", str(ROOT / "configs" / "openmanipulator_x.yaml"), flag, "--port",
+                 str(missing), "--frames", frames])
+    err = capsys.readouterr().err
+    assert code == 1
+    assert err.startswith(f"robopose edit: could not open {missing}") and "No such file" in err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_connect_to_the_simulated_bus_still_exits_0(capsys):
+    assert main(["edit", str(ROOT / "configs" / "openmanipulator_x.yaml"), "--connect",
+                 "--frames", "2"]) == 0
