@@ -85,6 +85,9 @@ class InputMapper:
         self._last_click: _Click | None = None
         self._cursor = (0.0, 0.0)
         self._shift = False  # held, as seen in key events (mouse events carry no modifiers)
+        # The text of the last key pressed while no prompt was open: SDL sends it as a
+        # TEXTINPUT right after the KEYDOWN, and when that key opened a prompt it is not input.
+        self._key_text: str | None = None
 
     def translate(self, event: pygame.event.Event, now: float, state: EditorState) -> list:
         """The commands for ``event`` at time ``now`` [s] (often none, sometimes two)."""
@@ -105,12 +108,16 @@ class InputMapper:
             steps = getattr(event, "precise_y", event.y)
             return [c.Wheel(*self._cursor, float(steps))] if steps else []
         if kind == pygame.TEXTINPUT:
-            return [c.EntryInput(event.text)] if state.entry is not None else []
+            opener, self._key_text = self._key_text, None
+            if state.entry is None or event.text == opener:
+                return []
+            return [c.EntryInput(event.text)]
         if kind in (pygame.KEYDOWN, pygame.KEYUP) and event.key in (pygame.K_LSHIFT,
                                                                      pygame.K_RSHIFT):
             self._shift = kind == pygame.KEYDOWN
             return []
         if kind == pygame.KEYDOWN:
+            self._key_text = (getattr(event, "unicode", "") or None) if state.entry is None else None
             return self._key(event, state)
         return []
 
