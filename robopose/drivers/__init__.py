@@ -7,7 +7,9 @@ nothing here knows which one is underneath. Layers, bottom up:
 - :mod:`~robopose.drivers.bus` — :class:`DynamixelBus`: typed errors, bounded retries, a lock.
 - :mod:`~robopose.drivers.registers`, :mod:`~robopose.drivers.units` — tables and conversions.
 - :mod:`~robopose.drivers.link` — :class:`ArmLink`: connect check, limits, torque, teach.
-- :mod:`~robopose.drivers.streamer` — :class:`Streamer`: one safe tick at a time (live mode).
+- :mod:`~robopose.drivers.streamer` — :class:`Streamer`: one safe tick at a time.
+- :mod:`~robopose.drivers.live_follower` — :class:`LiveFollower`: follow a wanted pose tick by
+  tick (soft start, step rule, one stop); the editor's live mode and the player both use it.
 - :mod:`~robopose.drivers.player` — :func:`play` / :func:`move_to`: soft start, paced playback,
   soft stop, statistics. :mod:`~robopose.drivers.pacing` — clocks and absolute deadlines.
 - :mod:`~robopose.drivers.teach` — teach mode; :mod:`~robopose.drivers.scan` — bus discovery.
@@ -15,6 +17,12 @@ nothing here knows which one is underneath. Layers, bottom up:
 
 from robopose.drivers.bus import DynamixelBus, Ping, SyncResult
 from robopose.drivers.link import ArmLink, ServoLink
+from robopose.drivers.live_follower import (
+    FollowOptions,
+    LiveFollower,
+    LiveFollowerFactory,
+    open_live_follower,
+)
 from robopose.drivers.pacing import Clock, MonotonicClock, Pacer, TimingStats, raise_priority
 from robopose.drivers.player import Phase, PlaybackReport, PlayOptions, Progress, move_to, play
 from robopose.drivers.port import UrlPortHandler, enable_url_handlers, tune_latency
@@ -34,7 +42,10 @@ __all__ = [
     "CommandLimiter",
     "DynamixelBus",
     "EndAction",
+    "FollowOptions",
     "FoundServo",
+    "LiveFollower",
+    "LiveFollowerFactory",
     "MonotonicClock",
     "Pacer",
     "Phase",
@@ -57,6 +68,7 @@ __all__ = [
     "enable_url_handlers",
     "joint_to_ticks",
     "move_to",
+    "open_live_follower",
     "play",
     "raise_priority",
     "register_table",

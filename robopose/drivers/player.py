@@ -21,6 +21,7 @@ import numpy as np
 
 from robopose.drivers.braking import acceleration_caps, brake_path
 from robopose.drivers.collision_plan import check_move, check_play, full_caps, measured_before_start
+from robopose.drivers.live_follower import LiveFollower
 from robopose.drivers.pacing import Pacer
 from robopose.drivers.play_types import Phase, PlaybackReport, PlayOptions, Progress
 from robopose.drivers.streamer import Streamer, StreamState
@@ -34,12 +35,15 @@ CHUNK_TICKS = 256  # animation samples computed at once
 
 
 class _Run:
-    """One run's state: pacing, phase bookkeeping and stop handling."""
+    """One run's state: pacing, phase bookkeeping and stop handling. Every tick goes through
+    the run's :class:`~robopose.drivers.live_follower.LiveFollower` (the soft start included)."""
 
-    def __init__(self, streamer: Streamer, clock_rate: float,
+    def __init__(self, follower: LiveFollower, clock_rate: float,
                  on_progress: Callable[[Progress], None] | None) -> None:
-        self.streamer = streamer
-        self.pacer = Pacer(streamer.clock, clock_rate)
+        self.follower = follower
+        self.streamer = follower.streamer
+        assert self.streamer is not None
+        self.pacer = Pacer(self.streamer.clock, clock_rate)
         self.on_progress = on_progress
         self.phases: list[tuple[Phase, float]] = []
         self.interrupted = False
@@ -56,18 +60,21 @@ class _Run:
         """The run is stopping softly now: only a further request counts from here on."""
         self._acted_on = self.streamer.stop_requests
 
-    def stream(self, phase: Phase, duration: float, target_at: Callable[[int], np.ndarray],
+    def stream(self, phase: Phase, duration: float, target_at: Callable[[int], np.ndarray] | None,
                ticks: int | None) -> None:
         """Stream ``target_at(k)`` for tick ``k`` of this phase until ``ticks`` ticks ran
-        (``None``: forever) or a stop is requested (Ctrl-C counts as one)."""
+        (``None``: forever) or a stop is requested (Ctrl-C counts as one). Without
+        ``target_at``, the follower's soft start runs until it settled (its time, not the
+        tick count, ends it)."""
         first: float | None = None
         k = 0
+        follower = self.follower
         try:
             while ticks is None or k < ticks:
                 if self.streamer.state is StreamState.STOPPED:
                     self.halted = True  # stopped from another thread: the arm already holds
                     break
-                if self.stopping():
+                if self.stopping() or (target_at is None and not follower.settling):
                     break
                 deadline = self.pacer.wait()
                 if first is None:
@@ -75,7 +82,9 @@ class _Run:
                 k = round((deadline - first) * self.pacer.rate_hz)
                 if ticks is not None and k >= ticks:
                     k = ticks - 1
-                if not self.streamer.try_command(target_at(k)):
+                if target_at is not None:
+                    follower.target(target_at(k))
+                if not follower.tick(deadline):
                     self.halted = True  # stopped from another thread: the arm already holds
                     break
                 if self.on_progress is not None:
@@ -87,6 +96,11 @@ class _Run:
             self.streamer.request_stop()
         finally:
             self.phases.append((phase, k / self.pacer.rate_hz))
+
+    def soft_start(self, phase: Phase) -> None:
+        """The follower's soft start, tick by tick, as phase ``phase``."""
+        plan = self.follower.soft_start
+        self.stream(phase, plan.duration if plan is not None else 0.0, None, None)
 
     def transition(self, phase: Phase, plan: Transition) -> None:
         rate = self.pacer.rate_hz
@@ -129,19 +143,18 @@ def _animation_targets(animation: Animation, rate: float, speed: float):
 
 
 def _finish(run: _Run, streamer: Streamer, options: PlayOptions, fault: BusError | None) -> PlaybackReport:
-    try:
-        streamer.stop(options.end)
-    except BusError as exc:  # e.g. a servo that went silent cannot confirm its release
-        fault = fault or exc
+    # The one stop path; e.g. a servo that went silent cannot confirm its release.
+    fault = fault or run.follower.stop(options.end)
     return PlaybackReport(run.pacer.stats(), streamer.report(), tuple(run.phases), run.interrupted,
                           fault, run.halted or run.refused, run.refused, run.held)
 
 
-def _start(run: _Run, streamer: Streamer, base: Pose) -> Pose | None:
-    """Start the stream; ``None`` (the run refused, nothing sent) when a stop was requested
-    already — pressed before this run got going, it must hold rather than be undone."""
+def _start(run: _Run, goal: Pose) -> Pose | None:
+    """Start the stream and plan the soft start to ``goal``; ``None`` (the run refused,
+    nothing sent) when a stop was requested already — pressed before this run got going, it
+    must hold rather than be undone."""
     try:
-        return streamer.start(base=base)
+        return run.follower.start(goal)
     except StopRequested:
         run.refused = True
         return None
@@ -191,7 +204,8 @@ def play(streamer: Streamer, animation: Animation, options: PlayOptions | None =
     rest = rest.clip(arm.tree)
     # Soft start into the limits: a first frame outside them is clamped on the way anyway.
     first = animation.first_pose.clip(arm.tree)
-    run = _Run(streamer, streamer.options.rate_hz, on_progress)
+    run = _Run(LiveFollower.around(streamer, options.transition_speed, options.end),
+               streamer.options.rate_hz, on_progress)
     fault: BusError | None = None
     try:
         if streamer.guard is not None and not streamer.stop_requested:
@@ -204,11 +218,9 @@ def play(streamer: Streamer, animation: Animation, options: PlayOptions | None =
                                full_caps(streamer))
             if found is not None:
                 return _refused(run, streamer, found)
-        present = _start(run, streamer, first)
-        if present is None:
+        if _start(run, first) is None:
             return _finish(run, streamer, options, None)
-        start = plan_transition(arm, present, first, speed_fraction=options.transition_speed)
-        run.transition(Phase.SOFT_START, start)
+        run.soft_start(Phase.SOFT_START)
         if not run.stopping() and not run.halted:
             duration = animation.playback_duration / options.speed
             ticks = None if math.isinf(duration) else max(1, math.ceil(duration * run.pacer.rate_hz) + 1)
@@ -218,7 +230,7 @@ def play(streamer: Streamer, animation: Animation, options: PlayOptions | None =
     except BusError as exc:
         fault = exc
     except BaseException:
-        streamer.stop(options.end)
+        run.follower.stop(options.end)
         raise
     return _finish(run, streamer, options, fault)
 
@@ -231,7 +243,8 @@ def move_to(streamer: Streamer, goal: Pose, options: PlayOptions | None = None,
     so does a planned path that collides."""
     options = options or PlayOptions()
     arm = streamer.link.arm
-    run = _Run(streamer, streamer.options.rate_hz, on_progress)
+    run = _Run(LiveFollower.around(streamer, options.transition_speed, options.end),
+               streamer.options.rate_hz, on_progress)
     fault: BusError | None = None
     try:
         goal = goal.clip(arm.tree)
@@ -241,11 +254,9 @@ def move_to(streamer: Streamer, goal: Pose, options: PlayOptions | None = None,
                 arm, here, goal, speed_fraction=options.transition_speed), streamer.options.rate_hz)
             if found is not None:
                 return _refused(run, streamer, found)
-        present = _start(run, streamer, goal)
-        if present is None:
+        if _start(run, goal) is None:
             return _finish(run, streamer, options, None)
-        plan = plan_transition(arm, present, goal, speed_fraction=options.transition_speed)
-        run.transition(Phase.MOVE, plan)
+        run.soft_start(Phase.MOVE)
         if run.stopping() and not run.halted:
             run.act_on_stop_requests()
             _brake(run, streamer)
@@ -255,6 +266,6 @@ def move_to(streamer: Streamer, goal: Pose, options: PlayOptions | None = None,
     except BusError as exc:
         fault = exc
     except BaseException:
-        streamer.stop(options.end)
+        run.follower.stop(options.end)
         raise
     return _finish(run, streamer, options, fault)

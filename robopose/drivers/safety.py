@@ -76,6 +76,14 @@ class CommandLimiter:
         self._velocity += np.abs(out - inside) > TOLERANCE
         return out
 
+    def within_step(self, target: np.ndarray, previous: np.ndarray, dt: float) -> bool:
+        """Whether :meth:`limit` would pass ``target`` (clamped into the limits) after
+        ``previous`` unchanged by the step cap over ``dt`` [s]: the one statement of the step
+        rule for callers that must decide whether a goal needs a planned move first. Counts
+        nothing."""
+        inside = np.minimum(np.maximum(np.asarray(target, dtype=float), self.lower), self.upper)
+        return bool(np.all(np.abs(inside - previous) <= self.velocity_cap * dt + TOLERANCE))
+
     def counts(self) -> ClampCounts:
         return ClampCounts(self.names, tuple(int(v) for v in self._position),
                            tuple(int(v) for v in self._velocity))
