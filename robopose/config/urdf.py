@@ -37,16 +37,28 @@ def _listing(names, limit: int = 10) -> str:
     return shown + (f", ... ({len(names)} in all)" if len(names) > limit else "") or "(none)"
 
 
+def _quoted(text: str, limit: int = 40) -> str:
+    """An attribute value as written in XML, cut short when long."""
+    return text if len(text) <= limit else text[:limit] + "..."
+
+
 class _Reader:
     def __init__(self, file: str) -> None:
         self.file = file
 
-    def error(self, element: Element, message: str, owner: Element | None = None) -> ConfigError:
-        """A ConfigError at ``element``'s line, keyed by its owning joint or link."""
+    def error(self, element: Element, message: str, owner: Element | None = None,
+              attr: str | None = None) -> ConfigError:
+        """A ConfigError at ``element``'s own line, keyed by its owning joint or link and,
+        for a child element, by the element and the attribute at fault:
+        ``joint 'elbow' <limit upper="abc">: upper must be a number``."""
         owner = owner or element
         name = owner.attrs.get("name")
         key = f"{owner.tag} {name!r}" if name else owner.tag
-        return ConfigError(message, file=self.file, line=element.line, key=key)
+        if element is not owner and attr is not None:
+            value = element.attrs.get(attr)
+            shown = f' {attr}="{_quoted(value)}"' if value is not None else ""
+            key += f" <{element.tag}{shown}>"
+        return ConfigError(message, file=element.file or self.file, line=element.line, key=key)
 
     def name(self, element: Element) -> str:
         name = element.attrs.get("name")
@@ -59,42 +71,75 @@ class _Reader:
         if not link:
             raise self.error(end, f"<{end.tag}> needs a link=\"...\" attribute", joint)
         if link not in links:
-            raise self.error(end, f"unknown link {link!r}; links: {_listing(links)}", joint)
+            raise self.error(end, f"unknown link {link!r}; links: {_listing(links)}", joint,
+                             "link")
         return link
 
     def floats(self, element: Element | None, attr: str, default: str, owner: Element,
                bound: float) -> tuple[float, float, float]:
+        """Three numbers from ``element``'s ``attr`` (``default`` when the element or the
+        attribute is absent), each finite and within ``±bound``."""
         text = element.attrs.get(attr, default) if element is not None else default
         where = element if element is not None else owner
-        what = f"{where.tag} {attr}" if where is not owner else attr
+
+        def fail(message: str) -> ConfigError:
+            return self.error(where, message, owner, attr)
+
         try:
             values = tuple(float(v) for v in text.split())
         except ValueError:
-            raise self.error(where, f"{what}: expected numbers, got {text[:60]!r}", owner) from None
+            raise fail(f"{attr} must be 3 numbers, got {_quoted(text)!r}") from None
         if len(values) != 3:
-            raise self.error(where, f"{what}: expected 3 numbers, got {len(values)}", owner)
+            raise fail(f"{attr} must be 3 numbers, got {len(values)}")
         if not all(math.isfinite(v) and abs(v) <= bound for v in values):
-            raise self.error(where, f"{what}: expected finite numbers within ±{bound:g}, got "
-                             f"{text[:60]!r}", owner)
-        return values
+            raise fail(f"{attr} must be finite numbers within ±{bound:g}")
+        return (values[0], values[1], values[2])
 
-    def number(self, element: Element, attr: str, owner: Element, bound: float) -> float:
-        text = element.attrs.get(attr)
-        what = f"{element.tag} {attr}"
+    def number(self, element: Element, attr: str, owner: Element, bound: float,
+               default: str | None = None) -> float:
+        """One number from ``element``'s ``attr`` (required unless ``default`` is given),
+        finite and within ``±bound``."""
+        text = element.attrs.get(attr, default)
         if text is None:
             raise self.error(element, f"<{element.tag}> needs the attribute {attr!r}", owner)
         try:
             value = float(text)
         except ValueError:
-            raise self.error(element, f"{what}: expected a number, got {text[:60]!r}",
-                             owner) from None
+            raise self.error(element, f"{attr} must be a number", owner, attr) from None
         if not (math.isfinite(value) and abs(value) <= bound):
-            raise self.error(element, f"{what}: expected a finite number within ±{bound:g}, "
-                             f"got {text[:60]!r}", owner)
+            raise self.error(element, f"{attr} must be a finite number within ±{bound:g}",
+                             owner, attr)
         return value
 
+    def axis(self, joint: Element) -> tuple[float, float, float]:
+        """A moving joint's axis (default x), refused at ``<axis>`` when it is zero."""
+        element = joint.find("axis")
+        axis = self.floats(element, "xyz", "1 0 0", joint, MAX_AXIS)
+        if not any(axis):
+            raise self.error(element or joint, "xyz must not be the zero vector", joint, "xyz")
+        return axis
 
-def _structure(robot: Element, reader: _Reader):
+    def limits(self, joint: Element, kind: str) -> tuple[float, float]:
+        """A revolute or prismatic joint's ``<limit lower upper>``, checked at ``<limit>``."""
+        limit = joint.find("limit")
+        if limit is None:
+            raise self.error(joint, f"a {kind} joint needs <limit lower upper>")
+        bound = MAX_LENGTH if kind == "prismatic" else MAX_VALUE
+        lower = self.number(limit, "lower", joint, bound)
+        upper = self.number(limit, "upper", joint, bound)
+        if lower > upper:
+            raise self.error(limit, f"lower {lower:g} is above upper {upper:g}", joint, "lower")
+        return lower, upper
+
+
+def _child_link(joint: Element) -> str:
+    """The child link's name of a joint :func:`_structure` has checked."""
+    child = joint.find("child")
+    assert child is not None
+    return child.attrs["link"]
+
+
+def _structure(robot: Element, reader: _Reader) -> tuple[dict[str, list[Element]], str]:
     """Links by name, joints by parent link, and the one root link; every reference checked."""
     links: dict[str, Element] = {}
     for link in robot.findall("link"):
@@ -136,11 +181,11 @@ def _structure(robot: Element, reader: _Reader):
     reached, pending = {roots[0]}, [roots[0]]
     while pending:
         for element in by_parent.get(pending.pop(), []):
-            link = element.find("child").attrs["link"]
-            reached.add(link)
-            pending.append(link)
-    for link, element in child_of.items():
-        if link not in reached:
+            child_name = _child_link(element)
+            reached.add(child_name)
+            pending.append(child_name)
+    for child_name, element in child_of.items():
+        if child_name not in reached:
             raise reader.error(element, f"joint {element.attrs['name']!r} is not connected to "
                                f"the root link {roots[0]!r} (its links form a cycle)")
     return by_parent, roots[0]
@@ -168,27 +213,23 @@ def build_tree(robot: Element, reader: _Reader) -> tuple[str, JointTree, LinkFra
     out_effectors: list[Effector] = []
     # Depth first, in document order: each entry is a joint still to place, with the joint
     # that owns its parent link and the transform from that joint's frame to the parent link.
-    pending = [(element, None, np.eye(4)) for element in reversed(by_parent.get(root, []))]
+    pending: list[tuple[Element, str | None, np.ndarray]] = [
+        (element, None, np.eye(4)) for element in reversed(by_parent.get(root, []))]
     while pending:
         element, owner, to_link = pending.pop()
         origin = element.find("origin")
         xyz = reader.floats(origin, "xyz", "0 0 0", element, MAX_LENGTH)
         rpy = reader.floats(origin, "rpy", "0 0 0", element, MAX_ANGLE)
         placed = to_link @ origin_transform(xyz, rpy)
-        child = element.find("child").attrs["link"]
+        child = _child_link(element)
         urdf_kind = element.attrs["type"]
         if urdf_kind == "fixed":
             child_owner, child_to_link = owner, placed
         else:
-            axis = reader.floats(element.find("axis"), "xyz", "1 0 0", element, MAX_AXIS)
+            axis = reader.axis(element)
             lower, upper = -math.inf, math.inf
             if urdf_kind != "continuous":
-                limit = element.find("limit")
-                if limit is None:
-                    raise reader.error(element, f"a {urdf_kind} joint needs <limit lower upper>")
-                bound = MAX_LENGTH if urdf_kind == "prismatic" else MAX_VALUE
-                lower = reader.number(limit, "lower", element, bound)
-                upper = reader.number(limit, "upper", element, bound)
+                lower, upper = reader.limits(element, urdf_kind)
             try:
                 joint = Joint(
                     element.attrs["name"], owner, _KINDS[urdf_kind], axis,

@@ -17,12 +17,14 @@ from robopose.errors import ConfigError
 
 @dataclass
 class Element:
-    """An XML element: its tag, attributes, 1-based line and children in document order."""
+    """An XML element: its tag, attributes, 1-based line, children in document order, and
+    the file it came from when that is not the document's (an expanded xacro's includes)."""
 
     tag: str
     attrs: dict[str, str]
     line: int
     children: list[Element] = field(default_factory=list)
+    file: str | None = None
 
     def find(self, tag: str) -> Element | None:
         return next((c for c in self.children if c.tag == tag), None)

@@ -56,9 +56,10 @@ def test_fixed_joints_merge_and_leaf_links_become_effectors():
         (('<axis xyz="1 0 0"/>', '<axis xyz="1 0 0"/><mimic joint="spin"/>'),
          "demo.urdf:13: joint 'slide': mimic joints are not supported"),
         (('<limit lower="0" upper="0.05"/>', ''), "joint 'slide': a prismatic joint needs <limit"),
-        (('<child link="tool"/>', '<child link="nope"/>'), "joint 'slide': unknown link 'nope'"),
+        (('<child link="tool"/>', '<child link="nope"/>'),
+         "joint 'slide' <child link=\"nope\">: unknown link 'nope'"),
         (('<axis xyz="0 0 1"/>', '<axis xyz="0 0"/>'),
-         "demo.urdf:11: joint 'spin': axis xyz: expected 3 numbers, got 2"),
+         "demo.urdf:11: joint 'spin' <axis xyz=\"0 0\">: xyz must be 3 numbers, got 2"),
         (("</robot>", ""), "demo.urdf:"),
     ],
 )
