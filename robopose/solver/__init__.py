@@ -4,8 +4,8 @@
 :func:`step` runs exactly one CCD sweep. See docs/solver.md for the algorithm and its figures.
 """
 
+from robopose.solver.angle import best_angle
 from robopose.solver.avoid import CollisionAvoidance
-from robopose.solver.ccd import best_angle
 from robopose.solver.ik import DEFAULT_RELATIVE_TOL, IKResult, Ordering, solve, step
 
 __all__ = ["DEFAULT_RELATIVE_TOL", "CollisionAvoidance", "IKResult", "Ordering", "best_angle", "solve",

@@ -6,37 +6,23 @@ For a revolute joint with world axis ``a`` through ``p``, an effector at ``e`` a
 (the components perpendicular to the axis); it is least at ``δ* = atan2(S, C)``. A prismatic joint
 sliding by ``d`` along ``a`` has a quadratic error, least at ``d* = Σ w a·(t − e) / Σ w``. Both
 are then brought into the joint's limits without ever raising the error, so a sweep never does.
+
+Only independent joints are visited; followers (mimic joints) move with their leaders. A leader
+whose followers carry targets is updated by :func:`~robopose.solver.coupled.coupled_update`
+from fresh frames, and the frames are computed again after it, since its followers may sit
+anywhere in the tree.
 """
 
 from __future__ import annotations
 
 import math
 
+from robopose.solver.angle import best_angle
+from robopose.solver.coupled import coupled_update
 from robopose.solver.kernel import REVOLUTE, Kernel, Vec3
 from robopose.solver.problem import Problem
 
-TAU = 2.0 * math.pi
 _ORIGIN = (0.0, 0.0, 0.0)
-
-
-def best_angle(q: float, c: float, s: float, lower: float, upper: float) -> float:
-    """The in-limit angle [rad] of least error, the unconstrained optimum being ``q + atan2(s, c)``.
-
-    The error is ``−ρ cos(θ − q − φ)``, unimodal on the circle: the optimum, moved by whole turns
-    into ``[lower, upper]`` when that is possible, is the constrained minimum; otherwise the
-    minimum is at whichever bound has the lower error.
-    """
-    if c == 0.0 and s == 0.0:
-        return q
-    phi = math.atan2(s, c)
-    best = q + phi
-    if lower <= best <= upper:
-        return best
-    turns = math.ceil((lower - best) / TAU)
-    wrapped = best + turns * TAU
-    if wrapped <= upper:
-        return min(max(wrapped, lower), upper)
-    return lower if math.cos(lower - best) >= math.cos(upper - best) else upper
 
 
 def _rotation(a: Vec3, c: float, s: float):
@@ -113,15 +99,29 @@ def sweep_tip_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[Ve
     """
     rots, pos, axes = kernel.frames(q)
     e = problem.positions(kernel, rots, pos)
-    active, reaches = problem.active, problem.reaches
+    active, reaches, coupled = problem.active, problem.reaches, problem.coupled
+    fresh = True
     for n in range(len(active) - 1, -1, -1):
         j = active[n]
+        if coupled[n]:
+            rots, pos, axes, e = _coupled(kernel, problem, q, n, (rots, pos, axes) if fresh else None)
+            fresh = True
+            continue
         targets = reaches[n]
         p, a = pos[j], axes[j]
         revolute, c, s = _update(kernel, problem, q, j, targets, e, p, a)
         if c != 1.0 or s != 0.0 or not revolute:
             _carry(e, targets, p, a, revolute, c, s)
+            fresh = False
+    kernel.complete(q)
     return e
+
+
+def _coupled(kernel: Kernel, problem: Problem, q: list[float], n: int, frames):
+    """:func:`coupled_update` of the ``n``-th active joint; returns the frames and positions after it."""
+    coupled_update(kernel, problem, q, n, frames or kernel.frames(kernel.complete(q)))
+    rots, pos, axes = kernel.frames(q)
+    return rots, pos, axes, problem.positions(kernel, rots, pos)
 
 
 def sweep_root_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[Vec3]:
@@ -132,18 +132,25 @@ def sweep_root_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[V
     """
     rots, pos, axes = kernel.frames(q)
     e = problem.positions(kernel, rots, pos)
-    active, reaches = problem.active, problem.reaches
+    active, reaches, coupled = problem.active, problem.reaches, problem.coupled
     below_of = problem.below
+    fresh = True
     for n, j in enumerate(active):
+        if coupled[n]:
+            rots, pos, axes, e = _coupled(kernel, problem, q, n, (rots, pos, axes) if fresh else None)
+            fresh = True
+            continue
         targets = reaches[n]
         p, a = pos[j], axes[j]
         revolute, c, s = _update(kernel, problem, q, j, targets, e, p, a)
         if revolute and c == 1.0 and s == 0.0:
             continue
+        fresh = False
         _carry(e, targets, p, a, revolute, c, s)
         below = below_of[n]
         if below:
             _carry(pos, below, p, a, revolute, c, s)
             if revolute:
                 _carry(axes, below, _ORIGIN, a, True, c, s)
+    kernel.complete(q)
     return e

@@ -81,17 +81,17 @@ def _result(
     cost, worst = problem.measure(e)
     clearance = None if avoid is None else avoid.clearance(q)
     converged = worst <= tol and (clearance is None or clearance > avoid.margin)
-    return IKResult(Pose(tree.names, q), errors, iterations, converged, cost, restarts, clearance)
+    return IKResult(Pose(tree.names, q, tree=tree), errors, iterations, converged, cost, restarts, clearance)
 
 
 def _prepare(
     tree: JointTree, start_pose: Pose, targets: Mapping[str, ArrayLike3], weights: Mapping[str, float] | None
 ) -> tuple[Kernel, Problem, list[float]]:
-    """The tree's kernel, the problem, and the start pose clipped into the limits as a list."""
+    """The tree's kernel, the problem, and the start pose clipped into the limits as a complete list."""
     kernel = kernel_for(tree)
-    q = tree.check_pose(start_pose)
-    q = [min(max(v, lo), hi) for v, lo, hi in zip(q.tolist(), kernel.lower, kernel.upper)]
-    return kernel, Problem(tree, kernel, targets, weights), q
+    values: list[float] = tree.check_pose(start_pose).tolist()
+    q = [min(max(v, lo), hi) for v, lo, hi in zip(values, kernel.lower, kernel.upper)]
+    return kernel, Problem(tree, kernel, targets, weights), kernel.complete(q)
 
 
 def step(
@@ -199,10 +199,11 @@ def solve(
         else:
             rng = rng or random.Random(seed)
             q = _random_pose(kernel, rng)
-            if seed_from is _Seed.TURNED:
+            if seed_from is _Seed.TURNED and flip is not None:
                 q[flip] = _half_turn(kernel, flip, best_q[flip])
             elif seed_from is _Seed.NEAR_BEST:
                 q = _near(kernel, best_q, rng)
+            kernel.complete(q)
         used = 0
         if polish_steps is None:
             used, e = _ccd(kernel, problem, q, _sweep(ordering, number), tol, max_iterations, 1e-12)

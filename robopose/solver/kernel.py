@@ -40,11 +40,15 @@ class Kernel:
     ``S = R0 [a]×`` (Rodrigues), so a joint costs one 9-term blend and one 3×3 product. The
     common case of no fixed rotation and an axis along ±x, ±y or ±z (``axial``) only mixes two
     columns of the parent's rotation.
+
+    Mimic joints: ``followers[j]`` lists ``(follower index, multiplier)`` for each follower of
+    independent joint ``j``; :meth:`complete` fills followers into a value list. ``lower`` and
+    ``upper`` are the tree's limits in force (a leader's narrowed by its followers').
     """
 
     __slots__ = (
-        "axial", "chain_reach", "consts", "effector_joint", "effector_point", "kind", "layouts", "lower", "n",
-        "parent", "subtree_end", "upper",
+        "axial", "chain_reach", "consts", "effector_joint", "effector_point", "followers", "independent",
+        "kind", "layouts", "lower", "mimic", "n", "parent", "subtree_end", "upper", "wrap_kind",
     )  # fmt: skip
 
     def __init__(self, tree: JointTree) -> None:
@@ -54,6 +58,16 @@ class Kernel:
         self.subtree_end = tuple(int(e) for e in tree.subtree_end)
         self.lower = tuple(float(v) for v in tree.lower)
         self.upper = tuple(float(v) for v in tree.upper)
+        self.mimic = tree.mimic_map
+        follower_set = set(self.mimic.followers)
+        self.independent = tuple(i not in follower_set for i in range(self.n))
+        followers: list[list[tuple[int, float]]] = [[] for _ in range(self.n)]
+        for f, lead, m in zip(self.mimic.followers, self.mimic.leaders, self.mimic.multipliers):
+            followers[lead].append((f, m))
+        self.followers = tuple(tuple(f) for f in followers)
+        # the kind the polish's whole-turn wrap sees: a leader with followers never wraps, since
+        # its followers would turn by their multiple of the turn
+        self.wrap_kind = tuple(FIXED if followers[i] else k for i, k in enumerate(self.kind))
         consts, axial = [], []
         for i in range(self.n):
             o = tree.origins[i]
@@ -75,7 +89,11 @@ class Kernel:
         self.effector_joint = tuple(int(j) for j in tree.effector_joints)
         self.effector_point = tuple(tuple(float(v) for v in p) for p in tree.effector_points)
         self.chain_reach = tuple(self._chain_reach(e) for e in range(len(self.effector_joint)))
-        self.layouts: dict = {}  # Problem structure by targeted effectors, see problem.py
+        self.layouts: dict[tuple[tuple[int, ...], tuple[bool, ...]], tuple] = {}  # see problem.py
+
+    def complete(self, q: list[float]) -> list[float]:
+        """``q`` with every follower set from its leader, in place [rad or m]; returns ``q``."""
+        return self.mimic.complete_list(q) if self.mimic.followers else q
 
     def _chain_reach(self, effector: int) -> float:
         """An upper bound of the effector's distance from the world origin [m]."""

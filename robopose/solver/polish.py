@@ -5,6 +5,12 @@ the chain). A Gauss–Newton step converges quadratically near a zero-residual s
 solves ``min |√w (t − e) − J̃ dq|² + λ |dq|²`` over the free joints, in whichever of joint space
 or task space is smaller. Limits are handled by an active set: a joint already on a bound whose
 step points outwards is frozen and the step recomputed, and the rest is clamped.
+
+Mimic joints: the unknowns are the independent joints only. A leader's column is the chain rule
+``J·M``: its own column plus each follower's column times the follower's multiplier, so the
+step is exact Gauss–Newton over the joints that are free; every trial pose is completed before
+its forward kinematics. A leader with followers never wraps by a whole turn (its followers
+would turn by the multiple of it).
 """
 
 from __future__ import annotations
@@ -159,8 +165,9 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
     distance [m], the number of steps taken and the effector positions [m]. Stops early when
     the error stops falling (a local minimum, a limit or an unreachable target).
     """
-    lower, upper, kind = kernel.lower, kernel.upper, kernel.kind
+    lower, upper, kind, wrap_kind = kernel.lower, kernel.upper, kernel.kind, kernel.wrap_kind
     active, reaches = problem.active, problem.reaches
+    members, coupled = problem.members, problem.coupled
     points, roots = problem.points, problem.roots
     ntargets = len(points)
     rots, pos, axes = frames or kernel.frames(q)
@@ -185,20 +192,23 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
         scale = 0.0
         for n, j in enumerate(active):
             col = [0.0] * (3 * ntargets)
-            ax, ay, az = axes[j]
-            if kind[j] == REVOLUTE:
-                px, py, pz = pos[j]
-                for k in reaches[n]:
-                    w = roots[k]
-                    ex, ey, ez = e[k]
-                    vx, vy, vz = ex - px, ey - py, ez - pz
-                    col[3 * k] = w * (ay * vz - az * vy)
-                    col[3 * k + 1] = w * (az * vx - ax * vz)
-                    col[3 * k + 2] = w * (ax * vy - ay * vx)
-            else:
-                for k in reaches[n]:
-                    w = roots[k]
-                    col[3 * k], col[3 * k + 1], col[3 * k + 2] = w * ax, w * ay, w * az
+            for member, m, mine in members[n] if coupled[n] else ((j, 1.0, reaches[n]),):
+                ax, ay, az = axes[member]
+                if kind[j] == REVOLUTE:
+                    px, py, pz = pos[member]
+                    for k in mine:
+                        w = m * roots[k]
+                        ex, ey, ez = e[k]
+                        vx, vy, vz = ex - px, ey - py, ez - pz
+                        col[3 * k] += w * (ay * vz - az * vy)
+                        col[3 * k + 1] += w * (az * vx - ax * vz)
+                        col[3 * k + 2] += w * (ax * vy - ay * vx)
+                else:
+                    for k in mine:
+                        w = m * roots[k]
+                        col[3 * k] += w * ax
+                        col[3 * k + 1] += w * ay
+                        col[3 * k + 2] += w * az
             cols.append(col)
             scale += sum(map(mul, col, col))
         scale = scale / len(cols) or 1.0
@@ -218,7 +228,7 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                     f for f, d in zip(free, dq)
                     if ((d < 0.0 and q[active[f]] <= lower[active[f]])
                         or (d > 0.0 and q[active[f]] >= upper[active[f]]))
-                    and not _wraps(kind[active[f]], q[active[f]] + d, lower[active[f]], upper[active[f]])
+                    and not _wraps(wrap_kind[active[f]], q[active[f]] + d, lower[active[f]], upper[active[f]])
                 ]  # fmt: skip
                 if not pinned:
                     break
@@ -234,10 +244,11 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                 j = active[f]
                 v = q[j] + d
                 if v < lower[j]:
-                    v = v + TAU if _wraps(kind[j], v, lower[j], upper[j]) else lower[j]
+                    v = v + TAU if _wraps(wrap_kind[j], v, lower[j], upper[j]) else lower[j]
                 elif v > upper[j]:
-                    v = v - TAU if _wraps(kind[j], v, lower[j], upper[j]) else upper[j]
+                    v = v - TAU if _wraps(wrap_kind[j], v, lower[j], upper[j]) else upper[j]
                 trial[j] = v
+            kernel.complete(trial)
             if rejected and mu <= 1e-2 and _linear_gain(r, cols, free, dq) <= STATIONARY * cost:
                 # Even the linear model sees no way down: a saddle, a limit or the closest point.
                 stationary = True

@@ -13,13 +13,19 @@ from robopose.solver.kernel import FIXED, Kernel, Vec3
 class Problem:
     """Targets of one solve, flattened for the inner loops.
 
-    ``effectors[k]``, ``points[k]`` [m] and ``weights[k]`` describe target ``k``. Only joints that
-    move and carry at least one targeted effector in their subtree are ``active``;
-    ``reaches[n]`` lists the targets the ``n``-th active joint moves and ``below[n]`` the joint
-    indices of the active joints in its subtree.
+    ``effectors[k]``, ``points[k]`` [m] and ``weights[k]`` describe target ``k``. Only independent
+    joints (not mimic followers) that move and carry at least one targeted effector in their
+    subtree or their followers' subtrees are ``active``; ``reaches[n]`` lists the targets the
+    ``n``-th active joint moves and ``below[n]`` the joint indices of the active joints in its
+    subtree. ``members[n]`` is ``((joint, multiplier, targets it carries), ...)`` over the active
+    joint and its followers that carry targets, and ``coupled[n]`` says whether any follower is
+    among them (then the joint's moves are worked out by :mod:`robopose.solver.coupled`).
     """
 
-    __slots__ = ("active", "anchors", "below", "effectors", "names", "points", "reaches", "roots", "weights")
+    __slots__ = (
+        "active", "anchors", "below", "coupled", "effectors", "members", "names", "points", "reaches",
+        "roots", "weights",
+    )  # fmt: skip
 
     def __init__(
         self,
@@ -53,7 +59,7 @@ class Problem:
         layout = kernel.layouts.get(key)
         if layout is None:
             layout = kernel.layouts[key] = _layout(kernel, self.effectors, ws)
-        self.active, self.reaches, self.below = layout
+        self.active, self.reaches, self.below, self.members, self.coupled = layout
 
     def positions(self, kernel: Kernel, rots, pos) -> list[Vec3]:
         """World position [m] of each target's effector, from :meth:`Kernel.frames`."""
@@ -100,29 +106,36 @@ class Problem:
 
 
 def _layout(kernel: Kernel, effectors: tuple[int, ...], weights: list[float]):
-    """The active joints and the targets each moves, for targets on ``effectors``."""
-    active, reaches = [], []
-    for j in range(kernel.n):
-        if kernel.kind[j] == FIXED:
-            continue
+    """The active joints, the targets each moves and through which joints, for targets on ``effectors``."""
+
+    def carried(j: int) -> tuple[int, ...]:
         end = kernel.subtree_end[j]
-        mine = tuple(
+        return tuple(
             k for k, e in enumerate(effectors) if weights[k] > 0.0 and j <= kernel.effector_joint[e] < end
         )
-        if mine:
+
+    active, reaches, members, coupled = [], [], [], []
+    for j in range(kernel.n):
+        if kernel.kind[j] == FIXED or not kernel.independent[j]:
+            continue
+        group = [(i, m, carried(i)) for i, m in ((j, 1.0), *kernel.followers[j])]
+        group = [g for g in group if g[2]]
+        if group:
             active.append(j)
-            reaches.append(mine)
+            reaches.append(tuple(sorted({k for _, _, mine in group for k in mine})))
+            members.append(tuple(group))
+            coupled.append(any(i != j for i, _, _ in group))
     below = tuple(
         tuple(i for i in active if j < i < kernel.subtree_end[j]) for j in active
     )
-    return tuple(active), tuple(reaches), below
+    return tuple(active), tuple(reaches), below, tuple(members), tuple(coupled)
 
 
 def _point(name: str, value: object) -> Vec3:
     if hasattr(value, "tolist"):  # numpy: one conversion instead of three scalar ones
-        value = value.tolist()  # type: ignore[union-attr]
+        value = value.tolist()
     try:
-        x, y, z = (float(v) for v in value)  # type: ignore[union-attr]
+        x, y, z = (float(v) for v in value)  # type: ignore[attr-defined]  # checked at run time: TypeError
     except (TypeError, ValueError):
         raise ModelError(f"target {name!r} must be 3 numbers [m], got {value!r}", name) from None
     if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
