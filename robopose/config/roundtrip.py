@@ -1,0 +1,253 @@
+"""Writing into a YAML file the user wrote, keeping what they wrote.
+
+Every writer into an existing config or animation goes through here: the editor's save of an
+arm and of an animation, a structure edit, a retimed or captured animation, calibration. The
+new content is merged into the file's text as the smallest edit of it
+(:mod:`robopose.config.yaml_merge`): comments, key order, flow or block style, quoting and
+every number the change does not touch stay byte for byte.
+
+- :func:`set_config_values` / :func:`update_config_file`: targeted edits of a file (e.g.
+  calibration writing ``servos.<joint>.offset``), checked and written atomically.
+- :func:`write_merged`: what ``save_arm`` and ``save_animation`` use: the file's new data,
+  plus the fresh text to write when there is no file yet.
+- :func:`reconcile`: the new data with each part the model did not change taken from the
+  file as written (so unchanged limits stay the user's limits, not the ones in force).
+
+An existing file that does not parse as YAML is never overwritten: the save is refused with
+the file's own located error. An edit the text cannot carry (a value shared through a YAML
+alias, a ``<<`` merge key) writes the fresh text, after keeping the user's file as
+``NAME.bak`` beside it.
+"""
+
+from __future__ import annotations
+
+import copy
+import difflib
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+from robopose.config.atomic import write_target, write_text_atomic
+from robopose.config.files import read_text
+from robopose.config.yaml_merge import CannotMerge, _canon, merge_text, same
+from robopose.config.yaml_text import YamlText
+from robopose.errors import ConfigError
+
+KeyPath = tuple[Any, ...]
+
+
+class _Missing:
+    """No value: the key is absent (the file leaves it to its default)."""
+
+    def __repr__(self) -> str:
+        return "MISSING"
+
+
+MISSING: Any = _Missing()
+DELETE: Any = type("_Delete", (), {"__repr__": lambda self: "DELETE"})()
+"""A value for :func:`set_config_values` that removes the key."""
+
+
+def _key_path(path: str | KeyPath) -> KeyPath:
+    return tuple(path.split(".")) if isinstance(path, str) else tuple(path)
+
+
+def _index(items: list, key: Any) -> int:
+    """``key`` as an index of ``items`` (a dotted path gives ``"2"``); past the end appends."""
+    try:
+        index = int(key)
+    except (TypeError, ValueError):
+        raise KeyError(f"{key!r} is not a list index") from None
+    if index == len(items):
+        items.append({})
+    return index
+
+
+def set_in(data: Any, path: KeyPath, value: Any) -> Any:
+    """``data`` with ``value`` at ``path`` (mappings made where missing; :data:`DELETE`
+    removes the key); returns the new top (a new mapping when ``data`` was none)."""
+    top = {} if data is None else data
+    node = top
+    for key in path[:-1]:
+        if isinstance(node, list):
+            key = _index(node, key)
+        child = node[key] if isinstance(node, list) else node.get(key)
+        if not isinstance(child, (dict, list)):
+            if value is DELETE:
+                return top
+            child = {}
+            node[key] = child
+        node = child
+    last = _index(node, path[-1]) if isinstance(node, list) else path[-1]
+    if value is DELETE:
+        if isinstance(node, dict):
+            node.pop(last, None)
+        elif isinstance(node, list) and isinstance(last, int) and -len(node) <= last < len(node):
+            del node[last]
+    else:
+        node[last] = value
+    return top
+
+
+def _refusal(path: Path, exc: ConfigError) -> ConfigError:
+    return ConfigError(f"{exc.detail}; not saved: the file is left as it is (fix it, or save "
+                       f"under another name)", file=str(path), line=exc.line, key=exc.key)
+
+
+def _read_document(path: Path) -> YamlText:
+    """The existing file, parsed; a file that does not parse is refused, located."""
+    text = read_text(path)
+    try:
+        return YamlText(text, str(path))
+    except ConfigError as exc:
+        raise _refusal(path, exc) from None
+
+
+def _check_arm_text(text: str, file: str) -> None:
+    from robopose.config.arm_file import parse_arm
+    from robopose.config.source import Document
+
+    parse_arm(Document(text, file), Path(file).parent)
+
+
+def _default_check(data: Any) -> Callable[[str, str], object] | None:
+    """An arm config is checked as one; any other YAML only as YAML."""
+    if isinstance(data, dict) and ("joints" in data or "urdf" in data):
+        return _check_arm_text
+    return None
+
+
+def update_config_file(path: str | Path, edit: Callable[[Any], Any],
+                       check: Callable[[str, str], object] | _Missing | None = MISSING) -> str:
+    """Apply ``edit`` to the plain data of the YAML file ``path`` and write the result back as
+    the smallest edit of the file's text (comments, order, style and untouched numbers kept).
+
+    ``edit`` receives a deep copy of the data (mappings, lists, scalars) and either changes it
+    in place and returns None, or returns the new data. ``check(text, file)`` is run on the
+    new text before anything is written and may raise (default: an arm config must still load
+    as one; pass None to skip). The write is atomic. Returns the new text.
+
+    Raises :class:`ConfigError` (located) when the file cannot be read or does not parse, or
+    when the check refuses the result; the file is then left untouched.
+    """
+    path = Path(path)
+    doc = _read_document(path)
+    data = copy.deepcopy(doc.data)
+    result = edit(data)
+    new = data if result is None else result
+    checker = _default_check(doc.data) if isinstance(check, _Missing) else check
+    try:
+        text = merge_text(doc, new)
+    except CannotMerge as exc:
+        raise ConfigError(f"cannot edit in place: {exc}", file=str(path)) from None
+    if checker is not None:
+        checker(text, str(path))
+    if text != doc.text:
+        write_text_atomic(path, text)
+    return text
+
+
+def set_config_values(path: str | Path, values: Mapping[str | KeyPath, Any],
+                      check: Callable[[str, str], object] | _Missing | None = MISSING) -> str:
+    """Set values in the YAML file ``path`` by key path, keeping everything else as written.
+
+    Keys are dotted strings (``"servos.joint1.offset"``) or tuples (``("joints", 0,
+    "limits")``, for list indices or keys holding dots). Missing mappings on the way are made;
+    :data:`DELETE` as a value removes the key. Otherwise as :func:`update_config_file`
+    (checked, atomic, refused with a located error on a broken file). Returns the new text.
+
+    >>> set_config_values("arm.yaml", {"servos.joint1.offset": 0.0123,
+    ...                                "servos.joint1.direction": -1})  # doctest: +SKIP
+    """
+    def edit(data: Any) -> Any:
+        for key, value in values.items():
+            data = set_in(data, _key_path(key), value if value is DELETE else copy.deepcopy(value))
+        return data
+
+    return update_config_file(path, edit, check)
+
+
+def write_merged(path: str | Path, data: Any, fresh: str, verify: Callable[[str], None],
+                 renames: Mapping[str, str] | None = None) -> str:
+    """Write ``data`` to ``path``: merged into the existing file's text when there is one,
+    else ``fresh`` (the clean dump of the same data). ``verify(text)`` raises when a merged
+    text would not load back as the model being saved. Returns the text written.
+
+    A file that does not parse is refused (:class:`ConfigError` at its line, file untouched).
+    When the merge cannot be made or does not verify, the user's file is kept as
+    ``NAME.bak`` and ``fresh`` is written.
+    """
+    path = Path(path)
+    target = write_target(path)
+    if not target.exists():
+        write_text_atomic(path, fresh)
+        return fresh
+    doc = _read_document(path)
+    try:
+        text = merge_text(doc, data, renames)
+        verify(text)
+    except (CannotMerge, ConfigError, ValueError):
+        if doc.text.strip():
+            write_text_atomic(target.with_name(target.name + ".bak"), doc.text)
+        text = fresh
+    if text != doc.text:
+        write_text_atomic(path, text)
+    return text
+
+
+# -- reconciling the model's data with the file's ----------------------------------------------
+
+
+def _ident(value: Any, renames: Mapping[str, str]) -> str:
+    if isinstance(value, dict) and isinstance(value.get("name"), str):
+        return "name:" + renames.get(value["name"], value["name"])
+    return _canon(value)
+
+
+def reconcile(new: Any, old: Any, raw: Any, renames: Mapping[str, str] | None = None) -> Any:
+    """``new`` (the data of the model being saved) with every part equal to ``old`` (the data
+    of the model the file loaded as, same layout) taken from ``raw`` (the file's own data):
+    what the model did not change is written as the user wrote it, or left out where the file
+    left it out. :data:`MISSING` for ``old`` or ``raw`` means there is none.
+
+    ``renames`` (old name → new name) pairs renamed mapping keys and list items with a
+    ``name``. Lists are paired item by item (by name, else by value).
+    """
+    renames = renames or {}
+    if old is not MISSING and same(new, old):
+        return raw
+    if raw is MISSING or old is MISSING:
+        return new
+    if isinstance(new, dict) and isinstance(old, dict) and isinstance(raw, dict):
+        inverse = {v: k for k, v in renames.items()}
+        out: dict[Any, Any] = {}
+        for key, value in new.items():
+            was = key if key in old or key in raw else inverse.get(key, key)
+            got = reconcile(value, old.get(was, MISSING), raw.get(was, MISSING), renames)
+            if got is not MISSING:
+                out[key] = got
+        for key, value in raw.items():  # what the file states and the model data never does
+            if key not in old and key not in new and renames.get(key, key) not in new:
+                out[key] = value
+        return out
+    if isinstance(new, list) and isinstance(old, list) and isinstance(raw, list) \
+            and len(old) == len(raw):
+        matcher = difflib.SequenceMatcher(None, [_ident(v, renames) for v in old],
+                                          [_ident(v, {}) for v in new], autojunk=False)
+        out_list = list(new)
+        for op, i1, i2, j1, j2 in matcher.get_opcodes():
+            if op in ("equal", "replace"):
+                for k in range(min(i2 - i1, j2 - j1)):
+                    got = reconcile(new[j1 + k], old[i1 + k], raw[i1 + k], renames)
+                    out_list[j1 + k] = new[j1 + k] if got is MISSING else got
+        return out_list
+    return new
+
+
+def positional_renames(old: list[str], new: list[str]) -> dict[str, str]:
+    """Names that changed in place: at the same position, the old one gone from ``new`` and
+    the new one not in ``old`` (a rename, not a removal and an addition)."""
+    before, after = set(old), set(new)
+    if len(old) != len(new):
+        return {}
+    return {o: n for o, n in zip(old, new) if o != n and o not in after and n not in before}

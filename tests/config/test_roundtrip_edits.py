@@ -1,0 +1,93 @@
+"""Targeted edits of a config file (set_config_values / update_config_file): only what is set
+changes, the file's text stays as written everywhere else."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from robopose.config import load_arm
+from robopose.config.roundtrip import DELETE, set_config_values, update_config_file
+from robopose.errors import ConfigError
+
+CONFIGS = Path(__file__).resolve().parents[2] / "configs"
+
+
+def _changed_lines(before: str, after: str) -> list[tuple[str, str]]:
+    import difflib
+
+    out = []
+    for op, i1, i2, j1, j2 in difflib.SequenceMatcher(
+            None, before.splitlines(), after.splitlines(), autojunk=False).get_opcodes():
+        if op != "equal":
+            out.append(("\n".join(before.splitlines()[i1:i2]), "\n".join(after.splitlines()[j1:j2])))
+    return out
+
+
+@pytest.fixture
+def omx(tmp_path: Path) -> Path:
+    path = tmp_path / "omx.yaml"
+    shutil.copy(CONFIGS / "openmanipulator_x.yaml", path)
+    return path
+
+
+def test_calibration_values_change_only_their_servo_line(omx: Path) -> None:
+    before = omx.read_text()
+    set_config_values(omx, {"servos.joint1.offset": 0.0123, "servos.joint1.direction": -1,
+                            ("bus", "port"): "/dev/ttyUSB0"})
+    after = omx.read_text()
+    assert _changed_lines(before, after) == [
+        ("  joint1: {id: 11, model: XM430-W350, max_velocity: 2.0, max_acceleration: 8.0}",
+         "  joint1: {id: 11, model: XM430-W350, max_velocity: 2.0, max_acceleration: 8.0, "
+         "offset: 0.0123, direction: -1}"),
+        # the trailing comment keeps its column
+        ("  port: null          # null: the simulated bus; a real arm: /dev/ttyUSB0 (U2D2)",
+         "  port: /dev/ttyUSB0  # null: the simulated bus; a real arm: /dev/ttyUSB0 (U2D2)"),
+    ]
+    arm = load_arm(omx)
+    servo = arm.servo("joint1")
+    assert servo is not None and servo.offset == 0.0123 and servo.direction == -1
+    assert arm.bus.port == "/dev/ttyUSB0"
+
+
+def test_list_items_by_index_new_sections_and_removals(omx: Path) -> None:
+    before = omx.read_text()
+    set_config_values(omx, {"joints.1.limits.1": 1.25, "servos.gripper.ratio": DELETE,
+                            "collision.allowed.1": DELETE,
+                            "mirror": [{"left": "joint2", "right": "joint3"}]})
+    after = omx.read_text()
+    assert "limits: [-1.5, 1.25]}" in after and "ratio: 100.0" not in after
+    assert "joint3, gripper" not in after
+    assert after.endswith("mirror:\n  - {left: joint2, right: joint3}\n")
+    comments = [line for line in before.splitlines() if line.lstrip().startswith("#")]
+    assert comments == [line for line in after.splitlines() if line.lstrip().startswith("#")]
+    assert load_arm(omx).mirror[0].right == "joint3"
+
+
+def test_a_file_that_does_not_parse_is_refused_at_its_line_and_left_alone(tmp_path: Path) -> None:
+    path = tmp_path / "broken.yaml"
+    text = "version: 1\njoints:\n  - {name: a, limits: [-1, 1]\n"
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=r"broken.yaml:\d+: .*not saved"):
+        set_config_values(path, {"name": "x"})
+    assert path.read_text() == text
+
+
+def test_a_result_that_is_no_longer_a_valid_arm_is_refused_before_writing(omx: Path) -> None:
+    before = omx.read_text()
+    with pytest.raises(ConfigError, match=r"servos.joint1.direction"):
+        set_config_values(omx, {"servos.joint1.direction": 2})
+    assert omx.read_text() == before
+
+
+def test_update_config_file_edits_the_plain_data(omx: Path) -> None:
+    def edit(data: dict) -> None:
+        data["poses"]["home"]["joint1"] = 0.5
+        del data["poses"]["rest"]
+
+    text = update_config_file(omx, edit)
+    assert "  home: {joint1: 0.5, joint2: -1.05, joint3: 0.35, joint4: 0.70, gripper: 0.0}\n" in text
+    assert "rest:" not in text
+    assert dict(load_arm(omx).poses)["home"]["joint1"] == 0.5
