@@ -38,7 +38,7 @@ class Theme:
     unreachable: Colour = (255, 72, 72)
     residual: Colour = (255, 214, 96)
     label: Colour = (200, 206, 218)
-    text_dim: Colour = (130, 138, 152)
+    text_dim: Colour = (146, 154, 168)  # 5.5:1 on the panel, 6:1 on the background
     panel: Colour = (32, 36, 45)
     panel_edge: Colour = (52, 58, 70)
     ghost_fade: float = 0.78  # how far a ghost's colours fade toward the background
