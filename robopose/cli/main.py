@@ -13,6 +13,7 @@ import importlib
 import os
 import sys
 
+from robopose.cli import paths
 from robopose.errors import RoboposeError, WrongFileKind
 
 # Order is the order shown in ``robopose --help``.
@@ -35,6 +36,7 @@ def build_parser() -> argparse.ArgumentParser:
     for name in COMMANDS:
         module = importlib.import_module(f"robopose.cli.{name}")
         command = module.register(sub)
+        paths.add_xacro_option(command)
         command.set_defaults(_run=module.run, _parser=command)
     return parser
 
@@ -45,7 +47,8 @@ def main(argv: list[str] | None = None) -> int:
     if extra:  # reported by the subcommand, with its usage, rather than by the top parser
         args._parser.error(f"unrecognized arguments: {' '.join(extra)}")
     try:
-        code = int(args._run(args) or EXIT_OK)
+        with paths.xacro_arguments(args):
+            code = int(args._run(args) or EXIT_OK)
         sys.stdout.flush()  # a closed pipe shows here, inside the handlers below, not at exit
         return code
     except WrongFileKind as exc:  # an animation for a config or the reverse: say how to call it

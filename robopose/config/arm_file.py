@@ -44,6 +44,7 @@ from robopose.config.limits import (
 )
 from robopose.config.source import Document, Node
 from robopose.config.urdf_collision import load_urdf_robot, with_urdf_shapes
+from robopose.config.xacro_args import xacro_arguments
 from robopose.errors import ConfigError, ModelError, WrongFileKind
 from robopose.model import (
     Arm,
@@ -58,7 +59,8 @@ from robopose.model import (
 )
 
 FORMAT_VERSION = 1
-_TOP = ("name", "joints", "urdf", "effectors", "servos", "bus", "mirror", "poses", "collision")
+_TOP = ("name", "joints", "urdf", "xacro_args", "effectors", "servos", "bus", "mirror", "poses",
+        "collision")
 _JOINT_KEYS = ("name", "parent", "type", "axis", "xyz", "rpy", "limits")
 _SERVO_KEYS = ("id", "model", "direction", "offset", "ratio", "limits", "max_velocity",
                "max_acceleration")
@@ -192,7 +194,7 @@ def parse_arm(doc: Document, base_dir: Path | None = None) -> Arm:
         urdf_node = root["urdf"]
         urdf_path = base_dir / urdf_node.as_str()
         try:
-            urdf = load_urdf_robot(urdf_path)
+            urdf = load_urdf_robot(urdf_path, xacro_arguments(root, urdf_path))
             urdf_name, urdf_tree = urdf.name, urdf.tree
         except ConfigError as exc:
             if exc.line is not None:  # a problem inside the URDF: reported where it is
@@ -267,7 +269,7 @@ def parse_arm(doc: Document, base_dir: Path | None = None) -> Arm:
 def load_arm(path: str | Path) -> Arm:
     """Load an arm from a YAML config, or just its kinematics from a ``.urdf`` file."""
     path = Path(path)
-    if path.suffix.lower() == ".urdf":
+    if path.suffix.lower() in (".urdf", ".xacro"):
         urdf = load_urdf_robot(path)
         return Arm(urdf.name, urdf.tree, source=path, collision=with_urdf_shapes(None, urdf))
     return parse_arm(Document.load(path))

@@ -15,11 +15,14 @@ carry its shape into that link's frame.
   capsules, with a warning naming the file and line.
 
 ``package://name/path`` is found by walking up from the URDF's folder to a folder called
-``name``; ``file://`` and plain paths are absolute or relative to the URDF's folder.
+``name`` (for an expanded xacro, also by the package search of :mod:`robopose.config.packages`);
+``file://`` and plain paths are absolute or relative to the URDF's folder.
 """
 
 from __future__ import annotations
 
+import re
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -27,9 +30,11 @@ import numpy as np
 
 from robopose.config.files import read_text
 from robopose.config.limits import MAX_ANGLE, MAX_LENGTH
+from robopose.config.packages import PackageIndex
 from robopose.config.stl import bounding_capsule, read_stl
 from robopose.config.urdf import _Reader, build_tree
 from robopose.config.urdf_xml import Element, parse_xml
+from robopose.config.xacro_expand import expand, is_xacro
 from robopose.errors import ConfigError, ModelError
 from robopose.model import JointTree
 from robopose.model.collision_spec import (
@@ -64,14 +69,15 @@ def _positive(reader: _Reader, element: Element, attr: str, owner: Element) -> f
     return value
 
 
-def _mesh_path(filename: str, folder: Path) -> Path | None:
+def _mesh_path(filename: str, folder: Path, packages: PackageIndex | None = None) -> Path | None:
     """The file a mesh ``filename`` names, or None when it cannot be found."""
     if filename.startswith("package://"):
         package, _, rest = filename[len("package://"):].partition("/")
         for parent in (folder, *folder.parents):
             if parent.name == package:
                 return parent / rest
-        return None
+        found = packages.find(package) if packages is not None else None
+        return found / rest if found is not None else None
     if filename.startswith("file://"):
         filename = filename[len("file://"):]
     path = Path(filename)
@@ -81,12 +87,12 @@ def _mesh_path(filename: str, folder: Path) -> Path | None:
 class _Shapes:
     """Reads the collision elements of one URDF file."""
 
-    def __init__(self, reader: _Reader, folder: Path) -> None:
-        self.reader, self.folder = reader, folder
+    def __init__(self, reader: _Reader, folder: Path, packages: PackageIndex | None) -> None:
+        self.reader, self.folder, self.packages = reader, folder, packages
         self.warnings: list[str] = []
 
     def where(self, element: Element) -> str:
-        return f"{self.reader.file}:{element.line}"
+        return f"{element.file or self.reader.file}:{element.line}"
 
     def shape(self, collision: Element, link: Element, to_link: np.ndarray) -> Shape | None:
         """The shape of one ``<collision>`` in its robopose link's frame (None: default)."""
@@ -126,7 +132,7 @@ class _Shapes:
             raise reader.error(g, "<mesh> needs a filename=\"...\" attribute", link)
         scale = np.array(reader.floats(g, "scale", "1 1 1", link, MAX_SCALE))
         name = link.attrs["name"]
-        path = _mesh_path(filename, self.folder)
+        path = _mesh_path(filename, self.folder, self.packages)
         fallback = (f"{self.where(g)}: link {name!r}: mesh {filename!r} {{}}; the link keeps "
                     "its default capsules")
         if path is None:
@@ -152,10 +158,17 @@ class _Shapes:
 def parse_urdf_robot(text: str, file: str = "<string>", folder: Path | None = None) -> UrdfRobot:
     """Kinematics and collision shapes from URDF text; ``folder`` resolves mesh files
     (default: the file's folder)."""
-    robot = parse_xml(text, file, "robot")
+    return robot_from_element(parse_xml(text, file, "robot"), file,
+                              folder if folder is not None else Path(file).parent)
+
+
+def robot_from_element(robot: Element, file: str, folder: Path,
+                       packages: PackageIndex | None = None) -> UrdfRobot:
+    """:func:`parse_urdf_robot` of a parsed ``<robot>``; ``packages`` finds the packages of
+    ``package://`` mesh names (default: folders of that name above ``folder``)."""
     reader = _Reader(file)
     name, tree, frames = build_tree(robot, reader)
-    reader_shapes = _Shapes(reader, folder if folder is not None else Path(file).parent)
+    reader_shapes = _Shapes(reader, folder, packages)
     base = base_link_name(tree)
     by_link: dict[str, list[Shape]] = {}
     defaults: set[str] = set()
@@ -176,9 +189,30 @@ def parse_urdf_robot(text: str, file: str = "<string>", folder: Path | None = No
     return UrdfRobot(name, tree, shapes, tuple(reader_shapes.warnings))
 
 
-def load_urdf_robot(path: str | Path) -> UrdfRobot:
-    """:func:`parse_urdf_robot` of a URDF file (a regular file, size capped)."""
-    return parse_urdf_robot(read_text(path), str(path), Path(path).parent)
+def load_xacro_robot(path: Path, args: Mapping[str, str] | None = None) -> UrdfRobot:
+    """:func:`robot_from_element` of a xacro file expanded with ``args``
+    (:mod:`robopose.config.xacro_expand`). Errors point at the xacro source's file and line;
+    one that may come from a package that was not found says so."""
+    expansion = expand(path, args)
+    try:
+        robot = parse_xml(expansion.text, f"{path} (expanded)", "robot")
+        expansion.locate(robot)
+        return robot_from_element(robot, str(path), path.parent, PackageIndex(path.parent))
+    except ConfigError as exc:
+        # What a left-out include can cause: a reference to something it would have defined.
+        if not expansion.missing or not re.search(r"unknown|root link|no movable", exc.detail):
+            raise
+        raise ConfigError(exc.detail + expansion.note(), file=exc.file, line=exc.line,
+                          key=exc.key) from None
+
+
+def load_urdf_robot(path: str | Path, xacro_args: Mapping[str, str] | None = None) -> UrdfRobot:
+    """:func:`parse_urdf_robot` of a URDF file (a regular file, size capped), or of a xacro
+    file (``.xacro``, ``.urdf.xacro``) expanded with ``xacro_args``."""
+    path = Path(path)
+    if is_xacro(path):
+        return load_xacro_robot(path, xacro_args)
+    return parse_urdf_robot(read_text(path), str(path), path.parent)
 
 
 def with_urdf_shapes(spec: CollisionSpec | None, urdf: UrdfRobot) -> CollisionSpec | None:
