@@ -53,6 +53,7 @@ from robopose.model import (
     Joint,
     JointKind,
     JointTree,
+    Mimic,
     MirrorPair,
     Pose,
     ServoSpec,
@@ -61,7 +62,7 @@ from robopose.model import (
 FORMAT_VERSION = 1
 _TOP = ("name", "joints", "urdf", "xacro_args", "effectors", "servos", "bus", "mirror", "poses",
         "collision")
-_JOINT_KEYS = ("name", "parent", "type", "axis", "xyz", "rpy", "limits")
+_JOINT_KEYS = ("name", "parent", "type", "axis", "xyz", "rpy", "limits", "mimic")
 _SERVO_KEYS = ("id", "model", "direction", "offset", "ratio", "limits", "max_velocity",
                "max_acceleration")
 
@@ -99,6 +100,14 @@ def _joint(node: Node) -> Joint:
             node["limits"], allow_inf=kind is JointKind.REVOLUTE,
             bound=MAX_LENGTH if kind is JointKind.PRISMATIC else MAX_VALUE,
         )
+    if node.get("mimic"):  # mimic: {joint: LEADER, multiplier: M, offset: O}
+        mimic = node["mimic"].mapping(required=("joint",), optional=("multiplier", "offset"))
+        rule = {"joint": mimic["joint"].as_str()}
+        for key in ("multiplier", "offset"):
+            if mimic.has(key):
+                rule[key] = mimic[key].as_float(bound=MAX_VALUE)
+        fields["mimic"] = _located(mimic["multiplier"] if mimic.has("multiplier") else mimic,
+                                   lambda: Mimic(**rule))
     return _located(node, lambda: Joint(**fields))
 
 
@@ -137,7 +146,8 @@ def _narrowed(tree: JointTree, servos: list[tuple[Node, ServoSpec]]) -> JointTre
                 f"range do not overlap"
             )
         if (lo, hi) != (joint.lower, joint.upper):
-            tree = tree.replace_joint(joint.name, lower=lo, upper=hi)
+            tree = _located(node, lambda t=tree, j=joint, lo=lo, hi=hi: t.replace_joint(
+                j.name, lower=lo, upper=hi))
     return tree
 
 
@@ -213,8 +223,13 @@ def parse_arm(doc: Document, base_dir: Path | None = None) -> Arm:
         effectors.append(
             _located(node, lambda n=node, p=point: Effector(n["name"].as_str(), n["joint"].as_str(), p))
         )
-    tree = _located(root["joints"] if root.has("joints") else root["urdf"],
-                    lambda: JointTree(joints, effectors))
+    try:
+        tree = JointTree(joints, effectors)
+    except ModelError as exc:  # at the follower's mimic: when a mimic is at fault, else at joints
+        followers = {n["name"].value: n["mimic"] for n in root["joints"].list()
+                     if n.get("mimic")} if root.has("joints") else {}
+        where = (followers.get(exc.subject) or root["joints"]) if root.has("joints") else root["urdf"]
+        raise where.error(str(exc)) from None
 
     servos: list[tuple[Node, ServoSpec]] = []
     if root.get("servos"):
@@ -316,6 +331,9 @@ def arm_to_data(arm: Arm) -> dict:
             entry["rpy"] = [_number(v) for v in joint.origin_rpy]
         if joint.movable:
             entry["limits"] = [float(joint.lower), float(joint.upper)]
+        if joint.mimic is not None:
+            entry["mimic"] = {"joint": joint.mimic.joint, "multiplier": _number(joint.mimic.multiplier),
+                              "offset": _number(joint.mimic.offset)}
         joints.append(entry)
     data: dict = {"version": FORMAT_VERSION, "name": arm.name, "joints": joints}
     data["effectors"] = [

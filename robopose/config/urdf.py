@@ -3,7 +3,8 @@
 Revolute, continuous, prismatic and fixed joints are read with their origin, axis and limits.
 Fixed joints are merged into the joint above them (their transform folds into the origins of
 the joints below), and every link without a child joint becomes an effector named after the
-link. Mimic joints and other joint types are refused with the file and line, and so is any
+link. ``<mimic joint multiplier offset>`` makes a joint a follower (defaults 1 and 0). Other
+joint types are refused with the file and line, and so is any
 missing name or link reference, and any number that is not finite or beyond a sane bound
 (:mod:`robopose.config.limits`). The tree is walked without recursion, so a chain of any
 length loads.
@@ -20,7 +21,7 @@ from robopose.config.files import read_text
 from robopose.config.limits import MAX_ANGLE, MAX_AXIS, MAX_LENGTH, MAX_VALUE
 from robopose.config.urdf_xml import Element, parse_xml
 from robopose.errors import ConfigError, ModelError
-from robopose.model import Effector, Joint, JointKind, JointTree
+from robopose.model import Effector, Joint, JointKind, JointTree, Mimic
 from robopose.model.transforms import matrix_rpy, origin_transform
 
 _KINDS = {
@@ -132,6 +133,22 @@ class _Reader:
         return lower, upper
 
 
+def _mimic(joint: Element, reader: _Reader, seen: dict[str, tuple[Element, Element]]) -> Mimic | None:
+    """A joint's ``<mimic joint multiplier offset>`` (defaults 1 and 0), checked at ``<mimic>``."""
+    element = joint.find("mimic")
+    if element is None:
+        return None
+    leader = element.attrs.get("joint", "").strip()
+    if not leader:
+        raise reader.error(element, "<mimic> needs the attribute 'joint'", joint, "joint")
+    multiplier = reader.number(element, "multiplier", joint, MAX_VALUE, default="1")
+    if multiplier == 0.0:
+        raise reader.error(element, "multiplier must not be 0", joint, "multiplier")
+    offset = reader.number(element, "offset", joint, MAX_VALUE, default="0")
+    seen[joint.attrs["name"]] = (element, joint)
+    return Mimic(leader, multiplier, offset)
+
+
 def _child_link(joint: Element) -> str:
     """The child link's name of a joint :func:`_structure` has checked."""
     child = joint.find("child")
@@ -162,8 +179,6 @@ def _structure(robot: Element, reader: _Reader) -> tuple[dict[str, list[Element]
             raise reader.error(
                 element, f"unsupported joint type {kind!r}; supported: {', '.join(_KINDS)}"
             )
-        if element.find("mimic") is not None:
-            raise reader.error(element, "mimic joints are not supported")
         parent, child = element.find("parent"), element.find("child")
         if parent is None or child is None:
             raise reader.error(element, "a joint needs <parent link=...> and <child link=...>")
@@ -211,6 +226,7 @@ def build_tree(robot: Element, reader: _Reader) -> tuple[str, JointTree, LinkFra
 
     out_joints: list[Joint] = []
     out_effectors: list[Effector] = []
+    mimics: dict[str, tuple[Element, Element]] = {}  # follower → (<mimic>, its <joint>)
     # Depth first, in document order: each entry is a joint still to place, with the joint
     # that owns its parent link and the transform from that joint's frame to the parent link.
     pending: list[tuple[Element, str | None, np.ndarray]] = [
@@ -230,10 +246,11 @@ def build_tree(robot: Element, reader: _Reader) -> tuple[str, JointTree, LinkFra
             lower, upper = -math.inf, math.inf
             if urdf_kind != "continuous":
                 lower, upper = reader.limits(element, urdf_kind)
+            mimic = _mimic(element, reader, mimics)
             try:
                 joint = Joint(
                     element.attrs["name"], owner, _KINDS[urdf_kind], axis,
-                    tuple(placed[:3, 3]), matrix_rpy(placed[:3, :3]), lower, upper,
+                    tuple(placed[:3, 3]), matrix_rpy(placed[:3, :3]), lower, upper, mimic,
                 )
             except ModelError as exc:
                 raise reader.error(element, str(exc)) from None
@@ -253,6 +270,9 @@ def build_tree(robot: Element, reader: _Reader) -> tuple[str, JointTree, LinkFra
     try:
         tree = JointTree(out_joints, out_effectors)
     except ModelError as exc:
+        if exc.subject in mimics:  # a mimic that names a bad leader: at its <mimic>
+            mimic_element, joint_element = mimics[exc.subject]
+            raise reader.error(mimic_element, str(exc), joint_element, "joint") from None
         raise ConfigError(str(exc), file=file, line=robot.line) from None
     return robot.attrs.get("name", Path(file).stem), tree, frames
 

@@ -54,7 +54,7 @@ def test_fixed_joints_merge_and_leaf_links_become_effectors():
         (('type="prismatic"', 'type="planar"'),
          "demo.urdf:13: joint 'slide': unsupported joint type 'planar'"),
         (('<axis xyz="1 0 0"/>', '<axis xyz="1 0 0"/><mimic joint="spin"/>'),
-         "demo.urdf:13: joint 'slide': mimic joints are not supported"),
+         "demo.urdf:16: joint 'slide' <mimic joint=\"spin\">: joint 'slide' (prismatic) mimics 'spin'"),
         (('<limit lower="0" upper="0.05"/>', ''), "joint 'slide': a prismatic joint needs <limit"),
         (('<child link="tool"/>', '<child link="nope"/>'),
          "joint 'slide' <child link=\"nope\">: unknown link 'nope'"),
