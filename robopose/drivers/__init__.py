@@ -4,7 +4,9 @@ The port string picks the transport (a device path, a pty, ``sim://NAME``, ``spy
 nothing here knows which one is underneath. Layers, bottom up:
 
 - :mod:`~robopose.drivers.port` — ``PortHandler`` over ``serial_for_url``; USB latency tuning.
-- :mod:`~robopose.drivers.bus` — :class:`DynamixelBus`: typed errors, bounded retries, a lock.
+- :mod:`~robopose.drivers.servo_bus` — :class:`ServoBus`, the bus interface the link needs.
+- :mod:`~robopose.drivers.bus` — :class:`DynamixelBus` (a :class:`ServoBus`): typed errors,
+  bounded retries, a lock; its group transactions are a component (``bus_groups``).
 - :mod:`~robopose.drivers.registers`, :mod:`~robopose.drivers.units` — tables and conversions.
 - :mod:`~robopose.drivers.link` — :class:`ArmLink`: connect check, limits, torque, teach.
 - :mod:`~robopose.drivers.streamer` — :class:`Streamer`: one safe tick at a time.
@@ -29,6 +31,7 @@ from robopose.drivers.port import UrlPortHandler, enable_url_handlers, tune_late
 from robopose.drivers.registers import AX_SERIES, X_SERIES, Register, RegisterTable, register_table
 from robopose.drivers.safety import ClampCounts, CommandLimiter
 from robopose.drivers.scan import FoundServo, scan
+from robopose.drivers.servo_bus import ServoBus
 from robopose.drivers.streamer import EndAction, Streamer, StreamOptions, StreamReport, StreamState
 from robopose.drivers.teach import capture_pose, release
 from robopose.drivers.units import TickMap, joint_to_ticks, ticks_to_joint
@@ -55,6 +58,7 @@ __all__ = [
     "Progress",
     "Register",
     "RegisterTable",
+    "ServoBus",
     "ServoLink",
     "StreamOptions",
     "StreamReport",

@@ -13,21 +13,21 @@ its ``rxPacket``, so a value comes only from a reply of the right servo with exa
 asked for. A port that fails under the SDK raises :class:`~robopose.errors.PortLost`; the bus
 is then lost for good (:attr:`DynamixelBus.lost`): every later transaction raises it again at
 once, without I/O. This module holds the port's lifetime and the single-servo transactions;
-the group transactions (Sync Write, (Fast) Sync Read, group reads with re-reads) are in
-:mod:`robopose.drivers.bus_groups`.
+the group transactions (Sync Write, (Fast) Sync Read, group reads with re-reads) are a
+component it holds (:class:`~robopose.drivers.bus_groups.GroupTransactions`), and both transact
+through the bus's :class:`~robopose.drivers.wire.Wire`. :class:`DynamixelBus` implements
+:class:`~robopose.drivers.servo_bus.ServoBus`.
 """
 
 from __future__ import annotations
 
-import threading
 import time
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Iterable, Sequence
 
 import serial
-from dynamixel_sdk import COMM_RX_CORRUPT, COMM_RX_TIMEOUT, COMM_SUCCESS, PacketHandler
+from dynamixel_sdk import COMM_RX_CORRUPT, COMM_RX_TIMEOUT, COMM_SUCCESS
 
-from robopose.drivers.bus_groups import GroupTransactions, SyncResult, little_endian
+from robopose.drivers.bus_groups import GroupTransactions, little_endian
 from robopose.drivers.port import DEFAULT_LATENCY_MS, UrlPortHandler, os_reason, tune_latency
 from robopose.drivers.registers import Register, StatusError, interpret_status
 from robopose.drivers.replies import (
@@ -38,6 +38,8 @@ from robopose.drivers.replies import (
     garbled_request,
     refuses,
 )
+from robopose.drivers.servo_bus import Ping, SyncResult
+from robopose.drivers.wire import Packets, Wire
 from robopose.errors import BusError, PortLost, ServoFault, ServoTimeout
 from robopose.model.bus_rates import SDK_BAUD_RATES
 
@@ -52,18 +54,12 @@ PING_REPLY = {2: 14, 1: 6}
 BARE_REPLY = {2: 11, 1: 6}
 PING_SIZE = {2: 3, 1: 0}
 MAX_SERVOS = 253  # IDs 0..252
+# A request's sender: transmits it through (port, packet handler), sets the reply timeout,
+# returns the SDK's result.
+Send = Callable[[UrlPortHandler, Packets], int]
 
 
-@dataclass(frozen=True)
-class Ping:
-    """A servo's answer to ping: its model number and firmware version."""
-
-    id: int
-    model_number: int
-    firmware: int
-
-
-class DynamixelBus(GroupTransactions):
+class DynamixelBus:
     """One serial bus of Dynamixel servos speaking ``protocol`` (1 or 2) at ``baudrate`` [bit/s].
 
     ``latency_timer_ms`` [ms] sizes the reply timeout; ``None`` uses the adapter's latency
@@ -84,30 +80,27 @@ class DynamixelBus(GroupTransactions):
         self.latency_timer_ms = latency_timer_ms
         self.retry_count = 0
         self.warnings: list[str] = []
-        self.lock = threading.RLock()
-        self._port: UrlPortHandler | None = None
-        self._ph = None
-        self._lost: PortLost | None = None
+        self.wire = Wire(port, protocol)
+        self.lock = self.wire.lock
+        self.groups = GroupTransactions(self.wire)
 
     # ------------------------------------------------------------------ lifetime
     @property
     def connected(self) -> bool:
-        return self._port is not None
+        return self.wire.connected
 
     @property
     def lost(self) -> PortLost | None:
         """The error that lost the port (it stays lost after :meth:`close`), or ``None``."""
-        port = self._port
-        if self._lost is None and port is not None and port.lost is not None:
-            self._lost = port.lost
-        return self._lost
+        return self.wire.lost
 
     def connect(self) -> DynamixelBus:
         """Open the port and set the baud rate; lower the USB latency timer where possible.
         A bus whose port was lost stays lost: make a new bus to connect again."""
-        if self.lost is not None:
-            raise PortLost(self.port_name, self._lost.detail)
-        if self._port is not None:
+        lost = self.lost
+        if lost is not None:
+            raise PortLost(self.port_name, lost.detail)
+        if self.wire.connected:
             return self
         port = UrlPortHandler(self.port_name, self.latency_timer_ms or DEFAULT_LATENCY_MS)
         port.baudrate = self.baudrate
@@ -124,16 +117,12 @@ class DynamixelBus(GroupTransactions):
                 port.latency_timer_ms = tuning.latency_ms
             if tuning.warning:
                 self.warnings.append(tuning.warning)
-        self._port = port
-        self._ph = PacketHandler(float(self.protocol))
+        self.wire.open(port)
         return self
 
     def close(self) -> None:
         """Close the port (idempotent; safe after the port was lost)."""
-        self.lost  # noqa: B018 -- keeps a loss seen by the port handler past the close
-        port, self._port = self._port, None
-        if port is not None and port.ser is not None:
-            port.closePort()
+        self.wire.close()
 
     def __enter__(self) -> DynamixelBus:
         return self.connect()
@@ -141,33 +130,41 @@ class DynamixelBus(GroupTransactions):
     def __exit__(self, *exc) -> None:
         self.close()
 
-    def _handles(self):
-        if self.lost is not None:
-            raise PortLost(self.port_name, self._lost.detail)
-        if self._port is None:
-            raise BusError(f"bus {self.port_name!r} is not connected; call connect() first")
-        return self._port, self._ph
-
-    def _done(self) -> None:
-        # The SDK's busy flag stays set when a transaction is interrupted midway.
-        if self._port is not None:
-            self._port.is_using = False
-
     def _drain(self) -> None:
         """Before retrying a single-servo transaction: count it, let a late reply to the failed
         one arrive, and discard it, so it cannot pass for the reply to the next request."""
         self.retry_count += 1
-        port, _ = self._handles()
+        port, _ = self.wire.handles()
         time.sleep((2.0 * port.latency_timer_ms + 2.0) / 1000.0)
         with self.lock:
             port.clearPort()
 
     def describe_result(self, result: int) -> str:
-        return self._ph.getTxRxResult(result) if self._ph is not None else str(result)
+        return self.wire.describe(result)
+
+    # ------------------------------------------------------------------ group transactions
+    def sync_write(self, reg: Register, values: Iterable[tuple[int, int]]) -> None:
+        """One Sync Write of ``reg``: ``(id, value)`` pairs (no replies on either protocol)."""
+        self.groups.sync_write(reg, values)
+
+    def sync_read(self, reg: Register, ids: Sequence[int], *, fast: bool = False) -> SyncResult:
+        """Read ``reg`` from ``ids`` in one transaction (Protocol 1.0: servo by servo); no
+        retries."""
+        return self.groups.sync_read(reg, ids, fast=fast)
+
+    def read_group(self, reg: Register, ids: Sequence[int], *, fast: bool = False,
+                   retries: int | None = None) -> SyncResult:
+        """A group read with up to ``retries`` (default: the bus's) re-reads of the IDs that
+        did not answer; each re-read is counted in :attr:`retry_count`. IDs still silent
+        are left in ``missing``."""
+        out = self.groups.read_group(reg, ids, fast=fast,
+                                     retries=self.retries if retries is None else retries)
+        self.retry_count += out.retries
+        return out
 
     # ------------------------------------------------------------------ one request, checked
-    def _send_ping(self, servo_id: int) -> Callable[[object, object], int]:
-        def send(port, ph) -> int:
+    def _send_ping(self, servo_id: int) -> Send:
+        def send(port: UrlPortHandler, ph: Packets) -> int:
             if self.protocol == 2:
                 packet = [0] * 10
                 packet[4], packet[5], packet[6], packet[7] = servo_id, 3, 0, INST_PING
@@ -180,8 +177,7 @@ class DynamixelBus(GroupTransactions):
             return result
         return send
 
-    def _ask(self, servo_id: int, item: str, send: Callable[[object, object], int],
-             size: int) -> Status | None:
+    def _ask(self, servo_id: int, item: str, send: Send, size: int) -> Status | None:
         """Send one request to ``servo_id`` (``send(port, ph)`` transmits it and sets the reply
         timeout; it returns the SDK's result) and take its status, checked to carry ``size``
         parameter bytes. Returns a :attr:`Shape.DATA` or :attr:`Shape.REFUSED` status, or
@@ -189,16 +185,17 @@ class DynamixelBus(GroupTransactions):
         retry. Raises :class:`ServoTimeout` when its replies kept the wrong shape and
         :class:`ServoFault` when it kept reporting that the request reached it corrupted."""
         unusable: Status | None = None
+        wire = self.wire
         for attempt in range(self.retries + 1):
-            port, ph = self._handles()
+            port, ph = wire.handles()
             status = None
-            with self.lock:
+            with wire.lock:
                 try:
                     result = send(port, ph)
                     if result == COMM_SUCCESS:
-                        result, status = self.receive(servo_id, size)
+                        result, status = wire.receive(servo_id, size)
                 finally:
-                    self._done()
+                    wire.done()
             if result not in TRANSIENT and result != COMM_SUCCESS:
                 raise ServoTimeout(servo_id, item, self.describe_result(result))
             if status is not None:
@@ -237,7 +234,7 @@ class DynamixelBus(GroupTransactions):
         Replies of the wrong shape are left out and counted in :attr:`retry_count`."""
         if self.protocol != 2:
             raise BusError("broadcast ping needs Protocol 2.0; ping IDs one by one on Protocol 1.0")
-        port, ph = self._handles()
+        port, ph = self.wire.handles()
         found: dict[int, Ping] = {}
         with self.lock:
             try:
@@ -261,7 +258,7 @@ class DynamixelBus(GroupTransactions):
                     if port.getTimeSinceStart() > port.packet_timeout:
                         break
             finally:
-                self._done()
+                self.wire.done()
         return [found[i] for i in sorted(found)]
 
     def read_status(self, servo_id: int, reg: Register) -> tuple[int, StatusError]:
@@ -292,7 +289,7 @@ class DynamixelBus(GroupTransactions):
         data = list(reg.encode(value))
         bare = BARE_REPLY[self.protocol]
 
-        def send(port, ph) -> int:
+        def send(port: UrlPortHandler, ph: Packets) -> int:
             result = ph.writeTxOnly(port, servo_id, reg.address, reg.size, data)
             if result == COMM_SUCCESS:
                 port.setPacketTimeout(bare)

@@ -5,10 +5,12 @@ answer.
 The driver reads each status packet itself through the SDK's packet handler rather than through
 ``GroupSyncRead``, which throws the status error byte away; so every servo's Alert bit is seen
 on every group read. Protocol 1.0 has no sync read, so there a group read goes servo by servo.
+:class:`GroupTransactions` is a component the bus holds: it transacts through the bus's
+:class:`~robopose.drivers.wire.Wire` and keeps no state of its own.
 
 The SDK's ``readRx``/``readTxRx`` slice the wanted number of bytes out of whatever status packet
 came back with the right ID, whatever its length: a late ping reply, or a bare error status
-whose CRC bytes then pass for data. :meth:`GroupTransactions.receive` takes the packet from the
+whose CRC bytes then pass for data. :meth:`~robopose.drivers.wire.Wire.receive` takes the packet from the
 SDK's ``rxPacket`` (which checks the framing and CRC) and has
 :func:`~robopose.drivers.replies.check_status` decide what it is; a group read takes a value
 only from a reply with exactly the bytes asked for and no refusal in its error byte.
@@ -16,25 +18,17 @@ only from a reply with exactly the bytes asked for and no refusal in its error b
 
 from __future__ import annotations
 
-import threading
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
 
-from dynamixel_sdk import COMM_RX_TIMEOUT, COMM_SUCCESS
+from dynamixel_sdk import COMM_SUCCESS
 
 from robopose.drivers.registers import Register
-from robopose.drivers.replies import Shape, Status, check_status, refuses, split_fast_status
+from robopose.drivers.replies import Shape, Status, refuses, split_fast_status
+from robopose.drivers.servo_bus import SyncResult
+from robopose.drivers.wire import Wire
 from robopose.errors import BusError
 
-
-@dataclass
-class SyncResult:
-    """What one group read returned: ``values`` by ID, the status ``errors`` byte by ID, and
-    the IDs with no valid reply (``missing``)."""
-
-    values: dict[int, int] = field(default_factory=dict)
-    errors: dict[int, int] = field(default_factory=dict)
-    missing: list[int] = field(default_factory=list)
+__all__ = ["GroupTransactions", "SyncResult", "little_endian"]
 
 
 def little_endian(data: Sequence[int]) -> int:
@@ -43,20 +37,19 @@ def little_endian(data: Sequence[int]) -> int:
 
 
 class GroupTransactions:
-    """The group transactions of :class:`~robopose.drivers.bus.DynamixelBus`, which provides
-    the port and packet handler (``_handles()``, ``_port``, ``_ph``), the bus ``lock``, the
-    SDK busy-flag reset ``_done()``, ``describe_result()`` and the retry settings."""
+    """Sync Write, (Fast) Sync Read and group reads with re-reads over ``wire``."""
 
-    protocol: int
-    retries: int
-    retry_count: int
-    lock: threading.RLock
-    _port: object
-    _ph: object
+    def __init__(self, wire: Wire) -> None:
+        self.wire = wire
+
+    @property
+    def protocol(self) -> int:
+        return self.wire.protocol
 
     def sync_write(self, reg: Register, values: Iterable[tuple[int, int]]) -> None:
         """One Sync Write of ``reg``: ``(id, value)`` pairs (no replies on either protocol)."""
-        port, ph = self._handles()
+        wire = self.wire
+        port, ph = wire.handles()
         param: list[int] = []
         count = 0
         for servo_id, value in values:
@@ -65,13 +58,13 @@ class GroupTransactions:
             count += 1
         if not count:
             return
-        with self.lock:
+        with wire.lock:
             try:
                 result = ph.syncWriteTxOnly(port, reg.address, reg.size, param, len(param))
             finally:
-                self._done()
+                wire.done()
         if result != COMM_SUCCESS:
-            raise BusError(f"sync write of {reg.name} failed: {self.describe_result(result)}")
+            raise BusError(f"sync write of {reg.name} failed: {wire.describe(result)}")
 
     def sync_read(self, reg: Register, ids: Sequence[int], *, fast: bool = False) -> SyncResult:
         """Read ``reg`` from ``ids`` in one transaction (Protocol 2.0 Sync Read or Fast Sync
@@ -81,38 +74,22 @@ class GroupTransactions:
             return out
         if self.protocol == 1:
             for servo_id in ids:
-                self._read_one_into(reg, servo_id, out)
+                self.read_one_into(reg, servo_id, out)
             return out
-        port, ph = self._handles()
-        with self.lock:
+        wire = self.wire
+        port, ph = wire.handles()
+        with wire.lock:
             try:
                 result = ph.syncReadTx(port, reg.address, reg.size, list(ids), len(ids), fast)
                 if result != COMM_SUCCESS:
-                    raise BusError(f"sync read of {reg.name} failed: {self.describe_result(result)}")
+                    raise BusError(f"sync read of {reg.name} failed: {wire.describe(result)}")
                 if fast:
                     self._fast_rx(reg, ids, out)
                 else:
                     self._sync_rx(reg, ids, out)
             finally:
-                self._done()
+                wire.done()
         return out
-
-    def receive(self, servo_id: int, size: int) -> tuple[int, Status | None]:
-        """Receive ``servo_id``'s status to a request expecting ``size`` parameter bytes (the
-        request already sent, the reply timeout set): ``(result, status)``, the status checked
-        by :func:`~robopose.drivers.replies.check_status` (``None`` unless ``result`` is
-        ``COMM_SUCCESS``). Well-formed statuses of other servos are skipped until the reply
-        timeout."""
-        port, ph = self._port, self._ph
-        while True:
-            packet, result = ph.rxPacket(port, False) if self.protocol == 2 else ph.rxPacket(port)
-            if result != COMM_SUCCESS:
-                return result, None
-            status = check_status(self.protocol, packet, servo_id, size)
-            if status.shape is not Shape.OTHER_ID:
-                return result, status
-            if port.getTimeSinceStart() > port.packet_timeout:  # a stream of others' replies
-                return COMM_RX_TIMEOUT, None
 
     def _value_from(self, reg: Register, servo_id: int, status: Status | None,
                     out: SyncResult) -> bool:
@@ -123,31 +100,33 @@ class GroupTransactions:
         out.errors[servo_id] = status.error
         return True
 
-    def _read_one_into(self, reg: Register, servo_id: int, out: SyncResult) -> None:
-        port, ph = self._handles()
+    def read_one_into(self, reg: Register, servo_id: int, out: SyncResult) -> None:
+        """Read ``reg`` of one servo into ``out`` (no retries; silence goes to ``missing``)."""
+        wire = self.wire
+        port, ph = wire.handles()
         status = None
-        with self.lock:
+        with wire.lock:
             try:
                 if ph.readTx(port, servo_id, reg.address, reg.size) == COMM_SUCCESS:
-                    _, status = self.receive(servo_id, reg.size)
+                    _, status = wire.receive(servo_id, reg.size)
             finally:
-                self._done()
+                wire.done()
         if not self._value_from(reg, servo_id, status, out):
             out.missing.append(servo_id)
 
     def _sync_rx(self, reg: Register, ids: Sequence[int], out: SyncResult) -> None:
-        port = self._port
+        port, _ = self.wire.handles()
         failed = False
         for servo_id in ids:
             if failed:  # a timeout zeroes the SDK's timer; give the next reply its own window
                 port.setPacketTimeout(reg.size + 11)
-            _, status = self.receive(servo_id, reg.size)
+            _, status = self.wire.receive(servo_id, reg.size)
             if not self._value_from(reg, servo_id, status, out):
                 out.missing.append(servo_id)
                 failed = True
 
     def _fast_rx(self, reg: Register, ids: Sequence[int], out: SyncResult) -> None:
-        port, ph = self._port, self._ph
+        port, ph = self.wire.handles()
         packet, result = ph.rxPacket(port, True)
         blocks = split_fast_status(packet, ids, reg.size) if result == COMM_SUCCESS else {}
         for servo_id in ids:
@@ -159,20 +138,19 @@ class GroupTransactions:
                 out.errors[servo_id] = error
 
     def read_group(self, reg: Register, ids: Sequence[int], *, fast: bool = False,
-                   retries: int | None = None) -> SyncResult:
-        """A group read with up to ``retries`` (default: the bus's) re-reads of the IDs that
-        did not answer; each re-read is counted in :attr:`retry_count`. IDs still silent
-        are left in ``missing``."""
+                   retries: int = 0) -> SyncResult:
+        """A group read with up to ``retries`` re-reads of the IDs that did not answer, counted
+        in :attr:`SyncResult.retries`. IDs still silent are left in ``missing``."""
         out = self.sync_read(reg, ids, fast=fast)
-        budget = self.retries if retries is None else retries
+        budget = retries
         while out.missing and budget > 0:
             budget -= 1
-            self.retry_count += 1
+            out.retries += 1
             if budget == 0 and len(out.missing) > 1:
                 # Last try: servo by servo, so a silent servo cannot hide the ones after it.
                 again = SyncResult()
                 for servo_id in out.missing:
-                    self._read_one_into(reg, servo_id, again)
+                    self.read_one_into(reg, servo_id, again)
             else:
                 again = self.sync_read(reg, out.missing)
             out.values.update(again.values)

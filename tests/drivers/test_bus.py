@@ -168,7 +168,7 @@ def _status2(servo_id: int, params: list[int], error: int = 0) -> bytes:
 def _late_before_next_reply(dyn, stale: bytes, times: int = 1) -> None:
     """Put ``stale`` in front of the sim's next ``times`` replies, as a reply to an earlier
     request that arrives only after the next request went out."""
-    ser = dyn._port.ser
+    ser = dyn.wire.port.ser
     write = ser.write
     left = [times]
 

@@ -261,7 +261,7 @@ def test_a_goal_write_lost_on_the_wire_before_torque_on_is_sent_again(arm_name, 
     m = spec.servo_model
     sim_bus, url = simbus(arm, goals={spec.id: m.zero_tick + 300})
     link = _link(arm, url).connect()
-    ser = link.bus._port.ser
+    ser = link.bus.wire.port.ser
     write, lost = ser.write, []
 
     def noisy_write(data):  # the first Sync Write (0x83) arrives with a flipped byte
