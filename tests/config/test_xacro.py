@@ -53,8 +53,8 @@ def test_the_mimic_finger_follows_its_leader():
     pose = tree.pose(left_finger=0.015)
     assert pose["right_finger"] == pytest.approx(0.015)
     points = forward(tree, pose)
-    assert points["left_finger_link"][1] - points["right_finger_link"][1] == pytest.approx(
-        0.03 + 2 * 0.015, abs=1e-12)
+    gap = np.linalg.norm(points["left_finger_link"] - points["right_finger_link"])
+    assert gap == pytest.approx(0.03 + 2 * 0.015, abs=1e-12)
 
 
 def test_packages_are_found_by_their_package_xml_name_not_their_folder():
