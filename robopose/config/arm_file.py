@@ -58,13 +58,15 @@ from robopose.model import (
     Pose,
     ServoSpec,
 )
+from robopose.model.servo_registers import HOMING_OFFSET_RANGE, OPERATING_MODES, ServoRegisters
 
 FORMAT_VERSION = 1
 _TOP = ("name", "joints", "urdf", "xacro_args", "effectors", "servos", "bus", "mirror", "poses",
         "collision")
 _JOINT_KEYS = ("name", "parent", "type", "axis", "xyz", "rpy", "limits", "mimic")
 _SERVO_KEYS = ("id", "model", "direction", "offset", "ratio", "limits", "max_velocity",
-               "max_acceleration")
+               "max_acceleration", "registers")
+_REGISTER_KEYS = ("homing_offset", "reverse", "operating_mode")
 
 
 def _located(node: Node, build):
@@ -129,7 +131,23 @@ def _servo(joint: str, node: Node) -> ServoSpec:
     for key, bound in (("max_velocity", MAX_VELOCITY), ("max_acceleration", MAX_ACCELERATION)):
         if node.has(key):
             fields[key] = node[key].as_float(positive=True, bound=bound)
+    if node.has("registers"):
+        fields["registers"] = _registers(node["registers"])
     return _located(node, lambda: ServoSpec(**fields))
+
+
+def _registers(node: Node) -> ServoRegisters:
+    """``registers: {homing_offset: TICKS, reverse: BOOL, operating_mode: 3|4|5}``."""
+    node.mapping(optional=_REGISTER_KEYS)
+    fields: dict = {}
+    if node.has("homing_offset"):
+        fields["homing_offset"] = node["homing_offset"].as_int(
+            minimum=-HOMING_OFFSET_RANGE, maximum=HOMING_OFFSET_RANGE)
+    if node.has("reverse"):
+        fields["reverse"] = node["reverse"].as_bool()
+    if node.has("operating_mode"):
+        fields["operating_mode"] = node["operating_mode"].as_int(choices=tuple(OPERATING_MODES))
+    return _located(node, lambda: ServoRegisters(**fields))
 
 
 def _narrowed(tree: JointTree, servos: list[tuple[Node, ServoSpec]]) -> JointTree:
@@ -352,6 +370,8 @@ def arm_to_data(arm: Arm) -> dict:
             for key in ("max_velocity", "max_acceleration"):
                 if getattr(s, key) is not None:
                     entry[key] = _number(getattr(s, key))
+            if not s.registers.is_default:
+                entry["registers"] = registers_to_data(s.registers)
             servos[s.joint] = entry
         data["servos"] = servos
     data["bus"] = {"port": arm.bus.port, "baudrate": arm.bus.baudrate, "protocol": arm.bus.protocol}
@@ -361,6 +381,14 @@ def arm_to_data(arm: Arm) -> dict:
         data["poses"] = {name: {k: _number(v) for k, v in pose.items()} for name, pose in arm.poses}
     if arm.collision is not None:
         data["collision"] = collision_to_data(arm.collision)
+    return data
+
+
+def registers_to_data(registers: ServoRegisters) -> dict:
+    """``servos.JOINT.registers`` as plain data (the operating mode only when recorded)."""
+    data: dict = {"homing_offset": registers.homing_offset, "reverse": registers.reverse}
+    if registers.operating_mode is not None:
+        data["operating_mode"] = registers.operating_mode
     return data
 
 

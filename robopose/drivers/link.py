@@ -6,10 +6,10 @@ reported in one :class:`~robopose.errors.ServoMismatch` and nothing moves. The l
 afterwards are the tree's (already narrowed by the config's servo limits) intersected with the
 servo's own Min/Max Position Limit registers.
 
-The config's ``direction`` and ``offset`` are the whole calibration. A servo whose own
-calibration registers are set (Homing Offset ≠ 0, or Drive Mode's reverse bit) is refused at
-connect: the two would compose silently, mirroring or shifting every goal (a reversed servo under
-``direction: -1`` would turn the way the config was written to undo).
+The config's ``direction`` and ``offset`` are measured in the frame of the servo's own
+calibration registers (Homing Offset, Drive Mode's reverse bit), which the config records;
+:func:`~robopose.drivers.calibration_check.calibration_problem` refuses a servo that holds other
+values, since the two would compose silently, mirroring or shifting every goal.
 """
 
 from __future__ import annotations
@@ -20,8 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from robopose.drivers.bus import DynamixelBus
+from robopose.drivers.calibration_check import calibration_problem
 from robopose.drivers.registers import (
-    DRIVE_MODE_REVERSE,
     EXTENDED_RANGE,
     OPERATING_MODE_NAMES,
     POSITION_MODE,
@@ -131,7 +131,7 @@ class ArmLink:
             mode = POSITION_MODE
             if table.operating_mode is not None:
                 mode = self.bus.read(spec.id, table.operating_mode)
-            calibrated = self._servo_calibration(spec, table)
+            calibrated = calibration_problem(self.bus, spec, table, mode, self.arm.source)
         except PortLost:
             raise  # no servo can answer now: not a mismatch of this one
         except BusError as exc:
@@ -167,21 +167,6 @@ class ArmLink:
             hard = EXTENDED_RANGE
         return ServoLink(spec, model, table, index, span[0], span[1], tick_low, tick_high, mode,
                          firmware, *hard)
-
-    def _servo_calibration(self, spec: ServoSpec, table: RegisterTable) -> str:
-        """Why the servo's own calibration registers stop robopose from driving it, or ''."""
-        found = []
-        if table.homing_offset is not None:
-            homing = self.bus.read(spec.id, table.homing_offset)
-            if homing:
-                found.append(f"Homing Offset is {homing} ticks")
-        if table.drive_mode is not None and self.bus.read(spec.id, table.drive_mode) & DRIVE_MODE_REVERSE:
-            found.append("Drive Mode has the reverse bit (0) set")
-        if not found:
-            return ""
-        return (f"{' and '.join(found)}; robopose calibrates through the config "
-                f"(servos.{spec.joint}.direction and .offset), so set Homing Offset to 0 and clear "
-                "Drive Mode bit 0 (torque off), and put the calibration in the config")
 
     def close(self) -> None:
         self.bus.close()

@@ -6,9 +6,11 @@ from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 
 from robopose.drivers.bus import DynamixelBus, Ping
+from robopose.drivers.calibration_check import read_registers
 from robopose.drivers.registers import hardware_error_names, register_table
 from robopose.errors import BusError, PortLost
 from robopose.model.servo_models import MODELS_BY_NUMBER
+from robopose.model.servo_registers import ServoRegisters
 
 MAX_ID = 252
 
@@ -16,7 +18,10 @@ MAX_ID = 252
 @dataclass(frozen=True)
 class FoundServo:
     """One servo found by :func:`scan`. Position and limits are raw [ticks]; ``hardware_error``
-    lists decoded error names (empty when healthy); fields the model does not have are ``None``."""
+    lists decoded error names (empty when healthy); ``velocity_limit`` is the Velocity Limit
+    register [its units of ``velocity_unit`` rev/min] and ``registers`` the servo's own
+    calibration registers; fields the model does not have (or that could not be read) are
+    ``None``."""
 
     id: int
     model_number: int
@@ -28,6 +33,8 @@ class FoundServo:
     min_limit: int | None
     max_limit: int | None
     hardware_error: tuple[str, ...]
+    velocity_limit: int | None = None
+    registers: ServoRegisters | None = None
 
     def format(self) -> str:
         limits = "-" if self.min_limit is None else f"{self.min_limit}..{self.max_limit}"
@@ -41,7 +48,8 @@ class FoundServo:
 def _details(bus: DynamixelBus, ping: Ping) -> FoundServo:
     model = MODELS_BY_NUMBER.get(ping.model_number)
     name = model.name if model else f"model {ping.model_number}"
-    position = low = high = None
+    position = low = high = velocity = None
+    registers = None
     errors: tuple[str, ...] = ()
     if model is not None:
         table = register_table(model)
@@ -53,12 +61,15 @@ def _details(bus: DynamixelBus, ping: Ping) -> FoundServo:
                 errors = hardware_error_names(2, bus.read(ping.id, table.hardware_error))
             else:  # Protocol 1.0: the hardware bits ride in every status packet
                 errors = hardware_error_names(1, status.raw)
+            if table.velocity_limit is not None:
+                velocity = bus.read(ping.id, table.velocity_limit)
+            registers = read_registers(bus, ping.id, table)
         except PortLost:
             raise
         except BusError:  # the servo answered the ping: list it with what could be read
             pass
     return FoundServo(ping.id, ping.model_number, name, ping.firmware, bus.baudrate, bus.protocol,
-                      position, low, high, errors)
+                      position, low, high, errors, velocity, registers)
 
 
 def _pings(bus: DynamixelBus, ids: Iterable[int]) -> Iterator[Ping]:

@@ -11,6 +11,7 @@ from robopose.model.bus_rates import BUS_BAUD_RATES, SDK_BAUD_RATES
 from robopose.model.collision_spec import CollisionSpec
 from robopose.model.pose import Pose
 from robopose.model.servo_models import ServoModel, servo_model
+from robopose.model.servo_registers import EXTENDED_TICKS, ServoRegisters
 from robopose.model.tree import JointTree
 
 BAUD_RATES = BUS_BAUD_RATES  # the rates a bus may be configured with [bit/s]
@@ -25,7 +26,9 @@ class ServoSpec:
     radians per joint unit (1 for a directly driven revolute joint; required for prismatic
     joints, e.g. rad per m of a rack and pinion). ``limits`` narrows the joint's limits
     [joint units]; ``max_velocity`` [unit/s] and ``max_acceleration`` [unit/s²] are caps that
-    motion checks and the driver enforce.
+    motion checks and the driver enforce. ``registers`` are the servo's own calibration
+    registers the offset and direction were measured against (see
+    :mod:`robopose.model.servo_registers`).
     """
 
     joint: str
@@ -37,6 +40,7 @@ class ServoSpec:
     limits: tuple[float, float] | None = None
     max_velocity: float | None = None
     max_acceleration: float | None = None
+    registers: ServoRegisters = field(default_factory=ServoRegisters)
 
     def __post_init__(self) -> None:
         who = f"servo for joint {self.joint!r}"
@@ -59,6 +63,9 @@ class ServoSpec:
             value = getattr(self, cap)
             if value is not None and not (math.isfinite(value) and value > 0):
                 raise ModelError(f"{who}: {cap} must be a positive number, got {value!r}", self.joint)
+        if model.protocol == 1 and not self.registers.is_default:
+            raise ModelError(f"{who}: a {model.name} has no Homing Offset, Drive Mode or "
+                             "Operating Mode registers to record", self.joint)
 
     @property
     def servo_model(self) -> ServoModel:
@@ -66,10 +73,13 @@ class ServoSpec:
 
     def joint_range(self) -> tuple[float, float]:
         """The joint values [joint units] the servo can reach: its model's position range
-        (centred on the zero tick) mapped back through direction, ratio and offset."""
+        (centred on the zero tick; in extended position modes, the multi-turn range) mapped
+        back through direction, ratio and offset."""
         model = self.servo_model
-        lo_angle = (model.min_tick - model.zero_tick) * model.rad_per_tick
-        hi_angle = (model.max_tick - model.zero_tick) * model.rad_per_tick
+        low, high = (-EXTENDED_TICKS, EXTENDED_TICKS) if self.registers.multi_turn else \
+            (model.min_tick, model.max_tick)
+        lo_angle = (low - model.zero_tick) * model.rad_per_tick
+        hi_angle = (high - model.zero_tick) * model.rad_per_tick
         scale = self.direction * self.ratio
         a, b = (lo_angle - self.offset) / scale, (hi_angle - self.offset) / scale
         return (min(a, b), max(a, b))

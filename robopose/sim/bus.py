@@ -98,7 +98,8 @@ class SimBus:
 
         Each servo starts where ``joint_values`` [rad or m] put its joint (default: every joint at
         0), converted with the spec's direction, ratio and offset; ``positions`` overrides that
-        with raw Present Positions [ticks] by servo ID. ``goals`` leaves a stale Goal Position
+        with raw Present Positions [ticks] by servo ID; each servo holds the calibration registers
+        its spec records (Homing Offset, reverse, operating mode). ``goals`` leaves a stale Goal Position
         [ticks] in RAM by ID (default: Goal = Present). ``return_delay`` sets every servo's
         Return Delay Time [2 µs units]. Other keywords go to the constructor.
         """
@@ -111,6 +112,13 @@ class SimBus:
             tick = (positions or {}).get(spec.id, tick)
             servo = SimServo(spec.model, spec.id, baudrate=arm.bus.baudrate, position=tick,
                              goal=(goals or {}).get(spec.id))
+            registers = spec.registers  # the servo-side calibration the config was taken against
+            if not registers.is_default:
+                servo.set("Homing Offset", registers.homing_offset)
+                servo.set("Drive Mode", int(registers.reverse))
+                servo.set("Operating Mode", registers.operating_mode or 3)
+                servo.turn_by_hand(tick)
+                servo.set("Goal Position", (goals or {}).get(spec.id, tick))
             if return_delay is not None:
                 servo.set("Return Delay Time", return_delay)
             servos.append(servo)
