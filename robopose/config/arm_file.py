@@ -24,12 +24,10 @@ Each joint's limits in the resulting tree are its own limits intersected with it
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 from pathlib import Path
 
 import yaml
 
-from robopose.config.atomic import write_text_atomic
 from robopose.config.collision_file import collision_to_data, parse_collision
 from robopose.config.limits import (
     MAX_ACCELERATION,
@@ -257,6 +255,7 @@ def parse_arm(doc: Document, base_dir: Path | None = None) -> Arm:
             if not tree.joint(joint).movable:
                 raise node.error(f"joint {joint!r} is fixed and cannot have a servo")
             servos.append((node, _servo(joint, node)))
+    written = {j.name: (j.lower, j.upper) for j in tree.joints if j.movable}
     tree = _narrowed(tree, servos)
 
     bus = BusSpec()
@@ -295,7 +294,8 @@ def parse_arm(doc: Document, base_dir: Path | None = None) -> Arm:
     name = root["name"].as_str() if root.get("name") else default_name
     return _located(root.get("servos") or root, lambda: Arm(
         name, tree, tuple(s for _, s in servos), bus, tuple(mirror), tuple(poses),
-        Path(doc.file), collision,
+        Path(doc.file), collision, written_limits=tuple(
+            (j.name, *written[j.name], j.lower, j.upper) for j in tree.joints if j.name in written),
     ))
 
 
@@ -348,7 +348,7 @@ def arm_to_data(arm: Arm) -> dict:
         if any(joint.origin_rpy):
             entry["rpy"] = [_number(v) for v in joint.origin_rpy]
         if joint.movable:
-            entry["limits"] = [float(joint.lower), float(joint.upper)]
+            entry["limits"] = [float(v) for v in arm.limits_to_write(joint.name)]
         if joint.mimic is not None:
             entry["mimic"] = {"joint": joint.mimic.joint, "multiplier": _number(joint.mimic.multiplier),
                               "offset": _number(joint.mimic.offset)}
@@ -401,11 +401,11 @@ def dump_arm(arm: Arm) -> str:
 def save_arm(arm: Arm, path: str | Path) -> Arm:
     """Write ``arm`` to ``path`` atomically and return it with ``source`` set to ``path``.
 
-    An arm imported from URDF is written with its joints inline.
+    A new file gets the layout above (joints inline, also for an arm imported from URDF);
+    into an existing config only what changed is written and everything else stays as the
+    user wrote it: comments, order, style, numbers, limits (:mod:`robopose.config.arm_save`).
     """
-    path = Path(path)
-    text = dump_arm(arm)
-    parse_arm(Document(text, str(path)), path.parent)  # never write what cannot be read back
-    write_text_atomic(path, text)
-    return replace(arm, source=path)
+    from robopose.config.arm_save import save_arm as save_into  # it builds on this module
+
+    return save_into(arm, path)
 

@@ -167,11 +167,14 @@ def set_config_values(path: str | Path, values: Mapping[str | KeyPath, Any],
     return update_config_file(path, edit, check)
 
 
-def write_merged(path: str | Path, data: Any, fresh: str, verify: Callable[[str], None],
-                 renames: Mapping[str, str] | None = None) -> str:
-    """Write ``data`` to ``path``: merged into the existing file's text when there is one,
-    else ``fresh`` (the clean dump of the same data). ``verify(text)`` raises when a merged
-    text would not load back as the model being saved. Returns the text written.
+def write_merged(path: str | Path, fresh: str,
+                 data_for: Callable[[YamlText], tuple[Any, Mapping[str, str]]],
+                 verify: Callable[[str], None]) -> str:
+    """Write a model to ``path``: merged into the existing file's text when there is one,
+    else ``fresh`` (the model's clean dump). ``data_for(doc)`` gives the data the file should
+    hold, from the existing file (see :func:`reconcile`), and the renames to make in place;
+    ``verify(text)`` raises when a merged text would not load back as the model. Returns the
+    text written.
 
     A file that does not parse is refused (:class:`ConfigError` at its line, file untouched).
     When the merge cannot be made or does not verify, the user's file is kept as
@@ -184,6 +187,7 @@ def write_merged(path: str | Path, data: Any, fresh: str, verify: Callable[[str]
         return fresh
     doc = _read_document(path)
     try:
+        data, renames = data_for(doc)
         text = merge_text(doc, data, renames)
         verify(text)
     except (CannotMerge, ConfigError, ValueError):

@@ -81,7 +81,7 @@ class _Merger:
         if isinstance(node, yaml.MappingNode) and isinstance(new, dict) and node.value:
             self._mapping(node, new, colon)
         elif isinstance(node, yaml.SequenceNode) and isinstance(new, list) and node.value:
-            self._sequence(node, new)
+            self._sequence(node, new, colon)
         else:
             self._replace(node, new)
 
@@ -128,7 +128,7 @@ class _Merger:
         kept = [i for i, t in enumerate(target) if t is not None]
         added = [k for k in new if k not in old and k not in target]
         if not kept:
-            self._mapping_emptied(node, new, colon)
+            self._emptied(node, new, colon)
             return
         for i in kept:
             key_node, value_node = node.value[i]
@@ -151,16 +151,23 @@ class _Merger:
                           None)
             self._insert_entry(node, key, new[key], anchor, kept)
 
-    def _mapping_emptied(self, node: yaml.MappingNode, new: dict, colon: int | None) -> None:
-        """Every old key goes: a block mapping's lines are dropped one by one (comment lines
-        between them stay) and the new value follows the ``key:``."""
+    def _emptied(self, node: yaml.MappingNode | yaml.SequenceNode, new: Any,
+                 colon: int | None) -> None:
+        """Every old entry goes: a block collection's lines are dropped one by one (comment
+        lines between them stay) and the new value follows the ``key:``."""
         doc = self.doc
-        first = node.value[0][0]
-        if node.flow_style or colon is None or not doc.starts_line(first.start_mark.index):
+        mapping = isinstance(node, yaml.MappingNode)
+        first = node.value[0][0] if mapping else node.value[0]
+        start = first.start_mark.index if mapping else \
+            doc.line_start(first.start_mark.index) + doc.dash_column(first)
+        if node.flow_style or colon is None or not doc.starts_line(start):
             self._replace(node, new)
             return
-        for i in range(len(node.value)):
-            self._block_delete_entry(node, i)
+        for i, entry in enumerate(node.value):
+            if isinstance(node, yaml.MappingNode):
+                self._block_delete_entry(node, i)
+            else:
+                self._block_delete_item(entry)
         self.edits.insert(colon, " " + flow_text(new))
 
     def _block_delete_entry(self, node: yaml.MappingNode, i: int) -> None:
@@ -205,7 +212,7 @@ class _Merger:
             return "name:" + (self.renames.get(name, name) if old else name)
         return _canon(value)
 
-    def _sequence(self, node: yaml.SequenceNode, new: list) -> None:
+    def _sequence(self, node: yaml.SequenceNode, new: list, colon: int | None) -> None:
         doc = self.doc
         items = node.value
         old_ids = [self._ident(doc.value(item), True) for item in items]
@@ -220,7 +227,7 @@ class _Merger:
             gone += range(i1 + n, i2)
             inserts += [(i2, j) for j in range(j1 + n, j2)]
         if not pairs:
-            self._replace(node, new)
+            self._emptied(node, new, colon)
             return
         kept = [i for i, _ in pairs]
         for i, j in pairs:

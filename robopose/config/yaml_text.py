@@ -29,25 +29,29 @@ _WIDE = 1 << 30  # line width for rendered values: never folded
 
 
 class _Dumper(yaml.SafeDumper):
-    """Block lists indented under their key; lists and mappings of plain values in flow style;
-    infinities as ``.inf``."""
+    """Block lists indented under their key; lists of plain values, and mappings of plain
+    values and such lists, in flow style; infinities as ``.inf``."""
 
     def increase_indent(self, flow: bool = False, indentless: bool = False) -> None:
         super().increase_indent(flow, False)
 
 
-def _is_leaf(data: Any) -> bool:
-    values = data.values() if isinstance(data, dict) else data
-    return all(not isinstance(v, (dict, list)) for v in values)
+def _depth(data: Any) -> int:
+    """How deep collections nest in ``data`` (0 for a plain value)."""
+    if isinstance(data, (dict, list)):
+        values = data.values() if isinstance(data, dict) else data
+        return 1 + max((_depth(v) for v in values), default=0)
+    return 0
 
 
 def _represent_list(dumper: yaml.SafeDumper, data: list) -> yaml.Node:
-    return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=_is_leaf(data))
+    return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=_depth(data) == 1)
 
 
 def _represent_dict(dumper: yaml.SafeDumper, data: dict) -> yaml.Node:
+    # a joint, a servo, a pose, a shape: one line, as the bundled configs write them
     return dumper.represent_mapping("tag:yaml.org,2002:map", data.items(),
-                                    flow_style=bool(data) and _is_leaf(data))
+                                    flow_style=bool(data) and _depth(data) <= 2)
 
 
 def _represent_float(dumper: yaml.SafeDumper, data: float) -> yaml.Node:
@@ -72,7 +76,7 @@ def flow_text(value: Any, style: str | None = None) -> str:
     """``value`` as one line of flow YAML, safe inside a flow collection (``style``: quote
     strings with ``'`` or ``"``)."""
     text = yaml.dump([value], Dumper=_FlowDumper, default_flow_style=True, width=_WIDE,
-                     allow_unicode=True, default_style=style)
+                     allow_unicode=True, default_style=style, sort_keys=False)
     text = text.strip()
     if text.startswith("!!"):  # default_style tags the list itself; never for our values
         raise ValueError(f"cannot render {value!r} as flow YAML")
@@ -81,7 +85,7 @@ def flow_text(value: Any, style: str | None = None) -> str:
 
 def block_text(value: Any) -> str:
     """``value`` (a mapping or list) in block style at column 0, one ``\\n`` per line; lists
-    and mappings of plain values stay on one line."""
+    of plain values, and mappings of plain values and such lists, stay on one line."""
     return yaml.dump(value, Dumper=_Dumper, default_flow_style=False, width=_WIDE,
                      allow_unicode=True, sort_keys=False)
 

@@ -84,6 +84,14 @@ class ServoSpec:
         a, b = (lo_angle - self.offset) / scale, (hi_angle - self.offset) / scale
         return (min(a, b), max(a, b))
 
+    def narrow(self, lower: float, upper: float) -> tuple[float, float]:
+        """Joint limits [joint units] narrowed to what this servo can reach and to its own
+        ``limits``: the limits in force for a joint with limits ``lower``..``upper``."""
+        lo, hi = self.joint_range()
+        if self.limits is not None:
+            lo, hi = max(lo, self.limits[0]), min(hi, self.limits[1])
+        return max(lo, lower), min(hi, upper)
+
     @property
     def velocity_cap(self) -> float:
         """The velocity cap in force [joint unit/s]: the configured one, else the model's rated speed."""
@@ -127,8 +135,11 @@ class Arm:
     """Everything robopose knows about one arm.
 
     ``tree`` carries the limits in force: each joint's own limits intersected with its servo's.
-    ``poses`` are named poses from the config (``home`` and ``rest`` have defaults: the zero
-    pose, and ``home``). ``source`` is the file it was loaded from, if any.
+    ``written_limits`` keeps the limits as the config wrote them and those they gave in
+    force when loaded, ``(joint, lower, upper, lower in force, upper in force)`` (see
+    :meth:`limits_to_write`). ``poses`` are named poses from the config (``home`` and
+    ``rest`` have defaults: the zero pose, and ``home``). ``source`` is the file it was
+    loaded from, if any.
     """
 
     name: str
@@ -139,6 +150,8 @@ class Arm:
     poses: tuple[tuple[str, Pose], ...] = ()
     source: Path | None = None
     collision: CollisionSpec | None = None  # shapes, world, allowed pairs; None: not checked
+    written_limits: tuple[tuple[str, float, float, float, float], ...] = field(
+        default=(), compare=False)
 
     def __post_init__(self) -> None:
         if self.collision is not None:
@@ -174,6 +187,22 @@ class Arm:
             if servo.joint == joint:
                 return servo
         return None
+
+    def limits_to_write(self, joint: str) -> tuple[float, float]:
+        """The limits a config gives ``joint`` [rad or m]: those it was loaded with while the
+        limits in force are still those they gave at load, or what they give under the
+        joint's servo as it is now; else (the limits were changed) the limits in force. So a
+        save writes ``3.14159`` as the user did, not the ``3.1400586728019073`` a servo's
+        reach narrows it to."""
+        own = self.tree.joint(joint)  # its own limits: a mimic leader's are narrowed in the tree only
+        in_force = (float(own.lower), float(own.upper))
+        for name, lower, upper, loaded_lower, loaded_upper in self.written_limits:
+            if name == joint:
+                servo = self.servo(joint)
+                narrowed = servo.narrow(lower, upper) if servo is not None else (lower, upper)
+                if in_force in (narrowed, (loaded_lower, loaded_upper)):
+                    return lower, upper
+        return in_force
 
     def named_pose(self, name: str) -> Pose:
         """A named pose from the config; ``home`` defaults to the zero pose, ``rest`` to home."""
