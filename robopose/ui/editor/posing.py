@@ -194,7 +194,9 @@ def press(state: EditorState, x: float, y: float, pan: bool) -> EditorState:
     joint = joint_at(state.camera, geo, x, y) or link_joint_at(state.camera, geo, x, y)
     if joint is not None:
         drag = Drag(DragKind.JOINT, (x, y), (x, y), doc, joint, doc.pose[joint])
-        return replace(state, selected=joint, drag=drag)
+        leader = state.tree.leader_of(joint)
+        message = state.message if leader is None else f"{joint} follows {leader}: moving {leader}"
+        return replace(state, selected=joint, drag=drag, message=message)
     return replace(state, drag=Drag(DragKind.ORBIT, (x, y), (x, y), doc))
 
 
@@ -202,7 +204,9 @@ def _drag_joint(state: EditorState, drag: Drag, x: float, y: float) -> EditorSta
     tree, camera = state.tree, state.camera
     i = tree.index(drag.name)
     joint = tree.joints[i]
-    geo = arm_geometry(tree, state.doc.pose)
+    # Where the joint was when the drag began: a joint's own centre and axis do not move as it
+    # turns, but a follower's do when its leader is upstream of it, which would feed back.
+    geo = arm_geometry(tree, drag.before.pose)
     centre = camera.project(geo.positions[i])[0]
     dx, dy = x - drag.last[0], y - drag.last[1]
     value, anchor = drag.value, drag.anchor
