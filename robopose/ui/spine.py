@@ -18,6 +18,7 @@ from pathlib import Path
 from robopose.errors import RoboposeError
 from robopose.model import Arm
 from robopose.motion import Keyframe, PartialPose, PoseLibrary, Timeline
+from robopose.ui.editor import library
 from robopose.ui.hardware import state as hs
 from robopose.ui.hardware.state import SidePage, in_rect, stop_button_rect
 from robopose.ui.timeline import edit as te
@@ -86,10 +87,12 @@ def _bridge(state, command):
     if isinstance(command, KeyFromPose):
         return te.apply_timeline(ts, te.AddKey(state.doc.pose))
     if isinstance(command, KeyFromLibrary):
-        if not state.library:
+        entry = library.selected(state)
+        if entry is None:
             return replace(ts, message="the pose library is empty (P saves the current pose)")
-        name, pose = state.library[state.library_index]
-        return te.apply_timeline(ts, te.AddLibraryKey(name, pose))
+        # an animation's own pose is keyed by its name, a config pose as the values it has
+        pose = entry.values if entry.home is library.Home.ANIMATION else entry.over(state.doc.pose)
+        return te.apply_timeline(ts, te.AddLibraryKey(entry.name, pose))
     return None
 
 

@@ -7,7 +7,7 @@ from dataclasses import replace
 
 from robopose.errors import RoboposeError
 from robopose.model import Arm, JointKind
-from robopose.ui.editor import posing, structure
+from robopose.ui.editor import library, posing, structure
 from robopose.ui.state import EditorState, Entry, EntryPurpose, Question, SolverStatus
 
 KIND_CYCLE = {
@@ -52,7 +52,7 @@ def _prefill(state: EditorState, purpose: EntryPurpose) -> str:
             return " ".join(f"{v:g}" for v in joint.origin_xyz)
         if purpose is EntryPurpose.JOINT_LIMITS:
             return " ".join(f"{display_value(joint.kind, v):.4g}" for v in (joint.lower, joint.upper))
-    if purpose is EntryPurpose.POSE_RENAME and state.library:
+    if purpose is EntryPurpose.POSE_RENAME and _config_pose(state) is not None:
         return state.library[state.library_index][0]
     if purpose is EntryPurpose.TARGET_WEIGHT and state.selected_target:
         target = state.doc.target(state.selected_target)
@@ -63,8 +63,8 @@ def _prefill(state: EditorState, purpose: EntryPurpose) -> str:
 def begin_entry(state: EditorState, purpose: EntryPurpose) -> EditorState:
     if purpose in _NEEDS_JOINT and state.selected is None:
         return replace(state, message="select a joint first (click it, or Tab)")
-    if purpose is EntryPurpose.POSE_RENAME and not state.library:
-        return replace(state, message="the pose library is empty")
+    if purpose is EntryPurpose.POSE_RENAME and _config_pose(state) is None:
+        return replace(state, message=_not_in_config(state))
     if purpose is EntryPurpose.TARGET_WEIGHT and state.selected_target is None:
         return replace(state, message="select a target first (click it)")
     return replace(state, entry=Entry(purpose, _prefill(state, purpose)))
@@ -160,23 +160,39 @@ def rename_pose(state: EditorState, new: str) -> EditorState:
     return _with_library(state, poses, f"renamed pose {old} to {new}")
 
 
+def _config_pose(state: EditorState) -> str | None:
+    """The name of the selected library pose when it lives in the arm config."""
+    entry = library.selected(state)
+    return entry.name if entry is not None and entry.home is library.Home.CONFIG else None
+
+
+def _not_in_config(state: EditorState) -> str:
+    entry = library.selected(state)
+    if entry is None:
+        return "the pose library is empty"
+    return f"pose {entry.name} lives in the animation: rename or delete it in the animation file"
+
+
 def library_select(state: EditorState, offset: int) -> EditorState:
-    if not state.library:
+    found = library.entries(state)
+    if not found:
         return replace(state, message="the pose library is empty (P saves the current pose)")
-    index = (state.library_index + offset) % len(state.library)
-    return replace(state, library_index=index, message=f"pose {state.library[index][0]}")
+    index = (state.library_index + offset) % len(found)
+    entry = found[index]
+    return replace(state, library_index=index, message=f"pose {entry.name} ({entry.home.value})")
 
 
 def library_apply(state: EditorState) -> EditorState:
-    if not state.library:
+    entry = library.selected(state)
+    if entry is None:
         return replace(state, message="the pose library is empty (P saves the current pose)")
-    name, pose = state.library[state.library_index]
-    return posing.commit(state, replace(state.doc, pose=pose.clip(state.tree)), f"applied {name}")
+    pose = entry.over(state.doc.pose).clip(state.tree)
+    return posing.commit(state, replace(state.doc, pose=pose), f"applied {entry.name}")
 
 
 def library_delete(state: EditorState) -> EditorState:
-    if not state.library:
-        return replace(state, message="the pose library is empty")
+    if _config_pose(state) is None:
+        return replace(state, message=_not_in_config(state))
     return replace(state, question=Question.DELETE_POSE)
 
 

@@ -12,6 +12,7 @@ from robopose.ui.draw.geometry import LimitSide, arm_geometry
 from robopose.ui.draw.style import Theme, mix
 from robopose.ui.editor.collisions import clearance_text, look
 from robopose.ui.editor.editing import display_value
+from robopose.ui.editor.library import entries
 from robopose.ui.state import PANEL_WIDTH, STATUS_HEIGHT, EditorState
 
 ROW = 19  # [px] line height of the panel
@@ -58,7 +59,8 @@ def draw_panel(surface: pygame.Surface, state: EditorState, theme: Theme) -> Non
     geo = arm_geometry(tree, pose)
     movable = [i for i, j in enumerate(tree.joints) if j.movable]
     bottom = height - STATUS_HEIGHT - PAD
-    reserve = ROW * (5 + len(state.doc.targets) + min(len(arm.poses), 6))
+    poses = entries(state)
+    reserve = ROW * (5 + len(state.doc.targets) + min(len(poses), 6))
     rows = max(3, (bottom - reserve - y) // (ROW + 6))
     selected = tree.index(state.selected) if state.selected in tree else None
     first = 0
@@ -108,14 +110,16 @@ def draw_panel(surface: pygame.Surface, state: EditorState, theme: Theme) -> Non
                 theme.text_dim, anchor="topright")
         y += ROW + 2
     y += 8
-    y = _heading(surface, "POSES (P save, L next, A apply)", x, y, theme)
-    if not arm.poses:
+    y = _heading(surface, "POSES (P save, L next, A apply, I key)", x, y, theme)
+    if not poses:
         pr.text(surface, "none yet", (x, y), TEXT - 2, theme.text_dim)
-    shown = arm.poses[max(0, state.library_index - 5) :][:6]
-    for name, _ in shown:
-        mark = name == arm.poses[state.library_index][0]
-        pr.text(surface, ("> " if mark else "  ") + name, (x, y), TEXT,
+    first = max(0, state.library_index - 5)
+    for k, entry in enumerate(poses[first:first + 6], start=first):
+        mark = k == state.library_index
+        pr.text(surface, ("> " if mark else "  ") + entry.name, (x, y), TEXT,
                 theme.selected if mark else theme.label)
+        pr.text(surface, entry.home.value, (x0 + PANEL_WIDTH - PAD, y), TEXT - 3,
+                theme.text_dim, anchor="topright")  # where it lives: config or animation
         y += ROW
 
 

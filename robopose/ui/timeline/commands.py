@@ -7,7 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from robopose.model import Pose
-from robopose.motion import Interpolation
+from robopose.motion import Interpolation, PartialPose
 from robopose.ui.timeline.layout import StripLayout
 
 
@@ -24,7 +24,7 @@ class AddLibraryKey:
     animation's pose library from ``pose`` when it is not there yet)."""
 
     name: str
-    pose: Pose
+    pose: Pose | PartialPose
 
 
 @dataclass(frozen=True)

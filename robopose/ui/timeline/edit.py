@@ -94,9 +94,9 @@ def add_key(state: TimelineState, pose: Pose) -> TimelineState:
                    "the current pose")
 
 
-def add_library_key(state: TimelineState, name: str, pose: Pose) -> TimelineState:
+def add_library_key(state: TimelineState, name: str, pose: Pose | PartialPose) -> TimelineState:
     library = state.timeline.library
-    partial = PartialPose.from_pose(state.arm.tree, pose)
+    partial = pose if isinstance(pose, PartialPose) else PartialPose.from_pose(state.arm.tree, pose)
     if name in library and library[name] != partial:
         return _insert(state, partial, f"pose {name!r} (inline: the file's {name!r} differs)")
     if name not in library:
