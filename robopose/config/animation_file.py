@@ -52,6 +52,10 @@ def _pose(tree: JointTree, node: Node) -> PartialPose:
     for joint, value in node.items():
         if joint not in tree:
             raise value.error(f"unknown joint {joint!r}; the arm's joints: {', '.join(tree.names)}")
+        leader = tree.leader_of(joint)
+        if leader is not None:  # a follower's value comes from its leader
+            raise value.error(f"joint {joint!r} follows {leader!r} (a mimic joint) and cannot be "
+                              f"keyed; key {leader!r} instead")
         values[joint] = value.as_float(bound=MAX_VALUE)
     if not values:
         raise node.error("a pose sets at least one joint")

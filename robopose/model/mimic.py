@@ -113,11 +113,14 @@ class MimicMap:
         )
 
     def complete(self, q: np.ndarray) -> np.ndarray:
-        """A copy of ``q`` [rad or m] with every follower set from its leader."""
+        """A copy of ``q`` [rad or m] with every follower set from its leader.
+
+        ``q`` is one pose (N,) or many (..., N): the last axis is the joints, in tree order.
+        """
         out = np.array(q, dtype=float)
         if self.followers:
-            out[list(self.followers)] = (
-                np.asarray(self.multipliers) * out[list(self.leaders)] + np.asarray(self.offsets)
+            out[..., list(self.followers)] = (
+                np.asarray(self.multipliers) * out[..., list(self.leaders)] + np.asarray(self.offsets)
             )
         return out
 

@@ -15,7 +15,10 @@ class PartialPose(Mapping[str, float]):
     """Values [rad or m] for some joints of a tree: a full pose, or a masked one.
 
     Names are kept in the tree's order, so two partial poses with the same values compare
-    equal however they were built. Immutable.
+    equal however they were built. Immutable. A follower (mimic joint) is never set: its value
+    comes from its leader. A follower given with its leader at the value the leader gives it
+    (a full pose's values) is left out; given alone or at another value, it is a
+    :class:`ModelError` that names the leader.
     """
 
     __slots__ = ("_names", "_values")
@@ -24,7 +27,10 @@ class PartialPose(Mapping[str, float]):
         for name in values:
             if name not in tree:
                 raise UnknownNameError("joint", name, tree.names)
-        names = tuple(n for n in tree.names if n in values)
+            rule = tree.mimic(name)
+            if rule is not None:
+                _check_follower(name, rule.joint, values, rule.value)
+        names = tuple(n for n in tree.independent if n in values)
         out = []
         for n in names:
             v = float(values[n])
@@ -36,10 +42,14 @@ class PartialPose(Mapping[str, float]):
 
     @classmethod
     def from_pose(cls, tree: JointTree, pose: Pose, joints: tuple[str, ...] | None = None) -> PartialPose:
-        """The values of ``pose`` for ``joints`` (all of them by default)."""
+        """The values of ``pose`` for ``joints`` (every independent joint by default).
+
+        A follower among ``joints`` stands for its leader, which is what moves it.
+        """
         q = tree.check_pose(pose)
-        picked = tree.names if joints is None else joints
-        return cls(tree, {n: float(q[tree.index(n)]) for n in picked})
+        picked = tree.independent if joints is None else joints
+        chosen = {tree.leader_of(n) or n for n in picked}
+        return cls(tree, {n: float(q[tree.index(n)]) for n in tree.names if n in chosen})
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -47,8 +57,8 @@ class PartialPose(Mapping[str, float]):
         return self._names
 
     def is_full(self, tree: JointTree) -> bool:
-        """True when every joint of ``tree`` is set."""
-        return self._names == tree.names
+        """True when every independent joint of ``tree`` is set (followers never are)."""
+        return self._names == tree.independent
 
     def over(self, base: Pose) -> Pose:
         """``base`` with this pose's joints set."""
@@ -80,6 +90,22 @@ class PartialPose(Mapping[str, float]):
     def __repr__(self) -> str:
         body = ", ".join(f"{n}={v:.6g}" for n, v in zip(self._names, self._values))
         return f"PartialPose({body})"
+
+
+#: How far [rad or m] a follower's given value may be from the one its leader gives it.
+FOLLOWER_TOLERANCE = 1e-9
+
+
+def _check_follower(name: str, leader: str, values: Mapping[str, float], rule) -> None:
+    """Refuse follower ``name`` in ``values`` unless its leader is there and gives it its value."""
+    if leader not in values:
+        raise ModelError(f"joint {name!r} follows {leader!r} (a mimic joint): it cannot be keyed; "
+                         f"key {leader!r} instead", name)
+    derived = rule(float(values[leader]))
+    if not abs(float(values[name]) - derived) <= FOLLOWER_TOLERANCE:
+        raise ModelError(f"joint {name!r} follows {leader!r} (a mimic joint): {leader!r} at "
+                         f"{float(values[leader]):g} puts it at {derived:g}, not {float(values[name]):g}; "
+                         f"key {leader!r} only", name)
 
 
 class PoseLibrary(Mapping[str, PartialPose]):

@@ -23,6 +23,7 @@ import numpy as np
 from robopose.errors import ModelError
 from robopose.model import Arm
 from robopose.motion.animation import Animation
+from robopose.motion.mimic_limits import caps, position_limits
 from robopose.motion.preflight_scan import Grid, RunTracker, chunks
 from robopose.motion.timeline import Timeline
 
@@ -52,7 +53,8 @@ class Excess:
     or the joint limit that was crossed. ``unit`` is the joint's unit (rad or m). A stretch
     of samples that are not finite numbers has ``value`` NaN or ±inf, ``time`` the first grid
     sample at which it is not finite (for a difference: the last sample it takes), and
-    ``limit`` the cap (inf without one) or, for a position, the lower limit.
+    ``limit`` the cap (inf without one) or, for a position, the lower limit. ``via`` names the
+    follower (mimic joint) whose limit or cap, mapped back through its rule, is the one exceeded.
     """
 
     joint: str
@@ -63,6 +65,7 @@ class Excess:
     value: float
     limit: float
     unit: str
+    via: str | None = None
 
     @property
     def finite(self) -> bool:
@@ -86,6 +89,13 @@ class Excess:
         return abs(self.value) / self.limit
 
     def describe(self) -> str:
+        text = self._describe()
+        if self.via is None:
+            return text
+        kind = "limit" if self.quantity is Quantity.POSITION else "cap"
+        return f"{text}; the {kind} is its follower {self.via}'s, through the mimic rule"
+
+    def _describe(self) -> str:
         unit = self.unit + _SUFFIX[self.quantity]
         if not self.finite:
             return (f"{self.joint}: {self.quantity.value} is not a finite number ({self.value}) "
@@ -246,10 +256,14 @@ class _JointScan:
         tree = arm.tree
         self.j, self.name = j, name
         self.unit = tree.joints[j].kind.unit
+        # A follower's limits and caps are checked on its leader, narrowed through the rule
+        # (the excess names both); its own samples only feed its summary.
+        self.derived = tree.leader_of(name) is not None
+        low, high = position_limits(arm, name)
+        velocity, acceleration = caps(arm, name)
         self.lo, self.hi = float(tree.lower[j]), float(tree.upper[j])
-        servo = arm.servo(name)
-        self.vcap = servo.velocity_cap if servo is not None else None
-        self.acap = servo.max_acceleration if servo is not None else None
+        self.vcap, self.acap = velocity.value, acceleration.value
+        self.via = {"below": low.via, "above": high.via, "vel": velocity.via, "acc": acceleration.via}
         self.lowest, self.highest = math.inf, -math.inf
         self.vpeak, self.apeak = _Peak(), _Peak()
         self.runs = {key: RunTracker() for key in
@@ -262,6 +276,8 @@ class _JointScan:
         av, aa = np.abs(vel), np.abs(acc)
         self.vpeak.feed(av, c.t_vel)
         self.apeak.feed(aa, c.t_acc)
+        if self.derived:
+            return
         fq, fv, fa = np.isfinite(q), np.isfinite(vel), np.isfinite(acc)
         runs = self.runs
         runs["below"].feed(c.g0, fq & (q < self.lo - POSITION_TOLERANCE), self.lo - q, q)
@@ -293,7 +309,8 @@ class _JointScan:
                 else:
                     at = grid.time(w + centre)
                 out.append(Excess(self.name, quantity, clip(at), clip(grid.time(a)),
-                                  clip(grid.time(b + span)), value, float(limit), self.unit))
+                                  clip(grid.time(b + span)), value, float(limit), self.unit,
+                                  self.via.get(key)))
         return out
 
     def summary(self, clip) -> JointSummary:

@@ -54,6 +54,7 @@ class Timeline:
 
     Joints that a key frame leaves out are interpolated from the key frames that set them
     (each joint has its own track); a joint no key frame sets stays at the tree's zero pose.
+    Followers (mimic joints) have no keys: every sample sets them from their leaders.
     """
 
     __slots__ = ("_keys", "_library", "_resolved", "_tracks", "_tree")
@@ -133,9 +134,9 @@ class Timeline:
 
     @property
     def unset_joints(self) -> tuple[str, ...]:
-        """Joints that no key frame sets (they stay at the zero pose)."""
+        """Independent joints that no key frame sets (they stay at the zero pose)."""
         used = {n for p in self._resolved for n in p}
-        return tuple(n for n in self._tree.names if n not in used)
+        return tuple(n for n in self._tree.independent if n not in used)
 
     # -- sampling ------------------------------------------------------------------------
 
@@ -149,7 +150,7 @@ class Timeline:
 
     def sample(self, t: float) -> Pose:
         """The pose at time ``t`` [s]; before 0 and after the end the ends are held."""
-        return Pose(self._tree.names, self.tracks.sample_one(float(t)))
+        return Pose(self._tree.names, self.tracks.sample_one(float(t)), tree=self._tree)
 
     def sample_many(self, times: Sequence[float] | np.ndarray) -> np.ndarray:
         """Joint values at ``times`` [s], shape (T, N) in tree order."""

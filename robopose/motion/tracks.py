@@ -4,7 +4,8 @@ Each joint gets its own track built from the key frames that set it; a key frame
 leaves a joint out (a masked pose) does not touch that joint's track. A track is a sorted
 list of knots (time, value) and one segment between each pair: a key's hold becomes a
 constant segment, the motion to the next key that sets the joint a segment of the earlier
-key's interpolation. Before the first knot and after the last the value is held.
+key's interpolation. Before the first knot and after the last the value is held. A follower
+(mimic joint) has no keys of its own: every sample sets it from its leader.
 
 Samples are finite whenever the keys are: a track whose values are too large for the cubic's
 coefficients (say a key at 1e308, where the secant alone overflows) is compiled in units of a
@@ -24,6 +25,7 @@ import numpy as np
 
 from robopose.errors import ModelError
 from robopose.model import JointTree
+from robopose.model.mimic import MimicMap
 from robopose.motion.interpolation import (
     CONST,
     HERMITE,
@@ -171,6 +173,7 @@ class Tracks:
     _lists: tuple = field(repr=False)  # per joint (times, coeff rows, scale, segment bounds)
     _columns: tuple = field(repr=False)  # the coefficient columns a, b, c, d, contiguous
     _bounds: tuple | None = field(repr=False)  # per row scale, scaled and plain segment bounds
+    _mimic: MimicMap | None = field(default=None, repr=False)  # followers set from leaders
 
     @classmethod
     def build(cls, tree: JointTree, keys: Sequence[KeySpec]) -> Tracks:
@@ -206,7 +209,8 @@ class Tracks:
             lower, upper, scale = np.concatenate(lowers), np.concatenate(uppers), np.concatenate(scales)
             scaled = (scale, lower / scale, upper / scale, lower, upper)
             _readonly(*scaled)
-        return cls(tree.names, tracks, *arrays, tuple(lists), columns, scaled)
+        mimic = tree.mimic_map if tree.followers else None
+        return cls(tree.names, tracks, *arrays, tuple(lists), columns, scaled, mimic)
 
     def sample(self, times: np.ndarray) -> np.ndarray:
         """Joint values at ``times`` [s], shape (T, N)."""
@@ -231,7 +235,8 @@ class Tracks:
             scale, lower_s, upper_s, lower, upper = self._bounds
             q = np.clip(np.clip(q, lower_s[index], upper_s[index]) * scale[index],
                         lower[index], upper[index])
-        return np.ascontiguousarray(q.reshape(clipped.shape).T)
+        out = np.ascontiguousarray(q.reshape(clipped.shape).T)
+        return out if self._mimic is None else self._mimic.complete(out)
 
     def sample_one(self, t: float) -> list[float]:
         """Joint values at one time [s], in plain floats (the per-sample path)."""
@@ -248,4 +253,4 @@ class Tracks:
             if bounds is not None:
                 q = min(max(min(max(q, bounds[0][i]), bounds[1][i]) * scale, bounds[2][i]), bounds[3][i])
             out.append(q)
-        return out
+        return out if self._mimic is None else self._mimic.complete_list(out)

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from robopose.config import load_arm, parse_arm, save_arm
+from robopose.config.animation_file import load_animation
 from robopose.config.source import Document
 from robopose.config.urdf import parse_urdf
 from robopose.errors import ConfigError
@@ -150,3 +151,19 @@ def test_urdf_mimic_errors_point_at_the_mimic_element(edit, message):
     with pytest.raises(ConfigError) as info:
         parse_urdf(URDF.replace(*edit), "grip.urdf")
     assert message in str(info.value)
+
+
+def test_an_animation_key_that_names_a_follower_is_refused_at_its_line(tmp_path):
+    (tmp_path / "arm.yaml").write_text(ARM)
+    (tmp_path / "anim.yaml").write_text(textwrap.dedent("""\
+        version: 1
+        arm: arm.yaml
+        keyframes:
+          - {time: 0, pose: {wrist: 0, left: 0}}
+          - time: 1
+            pose: {wrist: 1, right: -0.01}
+        """))
+    with pytest.raises(ConfigError) as info:
+        load_animation(tmp_path / "anim.yaml")
+    assert str(info.value) == (f"{tmp_path / 'anim.yaml'}:6: keyframes[1].pose.right: joint 'right' "
+                               "follows 'left' (a mimic joint) and cannot be keyed; key 'left' instead")
