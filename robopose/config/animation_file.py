@@ -28,7 +28,6 @@ from pathlib import Path
 import yaml
 
 from robopose.config.arm_file import load_arm
-from robopose.config.atomic import write_text_atomic
 from robopose.config.limits import (
     MAX_ANIMATION_TIME,
     MAX_FORMAT_VERSION,
@@ -36,7 +35,7 @@ from robopose.config.limits import (
     MAX_VALUE,
 )
 from robopose.config.source import Document, Node
-from robopose.errors import ConfigError, ModelError, WrongFileKind
+from robopose.errors import ModelError, WrongFileKind
 from robopose.model import Arm, JointTree
 from robopose.motion import Animation, Interpolation, Keyframe, Loop, PartialPose, PoseLibrary, Timeline
 from robopose.motion.timeline import MIN_SEGMENT
@@ -198,14 +197,10 @@ def save_animation(animation: Animation, path: str | Path) -> Animation:
     """Write ``animation`` to ``path`` atomically (temporary file + rename).
 
     Returns the animation with ``source`` set to ``path``. The text is parsed back before
-    the file is replaced, so a file that could not be read again is never written.
+    the file is replaced, so a file that could not be read again is never written. Into an
+    existing file only what changed is written; comments, order, style and numbers stay as
+    the user wrote them (:mod:`robopose.config.animation_save`).
     """
-    path = Path(path)
-    text = dump_animation(animation)
-    arm = Arm("check", animation.tree)
-    try:
-        back = parse_animation(Document(text, str(path)), arm)
-    except ConfigError as exc:  # an internal inconsistency, not a user's mistake
-        raise ModelError(f"animation would not read back: {exc}") from None
-    write_text_atomic(path, text)
-    return back
+    from robopose.config.animation_save import save_animation as save_into  # builds on this
+
+    return save_into(animation, path)

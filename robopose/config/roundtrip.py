@@ -22,14 +22,13 @@ alias, a ``<<`` merge key) writes the fresh text, after keeping the user's file 
 from __future__ import annotations
 
 import copy
-import difflib
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
 from robopose.config.atomic import write_target, write_text_atomic
 from robopose.config.files import read_text
-from robopose.config.yaml_merge import CannotMerge, _canon, merge_text, same
+from robopose.config.yaml_merge import CannotMerge, ident, merge_text, pair_items, same
 from robopose.config.yaml_text import YamlText
 from robopose.errors import ConfigError
 
@@ -202,12 +201,6 @@ def write_merged(path: str | Path, fresh: str,
 # -- reconciling the model's data with the file's ----------------------------------------------
 
 
-def _ident(value: Any, renames: Mapping[str, str]) -> str:
-    if isinstance(value, dict) and isinstance(value.get("name"), str):
-        return "name:" + renames.get(value["name"], value["name"])
-    return _canon(value)
-
-
 def reconcile(new: Any, old: Any, raw: Any, renames: Mapping[str, str] | None = None) -> Any:
     """``new`` (the data of the model being saved) with every part equal to ``old`` (the data
     of the model the file loaded as, same layout) taken from ``raw`` (the file's own data):
@@ -236,14 +229,11 @@ def reconcile(new: Any, old: Any, raw: Any, renames: Mapping[str, str] | None = 
         return out
     if isinstance(new, list) and isinstance(old, list) and isinstance(raw, list) \
             and len(old) == len(raw):
-        matcher = difflib.SequenceMatcher(None, [_ident(v, renames) for v in old],
-                                          [_ident(v, {}) for v in new], autojunk=False)
+        pairs, _, _ = pair_items([ident(v, renames) for v in old], [ident(v, {}) for v in new])
         out_list = list(new)
-        for op, i1, i2, j1, j2 in matcher.get_opcodes():
-            if op in ("equal", "replace"):
-                for k in range(min(i2 - i1, j2 - j1)):
-                    got = reconcile(new[j1 + k], old[i1 + k], raw[i1 + k], renames)
-                    out_list[j1 + k] = new[j1 + k] if got is MISSING else got
+        for i, j in pairs:
+            got = reconcile(new[j], old[i], raw[i], renames)
+            out_list[j] = new[j] if got is MISSING else got
         return out_list
     return new
 

@@ -27,7 +27,7 @@ from typing import Any
 
 import yaml
 
-from robopose.config.yaml_text import TextEdits, YamlText, block_text, flow_text, scalar_text
+from robopose.config.yaml_text import Block, TextEdits, YamlText, block_text, flow_text, scalar_text
 
 _COMMENT_AFTER = re.compile(r"([ \t]+)#")
 
@@ -61,6 +61,14 @@ def _canon(value: Any) -> str:
     if isinstance(value, list):
         return "[" + ",".join(_canon(v) for v in value) + "]"
     return repr(value)
+
+
+def ident(value: Any, renames: Mapping[str, str]) -> str:
+    """What a list item is matched by: its ``name`` (through ``renames``), else its value."""
+    if isinstance(value, dict) and isinstance(value.get("name"), str):
+        name: str = value["name"]
+        return "name:" + renames.get(name, name)
+    return "value:" + _canon(value)
 
 
 class _Merger:
@@ -198,6 +206,8 @@ class _Merger:
         if isinstance(value, (dict, list)) and value and isinstance(
                 sibling, (yaml.MappingNode, yaml.SequenceNode)) and sibling.flow_style:
             text = f"{flow_text(key)}: {flow_text(value)}\n"
+        elif isinstance(value, dict) and value and isinstance(sibling, yaml.MappingNode):
+            text = block_text({key: Block(value)})
         elif isinstance(value, (dict, list)) and value:
             text = block_text({key: value})
         else:
@@ -207,25 +217,14 @@ class _Merger:
     # -- lists ---------------------------------------------------------------------------------
 
     def _ident(self, value: Any, old: bool) -> str:
-        if isinstance(value, dict) and isinstance(value.get("name"), str):
-            name: str = value["name"]
-            return "name:" + (self.renames.get(name, name) if old else name)
-        return _canon(value)
+        return ident(value, self.renames if old else {})
 
     def _sequence(self, node: yaml.SequenceNode, new: list, colon: int | None) -> None:
         doc = self.doc
         items = node.value
         old_ids = [self._ident(doc.value(item), True) for item in items]
         new_ids = [self._ident(v, False) for v in new]
-        matcher = difflib.SequenceMatcher(None, old_ids, new_ids, autojunk=False)
-        pairs: list[tuple[int, int]] = []
-        gone: list[int] = []
-        inserts: list[tuple[int, int]] = []  # (old index the item goes before, new index)
-        for op, i1, i2, j1, j2 in matcher.get_opcodes():
-            n = min(i2 - i1, j2 - j1) if op == "replace" else (i2 - i1 if op == "equal" else 0)
-            pairs += [(i1 + k, j1 + k) for k in range(n)]
-            gone += range(i1 + n, i2)
-            inserts += [(i2, j) for j in range(j1 + n, j2)]
+        pairs, gone, inserts = pair_items(old_ids, new_ids)
         if not pairs:
             self._emptied(node, new, colon)
             return
@@ -270,6 +269,8 @@ class _Merger:
         flow = isinstance(sibling, (yaml.MappingNode, yaml.SequenceNode)) and sibling.flow_style
         if flow or not isinstance(value, (dict, list)) or not value:
             text = f"- {flow_text(value)}\n"
+        elif isinstance(value, dict) and isinstance(sibling, yaml.MappingNode):
+            text = block_text([Block(value)])  # a key frame among block-style key frames
         else:
             text = block_text([value])
         self._insert_lines(at, text, column)
@@ -301,6 +302,27 @@ class _Merger:
         if at == len(self.doc.text) and self.doc.text and not self.doc.text.endswith("\n"):
             lines = "\n" + lines
         self.edits.insert(at, lines)
+
+
+def pair_items(old: list[str], new: list[str]) -> tuple[
+        list[tuple[int, int]], list[int], list[tuple[int, int]]]:
+    """Match two lists of item identities: the (old, new) index pairs to merge, the old items
+    that go, and the new items to insert as (old index they go before, new index). Lists of
+    one length without names are paired by position (every key frame retimed is not a
+    removal and an insertion of each); otherwise by longest matching runs."""
+    named = any(i.startswith("name:") for i in (*old, *new))
+    if len(old) == len(new) and not named:
+        return [(i, i) for i in range(len(old))], [], []
+    pairs: list[tuple[int, int]] = []
+    gone: list[int] = []
+    inserts: list[tuple[int, int]] = []
+    matcher = difflib.SequenceMatcher(None, old, new, autojunk=False)
+    for op, i1, i2, j1, j2 in matcher.get_opcodes():
+        n = min(i2 - i1, j2 - j1) if op == "replace" else (i2 - i1 if op == "equal" else 0)
+        pairs += [(i1 + k, j1 + k) for k in range(n)]
+        gone += range(i1 + n, i2)
+        inserts += [(i2, j) for j in range(j1 + n, j2)]
+    return pairs, gone, inserts
 
 
 def _shared_nodes(root: yaml.Node | None) -> set[int]:

@@ -60,8 +60,18 @@ def _represent_float(dumper: yaml.SafeDumper, data: float) -> yaml.Node:
     return dumper.represent_float(data)
 
 
+class Block(dict):
+    """A mapping :func:`block_text` writes in block style whatever its depth (an entry added
+    beside block-style siblings)."""
+
+
+def _represent_block(dumper: yaml.SafeDumper, data: Block) -> yaml.Node:
+    return dumper.represent_mapping("tag:yaml.org,2002:map", data.items(), flow_style=False)
+
+
 _Dumper.add_representer(list, _represent_list)
 _Dumper.add_representer(dict, _represent_dict)
+_Dumper.add_representer(Block, _represent_block)
 _Dumper.add_representer(float, _represent_float)
 
 
