@@ -208,6 +208,8 @@ def expand(path: Path, args: Mapping[str, str] | None = None,
     """``path`` expanded with ``args`` (the command line's, :func:`command_line_arguments`,
     win over these); ``env`` stands for ``os.environ`` in the package search."""
     xacro, substitution_args = _import_xacro()
+    if not path.is_file():
+        read_text(path)  # the reader's own refusal: missing, a directory, a FIFO ...
     mappings = {**(args or {}), **dict(_COMMAND_LINE_ARGS.get())}
     run = _Run(xacro, PackageIndex(path.parent, env))
     hooks = ((substitution_args, "_eval_find", run.find), (xacro, "parse", run.parse),
