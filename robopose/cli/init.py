@@ -121,7 +121,8 @@ def _servo_lines(joint: str, servo: FoundServo, model: ServoModel, table: Regist
              "    direction: 1          # placeholder: run robopose calibrate",
              "    offset: 0.0           # placeholder [rad]: run robopose calibrate"]
     span = _range(servo, model)
-    if with_urdf and span is not None:
+    whole_turn = (servo.min_limit, servo.max_limit) == (model.min_tick, model.max_tick)
+    if with_urdf and span is not None and not whole_turn:  # the whole turn narrows nothing
         lines.append(f"    limits: [{span[0]}, {span[1]}]   # from its Min/Max Position Limit "
                      f"({servo.min_limit}..{servo.max_limit} ticks)")
     velocity = _velocity(servo, table)
@@ -154,7 +155,7 @@ def config_text(found: Sequence[FoundServo], port: str, out: Path, urdf: Path | 
     pairs = _assign(found, movable, named)
     first = found[0]
     lines = [f"# Started by: robopose init --port {port}",
-             "# Next: robopose calibrate THIS_FILE --port PORT  (offsets, limits, directions)",
+             f"# Next: robopose calibrate {out} --port {port}  (offsets, limits, directions)",
              "version: 1",
              f"name: {_flow(name or urdf_name or out.stem)}"]
     if urdf is not None:

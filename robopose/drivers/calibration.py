@@ -29,10 +29,10 @@ from enum import Enum
 
 import numpy as np
 
-from robopose.drivers.bus import DynamixelBus
 from robopose.drivers.calibration_check import read_registers
 from robopose.drivers.calibration_frames import OFFSET_DECIMALS, SpecChange, TorqueHold, connect_servos
 from robopose.drivers.registers import RegisterTable
+from robopose.drivers.servo_bus import ServoBus
 from robopose.errors import RoboposeError, ServoTimeout
 from robopose.model import Arm, Joint, JointKind, ServoSpec
 from robopose.model.servo_registers import ServoRegisters
@@ -69,7 +69,7 @@ class CalibrationSession:
     """One guided calibration of ``arm``'s servos on ``bus`` (connected or not);
     ``margin`` [rad of servo rotation] pulls each sampled limit in."""
 
-    def __init__(self, arm: Arm, bus: DynamixelBus, margin: float = 0.0) -> None:
+    def __init__(self, arm: Arm, bus: ServoBus, margin: float = 0.0) -> None:
         if not (math.isfinite(margin) and margin >= 0):
             raise CalibrationError(f"margin must be a finite angle ≥ 0, got {margin!r}")
         self.arm, self.bus, self.margin = arm, bus, margin

@@ -12,13 +12,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from robopose.drivers.bus import DynamixelBus
 from robopose.drivers.registers import DRIVE_MODE_REVERSE, RegisterTable
+from robopose.drivers.servo_bus import ServoBus
 from robopose.model import ServoSpec
 from robopose.model.servo_registers import OPERATING_MODES, ServoRegisters
 
 
-def read_registers(bus: DynamixelBus, servo_id: int, table: RegisterTable,
+def read_registers(bus: ServoBus, servo_id: int, table: RegisterTable,
                    mode: int | None = None) -> ServoRegisters:
     """The calibration registers servo ``servo_id`` holds now (``mode``: its Operating Mode when
     already read; a family without the registers reads as the default)."""
@@ -39,7 +39,7 @@ def fix_commands(config: Path | str | None, port: str, joint: str) -> str:
             f"into servos.{joint}.direction and .offset")
 
 
-def calibration_problem(bus: DynamixelBus, spec: ServoSpec, table: RegisterTable, mode: int,
+def calibration_problem(bus: ServoBus, spec: ServoSpec, table: RegisterTable, mode: int,
                         config: Path | str | None = None) -> str:
     """Why servo ``spec`` cannot be driven with the config's calibration, or ``''`` when its
     Homing Offset, reverse bit and (where recorded) operating mode are what the config recorded.

@@ -25,9 +25,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
-from robopose.drivers.bus import DynamixelBus
 from robopose.drivers.calibration_check import read_registers
 from robopose.drivers.registers import DRIVE_MODE_REVERSE, RegisterTable, register_table
+from robopose.drivers.servo_bus import ServoBus
 from robopose.errors import BusError, ServoMismatch
 from robopose.model import Arm, ServoSpec
 from robopose.model.servo_models import MODELS_BY_NUMBER
@@ -99,7 +99,7 @@ class TorqueHold:
     """Torque off on ``ids`` for EEPROM writes and hand posing; :meth:`restore` turns it back
     on where it was on, Goal Position := Present Position first, so nothing jumps."""
 
-    def __init__(self, bus: DynamixelBus, table: RegisterTable, ids: Sequence[int]) -> None:
+    def __init__(self, bus: ServoBus, table: RegisterTable, ids: Sequence[int]) -> None:
         self.bus, self.table, self.ids = bus, table, list(ids)
         self.was_on = {i: bool(bus.read(i, table.torque_enable)) for i in self.ids}
         for i in self.ids:
@@ -120,7 +120,7 @@ class TorqueHold:
         return problems
 
 
-def connect_servos(arm: Arm, bus: DynamixelBus) -> RegisterTable:
+def connect_servos(arm: Arm, bus: ServoBus) -> RegisterTable:
     """Connect ``bus`` if it is not, ping every servo of ``arm`` and check its model (nothing
     else: the registers may be anything here); raises :class:`ServoMismatch` listing every
     problem."""
@@ -145,7 +145,7 @@ def connect_servos(arm: Arm, bus: DynamixelBus) -> RegisterTable:
     return register_table(arm.servos[0].servo_model)
 
 
-def write_frame(bus: DynamixelBus, spec: ServoSpec, table: RegisterTable, frame: Frame) -> None:
+def write_frame(bus: ServoBus, spec: ServoSpec, table: RegisterTable, frame: Frame) -> None:
     """Write Homing Offset and the reverse bit (Drive Mode's other bits kept), torque off, and
     read both back; :class:`BusError` names the servo when they did not take."""
     assert table.homing_offset is not None and table.drive_mode is not None
@@ -160,7 +160,7 @@ def write_frame(bus: DynamixelBus, spec: ServoSpec, table: RegisterTable, frame:
                        f"reverse {reverse}; read back {back.homing_offset}, {back.reverse}")
 
 
-def _change_frame(bus: DynamixelBus, spec: ServoSpec, table: RegisterTable, start: Frame,
+def _change_frame(bus: ServoBus, spec: ServoSpec, table: RegisterTable, start: Frame,
                   end: Frame) -> tuple[int, float]:
     """Put the servo in frame ``start``, read, put it in ``end``, read: returns (a, b) with
     P_end = a·P_start + b. Leaves the servo in ``end``."""
@@ -174,7 +174,7 @@ def _change_frame(bus: DynamixelBus, spec: ServoSpec, table: RegisterTable, star
     return a, float(p_end - a * p_start)
 
 
-def adopt(arm: Arm, bus: DynamixelBus) -> list[SpecChange]:
+def adopt(arm: Arm, bus: ServoBus) -> list[SpecChange]:
     """Take each servo's own calibration registers into the config: record them and express
     the config's offset/direction in the servo's frame. The servos keep their registers (they
     are briefly set to the config's recorded frame to measure the difference, then restored)."""
@@ -202,7 +202,7 @@ def adopt(arm: Arm, bus: DynamixelBus) -> list[SpecChange]:
     return changes
 
 
-def clear(arm: Arm, bus: DynamixelBus) -> list[SpecChange]:
+def clear(arm: Arm, bus: ServoBus) -> list[SpecChange]:
     """Zero every servo's Homing Offset and reverse bit (torque off, read back) and move their
     effect into the config's offset/direction, read in the servo's frame."""
     table = connect_servos(arm, bus)
