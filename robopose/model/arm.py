@@ -189,19 +189,20 @@ class Arm:
         return None
 
     def limits_to_write(self, joint: str) -> tuple[float, float]:
-        """The limits a config gives ``joint`` [rad or m]: those it was loaded with while the
-        limits in force are still those they gave at load, or what they give under the
-        joint's servo as it is now; else (the limits were changed) the limits in force. So a
-        save writes ``3.14159`` as the user did, not the ``3.1400586728019073`` a servo's
-        reach narrows it to."""
+        """The limits a config gives ``joint`` [rad or m]: each bound as it was loaded while
+        the bound in force is still what it gave at load, or what it gives under the joint's
+        servo as it is now; else (the bound was changed) the bound in force. So a save writes
+        ``3.14159`` as the user did, not the ``3.1400586728019073`` a servo's reach narrows
+        it to."""
         own = self.tree.joint(joint)  # its own limits: a mimic leader's are narrowed in the tree only
         in_force = (float(own.lower), float(own.upper))
         for name, lower, upper, loaded_lower, loaded_upper in self.written_limits:
             if name == joint:
                 servo = self.servo(joint)
                 narrowed = servo.narrow(lower, upper) if servo is not None else (lower, upper)
-                if in_force in (narrowed, (loaded_lower, loaded_upper)):
-                    return lower, upper
+                return (  # each bound on its own: changing one keeps the other as written
+                    lower if in_force[0] in (narrowed[0], loaded_lower) else in_force[0],
+                    upper if in_force[1] in (narrowed[1], loaded_upper) else in_force[1])
         return in_force
 
     def named_pose(self, name: str) -> Pose:
