@@ -12,11 +12,15 @@ here refuses each of those while the document is being composed, before anything
   inside the node it names.
 
 Each refusal is a :class:`~robopose.errors.ConfigError` at the line where the limit was
-crossed. libyaml's event parser is used where PyYAML has it (several times faster); the
-composing, and so every check, is the Python code below either way.
+crossed. Numbers with an exponent and no dot (``1e-3``) are floats, as in YAML 1.2 and
+Python (PyYAML's YAML 1.1 rules made them strings). libyaml's event parser is used where
+PyYAML has it (several times faster); the composing, and so every check, is the Python code
+below either way.
 """
 
 from __future__ import annotations
+
+import re
 
 import yaml
 from yaml.composer import Composer
@@ -105,14 +109,25 @@ class _BoundedComposer(Composer):
         return node
 
 
-class BoundedLoader(_BoundedComposer, _Parser, SafeConstructor, Resolver):
+class _Resolver(Resolver):
+    """PyYAML's resolver, plus the exponent floats YAML 1.2 and Python read (``1e-3``,
+    ``2E5``): YAML 1.1 wants a dot and a signed exponent, so ``1e-3`` was a string."""
+
+
+_Resolver.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."))
+
+
+class BoundedLoader(_BoundedComposer, _Parser, SafeConstructor, _Resolver):
     """A safe YAML loader for one document of ``text`` from ``file`` (for messages)."""
 
     def __init__(self, text: str, file: str = "<string>") -> None:
         _Parser.__init__(self, text)
         _BoundedComposer.__init__(self)
         SafeConstructor.__init__(self)
-        Resolver.__init__(self)
+        _Resolver.__init__(self)
         self._start_bounds(file)
 
 

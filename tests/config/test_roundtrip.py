@@ -263,6 +263,40 @@ def test_changed_limits_are_written_as_set(tmp_path: Path) -> None:
     assert "limits: [-1.5, 3.14159]" in after  # the untouched upper limit stays the user's
 
 
+NUMBERS = """\
+version: 1
+joints:
+  - {name: a, axis: [0, 0, 1], xyz: [.5, -0.0, 1e-3], limits: [-1.5707963267948966, 3.14159]}
+  - {name: b, parent: a, axis: [0, 1, 0], xyz: [0, 0, 0.30], limits: [-2, 2]}
+servos:
+  a: {id: 1, model: XL430-W250, offset: 1e-3}
+poses:
+  home: {a: .5, b: -0.0}
+  up: {a: 1.5707963267948966, b: 1E-2}
+"""
+
+
+def test_untouched_numbers_keep_their_text_and_changed_ones_are_shortest(tmp_path: Path) -> None:
+    path = tmp_path / "arm.yaml"
+    path.write_text(NUMBERS)
+    arm = load_arm(path)
+    assert arm.servo("a").offset == 0.001 and dict(arm.poses)["up"]["b"] == 0.01
+    save_arm(arm, path)
+    assert path.read_text() == NUMBERS
+    home = dict(arm.poses)["home"].replace({"b": 0.1 + 0.2, "a": 0.123456789})
+    save_arm(replace(arm, poses=(("home", home), *arm.poses[1:])), path)
+    assert path.read_text() == NUMBERS.replace("home: {a: .5, b: -0.0}",
+                                               "home: {a: 0.123456789, b: 0.3}")
+    animation = tmp_path / "dance.yaml"
+    animation.write_text("version: 1\narm: arm.yaml\nkeyframes:\n  - {time: 0, pose: {a: .5}}\n"
+                         "  - {time: 1e-1, pose: {a: 1.5707963267948966}}\n"
+                         "  - {time: 2.50, pose: {b: -0.0}}\n")
+    loaded = load_animation(animation)
+    save_animation(loaded.with_timeline(loaded.timeline.move(2, 0.1 + 0.2)), animation)
+    assert "{time: 0.30000000000000004, pose: {b: -0.0}}" in animation.read_text()
+    assert "{time: 1e-1, pose: {a: 1.5707963267948966}}" in animation.read_text()
+
+
 # -- animations, changed ------------------------------------------------------------------------
 
 
