@@ -40,7 +40,8 @@ import pygame
 from robopose.config import load_arm
 from robopose.model import Arm, Effector, Joint, JointKind, JointTree, forward
 from robopose.ui.app import run
-from robopose.ui.state import Layout, Target, framed, initial_state
+from robopose.ui.document import Target
+from robopose.ui.state import Layout, framed, initial_state
 
 ROOT = Path(__file__).resolve().parents[1]
 LAYOUT = Layout(1280, 800)
@@ -121,9 +122,10 @@ def measure_playback(frames: int, live: bool) -> tuple[float, float]:
     from robopose.cli.edit_panels import SimPorts
     from robopose.config.animation_file import load_animation
     from robopose.motion import Loop
+    from robopose.ui import effects as fx
     from robopose.ui.hardware.session import HardwareSession
-    from robopose.ui.hardware.state import HardwareState, LinkStatus, Request, RequestKind
-    from robopose.ui.runner import PanelRuntime
+    from robopose.ui.hardware.state import LinkStatus
+    from robopose.ui.runner import Runner
     from robopose.ui.timeline.state import initial_timeline
 
     arm = load_arm(ROOT / "configs" / "openmanipulator_x.yaml")
@@ -134,14 +136,13 @@ def measure_playback(frames: int, live: bool) -> tuple[float, float]:
     state = replace(state, doc=replace(state.doc, pose=animation.first_pose.clip(arm.tree)))
     timeline = initial_timeline(arm, animation)
     timeline = replace(timeline, playback=replace(timeline.playback, playing=True))
-    requests = ((Request(RequestKind.CONNECT, port="sim://"), Request(RequestKind.LIVE, on=True))
-                if live else ())
-    state = replace(state, timeline=timeline, hardware=HardwareState(requests=requests))
+    effects = (fx.Connect("sim://"), fx.Live(True)) if live else ()
+    state = replace(state, timeline=timeline, effects=effects)
     hardware = HardwareSession(arm, SimPorts(arm, animation.first_pose)) if live else None
     walls: list[float] = []
     result = run(state, max_frames=frames + 10, clock=time.process_time, fps=None,
                  before_frame=lambda k, s: walls.append(time.perf_counter()),
-                 runtime=PanelRuntime(hardware))
+                 runner=Runner(hardware))
     if live:
         hw = result.state.hardware
         assert hw.live and hw.status is LinkStatus.CONNECTED, hw.fault or hw.check

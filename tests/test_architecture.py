@@ -74,3 +74,166 @@ def test_sim_and_drivers_never_know_each_other():
                 assert _layer(module) != "drivers", path
             if parts[0] == "drivers":
                 assert _layer(module) != "sim", path
+
+
+# -- module-level rules: no import circle, no private names across modules --------------------
+
+OPTIONAL_EXTRAS = {"PIL", "imageio_ffmpeg"}  # pyproject's media / video extras
+
+# Breaches of the two rules below that predate them, outside ui; each goes when its layer's
+# owner fixes it (test_known_breaches_still_exist then says to drop it from here).
+KNOWN_CIRCLES = [
+    ["robopose.config.animation_file", "robopose.config.animation_save"],
+    ["robopose.config.arm_file", "robopose.config.arm_save", "robopose.config.roundtrip"],
+]
+KNOWN_PRIVATE = {
+    "robopose.cli.init imports robopose.cli.scan._ids",
+    "robopose.config.urdf_collision imports robopose.config.urdf._Reader",
+    "robopose.model.collision_spec imports robopose.model.joint._vec3",
+}
+
+
+def _module_name(parts: tuple[str, ...]) -> str:
+    names = ("robopose", *parts)
+    return ".".join(names[:-1] if names[-1] == "__init__" else names)
+
+
+MODULES = {_module_name(parts): path for path, parts in _modules()}
+
+
+def _type_checking_only(tree: ast.Module) -> set[int]:
+    """ids of the import nodes under ``if TYPE_CHECKING:`` (no import at run time)."""
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and getattr(node.test, "id", None) == "TYPE_CHECKING":
+            out.update(id(n) for n in ast.walk(node))
+    return out
+
+
+def _robopose_imports(name: str, path: Path):
+    """(imported robopose module, names taken from it, node) for every run-time import."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    skip = _type_checking_only(tree)
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    for node in ast.walk(tree):
+        if id(node) in skip:
+            continue
+        if isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.name in MODULES:
+                    yield alias.name, (), node
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                base = ".".join(package.split(".")[: len(package.split(".")) - node.level + 1]
+                                + ([base] if base else []))
+            if not base.startswith("robopose"):
+                continue
+            for alias in node.names:
+                sub = f"{base}.{alias.name}"
+                if sub in MODULES:  # ``from robopose.ui import commands``: a module
+                    yield sub, (), node
+                elif base in MODULES:
+                    yield base, (alias.name,), node
+
+
+def _graph() -> dict[str, set[str]]:
+    graph: dict[str, set[str]] = {name: set() for name in MODULES}
+    for name, path in MODULES.items():
+        for target, _, _ in _robopose_imports(name, path):
+            if target != name and not name.startswith(target + "."):  # a package's own parent
+                graph[name].add(target)
+    return graph
+
+
+def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components with more than one module (Tarjan)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on: set[str] = set()
+    out: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in sorted(graph[v]):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                out.append(sorted(component))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_no_import_circle_between_modules():
+    """Imports inside functions count too: hiding an import in a function does not break a
+    circle, it only moves where it bites."""
+    assert [c for c in _cycles(_graph()) if c not in KNOWN_CIRCLES] == []
+
+
+def _private(name: str) -> bool:
+    return name.startswith("_") and not name.startswith("__")
+
+
+def _private_uses() -> list[str]:
+    found = []
+    for name, path in MODULES.items():
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        aliases = {}
+        for target, names, node in _robopose_imports(name, path):
+            found += [f"{name} imports {target}.{n}" for n in names if _private(n)]
+            if not names:
+                for alias in node.names:
+                    aliases[alias.asname or alias.name.rpartition(".")[2]] = target
+        for node in ast.walk(tree):
+            if (isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name)
+                    and node.value.id in aliases and _private(node.attr)):
+                found.append(f"{name} uses {aliases[node.value.id]}.{node.attr}")
+    return found
+
+
+def test_no_private_names_across_modules():
+    assert [f for f in _private_uses() if f not in KNOWN_PRIVATE] == []
+
+
+def test_known_breaches_still_exist():
+    circles = _cycles(_graph())
+    assert [c for c in KNOWN_CIRCLES if c not in circles] == []
+    assert KNOWN_PRIVATE - set(_private_uses()) == set()
+
+
+def _imports_in_functions(path: Path):
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    for fn in ast.walk(tree):
+        if isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            for node in ast.walk(fn):
+                if isinstance(node, ast.Import):
+                    yield from (alias.name for alias in node.names)
+                elif isinstance(node, ast.ImportFrom):
+                    yield node.module or "."
+
+
+def test_ui_imports_at_module_level():
+    """ui modules import at the top (optional extras excepted), so the layout above is what
+    runs."""
+    found = [f"{name}: {module}" for name, path in MODULES.items()
+             if name.startswith("robopose.ui")
+             for module in _imports_in_functions(path)
+             if module.split(".")[0] not in OPTIONAL_EXTRAS]
+    assert found == []

@@ -180,7 +180,7 @@ def run(args: argparse.Namespace) -> int:
     state, runtime = with_panels(state, arm, args)
     try:
         result = run_editor(state, storage=ConfigStorage(), max_frames=args.frames,
-                            screenshot=args.screenshot, runtime=runtime,
+                            screenshot=args.screenshot, runner=runtime,
                             before_frame=connect_watch(args))
         if (args.connect or args.live) and result.frames == 1:  # the hook never saw frame 1
             require_connected(result.state)

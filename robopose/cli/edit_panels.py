@@ -64,43 +64,42 @@ class AnimationFiles:
 
 
 def with_panels(state, arm, args: argparse.Namespace):
-    """``state`` with the panels set up from the arguments, and the runtime that serves them."""
+    """``state`` with the panels set up from the arguments, and the runner that serves them
+    (its arm storage is left for the caller)."""
     from dataclasses import replace
 
+    from robopose.errors import RoboposeError
+    from robopose.ui import effects as fx
     from robopose.ui.hardware.session import HardwareSession
-    from robopose.ui.hardware.state import SIM_PORT, HardwareState, Request, RequestKind, SidePage
-    from robopose.ui.runner import PanelRuntime
+    from robopose.ui.hardware.state import SIM_PORT, HardwareState, SidePage
+    from robopose.ui.runner import Runner
+    from robopose.ui.spine import apply
+    from robopose.ui.state import framed
+    from robopose.ui.timeline import commands as tc
     from robopose.ui.timeline.files import OpenFile, read_recent, recent_path
 
     recent_file = recent_path()
     timeline = replace(state.timeline, recent=read_recent(recent_file), recent_file=recent_file)
     port = args.port or arm.bus.port or SIM_PORT
-    requests = [Request(RequestKind.LIST_PORTS)]
+    effects: list[fx.Effect] = [fx.ListPorts()]
     if args.connect or args.live:
-        requests.append(Request(RequestKind.CONNECT, port=port))
+        effects.append(fx.Connect(port))
     if args.live:
-        requests.append(Request(RequestKind.LIVE, on=True))
-    hardware = HardwareState(port=port, ports=(SIM_PORT,) if port == SIM_PORT else (SIM_PORT, port),
-                             requests=tuple(requests))
+        effects.append(fx.Live(True))
+    hardware = HardwareState(port=port, ports=(SIM_PORT,) if port == SIM_PORT else (SIM_PORT, port))
     side = SidePage.HARDWARE if args.connect or args.live else state.side
-    state = replace(state, timeline=timeline, hardware=hardware, side=side)
-    files = AnimationFiles()
+    state = replace(state, timeline=timeline, hardware=hardware, side=side,
+                    effects=(*state.effects, *effects))
+    runner = Runner(HardwareSession(arm, SimPorts(arm)), AnimationFiles())
     if args.animation is not None:
-        from robopose.errors import RoboposeError
-        from robopose.ui.commands import apply
-        from robopose.ui.timeline import edit as te
-        from robopose.ui.timeline.files import perform_files
-
-        timeline = perform_files(apply(state, OpenFile(args.animation)).timeline, files)
+        state = runner.carry_out(apply(state, OpenFile(args.animation)))
+        timeline = state.timeline
         if timeline.path is None:  # the file did not open: say why, as the loader put it
             raise RoboposeError(timeline.message)
-        from robopose.ui.state import framed
-
         motion = timeline.timeline
         poses = [motion.sample(motion.duration * k / 16) for k in range(17)]
-        state = replace(state, timeline=timeline, message=timeline.message,
+        state = replace(state, message=timeline.message,
                         camera=framed(state.camera, state.tree, poses))
         if args.play:
-            state = apply(state, te.TogglePlay())
-    runtime = PanelRuntime(HardwareSession(arm, SimPorts(arm)), files)
-    return state, runtime
+            state = apply(state, tc.TogglePlay())
+    return state, runner

@@ -1,20 +1,29 @@
-"""Editor commands and ``apply(state, command) -> state``: all editor behaviour, no pygame.
+"""The editor's commands: one union of small frozen dataclasses, no pygame.
 
-A command is a small frozen dataclass: what the user asked for (``Nudge(+1)``, ``Undo()``) or a
-raw pointer action in window pixels (``Press(x, y, button)``). :mod:`robopose.ui.input` makes
-them from pygame events; tests build them directly.
+A command is what the user asked for (``Nudge(+1)``, ``Undo()``), a pointer action in window
+pixels (``Press(x, y, button)``) or an outcome the runner reports back (``Saved``, ``Failed``,
+``HardwareReport``, ``CapturedPose``). The panels' own commands live beside their state
+(:mod:`robopose.ui.timeline.commands`, :mod:`robopose.ui.timeline.files`,
+:mod:`robopose.ui.hardware.state`); :data:`Command` is the union of all of them, and
+:func:`robopose.ui.spine.apply` the one function that applies any of them. The panels
+(:mod:`robopose.ui.panels`) make them from pygame events; tests build them directly.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import Enum
+from typing import get_args
 
+from robopose.model import Pose
 from robopose.motion import Animation
-from robopose.ui import spine as timeline_panels
+from robopose.ui.document import Document
 from robopose.ui.draw.camera import ViewPreset
-from robopose.ui.editor import editing, posing, session
-from robopose.ui.state import Document, EditorState, EntryPurpose
+from robopose.ui.effects import CaptureTarget
+from robopose.ui.hardware.state import HardwareCommand, HardwareState
+from robopose.ui.state import EntryPurpose
+from robopose.ui.timeline.commands import TimelineCommand
+from robopose.ui.timeline.files import FileCommand
 
 
 class Button(Enum):
@@ -254,95 +263,61 @@ class CycleKind:
     pass
 
 
-Command = (
+# -- the panels, with what only the editor's state knows -------------------------------------
+
+
+@dataclass(frozen=True)
+class KeyFromPose:
+    """A key frame at the playhead from the pose on screen."""
+
+
+@dataclass(frozen=True)
+class KeyFromLibrary:
+    """A key frame at the playhead from the selected library pose."""
+
+
+@dataclass(frozen=True)
+class TeachSelected:
+    every: bool = False  # all servos instead of the selected joint
+
+
+@dataclass(frozen=True)
+class TorqueSelected:
+    """Torque of the selected joint's servo on if it is off, else off."""
+
+
+@dataclass(frozen=True)
+class ToggleSidePage:
+    pass
+
+
+# -- outcomes the runner reports -------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class HardwareReport:
+    """The hardware panel as the bus left it this frame (status, servos, measured pose)."""
+
+    hardware: HardwareState
+
+
+@dataclass(frozen=True)
+class CapturedPose:
+    """A measured pose to keep: as a key frame at the playhead, or in the pose library."""
+
+    pose: Pose
+    target: CaptureTarget
+
+
+EditorCommand = (
     Press | Motion | Release | DoubleClick | Wheel | SelectJoint | Nudge | SetJoint | SolveStep
     | SolveFull | ToggleAvoidance | RemoveSelectedTarget | ScaleWeight | SetView | FitView
     | Resize | BeginEntry | EntryInput | EntryBackspace | EntryCommit | Answer | Cancel | Undo
     | Redo | ToggleHelp | RequestQuit | Save | Saved | Failed | Tick | OfferRestore
     | LibrarySelect | LibraryApply | LibraryDelete | MirrorPose | AddChildJoint
-    | RemoveSelectedJoint | CycleKind
+    | RemoveSelectedJoint | CycleKind | KeyFromPose | KeyFromLibrary | TeachSelected
+    | TorqueSelected | ToggleSidePage | HardwareReport | CapturedPose
 )
+Command = EditorCommand | TimelineCommand | FileCommand | HardwareCommand
 
-
-def _press(state: EditorState, c: Press) -> EditorState:
-    if not state.layout.in_viewport(c.x, c.y):
-        return state
-    pan = c.button is not Button.LEFT or c.shift
-    return posing.press(state, c.x, c.y, pan)
-
-
-def _double(state: EditorState, c: DoubleClick) -> EditorState:
-    if not state.layout.in_viewport(c.x, c.y):
-        return state
-    state = posing.release(state)
-    if c.button is Button.LEFT:
-        return posing.add_target(state, c.x, c.y)
-    if c.button is Button.RIGHT:
-        from robopose.ui.editor.picking import target_at
-
-        return posing.remove_target(state, target_at(state.camera, state.doc, c.x, c.y))
-    return state
-
-
-_HANDLERS = {
-    Press: _press,
-    Motion: lambda s, c: posing.motion(s, c.x, c.y),
-    Release: lambda s, c: posing.release(s),
-    DoubleClick: _double,
-    Wheel: lambda s, c: session.zoom(s, c.x, c.y, c.steps),
-    SelectJoint: lambda s, c: posing.select_joint(s, c.offset),
-    Nudge: lambda s, c: posing.nudge(s, c.steps, c.large),
-    SetJoint: lambda s, c: posing.set_joint(s, c.name, c.value),
-    SolveStep: lambda s, c: posing.solve_step(s),
-    SolveFull: lambda s, c: posing.solve_full(s),
-    ToggleAvoidance: lambda s, c: posing.toggle_avoidance(s),
-    RemoveSelectedTarget: lambda s, c: posing.remove_target(s, s.selected_target),
-    ScaleWeight: lambda s, c: posing.scale_weight(s, c.factor),
-    SetView: lambda s, c: session.set_view(s, c.preset),
-    FitView: lambda s, c: session.fit_view(s),
-    Resize: lambda s, c: session.resize(s, c.width, c.height),
-    BeginEntry: lambda s, c: editing.begin_entry(s, c.purpose),
-    EntryInput: lambda s, c: editing.entry_input(s, c.text),
-    EntryBackspace: lambda s, c: editing.entry_backspace(s),
-    EntryCommit: lambda s, c: editing.entry_commit(s),
-    Answer: lambda s, c: session.answer(s, c.yes),
-    Cancel: lambda s, c: session.cancel(s),
-    Undo: lambda s, c: session.undo(s),
-    Redo: lambda s, c: session.redo(s),
-    ToggleHelp: lambda s, c: session.toggle_help(s),
-    RequestQuit: lambda s, c: session.request_quit(s),
-    Save: lambda s, c: session.save(s),
-    Saved: lambda s, c: session.saved(s, c.doc),
-    Failed: lambda s, c: session.failed(s, c.message),
-    Tick: lambda s, c: session.tick(s, c.now),
-    OfferRestore: lambda s, c: session.offer_restore(s, c.doc, c.animation),
-    LibrarySelect: lambda s, c: editing.library_select(s, c.offset),
-    LibraryApply: lambda s, c: editing.library_apply(s),
-    LibraryDelete: lambda s, c: editing.library_delete(s),
-    MirrorPose: lambda s, c: editing.mirror_pose(s),
-    AddChildJoint: lambda s, c: editing.add_child_joint(s),
-    RemoveSelectedJoint: lambda s, c: editing.ask_remove_joint(s),
-    CycleKind: lambda s, c: editing.cycle_kind(s),
-}
-
-# While a question or a text entry is open, only these reach the state.
-_MODAL = {Answer, Cancel, EntryInput, EntryBackspace, EntryCommit, Resize, Tick, Saved, Failed,
-          Motion}
-
-
-def apply(state: EditorState, command: Command) -> EditorState:
-    """The state after ``command``. Never raises for user mistakes: they become a message.
-
-    The timeline and hardware panels see each command first (see
-    :mod:`robopose.ui.spine`)."""
-    if state.timeline is not None:
-        routed = timeline_panels.route(state, command)
-        if routed is not None:
-            return routed
-    if (state.question is not None or state.entry is not None) and type(command) not in _MODAL:
-        return state
-    handler = _HANDLERS.get(type(command))
-    if handler is None:
-        raise TypeError(f"not an editor command: {command!r}")
-    out = handler(state, command)
-    return timeline_panels.after_editor(state, out) if state.timeline is not None else out
+EDITOR_COMMANDS = get_args(EditorCommand)

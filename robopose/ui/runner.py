@@ -1,102 +1,208 @@
-"""What the timeline and hardware panels do once per frame, outside the pure state.
+"""The runner: carries out the effects the state queued, and feeds every outcome back as a
+command through :func:`robopose.ui.spine.apply`.
 
-:class:`PanelRuntime` holds the imperative parts — the hardware session (bus I/O), the
-animation storage (file I/O) and a render job — and :meth:`PanelRuntime.frame` runs them with
-the frame's clock time: the playhead advances by the time that passed, file effects are done,
-a few frames are rendered, the hardware session streams or polls, and a captured pose lands in
-the library or on the timeline.
+The state never does I/O; :class:`Runner` holds every imperative part the editor has — the arm
+files (:class:`Storage`), the animation files (:class:`AnimationStorage`), a render job and the
+hardware session (the bus) — and, once per frame (:meth:`Runner.frame`), with the frame's clock
+time: advances the playhead by the time that passed (at the driver's ticks while live), carries
+out the queued effects in order (a stop first), renders a few frames, and lets the hardware
+session carry out the bus effects and tick. Outcomes come back as commands: ``Saved`` /
+``Failed`` for the arm, ``Opened`` / ``SavedAnimation`` / ``FileFailed`` / ``RenderProgress``
+for the timeline, ``HardwareReport`` / ``CapturedPose`` for the bus.
 """
 
 from __future__ import annotations
 
 from dataclasses import replace
+from pathlib import Path
+from typing import Protocol
 
+from robopose.config.files import read_text
 from robopose.errors import RoboposeError
+from robopose.model import Arm
+from robopose.motion import Animation
+from robopose.ui import commands as c
+from robopose.ui import effects as fx
+from robopose.ui.document import Document
 from robopose.ui.draw.render import RenderSettings
-from robopose.ui.editor import editing
+from robopose.ui.editor import recovery
 from robopose.ui.hardware.session import HardwareSession
-from robopose.ui.hardware.state import CaptureTarget
-from robopose.ui.spine import _timeline
-from robopose.ui.timeline import edit as te
+from robopose.ui.spine import apply, on_timeline
+from robopose.ui.state import EditorState
+from robopose.ui.timeline import commands as tc
 from robopose.ui.timeline import files as tf
+from robopose.ui.timeline.files import AnimationStorage, write_recent
 from robopose.ui.timeline.render_job import RenderJob
-from robopose.ui.timeline.state import FileEffectKind
 
 RENDER_FRAMES_PER_FRAME = 2
 MAX_FRAME_DT = 0.25  # [s] a longer pause (a file dialog, a stall) does not jump the playhead
 
+# What the status line calls each kind of file work when it fails.
+_WHAT = {fx.WriteArm: "save", fx.WriteRecovery: "autosave", fx.DeleteRecovery: "discard",
+         fx.ReadAnimation: "open", fx.WriteAnimation: "save", fx.WriteRecent: "remember",
+         fx.RenderAnimation: "render"}
 
-class PanelRuntime:
-    """The panels' I/O for the editor loop; every part is optional (tests leave some out)."""
+
+class Storage(Protocol):
+    """How arms (and, for the recovery file, animations) are written and read:
+    ``robopose.config`` provides these."""
+
+    def save_arm(self, arm: Arm, path: Path) -> Arm: ...
+
+    def dump_arm(self, arm: Arm) -> str: ...
+
+    def parse_arm(self, text: str) -> Arm: ...
+
+    def dump_animation(self, animation: Animation) -> str: ...
+
+    def parse_animation(self, text: str, arm: Arm) -> Animation: ...
+
+
+class Runner:
+    """The editor's I/O; every part is optional (tests leave some out): without ``storage``
+    saving says so, without ``animations`` animation files do, without ``hardware`` the bus."""
 
     def __init__(self, hardware: HardwareSession | None = None,
-                 storage: tf.AnimationStorage | None = None,
-                 render_settings: RenderSettings | None = None) -> None:
+                 animations: AnimationStorage | None = None,
+                 render_settings: RenderSettings | None = None,
+                 storage: Storage | None = None) -> None:
         self.hardware = hardware
-        self.storage = storage
+        self.animations = animations
         self.render_settings = render_settings
+        self.storage = storage
         self.render: RenderJob | None = None
         self._last: float | None = None
 
-    def frame(self, state, now: float):
-        """``state`` after this frame's panel work; ``now`` [s] is the loop's clock."""
+    # -- the frame -------------------------------------------------------------------------
+
+    def frame(self, state: EditorState, now: float) -> EditorState:
+        """``state`` after this frame's I/O; ``now`` [s] is the loop's clock."""
         dt = 0.0 if self._last is None else min(max(now - self._last, 0.0), MAX_FRAME_DT)
         self._last = now
         if self.hardware is not None:  # live: the playback keeps to the driver's ticks
             dt = self.hardware.playback_step(state.hardware, dt)
         if state.timeline.playback.playing:
-            state = _timeline(state, te.apply_timeline(state.timeline, te.Advance(dt)),
-                              edit_focus=False)
-        if state.timeline.effects:
-            state = self._files(state)
+            state = apply(state, tc.Advance(dt))
+        state = self.carry_out(state)
         if self.render is not None:
             state = self._render_step(state)
+        bus = tuple(e for e in state.effects if isinstance(e, fx.BUS_EFFECTS))
+        state = replace(state, effects=tuple(e for e in state.effects
+                                             if not isinstance(e, fx.BUS_EFFECTS)))
         if self.hardware is not None:
-            state = self._hardware(state, now)
+            state = self._bus(state, self.hardware, bus, now)
+        elif bus:
+            state = apply(state, c.Failed("the bus is not available here"))
         return state
 
-    def _files(self, state):
-        ts = tf.perform_files(state.timeline, self.storage)
-        for effect in ts.effects:  # what is left is rendering
-            if effect.kind is FileEffectKind.RENDER and self.render is None:
-                try:
-                    self.render = RenderJob(effect.animation, effect.path, self.render_settings)
-                except (RoboposeError, OSError) as exc:
-                    ts = te.apply_timeline(ts, tf.FileFailed(f"render failed: {exc}"))
-        return _timeline(state, replace(ts, effects=()), edit_focus=False)
+    def carry_out(self, state: EditorState) -> EditorState:
+        """Do the queued file work, in order, and apply each outcome (which may queue more);
+        bus effects stay queued for the frame's hardware step (it needs the frame's pose)."""
+        while any(not isinstance(e, fx.BUS_EFFECTS) for e in state.effects):
+            queued = state.effects
+            bus = tuple(e for e in queued if isinstance(e, fx.BUS_EFFECTS))
+            state = replace(state, effects=bus)
+            for effect in queued:
+                if not isinstance(effect, fx.BUS_EFFECTS):
+                    state = self._file(state, effect)
+        return state
 
-    def _render_step(self, state):
+    # -- files -----------------------------------------------------------------------------
+
+    def _file(self, state: EditorState, effect: fx.FileEffect) -> EditorState:
         try:
-            done, total = self.render.step(RENDER_FRAMES_PER_FRAME)
+            return self._do_file(state, effect)
+        except (RoboposeError, OSError) as exc:
+            message = f"{_WHAT[type(effect)]} failed: {exc}"
+            if isinstance(effect, (fx.WriteArm, fx.WriteRecovery, fx.DeleteRecovery)):
+                return apply(state, c.Failed(message))
+            return apply(state, tf.FileFailed(message))
+
+    def _do_file(self, state: EditorState, effect: fx.FileEffect) -> EditorState:
+        match effect:
+            case fx.WriteArm(arm, path):
+                if self.storage is None:
+                    raise RoboposeError("saving is not available here")
+                written = self.storage.save_arm(arm, path)
+                return apply(state, c.Saved(Document(written, state.doc.pose, state.doc.targets)))
+            case fx.WriteRecovery(path, doc, animation):
+                if self.storage is not None:
+                    text = recovery.encode(doc, self.storage.dump_arm, animation,
+                                           self.storage.dump_animation)
+                    recovery.write_atomic(path, text)
+                return state
+            case fx.DeleteRecovery(path):
+                path.unlink(missing_ok=True)
+                return state
+            case fx.WriteRecent(path, recent):
+                write_recent(path, recent)
+                return state
+            case fx.RenderAnimation(animation, folder):
+                if self.render is None:
+                    self.render = RenderJob(animation, folder, self.render_settings)
+                return state
+        files = self.animations
+        if files is None:
+            raise RoboposeError("animation files are not available here")
+        match effect:
+            case fx.ReadAnimation(path):
+                animation = files.load_animation(path, state.timeline.arm)
+                return apply(state, tf.Opened(animation, path))
+            case fx.WriteAnimation(animation, path):
+                if not path.parent.is_dir():  # a typo should not make folders
+                    raise RoboposeError(f"no folder {path.parent}")
+                return apply(state, tf.SavedAnimation(files.save_animation(animation, path)))
+        raise TypeError(f"not a file effect: {effect!r}")
+
+    def _render_step(self, state: EditorState) -> EditorState:
+        job = self.render
+        assert job is not None
+        try:
+            done, total = job.step(RENDER_FRAMES_PER_FRAME)
         except (RoboposeError, OSError) as exc:
             self.render = None
-            return _timeline(state, te.apply_timeline(state.timeline,
-                                                      tf.FileFailed(f"render failed: {exc}")))
-        if self.render.finished:
-            folder = self.render.folder
+            return apply(state, tf.FileFailed(f"render failed: {exc}"))
+        state = apply(state, tf.RenderProgress(done, total))
+        if job.finished:
             self.render = None
-            ts = te.apply_timeline(state.timeline, tf.RenderProgress(done, total))
-            return _timeline(state, replace(ts, message=f"rendered {total} frames to {folder}"))
-        return replace(state, timeline=te.apply_timeline(state.timeline,
-                                                         tf.RenderProgress(done, total)))
+            done_message = f"rendered {total} frames to {job.folder}"
+            state = on_timeline(state, replace(state.timeline, message=done_message))
+        return state
 
-    def _hardware(self, state, now: float):
-        before = state.hardware
-        h = self.hardware.run(before, state.doc.pose, now, state.timeline.animation,
-                              state.doc.arm)
-        captured, h = h.captured, replace(h, captured=None)
-        state = replace(state, hardware=h)
-        if h.message != before.message and h.message:
-            state = replace(state, message=h.message)
-        if captured is None:
+    # -- the bus ---------------------------------------------------------------------------
+
+    def _bus(self, state: EditorState, session: HardwareSession, bus: tuple[fx.BusEffect, ...],
+             now: float) -> EditorState:
+        h = session.run(replace(state.hardware, effects=bus), state.doc.pose, now,
+                        state.timeline.animation, state.doc.arm)
+        captured = h.captured
+        state = apply(state, c.HardwareReport(replace(h, captured=None)))
+        if captured is not None:
+            state = apply(state, c.CapturedPose(captured.pose, captured.target))
+        return state
+
+    # -- start and end ---------------------------------------------------------------------
+
+    def offer_recovery(self, state: EditorState) -> EditorState:
+        """At start: when a readable recovery file exists, ask whether to restore it (a damaged
+        animation in it is left out, with a note; the document is still offered)."""
+        path, storage = state.recovery, self.storage
+        if path is None or storage is None or not path.exists():
             return state
-        if captured.target is CaptureTarget.KEY:
-            return _timeline(state, te.apply_timeline(state.timeline, te.AddKey(captured.pose)))
-        names = {n for n, _ in state.library}
-        name = next(f"captured_{k}" for k in range(1, len(names) + 2)
-                    if f"captured_{k}" not in names)
-        held = replace(state, doc=replace(state.doc, pose=captured.pose))
-        return editing.save_pose(held, name)
+        try:
+            text = read_text(path)
+            doc = recovery.decode(text, storage.parse_arm, str(path))
+        except (RoboposeError, OSError) as exc:
+            return replace(state, message=f"ignored the recovery file: {exc}")
+        animation: Animation | None
+        try:
+            animation = recovery.decode_animation(text, doc.arm, storage.parse_animation,
+                                                  str(path))
+        except RoboposeError as exc:
+            animation, state = None, replace(state, message=f"left out of the recovery: {exc}")
+        if doc == state.doc and (animation is None or animation == state.timeline.animation):
+            return state
+        return apply(state, c.OfferRestore(doc, animation))
 
     def close(self) -> None:
         if self.hardware is not None:

@@ -1,79 +1,101 @@
-"""The timeline and hardware panels inside the editor: routing, undo focus, the pose link.
+"""The editor's spine: ``apply(state, command) -> state``, the one function every command goes
+through, pure and without pygame.
 
-:func:`route` sees every editor command first. Timeline, file and hardware commands go to
-their panel's state; pointer actions on the timeline strip or the STOP button become strip
-commands or a stop; typed entries and questions that belong to these panels are answered
-here. Anything else is the editor's (``None``), and :func:`after_editor` notes when it edited
-the document, so undo and redo act on the panel that was edited last.
+Any command of the union :data:`robopose.ui.commands.Command` — the editor's, the timeline's,
+its files', the hardware panel's, and the outcomes the runner reports back — is applied here, by
+its type, to the part of the state it belongs to. Then, the same way for every command:
 
-The pose on screen follows the playhead while scrubbing or playing (without an undo step), and
-a structure edit carries the animation over to the new joint tree (:func:`rebase`).
+- the undo focus moves to the part whose history the command changed (editor or timeline), so
+  Ctrl+Z acts on what was edited last;
+- a structure edit carries the animation over to the new joint tree
+  (:func:`robopose.ui.timeline.state.rebase`);
+- the effects the panel states queued (file work, bus work) join the editor state's one queue,
+  which the runner (:mod:`robopose.ui.runner`) carries out.
+
+The pose on screen follows the timeline's playhead while scrubbing or playing (without an undo
+step). While a question or a typed entry is open only :data:`MODAL` commands reach the state.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from pathlib import Path
 
-from robopose.errors import RoboposeError
-from robopose.model import Arm
-from robopose.motion import Keyframe, PartialPose, PoseLibrary, Timeline
-from robopose.ui.editor import library
+from robopose.ui import commands as c
+from robopose.ui.commands import Command, EditorCommand
+from robopose.ui.editor import editing, library, posing, session
+from robopose.ui.editor.picking import target_at
+from robopose.ui.effects import CaptureTarget
 from robopose.ui.hardware import state as hs
-from robopose.ui.hardware.state import SidePage, in_rect, stop_button_rect
+from robopose.ui.hardware.state import HARDWARE_COMMANDS, HardwareState, SidePage
+from robopose.ui.state import EditorState, Entry, EntryPurpose, Question
+from robopose.ui.timeline import commands as tc
 from robopose.ui.timeline import edit as te
 from robopose.ui.timeline import files as tf
-from robopose.ui.timeline.layout import StripLayout
-from robopose.ui.timeline.state import Focus, TimelineQuestion, TimelineState, with_animation
+from robopose.ui.timeline.commands import TIMELINE_COMMANDS
+from robopose.ui.timeline.files import FILE_COMMANDS
+from robopose.ui.timeline.state import Focus, TimelineQuestion, TimelineState, rebase
 
-# -- commands that need the editor's state ---------------------------------------------------
+TIMELINE_ENTRIES = frozenset({EntryPurpose.KEY_HOLD, EntryPurpose.ANIMATION_OPEN,
+                              EntryPurpose.ANIMATION_SAVE_AS, EntryPurpose.RENDER_FOLDER})
+TIMELINE_QUESTIONS = {TimelineQuestion.DISCARD_FOR_OPEN: Question.DISCARD_ANIMATION_OPEN,
+                      TimelineQuestion.DISCARD_FOR_NEW: Question.DISCARD_ANIMATION_NEW}
+_ASKED_BY_TIMELINE = frozenset(TIMELINE_QUESTIONS.values())
 
-
-@dataclass(frozen=True)
-class KeyFromPose:
-    """A key frame at the playhead from the pose on screen."""
-
-
-@dataclass(frozen=True)
-class KeyFromLibrary:
-    """A key frame at the playhead from the selected library pose."""
-
-
-@dataclass(frozen=True)
-class TeachSelected:
-    every: bool = False  # all servos instead of the selected joint
+# While a question or a text entry is open, only these reach the state: the prompt's own
+# commands, a stop, and what time and the runner bring.
+MODAL = (c.Answer, c.Cancel, c.EntryInput, c.EntryBackspace, c.EntryCommit, c.Resize, c.Tick,
+         c.Saved, c.Failed, c.Motion, c.HardwareReport, c.CapturedPose, hs.Stop, tc.Advance,
+         tf.Opened, tf.SavedAnimation, tf.FileFailed, tf.RenderProgress)
+_UNDO_STEPS = (c.Undo, c.Redo, tc.TimelineUndo, tc.TimelineRedo)
+_PANEL_COMMANDS = TIMELINE_COMMANDS + FILE_COMMANDS
 
 
-@dataclass(frozen=True)
-class TorqueSelected:
-    """Torque of the selected joint's servo on if it is off, else off."""
+def apply(state: EditorState, command: Command) -> EditorState:
+    """The state after ``command``. Never raises for user mistakes: they become a message."""
+    if (state.question is not None or state.entry is not None) and not isinstance(command, MODAL):
+        return state
+    if isinstance(command, _PANEL_COMMANDS):
+        out = on_timeline(state, te.apply_timeline(state.timeline, command))
+    elif isinstance(command, hs.Stop):
+        playback = replace(state.timeline.playback, playing=False)
+        out = replace(state, hardware=hs.apply_hardware(state.hardware, command),
+                      timeline=replace(state.timeline, playback=playback),
+                      message="STOP: the arm holds where it is")
+    elif isinstance(command, HARDWARE_COMMANDS):
+        out = replace(state, hardware=hs.apply_hardware(state.hardware, command))
+    else:
+        out = _editor(state, command)
+    return _settled(state, out, command)
 
 
-@dataclass(frozen=True)
-class ToggleSidePage:
-    pass
+def _settled(before: EditorState, after: EditorState, command: Command) -> EditorState:
+    """What follows every command: the undo focus, the animation over a new structure, and the
+    panels' effects gathered into the one queue."""
+    if after.history.undo != before.history.undo:
+        after = replace(after, focus=Focus.EDITOR)
+    elif ((after.timeline.undo != before.timeline.undo
+           or after.timeline.redo != before.timeline.redo)
+          and not isinstance(command, _UNDO_STEPS)):
+        after = replace(after, focus=Focus.TIMELINE)
+    if after.doc.arm is not after.timeline.arm and after.doc.arm != after.timeline.arm:
+        after = replace(after, timeline=rebase(after.timeline, after.doc.arm))
+    ts, h = after.timeline, after.hardware
+    if ts.effects or h.effects:
+        after = replace(after, effects=(*after.effects, *ts.effects, *h.effects),
+                        timeline=replace(ts, effects=()), hardware=replace(h, effects=()))
+    return after
 
 
-BRIDGE = (KeyFromPose, KeyFromLibrary, TeachSelected, TorqueSelected, ToggleSidePage)
-TIMELINE_COMMANDS = tuple(te._HANDLERS) + tuple(tf._FILE_HANDLERS)
-HARDWARE_COMMANDS = tuple(hs._HANDLERS)
-
-
-def strip_layout(state) -> StripLayout:
-    return StripLayout(*state.layout.strip)
-
-
-def _timeline(state, ts: TimelineState, edit_focus: bool = True):
-    """``state`` with timeline ``ts``; the pose on screen follows a moved playhead."""
+def on_timeline(state: EditorState, ts: TimelineState) -> EditorState:
+    """``state`` with timeline ``ts``: its message and question shown, and the pose on screen
+    following a moved playhead."""
     before = state.timeline
-    changes = {"timeline": ts}
-    if edit_focus and (ts.undo != before.undo or ts.redo != before.redo):
-        changes["focus"] = Focus.TIMELINE
+    out = replace(state, timeline=ts)
     if ts.message and ts.message != before.message:
-        changes["message"] = ts.message
+        out = replace(out, message=ts.message)
     if ts.question is not None and before.question is None:
-        changes["question"] = _QUESTIONS[ts.question]
-    out = replace(state, **changes)
+        out = replace(out, question=TIMELINE_QUESTIONS[ts.question])
     moved = ts.playhead != before.playhead or ts.animation != before.animation
     if moved and (ts.drag is not None or ts.playback.playing or ts.playhead != before.playhead):
         pose = ts.pose_at_playhead()
@@ -82,140 +104,171 @@ def _timeline(state, ts: TimelineState, edit_focus: bool = True):
     return out
 
 
-def _bridge(state, command):
-    ts = state.timeline
-    if isinstance(command, KeyFromPose):
-        return te.apply_timeline(ts, te.AddKey(state.doc.pose))
-    if isinstance(command, KeyFromLibrary):
-        entry = library.selected(state)
-        if entry is None:
-            return replace(ts, message="the pose library is empty (P saves the current pose)")
-        # an animation's own pose is keyed by its name, a config pose as the values it has
-        pose = entry.values if entry.home is library.Home.ANIMATION else entry.over(state.doc.pose)
-        return te.apply_timeline(ts, te.AddLibraryKey(entry.name, pose))
-    return None
+# -- the editor's commands -------------------------------------------------------------------
 
 
-def _hardware_bridge(state, command):
-    h = state.hardware
-    joint = state.selected
-    if isinstance(command, TeachSelected):
-        joints = None if command.every or joint is None else (joint,)
-        return hs.apply_hardware(h, hs.Teach(joints))
-    if isinstance(command, TorqueSelected):
-        if joint is None:
-            return replace(h, message="select a joint first")
-        return hs.apply_hardware(h, hs.SetTorque(not h.torque_of(joint), (joint,)))
-    return None
+def _editor(s: EditorState, command: EditorCommand) -> EditorState:
+    match command:
+        case c.Press(x, y, button, shift):
+            if not s.layout.in_viewport(x, y):
+                return s
+            return posing.press(s, x, y, button is not c.Button.LEFT or shift)
+        case c.Motion(x, y):
+            return posing.motion(s, x, y)
+        case c.Release():
+            return posing.release(s)
+        case c.DoubleClick(x, y, button):
+            return _double_click(s, x, y, button)
+        case c.Wheel(x, y, steps):
+            return session.zoom(s, x, y, steps)
+        case c.SelectJoint(offset):
+            return posing.select_joint(s, offset)
+        case c.Nudge(steps, large):
+            return posing.nudge(s, steps, large)
+        case c.SetJoint(name, value):
+            return posing.set_joint(s, name, value)
+        case c.SolveStep():
+            return posing.solve_step(s)
+        case c.SolveFull():
+            return posing.solve_full(s)
+        case c.ToggleAvoidance():
+            return posing.toggle_avoidance(s)
+        case c.RemoveSelectedTarget():
+            return posing.remove_target(s, s.selected_target)
+        case c.ScaleWeight(factor):
+            return posing.scale_weight(s, factor)
+        case c.SetView(preset):
+            return session.set_view(s, preset)
+        case c.FitView():
+            return session.fit_view(s)
+        case c.Resize(width, height):
+            return session.resize(s, width, height)
+        case c.BeginEntry(purpose):
+            if purpose in TIMELINE_ENTRIES:
+                return replace(s, entry=timeline_entry(s.timeline, purpose))
+            return editing.begin_entry(s, purpose)
+        case c.EntryInput(text):
+            return editing.entry_input(s, text)
+        case c.EntryBackspace():
+            return editing.entry_backspace(s)
+        case c.EntryCommit():
+            if s.entry is not None and s.entry.purpose in TIMELINE_ENTRIES:
+                return commit_timeline_entry(s, s.entry)
+            return editing.entry_commit(s)
+        case c.Answer(yes):
+            return _answer(s, yes)
+        case c.Cancel():
+            return _answer(s, False) if s.question in _ASKED_BY_TIMELINE else session.cancel(s)
+        case c.Undo() | c.Redo():
+            return _undo_step(s, isinstance(command, c.Undo))
+        case c.ToggleHelp():
+            return session.toggle_help(s)
+        case c.RequestQuit():
+            if s.timeline.dirty and not s.dirty:
+                return replace(s, question=Question.QUIT)
+            return session.request_quit(s)
+        case c.Save():
+            return session.save(s)
+        case c.Saved(doc):
+            return session.saved(s, doc)
+        case c.Failed(message):
+            return session.failed(s, message)
+        case c.Tick(now):
+            return session.tick(s, now)
+        case c.OfferRestore(doc, animation):
+            return session.offer_restore(s, doc, animation)
+        case c.LibrarySelect(offset):
+            return editing.library_select(s, offset)
+        case c.LibraryApply():
+            return editing.library_apply(s)
+        case c.LibraryDelete():
+            return editing.library_delete(s)
+        case c.MirrorPose():
+            return editing.mirror_pose(s)
+        case c.AddChildJoint():
+            return editing.add_child_joint(s)
+        case c.RemoveSelectedJoint():
+            return editing.ask_remove_joint(s)
+        case c.CycleKind():
+            return editing.cycle_kind(s)
+    return _bridge(s, command)
 
 
-def route(state, command):
-    """The state after ``command`` when it belongs to the panels, else ``None``."""
-    from robopose.ui import commands as c
-
-    kind = type(command)
-    if isinstance(command, hs.Stop):
-        return replace(state, hardware=hs.apply_hardware(state.hardware, command),
-                       timeline=replace(state.timeline, playback=replace(
-                           state.timeline.playback, playing=False)),
-                       message="STOP: the arm holds where it is")
-    if state.question in _MINE and kind in (c.Answer, c.Cancel):
-        yes = kind is c.Answer and command.yes
-        state = replace(state, question=None)
-        return _timeline(state, tf.answer(state.timeline, yes))
-    if state.entry is not None and state.entry.purpose in ENTRY_PURPOSES:
-        if kind is c.EntryCommit:
-            return commit_entry(state, state.entry.purpose, state.entry.text)
-        return None
-    if state.question is not None or state.entry is not None:
-        return None  # the editor's modal rules hold
-    if kind in TIMELINE_COMMANDS:
-        return _timeline(state, te.apply_timeline(state.timeline, command),
-                         edit_focus=kind not in (te.TimelineUndo, te.TimelineRedo))
-    if kind in (KeyFromPose, KeyFromLibrary):
-        return _timeline(state, _bridge(state, command))
-    if kind in HARDWARE_COMMANDS:
-        return replace(state, hardware=hs.apply_hardware(state.hardware, command))
-    if kind in (TeachSelected, TorqueSelected):
-        return replace(state, hardware=_hardware_bridge(state, command))
-    if kind is ToggleSidePage:
-        side = SidePage.HARDWARE if state.side is SidePage.POSE else SidePage.POSE
-        return replace(state, side=side)
-    if kind is c.BeginEntry and command.purpose in ENTRY_PURPOSES:
-        return replace(state, entry=c_entry(state, command.purpose))
-    return _pointer(state, command) or _history(state, command)
-
-
-def _pointer(state, command):
-    from robopose.ui import commands as c
-
-    ts = state.timeline
-    kind = type(command)
-    if kind is c.Press:
-        if in_rect(stop_button_rect(state.layout.viewport), command.x, command.y):
-            return route(state, hs.Stop())
-        lay = strip_layout(state)
-        if lay.contains(command.x, command.y):
-            return _timeline(state, te.apply_timeline(ts, te.StripPress(
-                command.x, command.y, lay, command.shift)))
-        return None
-    if ts.drag is not None and kind is c.Motion:
-        return _timeline(state, te.apply_timeline(ts, te.StripMotion(command.x, command.y,
-                                                                     strip_layout(state))))
-    if ts.drag is not None and kind is c.Release:
-        return _timeline(state, te.apply_timeline(ts, te.StripRelease()))
-    return None
+def _bridge(s: EditorState, command: EditorCommand) -> EditorState:
+    """Panel commands that need what only the editor's state knows (its pose, library,
+    selected joint), and what the runner reports."""
+    match command:
+        case c.KeyFromPose():
+            return on_timeline(s, te.apply_timeline(s.timeline, tc.AddKey(s.doc.pose)))
+        case c.KeyFromLibrary():
+            entry = library.selected(s)
+            if entry is None:
+                return replace(s, message="the pose library is empty (P saves the current pose)")
+            # an animation's own pose is keyed by its name, a config pose as the values it has
+            pose = entry.values if entry.home is library.Home.ANIMATION else entry.over(s.doc.pose)
+            return on_timeline(s, te.apply_timeline(s.timeline, tc.AddLibraryKey(entry.name, pose)))
+        case c.TeachSelected(every):
+            joints = None if every or s.selected is None else (s.selected,)
+            return replace(s, hardware=hs.apply_hardware(s.hardware, hs.Teach(joints)))
+        case c.TorqueSelected():
+            return replace(s, hardware=_torque_selected(s.hardware, s.selected))
+        case c.ToggleSidePage():
+            return replace(s, side=SidePage.HARDWARE if s.side is SidePage.POSE
+                           else SidePage.POSE)
+        case c.HardwareReport(hardware):
+            out = replace(s, hardware=hardware)
+            if hardware.message and hardware.message != s.hardware.message:
+                out = replace(out, message=hardware.message)
+            return out
+        case c.CapturedPose(pose, target):
+            if target is CaptureTarget.KEY:
+                return on_timeline(s, te.apply_timeline(s.timeline, tc.AddKey(pose)))
+            names = {n for n, _ in s.library}
+            name = next(f"captured_{k}" for k in range(1, len(names) + 2)
+                        if f"captured_{k}" not in names)
+            return editing.save_pose(replace(s, doc=replace(s.doc, pose=pose)), name)
+    raise TypeError(f"not an editor command: {command!r}")
 
 
-def _history(state, command):
-    from robopose.ui import commands as c
-
-    kind = type(command)
-    if kind in (c.Undo, c.Redo) and state.focus is Focus.TIMELINE:
-        stack = state.timeline.undo if kind is c.Undo else state.timeline.redo
-        if stack:
-            step = te.TimelineUndo() if kind is c.Undo else te.TimelineRedo()
-            return _timeline(state, te.apply_timeline(state.timeline, step), edit_focus=False)
-        return None
-    if kind is c.RequestQuit and state.timeline.dirty and not state.dirty:
-        from robopose.ui.state import Question
-
-        return replace(state, question=Question.QUIT)
-    return None
+def _double_click(s: EditorState, x: float, y: float, button: c.Button) -> EditorState:
+    if not s.layout.in_viewport(x, y):
+        return s
+    s = posing.release(s)
+    if button is c.Button.LEFT:
+        return posing.add_target(s, x, y)
+    if button is c.Button.RIGHT:
+        return posing.remove_target(s, target_at(s.camera, s.doc, x, y))
+    return s
 
 
-def after_editor(before, after):
-    """The editor handled a command: focus moves to it when it edited the document, and a
-    structure edit carries the animation over to the new arm."""
-    if after.history.undo != before.history.undo:
-        after = replace(after, focus=Focus.EDITOR)
-    if after.doc.arm is not after.timeline.arm and after.doc.arm != after.timeline.arm:
-        after = replace(after, timeline=rebase(after.timeline, after.doc.arm))
-    return after
+def _torque_selected(h: HardwareState, joint: str | None) -> HardwareState:
+    if joint is None:
+        return replace(h, message="select a joint first")
+    return hs.apply_hardware(h, hs.SetTorque(not h.torque_of(joint), (joint,)))
 
 
-# -- typed entries and questions -------------------------------------------------------------
+def _answer(s: EditorState, yes: bool) -> EditorState:
+    if s.question in _ASKED_BY_TIMELINE:
+        s = replace(s, question=None)
+        return on_timeline(s, te.apply_timeline(s.timeline, tf.TimelineAnswer(yes)))
+    return session.answer(s, yes)
 
 
-def _purposes():
-    from robopose.ui.state import EntryPurpose, Question
-
-    entries = (EntryPurpose.KEY_HOLD, EntryPurpose.ANIMATION_OPEN,
-               EntryPurpose.ANIMATION_SAVE_AS, EntryPurpose.RENDER_FOLDER)
-    questions = {TimelineQuestion.DISCARD_FOR_OPEN: Question.DISCARD_ANIMATION_OPEN,
-                 TimelineQuestion.DISCARD_FOR_NEW: Question.DISCARD_ANIMATION_NEW}
-    return entries, questions
-
-
-ENTRY_PURPOSES, _QUESTIONS = _purposes()
-_MINE = frozenset(_QUESTIONS.values())
+def _undo_step(s: EditorState, undo: bool) -> EditorState:
+    """Undo or redo on the part edited last: the timeline when it has the focus and a step to
+    take, else the editor."""
+    ts = s.timeline
+    if s.focus is Focus.TIMELINE and (ts.undo if undo else ts.redo):
+        step = tc.TimelineUndo() if undo else tc.TimelineRedo()
+        return on_timeline(s, te.apply_timeline(ts, step))
+    return session.undo(s) if undo else session.redo(s)
 
 
-def c_entry(state, purpose):
+# -- the timeline's typed entries ------------------------------------------------------------
+
+
+def timeline_entry(ts: TimelineState, purpose: EntryPurpose) -> Entry:
     """The typed-entry prompt for ``purpose``, prefilled with what is likely wanted."""
-    from robopose.ui.state import Entry, EntryPurpose
-
-    ts = state.timeline
     if purpose is EntryPurpose.KEY_HOLD:
         index = ts.selected
         text = f"{ts.timeline[index].hold:g}" if index is not None else "0"
@@ -229,57 +282,22 @@ def c_entry(state, purpose):
     return Entry(purpose, text)
 
 
-def commit_entry(state, purpose, text: str):
-    from robopose.ui.state import EntryPurpose
-
+def commit_timeline_entry(state: EditorState, entry: Entry) -> EditorState:
+    """The typed ``entry`` (one of :data:`TIMELINE_ENTRIES`) applied to the timeline."""
     state = replace(state, entry=None)
-    ts = state.timeline
-    text = text.strip()
-    if purpose is EntryPurpose.KEY_HOLD:
+    text = entry.text.strip()
+    command: tc.SetHold | tf.OpenFile | tf.SaveAnimationAs | tf.RenderFrames
+    if entry.purpose is EntryPurpose.KEY_HOLD:
         try:
-            command = te.SetHold(float(text))
+            command = tc.SetHold(float(text))
         except ValueError:
             return replace(state, message=f"a hold is a number of seconds, got {text!r}")
     elif not text:
         return replace(state, message="no file name given")
-    elif purpose is EntryPurpose.ANIMATION_OPEN:
+    elif entry.purpose is EntryPurpose.ANIMATION_OPEN:
         command = tf.OpenFile(Path(text).expanduser())
-    elif purpose is EntryPurpose.ANIMATION_SAVE_AS:
+    elif entry.purpose is EntryPurpose.ANIMATION_SAVE_AS:
         command = tf.SaveAnimationAs(Path(text).expanduser())
     else:
         command = tf.RenderFrames(Path(text).expanduser())
-    return _timeline(state, te.apply_timeline(ts, command))
-
-
-# -- a new joint structure -------------------------------------------------------------------
-
-
-def _carry(arm: Arm, pose: PartialPose) -> dict[str, float]:
-    return {n: v for n, v in pose.items() if n in arm.tree}
-
-
-def rebase(ts: TimelineState, arm: Arm) -> TimelineState:
-    """``ts`` over ``arm``: key poses keep the joints that still exist (new joints are left to
-    interpolate from the keys that set them); undo history of the old structure is dropped."""
-    if ts.animation.tree == arm.tree:
-        return with_animation(replace(ts, arm=arm), ts.animation)
-    try:
-        library = PoseLibrary(arm.tree, {n: v for n, p in ts.timeline.library.items()
-                                         if (v := _carry(arm, p))})
-        keys = []
-        for i, key in enumerate(ts.timeline.keys):
-            values = _carry(arm, ts.timeline.resolved(i))
-            if isinstance(key.pose, str) and key.pose in library:
-                keys.append(replace(key, pose=key.pose))
-            elif values:
-                keys.append(replace(key, pose=PartialPose(arm.tree, values)))
-        timeline = Timeline(arm.tree, [k for k in keys if isinstance(k, Keyframe)], library)
-    except RoboposeError as exc:
-        timeline = Timeline(arm.tree)
-        message = f"the animation could not follow the new structure ({exc}); it is empty now"
-    else:
-        message = "the animation follows the new joint structure"
-    animation = ts.animation.with_timeline(timeline)
-    saved = ts.saved.with_timeline(Timeline(arm.tree)) if ts.saved.tree != arm.tree else ts.saved
-    return with_animation(replace(ts, arm=arm, undo=(), redo=(), drag=None, saved=saved),
-                          animation, message=message)
+    return on_timeline(state, te.apply_timeline(state.timeline, command))

@@ -8,77 +8,26 @@ session: camera, selection, the drag in progress, the solver's last answer, prom
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from collections.abc import Sequence
+from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
 
+import numpy as np
+
 from robopose.model import Arm, JointTree, Pose
 from robopose.motion import Animation
-from robopose.ui.draw.camera import Camera
+from robopose.ui.document import Document, History
+from robopose.ui.draw.camera import Camera, ViewPreset
 from robopose.ui.draw.geometry import default_camera, reach_points
+from robopose.ui.effects import Effect
 from robopose.ui.hardware.state import HardwareState, SidePage
 from robopose.ui.timeline.state import Focus, TimelineQuestion, TimelineState, initial_timeline
 
 PANEL_WIDTH = 300  # [px] the side panel on the right
 STATUS_HEIGHT = 28  # [px] the status bar at the bottom
 TIMELINE_HEIGHT = 150  # [px] the timeline strip under the viewport
-HISTORY_LIMIT = 200  # undo steps kept
 UNREACHABLE = 0.01  # a target left farther than this fraction of the arm's reach is unreachable
-
-
-@dataclass(frozen=True)
-class Target:
-    """A point [m] that effector ``effector`` should reach, with a solver ``weight`` (> 0)."""
-
-    effector: str
-    position: tuple[float, float, float]
-    weight: float = 1.0
-
-
-@dataclass(frozen=True)
-class Document:
-    """The undoable content: the arm, its current pose and the targets (one per effector)."""
-
-    arm: Arm
-    pose: Pose
-    targets: tuple[Target, ...] = ()
-
-    @property
-    def tree(self) -> JointTree:
-        return self.arm.tree
-
-    def target(self, effector: str) -> Target | None:
-        for t in self.targets:
-            if t.effector == effector:
-                return t
-        return None
-
-    def with_target(self, target: Target) -> Document:
-        """This document with ``target`` added, or replacing the one on the same effector."""
-        others = tuple(t for t in self.targets if t.effector != target.effector)
-        return replace(self, targets=(*others, target))
-
-    def without_target(self, effector: str) -> Document:
-        return replace(self, targets=tuple(t for t in self.targets if t.effector != effector))
-
-    @property
-    def target_points(self) -> dict[str, tuple[float, float, float]]:
-        return {t.effector: t.position for t in self.targets}
-
-    @property
-    def target_weights(self) -> dict[str, float]:
-        return {t.effector: t.weight for t in self.targets}
-
-
-@dataclass(frozen=True)
-class History:
-    """Undo and redo stacks of documents (most recent last)."""
-
-    undo: tuple[Document, ...] = ()
-    redo: tuple[Document, ...] = ()
-
-    def push(self, before: Document) -> History:
-        return History((*self.undo, before)[-HISTORY_LIMIT:], ())
 
 
 class DragKind(Enum):
@@ -154,23 +103,6 @@ class Question(Enum):
     DISCARD_ANIMATION_NEW = TimelineQuestion.DISCARD_FOR_NEW.value
 
 
-class EffectKind(Enum):
-    SAVE = "save"  # write ``arm`` to ``path`` as an arm config
-    AUTOSAVE = "autosave"  # write ``doc`` (and ``animation``) to the recovery file ``path``
-    DISCARD = "discard"  # delete the recovery file ``path``
-
-
-@dataclass(frozen=True)
-class Effect:
-    """Something the app must do outside the state (file I/O), reported back as a command."""
-
-    kind: EffectKind
-    path: Path
-    arm: Arm | None = None
-    doc: Document | None = None
-    animation: Animation | None = None  # an unsaved animation; ``source``: its file, if any
-
-
 @dataclass(frozen=True)
 class Layout:
     """Window size [px]; the viewport is what the panel, the timeline strip and the status bar
@@ -204,6 +136,7 @@ class EditorState:
     doc: Document
     saved: Document
     camera: Camera
+    timeline: TimelineState  # an empty animation when none is open, never None
     layout: Layout = field(default_factory=Layout)
     path: Path | None = None
     history: History = field(default_factory=History)
@@ -224,7 +157,6 @@ class EditorState:
     recovery_written: bool = False  # an autosave went out since the recovery file was deleted
     pending_restore: Document | None = None
     pending_animation: Animation | None = None  # the recovery file's unsaved animation
-    timeline: TimelineState | None = None  # set by initial_state
     hardware: HardwareState = field(default_factory=HardwareState)
     side: SidePage = SidePage.POSE
     focus: Focus = Focus.EDITOR
@@ -255,10 +187,9 @@ class EditorState:
         return self.unreachable & frozenset(self.solver.blocked)
 
 
-def framed(camera: Camera, tree: JointTree, poses: list[Pose], extra=()) -> Camera:
+def framed(camera: Camera, tree: JointTree, poses: list[Pose],
+           extra: Sequence[Sequence[float] | np.ndarray] = ()) -> Camera:
     """``camera`` zoomed to show the arm at ``poses`` and the ``extra`` points [m]."""
-    import numpy as np
-
     points = [reach_points(tree, poses)]
     points += [np.reshape(p, (1, 3)) for p in extra]
     # Half the reach around the base, so a folded arm still has room to move in view.
@@ -268,7 +199,8 @@ def framed(camera: Camera, tree: JointTree, poses: list[Pose], extra=()) -> Came
 
 
 def initial_state(
-    arm: Arm, path: Path | None = None, layout: Layout | None = None, view=None
+    arm: Arm, path: Path | None = None, layout: Layout | None = None,
+    view: ViewPreset | None = None,
 ) -> EditorState:
     """A fresh editor on ``arm`` at its home pose, the camera framing its reach."""
     layout = layout or Layout()

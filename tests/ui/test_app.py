@@ -9,8 +9,9 @@ from robopose.config import dump_arm, parse_arm, save_arm
 from robopose.config.animation_file import dump_animation, parse_animation
 from robopose.config.source import Document as Source
 from robopose.model import forward
-from robopose.ui.app import perform, run
+from robopose.ui.app import run
 from robopose.ui.editor import recovery
+from robopose.ui.runner import Runner
 from robopose.ui.state import Question
 
 
@@ -99,11 +100,11 @@ def test_save_and_autosave_effects_write_files(figure_state, tmp_path):
     config, rec = tmp_path / "figure.yaml", tmp_path / ".figure.recovery.yaml"
     s = replace(figure_state, path=config, recovery=rec)
     s = editing.save_pose(s, "lean")
-    s = perform(session.tick(s, 100.0), Storage())
+    s = Runner(storage=Storage()).carry_out(session.tick(s, 100.0))
     assert rec.exists()
     back = recovery.decode(rec.read_text(), Storage().parse_arm)
     assert [n for n, _ in back.arm.poses] == ["wave", "lean"]
-    s = perform(session.save(s), Storage())
+    s = Runner(storage=Storage()).carry_out(session.save(s))
     assert config.exists() and not rec.exists() and not s.dirty
     assert "saved" in s.message
 
@@ -135,7 +136,7 @@ def test_an_unsaved_animation_survives_a_crash(figure_state, tmp_path):
     ts = te.apply_timeline(s.timeline, te.AddKey(s.tree.pose(waist=0.3)))
     ts = te.apply_timeline(te.apply_timeline(ts, te.Scrub(1.0)), te.AddKey(s.tree.pose()))
     edited = replace(s, timeline=replace(ts, path=tmp_path / "dance.yaml"))
-    perform(session.tick(edited, 100.0), Storage())  # then the editor dies
+    Runner(storage=Storage()).carry_out(session.tick(edited, 100.0))  # then the editor dies
     assert rec.exists()
 
     def script(frame, state):
@@ -155,5 +156,5 @@ def test_failed_save_is_a_message(figure_state, tmp_path):
     s = replace(figure_state, path=tmp_path / "missing" / "dir" / "x.yaml")
     blocked = tmp_path / "missing"
     blocked.write_text("a file where a folder should be")
-    s = perform(session.save(s), Storage())
+    s = Runner(storage=Storage()).carry_out(session.save(s))
     assert "save failed" in s.message

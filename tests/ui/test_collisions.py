@@ -9,6 +9,7 @@ import pygame
 from robopose.motion import Animation, Timeline
 from robopose.ui.app import run
 from robopose.ui.commands import ToggleAvoidance
+from robopose.ui.document import Target
 from robopose.ui.draw.camera import ViewPreset
 from robopose.ui.draw.geometry import arm_geometry
 from robopose.ui.draw.style import DEFAULT_THEME
@@ -16,9 +17,10 @@ from robopose.ui.editor import posing
 from robopose.ui.editor.collisions import AVOID_MARGIN, checker_for, clearance_text, look
 from robopose.ui.editor.session import fit_view
 from robopose.ui.editor.view import status_parts
-from robopose.ui.input import HELP, InputMapper
-from robopose.ui.spine import strip_layout
-from robopose.ui.state import Layout, Target, initial_state
+from robopose.ui.input import InputMapper
+from robopose.ui.panels import HELP
+from robopose.ui.state import Layout, initial_state
+from robopose.ui.timeline.panel import strip_layout
 from robopose.ui.timeline.state import initial_timeline
 from robopose.ui.view import draw_editor
 

@@ -3,13 +3,9 @@
 import pytest
 
 from robopose.ui import commands as c
-from robopose.ui.commands import apply
 from robopose.ui.draw.camera import ViewPreset
+from robopose.ui.spine import apply
 from robopose.ui.state import EntryPurpose, Question
-
-
-def test_every_command_type_has_a_handler():
-    assert set(c._HANDLERS) == set(c.Command.__args__)
 
 
 def test_unknown_commands_raise(planar_state):

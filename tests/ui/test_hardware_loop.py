@@ -10,10 +10,11 @@ import pytest
 
 from robopose.config.animation_file import load_animation
 from robopose.motion import Animation, Timeline, check
+from robopose.ui import effects as fx
 from robopose.ui.app import run
 from robopose.ui.hardware.session import HardwareSession
-from robopose.ui.hardware.state import HardwareState, LinkStatus, Request, RequestKind
-from robopose.ui.runner import PanelRuntime
+from robopose.ui.hardware.state import HardwareState, LinkStatus
+from robopose.ui.runner import Runner
 from robopose.ui.state import Layout, initial_state
 from robopose.ui.timeline.state import initial_timeline
 
@@ -22,7 +23,7 @@ from .timeline_support import OMX_FILE, ROOT, SimPorts, omx_arm
 FRAME = 1.0 / 60.0
 
 
-class Recording(PanelRuntime):
+class Recording(Runner):
     """The runtime, keeping the live stream's clamp counts when the loop closes it."""
 
     clamps = None
@@ -45,8 +46,7 @@ class Rig:
         state = initial_state(arm, layout=Layout(1280, 800))
         ts = initial_timeline(arm, animation or Animation("arm.yaml", timeline), arm_file=OMX_FILE)
         ts = replace(ts, playback=replace(ts.playback, playing=True))
-        hardware = HardwareState(requests=(Request(RequestKind.CONNECT, port="sim://"),
-                                           Request(RequestKind.LIVE, on=True)))
+        hardware = HardwareState(effects=(fx.Connect("sim://"), fx.Live(True)))
         self.state = replace(state, timeline=ts, hardware=hardware, doc=replace(state.doc,
                                                                                   pose=rest))
         self.ports = SimPorts(arm)
@@ -79,7 +79,7 @@ class Rig:
 
     def run(self, frames: int):
         return run(self.state, max_frames=frames, clock=self.clock, fps=None,
-                   before_frame=self.before, runtime=self.runtime).state
+                   before_frame=self.before, runner=self.runtime).state
 
     def clamps(self):
         """The clamps of the live stream that ran to the end, per joint and kind."""

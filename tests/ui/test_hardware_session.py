@@ -264,7 +264,7 @@ def test_commands_need_a_connection(rig):
     for command in (hs.ToggleLive(), hs.SetTorque(True), hs.Teach(), hs.PlayOnBus(),
                     hs.Capture(CaptureTarget.LIBRARY)):
         state = apply_hardware(HardwareState(), command)
-        assert state.requests == () and "connect" in state.message
+        assert state.effects == () and "connect" in state.message
 
 
 def test_disconnect_releases_the_simulated_port(rig):

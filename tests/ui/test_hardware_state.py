@@ -1,11 +1,10 @@
-"""Hardware panel commands on states: they queue requests, never do I/O; stop is immediate."""
+"""Hardware panel commands on states: they queue bus effects, never do I/O; stop is immediate."""
 
+from robopose.ui import effects as fx
 from robopose.ui.hardware import state as hs
 from robopose.ui.hardware.state import (
     HardwareState,
     LinkStatus,
-    Request,
-    RequestKind,
     apply_hardware,
     in_rect,
     stop_button_rect,
@@ -16,10 +15,10 @@ CONNECTED = HardwareState(status=LinkStatus.CONNECTED, ports=("sim://", "/dev/tt
 
 def test_connect_and_disconnect_queue_requests():
     state = apply_hardware(HardwareState(fault="old"), hs.ToggleConnect())
-    assert state.requests == (Request(RequestKind.CONNECT, port="sim://"),)
+    assert state.effects == (fx.Connect("sim://"),)
     assert state.fault is None
     state = apply_hardware(CONNECTED, hs.ToggleConnect())
-    assert state.requests[-1].kind is RequestKind.DISCONNECT
+    assert state.effects[-1] == fx.Disconnect()
 
 
 def test_ports_cycle_only_while_disconnected():
@@ -31,20 +30,20 @@ def test_ports_cycle_only_while_disconnected():
 
 def test_live_toggles_and_waits_for_bus_playback():
     on = apply_hardware(CONNECTED, hs.ToggleLive())
-    assert on.requests == (Request(RequestKind.LIVE, on=True),) and not on.live  # session sets it
+    assert on.effects == (fx.Live(True),) and not on.live  # session sets it
     live = HardwareState(status=LinkStatus.CONNECTED, live=True)
     off = apply_hardware(live, hs.ToggleLive())
-    assert not off.live and off.requests == (Request(RequestKind.LIVE, on=False),)
+    assert not off.live and off.effects == (fx.Live(False),)
     playing = HardwareState(status=LinkStatus.CONNECTED, playing=True)
-    assert apply_hardware(playing, hs.ToggleLive()).requests == ()
+    assert apply_hardware(playing, hs.ToggleLive()).effects == ()
 
 
 def test_stop_ends_live_mode_in_the_state_at_once():
     live = HardwareState(status=LinkStatus.CONNECTED, live=True)
     stopped = apply_hardware(live, hs.Stop())
-    assert not stopped.live and stopped.requests == (Request(RequestKind.STOP),)
+    assert not stopped.live and stopped.effects == (fx.Hold(),)
     # Even without a connection a stop is accepted (the session has nothing to hold then).
-    assert apply_hardware(HardwareState(), hs.Stop()).requests == (Request(RequestKind.STOP),)
+    assert apply_hardware(HardwareState(), hs.Stop()).effects == (fx.Hold(),)
 
 
 def test_teach_and_play_leave_live_mode():

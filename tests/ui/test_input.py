@@ -7,7 +7,8 @@ import pytest
 
 from robopose.ui import commands as c
 from robopose.ui.draw.camera import ViewPreset
-from robopose.ui.input import DOUBLE_CLICK_S, HELP, InputMapper
+from robopose.ui.input import DOUBLE_CLICK_S, InputMapper
+from robopose.ui.panels import HELP
 from robopose.ui.state import Entry, EntryPurpose, Question
 
 

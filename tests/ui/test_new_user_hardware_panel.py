@@ -83,7 +83,7 @@ def test_the_panel_after_f11_and_f10_on_the_branching_figure_is_readable():
                                                  unicode=""))
 
     result = run(state, max_frames=4, clock=FakeClock(), fps=None, before_frame=script,
-                 runtime=runtime)
+                 runner=runtime)
     hardware = result.state.hardware
     assert hardware.status is LinkStatus.CONNECTED and len(hardware.servos) == 9
     layout = check_readable(hardware, arm.tree)

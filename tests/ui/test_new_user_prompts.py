@@ -5,6 +5,7 @@ import pygame
 import pytest
 
 from robopose.ui.app import run
+from robopose.ui.spine import apply
 
 
 class FakeClock:
@@ -73,11 +74,11 @@ def test_no_key_that_opens_a_prompt_is_typed_into_it(figure_state, k, mod, text)
     from robopose.ui import commands as c
 
     # a library pose to rename, a target to weigh, a key frame to hold
-    s = c.apply(figure_state, c.DoubleClick(300, 300))
-    s = c.apply(s, c.BeginEntry(c.EntryPurpose.POSE_NAME))
+    s = apply(figure_state, c.DoubleClick(300, 300))
+    s = apply(s, c.BeginEntry(c.EntryPurpose.POSE_NAME))
     for ch in "lean":
-        s = c.apply(s, c.EntryInput(ch))
-    s = c.apply(s, c.EntryCommit())
+        s = apply(s, c.EntryInput(ch))
+    s = apply(s, c.EntryCommit())
     quiet, _ = drive(s, [lambda: key(k, "", mod)])  # the same key without its text
     assert quiet[1].entry is not None, "this key should open a prompt"
     seen, _ = drive(s, [lambda: key(k, text, mod)])

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from robopose.ui.document import Target
 from robopose.ui.draw.geometry import arm_geometry
 from robopose.ui.editor.picking import (
     PICK_RADIUS,
@@ -10,7 +11,6 @@ from robopose.ui.editor.picking import (
     nearest_effector,
     target_at,
 )
-from robopose.ui.state import Target
 
 
 def test_joint_at_and_miss(planar_state):

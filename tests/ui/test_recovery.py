@@ -9,8 +9,8 @@ from robopose.config.animation_file import dump_animation, parse_animation
 from robopose.config.source import Document as Source
 from robopose.errors import ConfigError
 from robopose.motion import Animation, Loop, Timeline
+from robopose.ui.document import Target
 from robopose.ui.editor import recovery
-from robopose.ui.state import Target
 from tests.helpers import record_fsyncs
 
 

@@ -6,9 +6,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from robopose.ui import effects as fx
 from robopose.ui.draw.camera import ViewPreset
 from robopose.ui.editor import posing, session
-from robopose.ui.state import EffectKind, Question
+from robopose.ui.state import Question
 
 
 def test_set_view_and_fit(omx_state):
@@ -61,11 +62,11 @@ def test_save_asks_the_app_and_saved_clears_dirty(figure_state, tmp_path):
     assert s.dirty
     s = session.save(s)
     (effect,) = s.effects
-    assert effect.kind is EffectKind.SAVE and effect.path == tmp_path / "fig.yaml"
+    assert isinstance(effect, fx.WriteArm) and effect.path == tmp_path / "fig.yaml"
     written = replace(effect.arm, source=effect.path)
     s = session.saved(replace(s, effects=()), replace(s.doc, arm=written))
     assert not s.dirty and "saved" in s.message
-    assert [e.kind for e in s.effects] == [EffectKind.DISCARD]
+    assert [type(e) for e in s.effects] == [fx.DeleteRecovery]
 
 
 def test_save_without_a_path(figure_state):
@@ -79,7 +80,7 @@ def test_autosave_only_with_unsaved_work_and_after_the_period(planar_state, tmp_
     ticked = session.tick(replace(s, last_autosave=95.0), 100.0)
     assert ticked.effects == ()  # too soon
     ticked = session.tick(replace(s, last_autosave=80.0), 100.0)
-    assert ticked.effects[0].kind is EffectKind.AUTOSAVE
+    assert isinstance(ticked.effects[0], fx.WriteRecovery)
     assert ticked.effects[0].doc == s.doc and ticked.last_autosave == 100.0
 
 
@@ -104,7 +105,7 @@ def test_restore_offer(planar_state, tmp_path):
     assert session.undo(yes).doc == planar_state.doc
     no = session.answer(s, False)
     assert no.doc == planar_state.doc
-    assert [e.kind for e in no.effects] == [EffectKind.DISCARD]
+    assert [type(e) for e in no.effects] == [fx.DeleteRecovery]
 
 
 def keyed(state, path=None):
@@ -121,7 +122,7 @@ def test_autosave_keeps_an_unsaved_animation(planar_state, tmp_path):
     s = replace(planar_state, recovery=tmp_path / "r.yaml")
     s = keyed(s, tmp_path / "wave.yaml")
     (effect,) = session.tick(s, 100.0).effects  # the arm is saved; the animation is not
-    assert effect.kind is EffectKind.AUTOSAVE and effect.doc == s.doc
+    assert isinstance(effect, fx.WriteRecovery) and effect.doc == s.doc
     assert effect.animation == s.timeline.animation
     assert effect.animation.source == tmp_path / "wave.yaml"
     dragging = replace(s, timeline=replace(s.timeline, drag=object()))
@@ -149,7 +150,7 @@ def test_saving_the_arm_keeps_the_recovery_of_an_unsaved_animation(planar_state,
     s = keyed(replace(planar_state, recovery=tmp_path / "r.yaml", last_autosave=99.0))
     out = session.saved(s, s.doc)
     assert out.effects == ()  # the recovery file stays, and is rewritten at the next tick
-    assert session.tick(out, 100.0).effects[0].kind is EffectKind.AUTOSAVE
+    assert isinstance(session.tick(out, 100.0).effects[0], fx.WriteRecovery)
 
 
 def test_cancel_closes_things_in_order(planar_state):
@@ -166,9 +167,9 @@ def test_cancel_closes_things_in_order(planar_state):
 def test_the_recovery_file_goes_once_everything_is_saved(planar_state, tmp_path):
     s = keyed(replace(planar_state, recovery=tmp_path / "r.yaml"))
     s = session.tick(s, 100.0)
-    assert s.effects[0].kind is EffectKind.AUTOSAVE and s.recovery_written
+    assert isinstance(s.effects[0], fx.WriteRecovery) and s.recovery_written
     ts = s.timeline
     saved = replace(s, effects=(), timeline=replace(ts, saved=ts.animation))  # Ctrl+E went out
     (effect,) = session.tick(saved, 110.0).effects
-    assert effect.kind is EffectKind.DISCARD
+    assert isinstance(effect, fx.DeleteRecovery)
     assert session.tick(session.tick(saved, 110.0), 120.0).effects == (effect,)  # only once

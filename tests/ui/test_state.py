@@ -4,17 +4,8 @@ from dataclasses import replace
 
 import pytest
 
-from robopose.ui.state import (
-    HISTORY_LIMIT,
-    PANEL_WIDTH,
-    STATUS_HEIGHT,
-    TIMELINE_HEIGHT,
-    History,
-    Layout,
-    SolverStatus,
-    Target,
-    angle_wrap,
-)
+from robopose.ui.document import HISTORY_LIMIT, History, Target
+from robopose.ui.state import PANEL_WIDTH, STATUS_HEIGHT, TIMELINE_HEIGHT, Layout, SolverStatus, angle_wrap
 
 
 def test_document_targets_one_per_effector(planar_state):

@@ -6,9 +6,13 @@ from pathlib import Path
 import pytest
 
 from robopose.config.animation_file import load_animation, save_animation
+from robopose.ui import effects as fx
+from robopose.ui.runner import Runner
+from robopose.ui.spine import apply
+from robopose.ui.state import initial_state
 from robopose.ui.timeline import edit as te
 from robopose.ui.timeline import files as tf
-from robopose.ui.timeline.state import FileEffectKind, TimelineQuestion, initial_timeline
+from robopose.ui.timeline.state import TimelineQuestion, initial_timeline
 
 from .timeline_support import OMX_FILE, omx_arm
 
@@ -29,8 +33,10 @@ def ts(tmp_path):
     return te.apply_timeline(state, te.AddKey(omx_arm().named_pose("rest")))
 
 
-def run(state, command):
-    return tf.perform_files(te.apply_timeline(state, command), Storage())
+def run(ts, command):
+    """``command`` applied to an editor showing ``ts``, its file work carried out."""
+    state = replace(initial_state(omx_arm()), timeline=ts)
+    return Runner(animations=Storage()).carry_out(apply(state, command)).timeline
 
 
 def test_save_as_writes_a_file_that_names_the_arm_relative_to_it(ts, tmp_path):
@@ -112,8 +118,8 @@ def test_recent_file_lives_under_the_config_dir(monkeypatch, tmp_path):
 
 
 def test_render_asks_the_app_for_a_render_job(ts, tmp_path):
-    out = tf.perform_files(te.apply_timeline(ts, tf.RenderFrames(tmp_path / "frames")), Storage())
-    assert [e.kind for e in out.effects] == [FileEffectKind.RENDER]
+    out = te.apply_timeline(ts, tf.RenderFrames(tmp_path / "frames"))
+    assert [type(e) for e in out.effects] == [fx.RenderAnimation]
     progress = te.apply_timeline(out, tf.RenderProgress(3, 10))
     assert progress.render_progress == (3, 10)
     assert te.apply_timeline(progress, tf.RenderProgress(10, 10)).render_progress is None

@@ -4,14 +4,13 @@ import pygame
 import pytest
 
 from robopose.ui import commands as c
-from robopose.ui import spine as tp
 from robopose.ui.hardware import state as hs
 from robopose.ui.hardware.state import CaptureTarget
-from robopose.ui.input import HELP, InputMapper
+from robopose.ui.input import InputMapper
+from robopose.ui.panels import HELP
 from robopose.ui.state import Entry, EntryPurpose, Question, initial_state
 from robopose.ui.timeline import edit as te
 from robopose.ui.timeline import files as tf
-from robopose.ui.timeline.keys import PANEL_HELP
 
 from .timeline_support import omx_arm
 
@@ -28,8 +27,8 @@ def state():
 
 
 @pytest.mark.parametrize(("event", "expected"), [
-    (key(pygame.K_i), tp.KeyFromPose()),
-    (key(pygame.K_i, SHIFT), tp.KeyFromLibrary()),
+    (key(pygame.K_i), c.KeyFromPose()),
+    (key(pygame.K_i, SHIFT), c.KeyFromLibrary()),
     (key(pygame.K_u), te.KeyFromInterpolated()),
     (key(pygame.K_d), te.DeleteKey()),
     (key(pygame.K_t), te.SetInterpolation()),
@@ -46,12 +45,12 @@ def state():
     (key(pygame.K_n, CTRL | SHIFT), tf.NewAnimation()),
     (key(pygame.K_F10), hs.ToggleConnect()),
     (key(pygame.K_F10, SHIFT), hs.SelectPort(1)),
-    (key(pygame.K_F11), tp.ToggleSidePage()),
+    (key(pygame.K_F11), c.ToggleSidePage()),
     (key(pygame.K_l, CTRL), hs.ToggleLive()),
     (key(pygame.K_b, CTRL), hs.PlayOnBus()),
     (key(pygame.K_t, CTRL), hs.SetTorque(True)),
     (key(pygame.K_g, CTRL | SHIFT), hs.Capture(CaptureTarget.LIBRARY)),
-    (key(pygame.K_u, CTRL | SHIFT), tp.TeachSelected(every=True)),
+    (key(pygame.K_u, CTRL | SHIFT), c.TeachSelected(every=True)),
 ])
 def test_panel_keys(state, event, expected):
     assert InputMapper().translate(event, 0, state) == [expected]
@@ -75,6 +74,6 @@ def test_escape_always_stops_first(state):
 
 
 def test_help_lists_the_panel_keys():
-    text = " ".join(k for k, _ in HELP + PANEL_HELP)
+    text = " ".join(k for k, _ in HELP)
     for word in ("STOP", "Ctrl+L", "Ctrl+B", "F10", "F11", "Ctrl+R", "Ctrl+E", "Shift+I"):
         assert word in text

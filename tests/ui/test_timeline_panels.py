@@ -4,17 +4,20 @@ playhead, typed entries and prompts, strip and STOP clicks, a new joint structur
 from dataclasses import replace
 from pathlib import Path
 
+import pygame
 import pytest
 
 from robopose.ui import commands as c
-from robopose.ui import spine as tp
-from robopose.ui.commands import apply
+from robopose.ui import effects as fx
 from robopose.ui.hardware import state as hs
 from robopose.ui.hardware.state import SidePage, stop_button_rect
+from robopose.ui.input import InputMapper
+from robopose.ui.spine import apply
 from robopose.ui.state import EntryPurpose, Question, initial_state
 from robopose.ui.timeline import edit as te
 from robopose.ui.timeline import files as tf
-from robopose.ui.timeline.state import FileEffectKind, Focus, TimelineQuestion
+from robopose.ui.timeline.panel import strip_layout
+from robopose.ui.timeline.state import Focus, TimelineQuestion
 
 from .timeline_support import omx_arm
 
@@ -24,12 +27,24 @@ def state():
     return initial_state(omx_arm())
 
 
+def mouse(state, kind, x, y, mapper=None):
+    """``state`` after a pygame mouse event at (x, y), through the panels as the loop does."""
+    mapper = mapper or InputMapper()
+    if kind == pygame.MOUSEMOTION:
+        event = pygame.event.Event(kind, pos=(x, y), rel=(0, 0), buttons=(1, 0, 0))
+    else:
+        event = pygame.event.Event(kind, pos=(x, y), button=1)
+    for command in mapper.translate(event, 0.0, state):
+        state = apply(state, command)
+    return state
+
+
 def keyed(state):
     """Two key frames: home at 0 s, joint1 at 0.5 rad at 2 s."""
-    state = apply(state, tp.KeyFromPose())
+    state = apply(state, c.KeyFromPose())
     state = replace(state, timeline=replace(state.timeline, playhead=2.0))
     state = apply(state, c.SetJoint("joint1", 0.5))
-    return apply(state, tp.KeyFromPose())
+    return apply(state, c.KeyFromPose())
 
 
 def test_key_from_the_pose_on_screen_and_from_the_library(state):
@@ -37,7 +52,7 @@ def test_key_from_the_pose_on_screen_and_from_the_library(state):
     assert len(state.timeline.timeline) == 2 and state.focus is Focus.TIMELINE
     assert state.timeline.timeline.sample(2.0)["joint1"] == pytest.approx(0.5)
     state = replace(state, library_index=1, timeline=replace(state.timeline, playhead=3.0))
-    state = apply(state, tp.KeyFromLibrary())
+    state = apply(state, c.KeyFromLibrary())
     assert state.timeline.timeline[2].pose == state.library[1][0]
 
 
@@ -63,15 +78,15 @@ def test_scrubbing_and_playing_move_the_pose_on_screen_without_undo_steps(state)
 
 def test_strip_press_scrubs_and_key_drag_retimes(state):
     state = keyed(state)
-    lay = tp.strip_layout(state)
+    lay = strip_layout(state)
     span = state.timeline.span()
-    state = apply(state, c.Press(lay.time_to_x(0.5, span), lay.ruler_y + 5))
+    state = mouse(state, pygame.MOUSEBUTTONDOWN, lay.time_to_x(0.5, span), lay.ruler_y + 5)
     assert state.timeline.playhead == pytest.approx(0.5, abs=0.02) and state.drag is None
-    state = apply(state, c.Release(0, 0))
+    state = mouse(state, pygame.MOUSEBUTTONUP, 0, 0)
     x = lay.time_to_x(2.0, span)
-    state = apply(state, c.Press(x, lay.lane_mid))
-    state = apply(state, c.Motion(lay.time_to_x(2.5, span), lay.lane_mid))
-    state = apply(state, c.Release(0, 0))
+    state = mouse(state, pygame.MOUSEBUTTONDOWN, x, lay.lane_mid)
+    state = mouse(state, pygame.MOUSEMOTION, lay.time_to_x(2.5, span), lay.lane_mid)
+    state = mouse(state, pygame.MOUSEBUTTONUP, 0, 0)
     assert state.timeline.timeline[1].time == pytest.approx(2.5, abs=0.03)
     assert state.timeline.drag is None
 
@@ -81,9 +96,9 @@ def test_stop_button_and_stop_command_end_live_and_playback(state):
                     timeline=replace(state.timeline, playback=replace(
                         state.timeline.playback, playing=True)))
     x, y, _, _ = stop_button_rect(state.layout.viewport)
-    out = apply(state, c.Press(x + 5, y + 5))
+    out = mouse(state, pygame.MOUSEBUTTONDOWN, x + 5, y + 5)
     assert not out.hardware.live and not out.timeline.playback.playing
-    assert out.hardware.requests[-1].kind is hs.RequestKind.STOP
+    assert out.effects[-1] == fx.Hold()
     modal = apply(replace(state, question=Question.QUIT), hs.Stop())
     assert not modal.hardware.live and modal.question is Question.QUIT
 
@@ -100,8 +115,8 @@ def test_typed_entries_for_hold_and_files(state, tmp_path):
     state = apply(state, c.BeginEntry(EntryPurpose.ANIMATION_SAVE_AS))
     state = replace(state, entry=replace(state.entry, text=str(tmp_path / "a.yaml")))
     state = apply(state, c.EntryCommit())
-    effect = state.timeline.effects[-1]
-    assert effect.kind is FileEffectKind.SAVE and effect.path == tmp_path / "a.yaml"
+    effect = state.effects[-1]
+    assert isinstance(effect, fx.WriteAnimation) and effect.path == tmp_path / "a.yaml"
     bad = apply(apply(state, c.BeginEntry(EntryPurpose.KEY_HOLD)), c.EntryInput("x"))
     assert "number of seconds" in apply(bad, c.EntryCommit()).message
 
@@ -113,20 +128,20 @@ def test_unsaved_animation_prompts_before_open_and_before_quit(state):
     assert asked.timeline.question is TimelineQuestion.DISCARD_FOR_OPEN
     assert apply(asked, c.Undo()) == asked  # modal
     kept = apply(asked, c.Cancel())
-    assert kept.question is None and not kept.timeline.effects
+    assert kept.question is None and not kept.effects
     opened = apply(asked, c.Answer(True))
-    assert opened.timeline.effects[-1].kind is FileEffectKind.OPEN
+    assert isinstance(opened.effects[-1], fx.ReadAnimation)
     quitting = apply(state, c.RequestQuit())
     assert quitting.question is Question.QUIT and not quitting.quit
 
 
 def test_hardware_commands_and_the_selected_joint(state):
-    out = apply(state, tp.TorqueSelected())
+    out = apply(state, c.TorqueSelected())
     assert "connect" in out.hardware.message  # not connected yet
     connected = replace(state, hardware=replace(state.hardware, status=hs.LinkStatus.CONNECTED))
-    out = apply(connected, tp.TeachSelected())
-    assert out.hardware.requests[-1] == hs.Request(hs.RequestKind.TEACH, ("joint1",))
-    assert apply(state, tp.ToggleSidePage()).side is SidePage.HARDWARE
+    out = apply(connected, c.TeachSelected())
+    assert out.effects[-1] == fx.ReleaseServos(("joint1",))
+    assert apply(state, c.ToggleSidePage()).side is SidePage.HARDWARE
 
 
 def test_a_structure_edit_carries_the_animation_over(state):

@@ -5,13 +5,13 @@ from dataclasses import replace
 import pytest
 
 from robopose.config.animation_file import load_animation, save_animation
-from robopose.ui import spine as tp
-from robopose.ui.commands import apply
+from robopose.ui import commands as c
 from robopose.ui.draw.render import RenderSettings
 from robopose.ui.hardware import state as hs
 from robopose.ui.hardware.session import HardwareSession
 from robopose.ui.hardware.state import CaptureTarget, LinkStatus
-from robopose.ui.runner import PanelRuntime
+from robopose.ui.runner import Runner
+from robopose.ui.spine import apply
 from robopose.ui.state import initial_state
 from robopose.ui.timeline import files as tf
 
@@ -27,16 +27,16 @@ class Files:
 
 
 def keyed():
-    state = apply(initial_state(omx_arm()), tp.KeyFromPose())
+    state = apply(initial_state(omx_arm()), c.KeyFromPose())
     state = replace(state, timeline=replace(state.timeline, playhead=0.5))
-    state = apply(state, tp.KeyFromLibrary())
+    state = apply(state, c.KeyFromLibrary())
     return state
 
 
 def test_playhead_advances_by_the_clock_and_the_pose_follows():
     from robopose.ui.timeline import edit as te
 
-    runtime = PanelRuntime()
+    runtime = Runner()
     state = apply(replace(keyed(), timeline=replace(keyed().timeline, playhead=0.0)),
                   te.TogglePlay())
     for now in (10.0, 10.1, 10.2):
@@ -46,7 +46,7 @@ def test_playhead_advances_by_the_clock_and_the_pose_follows():
 
 
 def test_save_and_render_happen_in_the_frames(tmp_path):
-    runtime = PanelRuntime(storage=Files(), render_settings=RenderSettings(fps=10, width=48,
+    runtime = Runner(animations=Files(), render_settings=RenderSettings(fps=10, width=48,
                                                                             height=32))
     state = apply(keyed(), tf.SaveAnimationAs(tmp_path / "a.yaml"))
     state = runtime.frame(state, 0.0)
@@ -64,7 +64,7 @@ def test_save_and_render_happen_in_the_frames(tmp_path):
 def test_captured_pose_lands_as_a_key_or_in_the_library():
     arm = omx_arm()
     ports = SimPorts(arm, joint1=0.4)
-    runtime = PanelRuntime(HardwareSession(arm, ports))
+    runtime = Runner(HardwareSession(arm, ports))
     state = keyed()
     state = apply(state, hs.ToggleConnect())
     state = runtime.frame(state, 0.0)

@@ -7,8 +7,9 @@ import pygame
 
 from robopose.ui.draw.style import DEFAULT_THEME
 from robopose.ui.editor import posing
+from robopose.ui.editor.panel import scene_of
 from robopose.ui.state import Entry, EntryPurpose, Question
-from robopose.ui.view import draw_editor, scene_of
+from robopose.ui.view import draw_editor
 
 
 def pixels(state):

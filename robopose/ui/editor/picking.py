@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from robopose.ui.document import Document
 from robopose.ui.draw.camera import Camera
 from robopose.ui.draw.geometry import ArmGeometry
-from robopose.ui.state import Document
 
 PICK_RADIUS = 14.0  # [px] how close the cursor must be to grab a joint or a target
 LINK_RADIUS = 8.0  # [px] how close to a link's centre line the cursor must be to grab it

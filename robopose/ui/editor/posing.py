@@ -13,18 +13,11 @@ import numpy as np
 
 from robopose.model import JointKind
 from robopose.solver import step
+from robopose.ui.document import Document, Target
 from robopose.ui.draw.geometry import arm_geometry
 from robopose.ui.editor.picking import joint_at, link_joint_at, nearest_effector, target_at
 from robopose.ui.editor.solving import solve_targets
-from robopose.ui.state import (
-    Document,
-    Drag,
-    DragKind,
-    EditorState,
-    SolverStatus,
-    Target,
-    angle_wrap,
-)
+from robopose.ui.state import Drag, DragKind, EditorState, SolverStatus, angle_wrap
 
 SMALL_STEP = {JointKind.REVOLUTE: math.radians(1.0), JointKind.PRISMATIC: 0.001}  # [rad], [m]
 LARGE_STEP = {JointKind.REVOLUTE: math.radians(10.0), JointKind.PRISMATIC: 0.005}
@@ -144,8 +137,31 @@ def add_target(state: EditorState, x: float, y: float) -> EditorState:
     weight = old.weight if old is not None else 1.0
     placed = replace(state, doc=state.doc.with_target(Target(name, point, weight)))
     solved = solve_live(placed)
-    out = commit(state, solved.doc, f"target for {name}")
+    others = " (E: give it to another effector)" if len(state.tree.effector_names) > 1 else ""
+    out = commit(state, solved.doc, f"target for {name}{others}")
     return replace(out, solver=solved.solver, selected_target=name)
+
+
+def cycle_target_effector(state: EditorState, offset: int = 1) -> EditorState:
+    """The selected target given to the next (``offset`` 1) or previous (−1) effector that has
+    none, where it is; the solver follows, as one undo step."""
+    name = state.selected_target
+    target = state.doc.target(name) if name else None
+    if target is None:
+        return replace(state, message="select a target first (click it)")
+    names = state.tree.effector_names
+    k = names.index(target.effector)
+    free = [n for n in (names[(k + offset * j) % len(names)] for j in range(1, len(names)))
+            if state.doc.target(n) is None]
+    if not free:
+        return replace(state, message=f"no other effector is free: {', '.join(names)} "
+                                      "have targets" if len(names) > 1 else
+                                      "this arm has one effector")
+    moved = replace(target, effector=free[0])
+    placed = replace(state, doc=state.doc.without_target(target.effector).with_target(moved))
+    solved = solve_live(placed)
+    out = commit(state, solved.doc, f"the target is now for {free[0]}")
+    return replace(out, solver=solved.solver, selected_target=free[0])
 
 
 def remove_target(state: EditorState, effector: str | None) -> EditorState:

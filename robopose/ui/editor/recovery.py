@@ -23,7 +23,7 @@ from robopose.config.bounded_yaml import load_yaml
 from robopose.errors import ConfigError, RoboposeError
 from robopose.model import Arm
 from robopose.motion import Animation
-from robopose.ui.state import Document, Target
+from robopose.ui.document import Document, Target
 
 RECOVERY_VERSION = 1
 

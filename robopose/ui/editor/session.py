@@ -6,19 +6,13 @@ import math
 from dataclasses import replace
 
 from robopose.motion import Animation
+from robopose.ui import effects as fx
+from robopose.ui.document import Document
 from robopose.ui.draw.camera import ViewPreset
 from robopose.ui.editor import editing, posing
-from robopose.ui.spine import rebase
-from robopose.ui.state import (
-    Document,
-    EditorState,
-    Effect,
-    EffectKind,
-    Question,
-    SolverStatus,
-    framed,
-)
+from robopose.ui.state import EditorState, Question, SolverStatus, framed
 from robopose.ui.timeline import files as tf
+from robopose.ui.timeline.state import rebase
 
 AUTOSAVE_PERIOD = 10.0  # [s] between recovery-file writes while there are unsaved edits
 ZOOM_PER_STEP = 1.15
@@ -94,7 +88,7 @@ def redo(state: EditorState) -> EditorState:
 def save(state: EditorState) -> EditorState:
     if state.path is None:
         return replace(state, message="no file to save to")
-    effect = Effect(EffectKind.SAVE, state.path, arm=state.doc.arm)
+    effect = fx.WriteArm(state.doc.arm, state.path)
     return replace(state, effects=(*state.effects, effect), message=f"saving {state.path} ...")
 
 
@@ -107,7 +101,7 @@ def saved(state: EditorState, doc: Document) -> EditorState:
     if state.recovery is not None:
         if unsaved_animation(out) is not None:
             return replace(out, last_autosave=-math.inf)
-        out = replace(out, effects=(*out.effects, Effect(EffectKind.DISCARD, state.recovery)),
+        out = replace(out, effects=(*out.effects, fx.DeleteRecovery(state.recovery)),
                       recovery_written=False)
     return out
 
@@ -119,7 +113,7 @@ def failed(state: EditorState, message: str) -> EditorState:
 def unsaved_animation(state: EditorState) -> Animation | None:
     """The animation on the timeline when it has unsaved edits (``source``: its file, if any)."""
     ts = state.timeline
-    if ts is None or not ts.dirty:
+    if not ts.dirty:
         return None
     return replace(ts.animation, source=ts.path)
 
@@ -131,17 +125,16 @@ def tick(state: EditorState, now: float) -> EditorState:
     if state.recovery is None or now - state.last_autosave < AUTOSAVE_PERIOD:
         return state
     animation = unsaved_animation(state)
-    dragging = state.drag is not None or (state.timeline is not None
-                                          and state.timeline.drag is not None)
+    dragging = state.drag is not None or state.timeline.drag is not None
     if dragging:
         return replace(state, last_autosave=now)
     if state.doc == state.saved and animation is None:
         if not state.recovery_written:
             return replace(state, last_autosave=now)
-        effect = Effect(EffectKind.DISCARD, state.recovery)
+        effect = fx.DeleteRecovery(state.recovery)
         return replace(state, effects=(*state.effects, effect), last_autosave=now,
                        recovery_written=False)
-    effect = Effect(EffectKind.AUTOSAVE, state.recovery, doc=state.doc, animation=animation)
+    effect = fx.WriteRecovery(state.recovery, state.doc, animation)
     return replace(state, effects=(*state.effects, effect), last_autosave=now,
                    recovery_written=True)
 
@@ -164,7 +157,7 @@ def request_quit(state: EditorState) -> EditorState:
 def _quit(state: EditorState) -> EditorState:
     effects = state.effects
     if state.recovery is not None:
-        effects = (*effects, Effect(EffectKind.DISCARD, state.recovery))
+        effects = (*effects, fx.DeleteRecovery(state.recovery))
     return replace(state, quit=True, effects=effects)
 
 
@@ -181,14 +174,14 @@ def answer(state: EditorState, yes: bool) -> EditorState:
         if yes and doc is not None:
             out = posing.commit(state, doc, "restored the unsaved work")
             out = replace(_settle(out, doc), solver=SolverStatus())
-            if animation is not None and out.timeline is not None:
+            if animation is not None:
                 ts = tf.restored(rebase(out.timeline, doc.arm), animation)
                 out = replace(out, timeline=ts, message="restored the unsaved work and "
                               "the unsaved animation")
             return out
         if state.recovery is not None:
             return replace(state, effects=(*state.effects,
-                                           Effect(EffectKind.DISCARD, state.recovery)))
+                                           fx.DeleteRecovery(state.recovery)))
         return state
     if question is Question.REMOVE_JOINT:
         return editing.remove_joint(state) if yes else state

@@ -12,9 +12,10 @@ import math
 import numpy as np
 
 from robopose.solver import IKResult, solve
+from robopose.ui.document import Document
 from robopose.ui.draw.geometry import arm_geometry
 from robopose.ui.editor.collisions import avoidance_for
-from robopose.ui.state import UNREACHABLE, Document, EditorState
+from robopose.ui.state import UNREACHABLE, EditorState
 
 LIVE_ITERATIONS = 30  # solver budget per mouse move while a target is dragged
 

@@ -6,6 +6,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from serial.tools import list_ports
+
 from robopose.drivers import ArmLink
 from robopose.errors import ServoMismatch
 
@@ -25,8 +27,6 @@ PortResolver = Callable[[str], PortLease]
 
 def system_ports() -> list[str]:
     """The machine's serial ports, as pyserial lists them."""
-    from serial.tools import list_ports
-
     return sorted(p.device for p in list_ports.comports())
 
 

@@ -37,6 +37,7 @@ from robopose.drivers import release as release_joints
 from robopose.errors import BusError, ServoMismatch
 from robopose.model import Arm, Pose
 from robopose.motion import Animation, Transition, check, plan_transition
+from robopose.ui import effects as fx
 from robopose.ui.hardware.playback import BusRun
 from robopose.ui.hardware.ports import (
     PortLease,
@@ -51,8 +52,6 @@ from robopose.ui.hardware.state import (
     HardwareOptions,
     HardwareState,
     LinkStatus,
-    Request,
-    RequestKind,
 )
 from robopose.ui.hardware.status import initial_rows, read_health
 
@@ -115,13 +114,13 @@ class HardwareSession:
         the arm as edited now (taken up at the next connect, never under a connected link)."""
         if arm is not None and self.link is None:
             self.arm = arm
-        requests, state = state.requests, replace(state, requests=())
-        if any(r.kind is RequestKind.STOP for r in requests):
+        effects, state = state.effects, replace(state, effects=())
+        if any(isinstance(e, fx.Hold) for e in effects):
             state = self._stop(state)  # before anything else queued in the same frame
-        for request in requests:
-            if request.kind is not RequestKind.STOP:
-                state = self._guarded(state, lambda s, r=request: self._do(s, r, pose, now,
-                                                                            animation))
+        for effect in effects:
+            if not isinstance(effect, fx.Hold):
+                state = self._guarded(state, lambda s, e=effect: self._do(s, e, pose, now,
+                                                                           animation))
         if self.bus_run is not None:
             state, finished, fault = self.bus_run.poll(state)
             if finished:
@@ -174,58 +173,62 @@ class HardwareSession:
 
     # -- requests --------------------------------------------------------------------------
 
-    def _do(self, state: HardwareState, r: Request, pose: Pose, now: float,
+    def _do(self, state: HardwareState, effect: fx.BusEffect, pose: Pose, now: float,
             animation: Animation | None) -> HardwareState:
-        kind = r.kind
-        if kind is RequestKind.LIST_PORTS:
-            ports = (SIM_PORT, *self.list_ports())
-            return replace(state, ports=ports, message=f"{len(ports) - 1} serial port(s) found")
-        if kind is RequestKind.CONNECT:
-            return self._connect(state, r.port or state.port)
-        if kind is RequestKind.DISCONNECT:
-            self.close()
-            return replace(state, status=LinkStatus.DISCONNECTED, live=False, settling=False,
-                           servos=(), measured=None, commanded=None, taught=(), playing=False,
-                           message="disconnected")
-        if self.link is None:
+        match effect:
+            case fx.ListPorts():
+                ports = (SIM_PORT, *self.list_ports())
+                return replace(state, ports=ports, message=f"{len(ports) - 1} serial port(s) found")
+            case fx.Connect(port):
+                return self._connect(state, port or state.port)
+            case fx.Disconnect():
+                self.close()
+                return replace(state, status=LinkStatus.DISCONNECTED, live=False, settling=False,
+                               servos=(), measured=None, commanded=None, taught=(),
+                               playing=False, message="disconnected")
+        link = self.link
+        if link is None:
             return replace(state, message="not connected")
-        if kind is RequestKind.LIVE:
-            return self._start_live(state, pose, now) if r.on else self._end_live(state)
+        if isinstance(effect, fx.Live):
+            return self._start_live(state, pose, now) if effect.on else self._end_live(state)
         if self.bus_run is not None:
             return replace(state, message="the animation is playing on the bus; stop it first")
-        if kind is RequestKind.TORQUE:
-            state = self._end_live(state)
-            if r.on:
-                self.link.torque_on(r.joints)
-            else:
-                self.link.torque_off(r.joints)
-            return self._mark_torque(state, r.joints, r.on)
-        if kind is RequestKind.TEACH:
-            state = self._end_live(state)
-            released = tuple(release_joints(self.link, r.joints))
-            state = self._mark_torque(state, None, True)
-            return replace(self._mark_torque(state, released, False), taught=released,
-                           message="teach: move " + ", ".join(released) + " by hand")
-        if kind is RequestKind.CAPTURE:
-            joints = state.taught or None
-            measured = capture_pose(self.link, base=pose, joints=joints)
-            return replace(state, captured=Captured(measured, r.target), measured=measured,
-                           message="captured the measured pose")
-        if kind is RequestKind.PLAY:
-            if animation is None or animation.duration <= 0.0:
-                return replace(state, message="nothing to play: add two key frames")
-            if animation.tree.names != self.arm.tree.names:
-                return replace(state, message="the animation is for another joint structure; "
-                               "reconnect first")
-            report = check(self.arm, animation)
-            if not report.ok:  # as robopose play: a motion over the caps does not go out
-                return replace(state, message=f"pre-flight: {len(report.excesses)} excess(es) "
-                               "over the caps; Ctrl+R retimes them")
-            self.bus_run = BusRun(self.link, animation, self.options, self.driver_clock,
-                                  self.spawn)
-            return replace(state, playing=True, live=False, stats=(), fault=None,
-                           message="playing the animation on the bus")
+        match effect:
+            case fx.Torque(on, joints):
+                state = self._end_live(state)
+                if on:
+                    link.torque_on(joints)
+                else:
+                    link.torque_off(joints)
+                return self._mark_torque(state, joints, on)
+            case fx.ReleaseServos(joints):
+                state = self._end_live(state)
+                released = tuple(release_joints(link, joints))
+                state = self._mark_torque(state, None, True)
+                return replace(self._mark_torque(state, released, False), taught=released,
+                               message="teach: move " + ", ".join(released) + " by hand")
+            case fx.CaptureMeasured(target):
+                measured = capture_pose(link, base=pose, joints=state.taught or None)
+                return replace(state, captured=Captured(measured, target), measured=measured,
+                               message="captured the measured pose")
+            case fx.PlayOnServos():
+                return self._play(state, link, animation)
         return state
+
+    def _play(self, state: HardwareState, link: ArmLink,
+              animation: Animation | None) -> HardwareState:
+        if animation is None or animation.duration <= 0.0:
+            return replace(state, message="nothing to play: add two key frames")
+        if animation.tree.names != self.arm.tree.names:
+            return replace(state, message="the animation is for another joint structure; "
+                           "reconnect first")
+        report = check(self.arm, animation)
+        if not report.ok:  # as robopose play: a motion over the caps does not go out
+            return replace(state, message=f"pre-flight: {len(report.excesses)} excess(es) "
+                           "over the caps; Ctrl+R retimes them")
+        self.bus_run = BusRun(link, animation, self.options, self.driver_clock, self.spawn)
+        return replace(state, playing=True, live=False, stats=(), fault=None,
+                       message="playing the animation on the bus")
 
     def _connect(self, state: HardwareState, port: str) -> HardwareState:
         self.close()

@@ -1,7 +1,7 @@
 """The hardware panel's state and commands: plain frozen data, no pygame and no I/O.
 
-A command changes what the panel shows and queues a :class:`Request`; the app hands the
-requests to :class:`~robopose.ui.hardware.session.HardwareSession`, which talks to the bus
+A command changes what the panel shows and queues a bus effect (:mod:`robopose.ui.effects`);
+the runner hands them to :class:`~robopose.ui.hardware.session.HardwareSession`, which talks to the bus
 through :mod:`robopose.drivers` (its streamer, player and link: one safety path) and reports
 back the next state. Stopping is the exception that cannot wait: :class:`Stop` clears live
 mode in the state at once, and the session holds the arm in the same frame.
@@ -11,8 +11,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from enum import Enum
+from typing import get_args
 
 from robopose.model import Pose
+from robopose.ui import effects as fx
+from robopose.ui.effects import BusEffect, CaptureTarget
 
 SIM_PORT = "sim://"  # the simulated bus the editor builds for the arm
 STOP_SIZE = (128, 38)  # [px] the STOP button
@@ -40,32 +43,6 @@ class LinkStatus(Enum):
     DISCONNECTED = "not connected"
     CONNECTED = "connected"
     FAULTED = "stopped by a fault"
-
-
-class RequestKind(Enum):
-    CONNECT = "connect"
-    DISCONNECT = "disconnect"
-    LIST_PORTS = "list ports"
-    TORQUE = "torque"  # ``joints`` (None: all) on or off (``on``)
-    LIVE = "live"  # live mode ``on`` / off
-    TEACH = "teach"  # torque off ``joints``, the others hold
-    CAPTURE = "capture"  # read the measured pose into ``target``
-    PLAY = "play"  # play the animation on the bus
-    STOP = "stop"
-
-
-class CaptureTarget(Enum):
-    LIBRARY = "library"  # a new pose in the arm's pose library
-    KEY = "key"  # a key frame at the playhead
-
-
-@dataclass(frozen=True)
-class Request:
-    kind: RequestKind
-    joints: tuple[str, ...] | None = None
-    on: bool = True
-    target: CaptureTarget | None = None
-    port: str | None = None
 
 
 @dataclass(frozen=True)
@@ -114,7 +91,7 @@ class HardwareState:
     measured: Pose | None = None
     commanded: Pose | None = None
     clamps: int = 0
-    requests: tuple[Request, ...] = ()
+    effects: tuple[BusEffect, ...] = ()  # bus work for the runner, gathered by the spine
     captured: Captured | None = None
     message: str = ""
 
@@ -179,10 +156,11 @@ HardwareCommand = (
     SelectPort | RefreshPorts | ToggleConnect | SetTorque | ToggleLive | Teach | Capture
     | PlayOnBus | Stop
 )
+HARDWARE_COMMANDS = get_args(HardwareCommand)
 
 
-def _ask(state: HardwareState, request: Request, message: str = "") -> HardwareState:
-    return replace(state, requests=(*state.requests, request), message=message or state.message)
+def _ask(state: HardwareState, effect: BusEffect, message: str = "") -> HardwareState:
+    return replace(state, effects=(*state.effects, effect), message=message or state.message)
 
 
 def _needs_link(state: HardwareState) -> HardwareState | None:
@@ -202,35 +180,35 @@ def select_port(state: HardwareState, offset: int) -> HardwareState:
 
 def toggle_connect(state: HardwareState) -> HardwareState:
     if state.connected:
-        return _ask(state, Request(RequestKind.DISCONNECT), "disconnecting ...")
-    return _ask(replace(state, fault=None, check=()), Request(RequestKind.CONNECT, port=state.port),
+        return _ask(state, fx.Disconnect(), "disconnecting ...")
+    return _ask(replace(state, fault=None, check=()), fx.Connect(state.port),
                 f"connecting to {state.port} ...")
 
 
 def set_torque(state: HardwareState, on: bool, joints: tuple[str, ...] | None) -> HardwareState:
-    return _needs_link(state) or _ask(state, Request(RequestKind.TORQUE, joints, on))
+    return _needs_link(state) or _ask(state, fx.Torque(on, joints))
 
 
 def toggle_live(state: HardwareState) -> HardwareState:
     if state.live:
-        return _ask(replace(state, live=False), Request(RequestKind.LIVE, on=False), "live off")
+        return _ask(replace(state, live=False), fx.Live(False), "live off")
     blocked = _needs_link(state)
     if blocked is not None:
         return blocked
     if state.playing:
         return replace(state, message="the animation is playing on the bus; stop it first")
-    return _ask(state, Request(RequestKind.LIVE, on=True), "live: the arm follows the screen")
+    return _ask(state, fx.Live(True), "live: the arm follows the screen")
 
 
 def teach(state: HardwareState, joints: tuple[str, ...] | None) -> HardwareState:
     blocked = _needs_link(state)
     if blocked is not None:
         return blocked
-    return _ask(replace(state, live=False), Request(RequestKind.TEACH, joints))
+    return _ask(replace(state, live=False), fx.ReleaseServos(joints))
 
 
 def capture(state: HardwareState, target: CaptureTarget) -> HardwareState:
-    return _needs_link(state) or _ask(state, Request(RequestKind.CAPTURE, target=target))
+    return _needs_link(state) or _ask(state, fx.CaptureMeasured(target))
 
 
 def play_on_bus(state: HardwareState) -> HardwareState:
@@ -239,32 +217,36 @@ def play_on_bus(state: HardwareState) -> HardwareState:
         return blocked
     if state.playing:
         return replace(state, message="already playing on the bus")
-    return _ask(replace(state, live=False), Request(RequestKind.PLAY))
+    return _ask(replace(state, live=False), fx.PlayOnServos())
 
 
 def stop(state: HardwareState) -> HardwareState:
     """Live off and playback halted in the state now; the session holds the arm this frame."""
-    return _ask(replace(state, live=False), Request(RequestKind.STOP), "STOP: the arm holds")
-
-
-_HANDLERS = {
-    SelectPort: lambda s, c: select_port(s, c.offset),
-    RefreshPorts: lambda s, c: _ask(s, Request(RequestKind.LIST_PORTS)),
-    ToggleConnect: lambda s, c: toggle_connect(s),
-    SetTorque: lambda s, c: set_torque(s, c.on, c.joints),
-    ToggleLive: lambda s, c: toggle_live(s),
-    Teach: lambda s, c: teach(s, c.joints),
-    Capture: lambda s, c: capture(s, c.target),
-    PlayOnBus: lambda s, c: play_on_bus(s),
-    Stop: lambda s, c: stop(s),
-}
+    return _ask(replace(state, live=False), fx.Hold(), "STOP: the arm holds")
 
 
 def apply_hardware(state: HardwareState, command: HardwareCommand) -> HardwareState:
-    handler = _HANDLERS.get(type(command))
-    if handler is None:
-        raise TypeError(f"not a hardware command: {command!r}")
-    return handler(state, command)
+    """The hardware panel's state after ``command`` (its bus work queued as effects)."""
+    match command:
+        case SelectPort(offset):
+            return select_port(state, offset)
+        case RefreshPorts():
+            return _ask(state, fx.ListPorts())
+        case ToggleConnect():
+            return toggle_connect(state)
+        case SetTorque(on, joints):
+            return set_torque(state, on, joints)
+        case ToggleLive():
+            return toggle_live(state)
+        case Teach(joints):
+            return teach(state, joints)
+        case Capture(target):
+            return capture(state, target)
+        case PlayOnBus():
+            return play_on_bus(state)
+        case Stop():
+            return stop(state)
+    raise TypeError(f"not a hardware command: {command!r}")
 
 
 @dataclass(frozen=True)

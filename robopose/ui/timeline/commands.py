@@ -5,6 +5,7 @@ arm's tree."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import get_args
 
 from robopose.model import Pose
 from robopose.motion import Interpolation, PartialPose
@@ -133,3 +134,4 @@ TimelineCommand = (
     | SetHold | MoveKey | Scrub | TogglePlay | ToggleLoop | ChangeSpeed | Advance | ToggleOnion
     | Retime | TimelineUndo | TimelineRedo | StripPress | StripMotion | StripRelease
 )
+TIMELINE_COMMANDS = get_args(TimelineCommand)

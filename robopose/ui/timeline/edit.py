@@ -38,6 +38,7 @@ from robopose.ui.timeline.commands import (
     ToggleOnion,
     TogglePlay,
 )
+from robopose.ui.timeline.files import FILE_COMMANDS, FileCommand, apply_file_command
 from robopose.ui.timeline.layout import StripZone, key_at
 from robopose.ui.timeline.state import (
     SPEEDS,
@@ -310,39 +311,58 @@ def release(state: TimelineState) -> TimelineState:
     return state
 
 
-_HANDLERS = {
-    AddKey: lambda s, c: add_key(s, c.pose),
-    AddLibraryKey: lambda s, c: add_library_key(s, c.name, c.pose),
-    KeyFromInterpolated: lambda s, c: key_from_interpolated(s),
-    DeleteKey: lambda s, c: delete_key(s, c.index),
-    SelectKey: lambda s, c: select_key(s, c.offset),
-    SetInterpolation: lambda s, c: set_interpolation(s, c.interpolation, c.index),
-    SetHold: lambda s, c: set_hold(s, c.hold, c.index),
-    MoveKey: lambda s, c: move_key(s, c.index, c.time),
-    Scrub: lambda s, c: scrub(s, c.time),
-    TogglePlay: lambda s, c: toggle_play(s),
-    ToggleLoop: lambda s, c: toggle_loop(s),
-    ChangeSpeed: lambda s, c: change_speed(s, c.steps),
-    Advance: lambda s, c: advance(s, c.dt),
-    ToggleOnion: lambda s, c: replace(s, onion=not s.onion,
-                                      message="onion skin " + ("off" if s.onion else "on")),
-    Retime: lambda s, c: do_retime(s),
-    TimelineUndo: lambda s, c: undo(s),
-    TimelineRedo: lambda s, c: redo(s),
-    StripPress: press,
-    StripMotion: motion,
-    StripRelease: lambda s, c: release(s),
-}
+def _apply(state: TimelineState, command: TimelineCommand) -> TimelineState:
+    match command:
+        case AddKey(pose):
+            return add_key(state, pose)
+        case AddLibraryKey(name, pose):
+            return add_library_key(state, name, pose)
+        case KeyFromInterpolated():
+            return key_from_interpolated(state)
+        case DeleteKey(index):
+            return delete_key(state, index)
+        case SelectKey(offset):
+            return select_key(state, offset)
+        case SetInterpolation(interpolation, index):
+            return set_interpolation(state, interpolation, index)
+        case SetHold(hold, index):
+            return set_hold(state, hold, index)
+        case MoveKey(index, time):
+            return move_key(state, index, time)
+        case Scrub(time):
+            return scrub(state, time)
+        case TogglePlay():
+            return toggle_play(state)
+        case ToggleLoop():
+            return toggle_loop(state)
+        case ChangeSpeed(steps):
+            return change_speed(state, steps)
+        case Advance(dt):
+            return advance(state, dt)
+        case ToggleOnion():
+            return replace(state, onion=not state.onion,
+                           message="onion skin " + ("off" if state.onion else "on"))
+        case Retime():
+            return do_retime(state)
+        case TimelineUndo():
+            return undo(state)
+        case TimelineRedo():
+            return redo(state)
+        case StripPress():
+            return press(state, command)
+        case StripMotion():
+            return motion(state, command)
+        case StripRelease():
+            return release(state)
+    raise TypeError(f"not a timeline command: {command!r}")
 
 
-def apply_timeline(state: TimelineState, command: TimelineCommand) -> TimelineState:
+def apply_timeline(state: TimelineState,
+                   command: TimelineCommand | FileCommand) -> TimelineState:
     """The timeline state after ``command``; user mistakes become a message, never a raise."""
-    handler = _HANDLERS.get(type(command))
-    if handler is None:
-        from robopose.ui.timeline.files import apply_file_command
-
-        return apply_file_command(state, command)
     try:
-        return handler(state, command)
+        if isinstance(command, FILE_COMMANDS):
+            return apply_file_command(state, command)
+        return _apply(state, command)
     except RoboposeError as exc:
         return replace(state, message=str(exc))

@@ -1,9 +1,10 @@
 """Animation files in the timeline panel: open, save (atomic), save-as, recent files, the
 unsaved-changes prompt, and carrying out the file effects.
 
-The commands only ask for file work (:class:`~robopose.ui.timeline.state.FileEffect`);
-:func:`perform_files` does it through an :class:`AnimationStorage` (the config layer's
-``load_animation`` / ``save_animation``) and feeds the outcome back as a command.
+The commands only ask for file work (the file effects of :mod:`robopose.ui.effects`); the
+runner (:mod:`robopose.ui.runner`) does it through an :class:`AnimationStorage` (the config
+layer's ``load_animation`` / ``save_animation``) and feeds the outcome back as a command
+(:class:`Opened`, :class:`SavedAnimation`, :class:`FileFailed`).
 """
 
 from __future__ import annotations
@@ -12,15 +13,15 @@ import os
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Protocol
+from typing import Protocol, get_args
 
 from robopose.config.files import read_text
 from robopose.errors import RoboposeError
 from robopose.model import Arm
 from robopose.motion import Animation, Timeline
+from robopose.ui import effects as fx
+from robopose.ui.editor.recovery import write_atomic
 from robopose.ui.timeline.state import (
-    FileEffect,
-    FileEffectKind,
     TimelineQuestion,
     TimelineState,
     edited,
@@ -105,6 +106,7 @@ FileCommand = (
     OpenFile | OpenRecent | NewAnimation | SaveAnimation | SaveAnimationAs | RenderFrames
     | TimelineAnswer | Opened | SavedAnimation | FileFailed | RenderProgress
 )
+FILE_COMMANDS = get_args(FileCommand)
 
 
 # -- recent files ----------------------------------------------------------------------------
@@ -130,8 +132,6 @@ def read_recent(path: Path) -> tuple[Path, ...]:
 
 
 def write_recent(path: Path, recent: Sequence[Path]) -> None:
-    from robopose.ui.editor.recovery import write_atomic
-
     path.parent.mkdir(parents=True, exist_ok=True)
     write_atomic(path, "".join(f"{p}\n" for p in recent))
 
@@ -146,21 +146,21 @@ def _remember(state: TimelineState, path: Path) -> TimelineState:
     recent = pushed(state.recent, path)
     effects = state.effects
     if state.recent_file is not None:
-        effects = (*effects, FileEffect(FileEffectKind.REMEMBER, state.recent_file, recent=recent))
+        effects = (*effects, fx.WriteRecent(state.recent_file, recent))
     return replace(state, recent=recent, effects=effects)
 
 
 # -- commands --------------------------------------------------------------------------------
 
 
-def _effect(state: TimelineState, effect: FileEffect, message: str) -> TimelineState:
+def _effect(state: TimelineState, effect: fx.FileEffect, message: str) -> TimelineState:
     return replace(state, effects=(*state.effects, effect), message=message)
 
 
 def open_file(state: TimelineState, path: Path) -> TimelineState:
     if state.dirty:
         return replace(state, question=TimelineQuestion.DISCARD_FOR_OPEN, pending_open=Path(path))
-    return _effect(state, FileEffect(FileEffectKind.OPEN, Path(path)), f"opening {path} ...")
+    return _effect(state, fx.ReadAnimation(Path(path)), f"opening {path} ...")
 
 
 def open_recent(state: TimelineState, index: int) -> TimelineState:
@@ -206,13 +206,13 @@ def save_as(state: TimelineState, path: Path) -> TimelineState:
     if path.suffix.lower() not in (".yaml", ".yml"):
         path = path.with_suffix(".yaml")
     animation = replace(state.animation, arm_path=arm_path_for(state, path))
-    return _effect(state, FileEffect(FileEffectKind.SAVE, path, animation), f"saving {path} ...")
+    return _effect(state, fx.WriteAnimation(animation, path), f"saving {path} ...")
 
 
 def render(state: TimelineState, folder: Path) -> TimelineState:
     if state.duration <= 0.0:
         return replace(state, message="nothing to render: add two key frames")
-    return _effect(state, FileEffect(FileEffectKind.RENDER, Path(folder), state.animation),
+    return _effect(state, fx.RenderAnimation(state.animation, Path(folder)),
                    f"rendering to {folder} ...")
 
 
@@ -222,7 +222,7 @@ def answer(state: TimelineState, yes: bool) -> TimelineState:
     if not yes or question is None:
         return replace(state, message="kept the unsaved animation")
     if question is TimelineQuestion.DISCARD_FOR_OPEN and pending is not None:
-        return _effect(state, FileEffect(FileEffectKind.OPEN, pending), f"opening {pending} ...")
+        return _effect(state, fx.ReadAnimation(pending), f"opening {pending} ...")
     return _fresh(state)
 
 
@@ -250,57 +250,30 @@ def saved(state: TimelineState, animation: Animation) -> TimelineState:
     return _remember(state, path) if path is not None else state
 
 
-_FILE_HANDLERS = {
-    OpenFile: lambda s, c: open_file(s, c.path),
-    OpenRecent: lambda s, c: open_recent(s, c.index),
-    NewAnimation: lambda s, c: new(s),
-    SaveAnimation: lambda s, c: save(s),
-    SaveAnimationAs: lambda s, c: save_as(s, c.path),
-    RenderFrames: lambda s, c: render(s, c.folder),
-    TimelineAnswer: lambda s, c: answer(s, c.yes),
-    Opened: lambda s, c: opened(s, c.animation, c.path),
-    SavedAnimation: lambda s, c: saved(s, c.animation),
-    FileFailed: lambda s, c: replace(s, message=c.message, render_progress=None),
-    RenderProgress: lambda s, c: replace(
-        s, render_progress=None if c.done >= c.total else (c.done, c.total),
-        message=f"rendered {c.done} of {c.total} frames"),
-}
-
-
-def apply_file_command(state: TimelineState, command) -> TimelineState:
-    handler = _FILE_HANDLERS.get(type(command))
-    if handler is None:
-        raise TypeError(f"not a timeline command: {command!r}")
-    return handler(state, command)
-
-
-# -- effects ---------------------------------------------------------------------------------
-
-
-def perform_files(state: TimelineState, storage: AnimationStorage | None) -> TimelineState:
-    """Do the pending open, save and remember effects; render effects stay for the app's
-    render job (see :mod:`robopose.ui.timeline.render_job`)."""
-    effects = state.effects
-    keep = tuple(e for e in effects if e.kind is FileEffectKind.RENDER)
-    state = replace(state, effects=keep)
-    for effect in effects:
-        if effect.kind is FileEffectKind.RENDER:
-            continue
-        try:
-            if effect.kind is FileEffectKind.REMEMBER:
-                write_recent(effect.path, effect.recent)
-                continue
-            if storage is None:
-                raise RoboposeError("animation files are not available here")
-            if effect.kind is FileEffectKind.OPEN:
-                animation = storage.load_animation(effect.path, state.arm)
-                state = opened(state, animation, effect.path)
-            elif effect.kind is FileEffectKind.SAVE:
-                if not effect.path.parent.is_dir():  # a typo should not make folders
-                    raise RoboposeError(f"no folder {effect.path.parent}")
-                state = saved(state, storage.save_animation(effect.animation, effect.path))
-        except (RoboposeError, OSError) as exc:
-            state = replace(state, message=f"{effect.kind.value} failed: {exc}")
-    if any(e.kind is FileEffectKind.REMEMBER for e in state.effects):
-        return perform_files(state, storage)
-    return state
+def apply_file_command(state: TimelineState, command: FileCommand) -> TimelineState:
+    """The timeline state after a file command (its file work queued as effects)."""
+    match command:
+        case OpenFile(path):
+            return open_file(state, path)
+        case OpenRecent(index):
+            return open_recent(state, index)
+        case NewAnimation():
+            return new(state)
+        case SaveAnimation():
+            return save(state)
+        case SaveAnimationAs(path):
+            return save_as(state, path)
+        case RenderFrames(folder):
+            return render(state, folder)
+        case TimelineAnswer(yes):
+            return answer(state, yes)
+        case Opened(animation, path):
+            return opened(state, animation, path)
+        case SavedAnimation(animation):
+            return saved(state, animation)
+        case FileFailed(message):
+            return replace(state, message=message, render_progress=None)
+        case RenderProgress(done, total):
+            return replace(state, render_progress=None if done >= total else (done, total),
+                           message=f"rendered {done} of {total} frames")
+    raise TypeError(f"not a timeline file command: {command!r}")

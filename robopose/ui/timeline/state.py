@@ -13,11 +13,14 @@ from dataclasses import dataclass, field, replace
 from enum import Enum
 from pathlib import Path
 
-from robopose.errors import ModelError
+from robopose.errors import ModelError, RoboposeError
 from robopose.model import Arm, Pose
 from robopose.motion import (
     Animation,
     Interpolation,
+    Keyframe,
+    PartialPose,
+    PoseLibrary,
     PreflightReport,
     Quantity,
     Timeline,
@@ -25,6 +28,7 @@ from robopose.motion import (
 )
 from robopose.motion.collision_check import CollisionReport, check_collisions
 from robopose.ui.editor.collisions import checker_for
+from robopose.ui.effects import FileEffect
 
 HISTORY_LIMIT = 200  # undo steps kept
 MIN_SPAN = 2.0  # [s] the shortest stretch of time the strip shows
@@ -83,23 +87,6 @@ class TimelineQuestion(Enum):
     DISCARD_FOR_NEW = "Discard the unsaved animation changes and start a new one?"
 
 
-class FileEffectKind(Enum):
-    OPEN = "open"  # read the animation at ``path`` for this arm
-    SAVE = "save"  # write ``animation`` to ``path`` atomically
-    REMEMBER = "remember"  # write the recent-files list ``recent`` to ``path``
-    RENDER = "render"  # render ``animation`` to PNG frames in the folder ``path``
-
-
-@dataclass(frozen=True)
-class FileEffect:
-    """File work for the app to do; the outcome comes back as a command."""
-
-    kind: FileEffectKind
-    path: Path
-    animation: Animation | None = None
-    recent: tuple[Path, ...] = ()
-
-
 @dataclass(frozen=True)
 class Playback:
     """Whether the playhead runs, and at which ``speed`` factor (2: twice as fast)."""
@@ -135,7 +122,7 @@ class TimelineState:
     recent_file: Path | None = None
     question: TimelineQuestion | None = None
     pending_open: Path | None = None
-    effects: tuple[FileEffect, ...] = ()
+    effects: tuple[FileEffect, ...] = ()  # file work for the runner, gathered by the spine
     message: str = ""
     render_progress: tuple[int, int] | None = None  # (frames done, total) while rendering
 
@@ -278,3 +265,34 @@ def clamp_playhead(state: TimelineState, t: float) -> float:
     """``t`` [s] within what the strip shows: past the last key is allowed (that is where the
     next key goes); the strip widens as the playhead reaches its right end."""
     return min(max(0.0, float(t)), state.span()) if math.isfinite(t) else 0.0
+
+
+def _carry(arm: Arm, pose: PartialPose) -> dict[str, float]:
+    return {n: v for n, v in pose.items() if n in arm.tree}
+
+
+def rebase(ts: TimelineState, arm: Arm) -> TimelineState:
+    """``ts`` over ``arm``: key poses keep the joints that still exist (new joints are left to
+    interpolate from the keys that set them); undo history of the old structure is dropped."""
+    if ts.animation.tree == arm.tree:
+        return with_animation(replace(ts, arm=arm), ts.animation)
+    try:
+        library = PoseLibrary(arm.tree, {n: v for n, p in ts.timeline.library.items()
+                                         if (v := _carry(arm, p))})
+        keys = []
+        for i, key in enumerate(ts.timeline.keys):
+            values = _carry(arm, ts.timeline.resolved(i))
+            if isinstance(key.pose, str) and key.pose in library:
+                keys.append(replace(key, pose=key.pose))
+            elif values:
+                keys.append(replace(key, pose=PartialPose(arm.tree, values)))
+        timeline = Timeline(arm.tree, [k for k in keys if isinstance(k, Keyframe)], library)
+    except RoboposeError as exc:
+        timeline = Timeline(arm.tree)
+        message = f"the animation could not follow the new structure ({exc}); it is empty now"
+    else:
+        message = "the animation follows the new joint structure"
+    animation = ts.animation.with_timeline(timeline)
+    saved = ts.saved.with_timeline(Timeline(arm.tree)) if ts.saved.tree != arm.tree else ts.saved
+    return with_animation(replace(ts, arm=arm, undo=(), redo=(), drag=None, saved=saved),
+                          animation, message=message)

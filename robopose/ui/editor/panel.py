@@ -1,0 +1,145 @@
+"""The editor's panels: the 3D viewport (posing, targets, camera), the side panel's pose page
+(joints, targets, library) and the status bar."""
+
+from __future__ import annotations
+
+import pygame
+
+from robopose.model import JointKind
+from robopose.ui import commands as c
+from robopose.ui.commands import Command
+from robopose.ui.draw import primitives as pr
+from robopose.ui.draw.geometry import Scene
+from robopose.ui.draw.scene import draw_scene
+from robopose.ui.draw.style import DrawOptions, Theme
+from robopose.ui.editor.collisions import look
+from robopose.ui.editor.editing import display_value
+from robopose.ui.editor.keys import HELP, editor_keys
+from robopose.ui.editor.view import draw_panel, draw_status
+from robopose.ui.hardware.state import SidePage
+from robopose.ui.panel import Help, Key, Pointer, PointerKind, Rect
+from robopose.ui.state import PANEL_WIDTH, STATUS_HEIGHT, DragKind, EditorState
+
+VIEW_OPTIONS = DrawOptions(unit=1.0)  # the window keeps one size of lines and text
+
+
+def scene_of(state: EditorState) -> Scene:
+    """What the viewport shows of ``state``: the arm, its targets, collisions, onion ghosts."""
+    doc = state.doc
+    found = look(doc.arm, doc.pose)
+    return Scene(
+        doc.arm.tree,
+        doc.pose,
+        targets=doc.target_points,
+        unreachable=state.unreachable,
+        selected=state.selected,
+        hovered=state.hovered,
+        selected_target=state.selected_target,
+        ghosts=state.timeline.onion_poses(),
+        colliding=found.colliding if found is not None else frozenset(),
+        contacts=found.points if found is not None else (),
+    )
+
+
+def _drag_readout(surface: pygame.Surface, state: EditorState, theme: Theme) -> None:
+    """While a joint or a target is dragged, its value or residual beside the cursor."""
+    drag = state.drag
+    if drag is None or drag.name is None:
+        return
+    if drag.kind is DragKind.JOINT:
+        joint = state.tree.joint(drag.name)
+        value = display_value(joint.kind, state.doc.pose[joint.name])
+        unit = "°" if joint.kind is JointKind.REVOLUTE else " mm"
+        text = f"{joint.name} {value:+.1f}{unit}"
+    elif drag.kind is DragKind.TARGET:
+        error = dict(state.solver.errors).get(drag.name)
+        text = drag.name if error is None else f"{drag.name} {error * 1000:.1f} mm"
+    else:
+        return
+    x, y = drag.last
+    pr.text(surface, text, (x + 18, y + 18), 20, theme.selected, True, "topleft",
+            theme.background)
+
+
+def viewport_surface(surface: pygame.Surface, state: EditorState) -> pygame.Surface:
+    """The part of the window ``surface`` the 3D view covers."""
+    vx, vy, vw, vh = state.layout.viewport
+    width, height = surface.get_size()
+    return surface.subsurface(pygame.Rect(vx, vy, min(vw, width - vx), min(vh, height - vy)))
+
+
+class Viewport:
+    """The 3D view: drags pose joints and targets or move the camera; every key left over is
+    the editor's."""
+
+    help: Help = HELP
+
+    def __init__(self, options: DrawOptions = VIEW_OPTIONS) -> None:
+        self.options = options
+
+    def rect(self, state: EditorState) -> Rect | None:
+        return state.layout.viewport
+
+    def key(self, key: Key, state: EditorState) -> list[Command] | None:
+        return editor_keys(key, state)
+
+    def pointer(self, pointer: Pointer, state: EditorState) -> list[Command] | None:
+        x, y = pointer.x, pointer.y
+        match pointer.kind:
+            case PointerKind.PRESS:
+                return [c.Press(x, y, pointer.button, pointer.shift)]
+            case PointerKind.MOTION:
+                return [c.Motion(x, y)]
+            case PointerKind.RELEASE:
+                return [c.Release(x, y, pointer.button)]
+            case PointerKind.DOUBLE:
+                return [c.DoubleClick(x, y, pointer.button)]
+            case PointerKind.WHEEL:
+                return [c.Wheel(x, y, pointer.steps)]
+        return None
+
+    def draw(self, surface: pygame.Surface, state: EditorState, theme: Theme) -> None:
+        viewport = viewport_surface(surface, state)
+        draw_scene(viewport, state.camera, scene_of(state), theme, self.options)
+        pr.text(viewport, "H: help", (viewport.get_width() - 10, 8), 18, theme.text_dim,
+                anchor="topright")
+        _drag_readout(viewport, state, theme)
+
+
+class PosePage:
+    """The side panel's pose page: joints, targets, the pose library (drawn only)."""
+
+    help: Help = ()
+
+    def rect(self, state: EditorState) -> Rect | None:
+        if state.side is not SidePage.POSE:
+            return None
+        return (state.layout.width - PANEL_WIDTH, 0, PANEL_WIDTH,
+                state.layout.height - STATUS_HEIGHT)
+
+    def key(self, key: Key, state: EditorState) -> list[Command] | None:
+        return None
+
+    def pointer(self, pointer: Pointer, state: EditorState) -> list[Command] | None:
+        return None
+
+    def draw(self, surface: pygame.Surface, state: EditorState, theme: Theme) -> None:
+        draw_panel(surface, state, theme)
+
+
+class StatusBar:
+    """The status bar: solver state, residuals, clearance, the file, the last message."""
+
+    help: Help = ()
+
+    def rect(self, state: EditorState) -> Rect | None:
+        return (0, state.layout.height - STATUS_HEIGHT, state.layout.width, STATUS_HEIGHT)
+
+    def key(self, key: Key, state: EditorState) -> list[Command] | None:
+        return None
+
+    def pointer(self, pointer: Pointer, state: EditorState) -> list[Command] | None:
+        return None
+
+    def draw(self, surface: pygame.Surface, state: EditorState, theme: Theme) -> None:
+        draw_status(surface, state, theme)
