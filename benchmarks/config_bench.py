@@ -4,7 +4,10 @@ Times, as medians over a few repeats: refusing a 50 MB config (the size cap), an
 20,000 nested brackets, a FIFO named as ``urdf:``; loading a 1,500-joint URDF chain and its
 YAML form; and parsing a large legal document (about 200,000 values) with the bounded loader
 (``Document``, which also records every line) against plain ``yaml.safe_load`` (libyaml where
-PyYAML has it) in the same run, with the ratio. Peak memory (ru_maxrss) is printed at the end.
+PyYAML has it) in the same run, with the ratio. Then saving into an existing file (the merge
+that keeps the user's text) against writing a new one, and, when ruamel.yaml is installed, its
+round-trip load time and how many bundled files it gives back byte for byte. Peak memory
+(ru_maxrss) is printed at the end.
 
     python benchmarks/config_bench.py [--repeats 5]
 """
@@ -12,20 +15,26 @@ PyYAML has it) in the same run, with the ratio. Peak memory (ru_maxrss) is print
 from __future__ import annotations
 
 import argparse
+import io
 import os
 import resource
+import shutil
 import sys
 import tempfile
+from dataclasses import replace
 from pathlib import Path
 
 import yaml
 
-from robopose.config import load_arm
+from robopose.config import load_arm, save_arm
 from robopose.config.source import Document
+from robopose.config.yaml_text import YamlText
 from robopose.errors import ConfigError
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from timing import median_time
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def _refused(path: Path):
@@ -89,8 +98,52 @@ def main() -> None:
     print(f"legal document, {len(legal) / 2**20:.1f} MiB, ~200,000 values:")
     print(f"  {'bounded Document (lines recorded)':<36}{bounded:9.3f} s")
     print(f"  {'plain yaml.load, ' + loader.__name__:<36}{plain:9.3f} s   ratio {bounded / plain:.2f}")
+    _round_trip(legal, chain_yaml, folder, args.repeats)
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"{'peak memory (ru_maxrss)':<38}{peak:9.0f} MiB")
+
+
+def _round_trip(legal: str, chain_yaml: Path, folder: Path, repeats: int) -> None:
+    """What a save into an existing file costs, and what ruamel.yaml's round-trip mode (the
+    library not adopted) would cost and keep, measured in the same run when it is installed."""
+    ms = 1e3
+    chain = load_arm(chain_yaml)
+    edited = replace(chain, poses=(("bent", chain.tree.zero_pose().replace({"j7": 0.5})),))
+    target = folder / "saved.yaml"
+
+    def save_merged():
+        shutil.copy(chain_yaml, target)
+        save_arm(edited, target)
+
+    def save_fresh():
+        target.unlink(missing_ok=True)
+        save_arm(edited, target)
+
+    print("saving the 1,500-joint YAML chain with one pose added:")
+    print(f"  {'merged into the existing file':<36}{median_time(save_merged, repeats) * ms:9.1f} ms")
+    print(f"  {'written fresh (no file yet)':<36}{median_time(save_fresh, repeats) * ms:9.1f} ms")
+    spans = median_time(lambda: YamlText(legal, "legal.yaml"), repeats)
+    print(f"  {'legal document as YamlText (spans)':<36}{spans:9.3f} s")
+    try:
+        from ruamel.yaml import YAML
+    except ImportError:
+        print("ruamel.yaml not installed: its round-trip mode not measured")
+        return
+    rt = YAML()
+    rt.preserve_quotes = True
+    rt.width = 4096
+    ruamel = median_time(lambda: rt.load(legal), max(1, repeats // 2))
+    bounded = median_time(lambda: Document(legal, "legal.yaml"), repeats)
+    print(f"  {'ruamel.yaml round-trip load':<36}{ruamel:9.3f} s   ratio {ruamel / bounded:.2f} "
+          f"to the bounded Document")
+    files = sorted((ROOT / "configs").glob("*.yaml")) + sorted((ROOT / "examples").glob("*.yaml"))
+    kept = 0
+    for path in files:
+        out = io.StringIO()
+        rt.dump(rt.load(path.read_text()), out)
+        kept += out.getvalue() == path.read_text()
+    print(f"  ruamel.yaml load + dump, unchanged: {kept} of {len(files)} bundled files byte for byte "
+          f"(robopose's merge: all)")
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 from robopose.errors import ModelError, UnknownNameError
@@ -183,10 +184,16 @@ class Arm:
 
     def servo(self, joint: str) -> ServoSpec | None:
         """The servo driving ``joint``, or ``None`` for a joint without one."""
-        for servo in self.servos:
-            if servo.joint == joint:
-                return servo
-        return None
+        return self._servo_of.get(joint)
+
+    @cached_property
+    def _servo_of(self) -> dict[str, ServoSpec]:
+        return {servo.joint: servo for servo in self.servos}
+
+    @cached_property
+    def _written_of(self) -> dict[str, tuple[float, float, float, float]]:
+        return {name: (lower, upper, loaded_lower, loaded_upper)
+                for name, lower, upper, loaded_lower, loaded_upper in self.written_limits}
 
     def limits_to_write(self, joint: str) -> tuple[float, float]:
         """The limits a config gives ``joint`` [rad or m]: each bound as it was loaded while
@@ -196,14 +203,14 @@ class Arm:
         it to."""
         own = self.tree.joint(joint)  # its own limits: a mimic leader's are narrowed in the tree only
         in_force = (float(own.lower), float(own.upper))
-        for name, lower, upper, loaded_lower, loaded_upper in self.written_limits:
-            if name == joint:
-                servo = self.servo(joint)
-                narrowed = servo.narrow(lower, upper) if servo is not None else (lower, upper)
-                return (  # each bound on its own: changing one keeps the other as written
-                    lower if in_force[0] in (narrowed[0], loaded_lower) else in_force[0],
-                    upper if in_force[1] in (narrowed[1], loaded_upper) else in_force[1])
-        return in_force
+        if joint not in self._written_of:
+            return in_force
+        lower, upper, loaded_lower, loaded_upper = self._written_of[joint]
+        servo = self.servo(joint)
+        narrowed = servo.narrow(lower, upper) if servo is not None else (lower, upper)
+        return (  # each bound on its own: changing one keeps the other as written
+            lower if in_force[0] in (narrowed[0], loaded_lower) else in_force[0],
+            upper if in_force[1] in (narrowed[1], loaded_upper) else in_force[1])
 
     def named_pose(self, name: str) -> Pose:
         """A named pose from the config; ``home`` defaults to the zero pose, ``rest`` to home."""
