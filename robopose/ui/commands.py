@@ -191,6 +191,11 @@ class RequestQuit:
 
 
 @dataclass(frozen=True)
+class SaveAndQuit:
+    """The quit prompt's first answer: save the arm and the animation, then quit."""
+
+
+@dataclass(frozen=True)
 class Save:
     pass
 
@@ -313,7 +318,7 @@ EditorCommand = (
     Press | Motion | Release | DoubleClick | Wheel | SelectJoint | Nudge | SetJoint | SolveStep
     | SolveFull | ToggleAvoidance | RemoveSelectedTarget | ScaleWeight | SetView | FitView
     | Resize | BeginEntry | EntryInput | EntryBackspace | EntryCommit | Answer | Cancel | Undo
-    | Redo | ToggleHelp | RequestQuit | Save | Saved | Failed | Tick | OfferRestore
+    | Redo | ToggleHelp | RequestQuit | SaveAndQuit | Save | Saved | Failed | Tick | OfferRestore
     | LibrarySelect | LibraryApply | LibraryDelete | MirrorPose | AddChildJoint
     | RemoveSelectedJoint | CycleKind | KeyFromPose | KeyFromLibrary | TeachSelected
     | TorqueSelected | ToggleSidePage | HardwareReport | CapturedPose

@@ -15,10 +15,37 @@ from robopose.ui.commands import Command
 from robopose.ui.draw import primitives as pr
 from robopose.ui.draw.style import Theme
 from robopose.ui.panel import Help, Key, Pointer, PointerKind, Rect
-from robopose.ui.state import EditorState
+from robopose.ui.state import EditorState, Question
 
 _YES = (pygame.K_y, pygame.K_RETURN, pygame.K_KP_ENTER)
 _NO = (pygame.K_n, pygame.K_ESCAPE)
+_ENTER = (pygame.K_RETURN, pygame.K_KP_ENTER)
+# Questions whose "yes" throws unsaved work away: Enter does not answer them yes.
+_DISCARDING = (Question.DISCARD_ANIMATION_OPEN, Question.DISCARD_ANIMATION_NEW)
+
+
+def _answer(key: int, question: Question) -> list[Command]:
+    """The commands a key answers ``question`` with (none: the key does nothing there)."""
+    if question is Question.QUIT:  # Y and N would be ambiguous here: the keys say what they do
+        if key in (*_ENTER, pygame.K_s):
+            return [c.SaveAndQuit()]
+        if key == pygame.K_d:
+            return [c.Answer(True)]
+        return [c.Answer(False)] if key == pygame.K_ESCAPE else []
+    if key in _NO:
+        return [c.Answer(False)]
+    if question in _DISCARDING:
+        return [c.Answer(True)] if key in (pygame.K_y, pygame.K_d) else []
+    return [c.Answer(True)] if key in _YES else []
+
+
+def answer_keys(question: Question) -> str:
+    """The keys line under ``question``."""
+    if question is Question.QUIT:
+        return "S / Enter: save and quit      D: discard and quit      Esc: cancel"
+    if question in _DISCARDING:
+        return "Y: discard them      N / Esc: keep them"
+    return "Y / Enter: yes      N / Esc: no"
 
 
 @lru_cache(maxsize=2)
@@ -72,9 +99,7 @@ class Dialogs:
 
     def key(self, key: Key, state: EditorState) -> list[Command] | None:
         if state.question is not None:
-            if key.key in _YES:
-                return [c.Answer(True)]
-            return [c.Answer(False)] if key.key in _NO else []
+            return _answer(key.key, state.question)
         if state.entry is not None:
             if key.key in (pygame.K_RETURN, pygame.K_KP_ENTER):
                 return [c.EntryCommit()]
@@ -94,7 +119,7 @@ class Dialogs:
             _help(surface, self.entries, theme)
         if state.question is not None:
             _box(surface, [(state.question.value, theme.label),
-                           ("Y / Enter: yes      N / Esc: no", theme.text_dim)], theme, 620)
+                           (answer_keys(state.question), theme.text_dim)], theme, 680)
         elif state.entry is not None:
             _box(surface, [(f"Type the {state.entry.purpose.value}:", theme.label),
                            (state.entry.text + "_", theme.selected),

@@ -44,7 +44,7 @@ _ASKED_BY_TIMELINE = frozenset(TIMELINE_QUESTIONS.values())
 
 # While a question or a text entry is open, only these reach the state: the prompt's own
 # commands, a stop, and what time and the runner bring.
-MODAL = (c.Answer, c.Cancel, c.EntryInput, c.EntryBackspace, c.EntryCommit, c.Resize, c.Tick,
+MODAL = (c.Answer, c.SaveAndQuit, c.Cancel, c.EntryInput, c.EntryBackspace, c.EntryCommit, c.Resize, c.Tick,
          c.Saved, c.Failed, c.Motion, c.HardwareReport, c.CapturedPose, hs.Stop, tc.Advance,
          tf.Opened, tf.SavedAnimation, tf.FileFailed, tf.RenderProgress)
 _UNDO_STEPS = (c.Undo, c.Redo, tc.TimelineUndo, tc.TimelineRedo)
@@ -84,7 +84,28 @@ def _settled(before: EditorState, after: EditorState, command: Command) -> Edito
     if ts.effects or h.effects:
         after = replace(after, effects=(*after.effects, *ts.effects, *h.effects),
                         timeline=replace(ts, effects=()), hardware=replace(h, effects=()))
+    if after.quit_after_save:  # quit once the saves asked for landed; a failed one stops it
+        if isinstance(command, (c.Failed, tf.FileFailed, c.Cancel)):
+            after = replace(after, quit_after_save=False, message=f"{after.message}; not quitting")
+        elif not after.dirty and not after.timeline.dirty:
+            after = session.request_quit(replace(after, quit_after_save=False))
     return after
+
+
+def _save_and_quit(s: EditorState) -> EditorState:
+    """Save what is unsaved (the arm, the animation), and quit when both saves have landed."""
+    s = replace(s, question=None)
+    if s.timeline.dirty and s.timeline.path is None:
+        return replace(s, message="the animation has no file yet: save it as (Ctrl+Shift+E), "
+                                  "then quit")
+    if s.dirty and s.path is None:
+        return replace(s, message="no file to save the arm to; not quitting")
+    out = replace(s, quit_after_save=True, message="saving, then quitting")
+    if s.dirty:
+        out = session.save(out)
+    if s.timeline.dirty:
+        out = on_timeline(out, te.apply_timeline(out.timeline, tf.SaveAnimation()))
+    return out
 
 
 def on_timeline(state: EditorState, ts: TimelineState) -> EditorState:
@@ -167,6 +188,8 @@ def _editor(s: EditorState, command: EditorCommand) -> EditorState:
             if s.timeline.dirty and not s.dirty:
                 return replace(s, question=Question.QUIT)
             return session.request_quit(s)
+        case c.SaveAndQuit():
+            return _save_and_quit(s)
         case c.Save():
             return session.save(s)
         case c.Saved(doc):

@@ -95,7 +95,7 @@ class Entry:
 class Question(Enum):
     """What a yes/no prompt asks."""
 
-    QUIT = "Quit without saving the changes?"
+    QUIT = "There are unsaved changes. Save them before quitting?"
     REMOVE_JOINT = "Remove the selected joint and everything below it?"
     RESTORE = "Restore the unsaved work found in the recovery file?"
     DELETE_POSE = "Delete the selected library pose?"
@@ -152,6 +152,7 @@ class EditorState:
     message: str = ""
     effects: tuple[Effect, ...] = ()
     quit: bool = False
+    quit_after_save: bool = False  # "save and quit" asked: quit once everything is saved
     recovery: Path | None = None
     last_autosave: float = 0.0  # [s] clock time of the last autosave
     recovery_written: bool = False  # an autosave went out since the recovery file was deleted

@@ -88,7 +88,7 @@ def test_quit_with_unsaved_changes_asks_first(figure_state):
             post(pygame.KEYDOWN, key=pygame.K_q, mod=pygame.KMOD_CTRL, unicode="")
         if frame == 2:
             assert state.question is Question.QUIT
-            post(pygame.KEYDOWN, key=pygame.K_y, mod=0, unicode="")
+            post(pygame.KEYDOWN, key=pygame.K_d, mod=0, unicode="")  # discard and quit
 
     result = run(dirty, max_frames=10, clock=FakeClock(), fps=None, before_frame=script)
     assert result.state.quit and result.frames == 3  # quits in the frame that got the answer

@@ -107,7 +107,10 @@ def test_entry_mode_takes_text_and_editing_keys(planar_state):
 def test_question_mode_answers(planar_state):
     s = replace(planar_state, question=Question.QUIT)
     m = InputMapper()
-    assert m.translate(key(pygame.K_y), 0, s) == [c.Answer(True)]
+    assert m.translate(key(pygame.K_RETURN), 0, s) == [c.SaveAndQuit()]
+    assert m.translate(key(pygame.K_d), 0, s) == [c.Answer(True)]
+    assert m.translate(key(pygame.K_y), 0, replace(s, question=Question.REMOVE_JOINT)) == [
+        c.Answer(True)]
     assert m.translate(key(pygame.K_ESCAPE), 0, s)[-1] == c.Answer(False)  # after the stop
     assert m.translate(key(pygame.K_TAB), 0, s) == []
 

@@ -79,7 +79,7 @@ def test_pointer_goes_to_the_panel_it_lands_on():
 
 
 def test_an_open_dialog_takes_keys_and_clicks_but_not_the_stop():
-    state = replace(initial_state(omx_arm()), question=Question.QUIT)
+    state = replace(initial_state(omx_arm()), question=Question.REMOVE_JOINT)
     dialogs = Dialogs()
     assert dialogs.key(Key(pygame.K_y), state) == [c.Answer(True)]
     assert dialogs.key(Key(pygame.K_a), state) == []
