@@ -21,18 +21,19 @@ below either way.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 
 import yaml
 from yaml.composer import Composer
 from yaml.constructor import SafeConstructor
-from yaml.events import AliasEvent, MappingStartEvent, SequenceStartEvent
+from yaml.events import AliasEvent, Event, MappingStartEvent, SequenceStartEvent
 from yaml.resolver import Resolver
 
 from robopose.config.limits import MAX_YAML_ALIASES, MAX_YAML_DEPTH, MAX_YAML_NODES
 from robopose.errors import ConfigError
 
 try:
-    from yaml.cyaml import CParser as _Parser
+    from yaml._yaml import CParser as _Parser  # what yaml.cyaml builds its loaders on
 
     _LIBYAML = True
 except ImportError:  # PyYAML built without libyaml
@@ -50,6 +51,8 @@ except ImportError:  # PyYAML built without libyaml
 
 class _BoundedComposer(Composer):
     """PyYAML's composer, counting depth, values and aliases as it goes."""
+
+    peek_event: Callable[[], Event]  # from the parser it is mixed with
 
     def _start_bounds(self, file: str) -> None:
         self._file = file
@@ -75,20 +78,20 @@ class _BoundedComposer(Composer):
     def compose_node(self, parent, index):
         event = self.peek_event()
         if isinstance(event, AliasEvent):
-            anchor = event.anchor
-            if anchor in self._open:
-                raise self._refuse(f"YAML: alias *{anchor} is used inside its own anchor "
-                                   f"&{anchor} (a recursive structure)", event.start_mark)
+            alias = event.anchor or ""  # an alias always names its anchor
+            if alias in self._open:
+                raise self._refuse(f"YAML: alias *{alias} is used inside its own anchor "
+                                   f"&{alias} (a recursive structure)", event.start_mark)
             self._aliases += 1
             if self._aliases > MAX_YAML_ALIASES:
                 raise self._refuse(f"YAML: more than {MAX_YAML_ALIASES:,} aliases",
                                    event.start_mark)
             node = super().compose_node(parent, index)  # an undefined alias raises here
-            weight = self._weights[anchor]
+            weight = self._weights[alias]
             self._count(weight, weight, event.start_mark)
             return node
         collection = isinstance(event, (SequenceStartEvent, MappingStartEvent))
-        anchor = event.anchor
+        anchor = getattr(event, "anchor", None)  # collections and scalars may have one
         if collection:
             if self._depth >= MAX_YAML_DEPTH:
                 raise self._refuse(f"YAML: nested more than {MAX_YAML_DEPTH} levels deep",

@@ -109,8 +109,9 @@ class Document:
                         line=key_node.start_mark.line + 1,
                         key=format_path(path),
                     )
-                self.lines[(*path, key)] = key_node.start_mark.line + 1
-                out[key] = self._build(loader, value_node, (*path, key))
+                child = (*path, key)
+                self.lines[child] = key_node.start_mark.line + 1
+                out[key] = self._build(loader, value_node, child)
             return out
         if isinstance(node, yaml.SequenceNode):
             return [self._build(loader, item, (*path, i)) for i, item in enumerate(node.value)]
