@@ -64,7 +64,12 @@ def save_pose(path: Path, name: str, pose, arm) -> str:
     chosen = _free(name, set(poses))
     poses[chosen] = {n: round(float(v), 6) for n, v in pose.as_dict().items()}
     data["poses"] = poses
-    write_text_atomic(path, yaml.safe_dump(data, sort_keys=False, default_flow_style=None))
+    if path.exists():  # the user's file: only the new pose is written into it
+        from robopose.config.roundtrip import update_config_file
+
+        update_config_file(path, lambda _: data)
+    else:
+        write_text_atomic(path, yaml.safe_dump(data, sort_keys=False, default_flow_style=None))
     return chosen
 
 

@@ -91,3 +91,16 @@ def test_update_config_file_edits_the_plain_data(omx: Path) -> None:
     assert "  home: {joint1: 0.5, joint2: -1.05, joint3: 0.35, joint4: 0.70, gripper: 0.0}\n" in text
     assert "rest:" not in text
     assert dict(load_arm(omx).poses)["home"]["joint1"] == 0.5
+
+
+def test_a_captured_pose_is_added_to_a_poses_file_as_one_line(tmp_path: Path) -> None:
+    from robopose.cli.capture import save_pose
+
+    path = tmp_path / "poses.yaml"
+    text = "# poses taken on the bench\nposes:\n  a: {joint1: 0.30}   # first\n"
+    path.write_text(text)
+    arm = load_arm(CONFIGS / "openmanipulator_x.yaml")
+    assert save_pose(path, "a", arm.tree.zero_pose().replace({"joint1": 0.5}), arm) == "a_2"
+    after = path.read_text()
+    assert after.startswith(text) and after.count("\n") == text.count("\n") + 1
+    assert "a_2: {joint1: 0.5" in after
