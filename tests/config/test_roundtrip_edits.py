@@ -3,7 +3,6 @@ changes, the file's text stays as written everywhere else."""
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 import pytest
@@ -11,8 +10,6 @@ import pytest
 from robopose.config import load_arm
 from robopose.config.roundtrip import DELETE, set_config_values, update_config_file
 from robopose.errors import ConfigError
-
-CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 
 
 def _changed_lines(before: str, after: str) -> list[tuple[str, str]]:
@@ -26,11 +23,42 @@ def _changed_lines(before: str, after: str) -> list[tuple[str, str]]:
     return out
 
 
+ARM = """\
+# A two-joint arm on the bench.
+version: 1
+joints:
+  - {name: joint1, axis: [0, 0, 1], limits: [-3.14159, 3.14159]}
+  - {name: joint2, parent: joint1, axis: [0, 1, 0], xyz: [0, 0, 0.05], limits: [-1.5, 1.5]}
+effectors:
+  - {name: tip, joint: joint2, point: [0.1, 0, 0]}
+servos:
+  joint1: {id: 11, model: XM430-W350, max_velocity: 2.0, max_acceleration: 8.0}
+  # the second servo drives a 2:1 belt
+  joint2: {id: 12, model: XM430-W350, ratio: 2.0, max_velocity: 1.0}
+bus:
+  port: null          # null: the simulated bus; a real arm: /dev/ttyUSB0 (U2D2)
+  baudrate: 1000000
+poses:
+  home: {joint1: 0.0, joint2: -1.05}
+  rest: {joint1: 0.0, joint2: 0.70}
+collision:
+  radius: 0.015
+  allowed:
+    # pairs that never meet
+    - {pair: [base, joint2], reason: "never in contact"}
+    - {pair: [joint1, floor], reason: "turns on the base plate"}
+"""
+
+
+def write_arm(folder: Path) -> Path:
+    path = folder / "arm.yaml"
+    path.write_text(ARM)
+    return path
+
+
 @pytest.fixture
 def omx(tmp_path: Path) -> Path:
-    path = tmp_path / "omx.yaml"
-    shutil.copy(CONFIGS / "openmanipulator_x.yaml", path)
-    return path
+    return write_arm(tmp_path)
 
 
 def test_calibration_values_change_only_their_servo_line(omx: Path) -> None:
@@ -54,16 +82,16 @@ def test_calibration_values_change_only_their_servo_line(omx: Path) -> None:
 
 def test_list_items_by_index_new_sections_and_removals(omx: Path) -> None:
     before = omx.read_text()
-    set_config_values(omx, {"joints.1.limits.1": 1.25, "servos.gripper.ratio": DELETE,
+    set_config_values(omx, {"joints.1.limits.1": 1.25, "servos.joint2.ratio": DELETE,
                             "collision.allowed.1": DELETE,
-                            "mirror": [{"left": "joint2", "right": "joint3"}]})
+                            "mirror": [{"left": "joint1", "right": "joint2"}]})
     after = omx.read_text()
-    assert "limits: [-1.5, 1.25]}" in after and "ratio: 100.0" not in after
-    assert "joint3, gripper" not in after
-    assert after.endswith("mirror:\n  - {left: joint2, right: joint3}\n")
+    assert "limits: [-1.5, 1.25]}" in after and "ratio: 2.0" not in after
+    assert "joint1, floor" not in after
+    assert after.endswith("mirror:\n  - {left: joint1, right: joint2}\n")
     comments = [line for line in before.splitlines() if line.lstrip().startswith("#")]
     assert comments == [line for line in after.splitlines() if line.lstrip().startswith("#")]
-    assert load_arm(omx).mirror[0].right == "joint3"
+    assert load_arm(omx).mirror[0].right == "joint2"
 
 
 def test_a_file_that_does_not_parse_is_refused_at_its_line_and_left_alone(tmp_path: Path) -> None:
@@ -88,7 +116,7 @@ def test_update_config_file_edits_the_plain_data(omx: Path) -> None:
         del data["poses"]["rest"]
 
     text = update_config_file(omx, edit)
-    assert "  home: {joint1: 0.5, joint2: -1.05, joint3: 0.35, joint4: 0.70, gripper: 0.0}\n" in text
+    assert "  home: {joint1: 0.5, joint2: -1.05}\n" in text
     assert "rest:" not in text
     assert dict(load_arm(omx).poses)["home"]["joint1"] == 0.5
 
@@ -99,7 +127,7 @@ def test_a_captured_pose_is_added_to_a_poses_file_as_one_line(tmp_path: Path) ->
     path = tmp_path / "poses.yaml"
     text = "# poses taken on the bench\nposes:\n  a: {joint1: 0.30}   # first\n"
     path.write_text(text)
-    arm = load_arm(CONFIGS / "openmanipulator_x.yaml")
+    arm = load_arm(write_arm(tmp_path))
     assert save_pose(path, "a", arm.tree.zero_pose().replace({"joint1": 0.5}), arm) == "a_2"
     after = path.read_text()
     assert after.startswith(text) and after.count("\n") == text.count("\n") + 1
