@@ -111,6 +111,13 @@ class RemoveSelectedTarget:
 
 
 @dataclass(frozen=True)
+class CycleTargetEffector:
+    """Give the selected target to the next (``offset`` 1) or previous (−1) free effector."""
+
+    offset: int = 1
+
+
+@dataclass(frozen=True)
 class ScaleWeight:
     factor: float
 
@@ -321,7 +328,7 @@ EditorCommand = (
     | Redo | ToggleHelp | RequestQuit | SaveAndQuit | Save | Saved | Failed | Tick | OfferRestore
     | LibrarySelect | LibraryApply | LibraryDelete | MirrorPose | AddChildJoint
     | RemoveSelectedJoint | CycleKind | KeyFromPose | KeyFromLibrary | TeachSelected
-    | TorqueSelected | ToggleSidePage | HardwareReport | CapturedPose
+    | TorqueSelected | ToggleSidePage | HardwareReport | CapturedPose | CycleTargetEffector
 )
 Command = EditorCommand | TimelineCommand | FileCommand | HardwareCommand
 

@@ -156,6 +156,8 @@ def _editor(s: EditorState, command: EditorCommand) -> EditorState:
             return posing.toggle_avoidance(s)
         case c.RemoveSelectedTarget():
             return posing.remove_target(s, s.selected_target)
+        case c.CycleTargetEffector(offset):
+            return posing.cycle_target_effector(s, offset)
         case c.ScaleWeight(factor):
             return posing.scale_weight(s, factor)
         case c.SetView(preset):

@@ -97,6 +97,7 @@ def _cases(s):
         (c.Redo(), message("nothing to redo")),
         (c.ToggleHelp(), lambda b, a: a.help),
         (c.RequestQuit(), lambda b, a: a.question is Question.QUIT),
+        (c.CycleTargetEffector(1), message("select a target first")),
         (c.SaveAndQuit(), message("save it as (Ctrl+Shift+E)")),
         (c.Save(), message("no file")),
         (c.Saved(s.doc), message("saved")),
