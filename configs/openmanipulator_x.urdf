@@ -2,7 +2,10 @@
 <!-- OpenMANIPULATOR-X kinematics and collision shapes (no meshes, no inertia), for import tests
      and examples. The collision cylinders are read as capsules of the same axis and radius:
      they are the capsules of openmanipulator_x.yaml's collision section.
-     The gripper's second finger (a mimic joint upstream) is left out: robopose drives one finger. -->
+     Joint frames from ROBOTIS-GIT/open_manipulator open_manipulator_description/urdf/
+     open_manipulator_x/open_manipulator_x_arm.urdf.xacro at 3fd6fa94727f863deec52d4f461f39a5fe4d2b10
+     (joint names as openmanipulator_x.yaml's); the second finger, gripper_sub, mimics the first
+     as it does there. -->
 <robot name="OpenMANIPULATOR-X">
   <link name="world"/>
   <link name="link1">
@@ -43,6 +46,13 @@
   <link name="end_effector"/>
   <link name="gripper">
     <!-- one finger, 44 mm long and 15 mm thick -->
+    <collision>
+      <origin xyz="0.022 0 0" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.0075" length="0.044"/></geometry>
+    </collision>
+  </link>
+  <link name="gripper_sub">
+    <!-- the other finger -->
     <collision>
       <origin xyz="0.022 0 0" rpy="0 1.5707963267948966 0"/>
       <geometry><cylinder radius="0.0075" length="0.044"/></geometry>
@@ -92,5 +102,13 @@
     <origin xyz="0.0817 0.021 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="-0.010" upper="0.019" effort="1" velocity="4.8"/>
+  </joint>
+  <joint name="gripper_sub" type="prismatic">
+    <parent link="link5"/>
+    <child link="gripper_sub"/>
+    <origin xyz="0.0817 -0.021 0" rpy="0 0 0"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-0.010" upper="0.019" effort="1" velocity="4.8"/>
+    <mimic joint="gripper" multiplier="1" offset="0"/>
   </joint>
 </robot>

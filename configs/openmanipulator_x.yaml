@@ -1,5 +1,8 @@
 # ROBOTIS OpenMANIPULATOR-X (RM-X52-TNM): four XM430-W350 in the arm, one in the gripper.
-# Kinematics from the manufacturer's URDF; angles in rad, lengths in m.
+# Kinematics from the manufacturer's description, ROBOTIS-GIT/open_manipulator
+#   open_manipulator_description/urdf/open_manipulator_x/open_manipulator_x_arm.urdf.xacro
+#   at 3fd6fa94727f863deec52d4f461f39a5fe4d2b10; there, as here, the second finger
+#   (gripper_sub) mimics the first. Angles in rad, lengths in m.
 version: 1
 name: OpenMANIPULATOR-X
 joints:
@@ -8,9 +11,11 @@ joints:
   - {name: joint3, parent: joint2, type: revolute, axis: [0, 1, 0], xyz: [0.024, 0, 0.128], limits: [-1.5, 1.4]}
   - {name: joint4, parent: joint3, type: revolute, axis: [0, 1, 0], xyz: [0.124, 0, 0], limits: [-1.7, 1.97]}
   - {name: gripper, parent: joint4, type: prismatic, axis: [0, 1, 0], xyz: [0.0817, 0.021, 0], limits: [-0.010, 0.019]}
+  - {name: gripper_sub, parent: joint4, type: prismatic, axis: [0, -1, 0], xyz: [0.0817, -0.021, 0], limits: [-0.010, 0.019], mimic: {joint: gripper}}
 effectors:
   - {name: end_effector, joint: joint4, point: [0.126, 0, 0]}
   - {name: gripper, joint: gripper, point: [0, 0, 0]}
+  - {name: gripper_sub, joint: gripper_sub, point: [0, 0, 0]}
 servos:
   joint1: {id: 11, model: XM430-W350, max_velocity: 2.0, max_acceleration: 8.0}
   joint2: {id: 12, model: XM430-W350, max_velocity: 2.0, max_acceleration: 8.0}
@@ -39,8 +44,10 @@ collision:
     # The wrist: the gripper servo and palm (about 40 mm across) out to the fingers' root.
     joint4:
       - {type: capsule, from: [0, 0, 0], to: [0.07, 0, 0], radius: 0.02}
-    # One finger (the other mirrors it): 44 mm long out to the end effector, 15 mm thick.
+    # Each finger: 44 mm long out to the end effector, 15 mm thick.
     gripper:
+      - {type: capsule, from: [0, 0, 0], to: [0.044, 0, 0], radius: 0.0075}
+    gripper_sub:
       - {type: capsule, from: [0, 0, 0], to: [0.044, 0, 0], radius: 0.0075}
     # The base: joint1's servo standing on the base plate, 46.5 mm tall.
     base:
@@ -50,3 +57,5 @@ collision:
     - {pair: [base, joint2], reason: "never in contact in 10000 random poses (closest 2.3 mm)"}
     - {pair: [joint3, gripper], reason: "never in contact in 10000 random poses (closest 54.0 mm)"}
     - {pair: [joint1, floor], reason: "5.0 mm apart in every one of 10000 random poses: no joint moves them"}
+    - {pair: [joint3, gripper_sub], reason: "never in contact in 10000 random poses (closest 54.1 mm)"}
+    - {pair: [gripper, gripper_sub], reason: "never in contact in 10000 random poses (closest 7.2 mm)"}

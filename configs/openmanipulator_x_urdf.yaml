@@ -23,3 +23,5 @@ collision:
     - {pair: [base, joint2], reason: "never in contact in 10000 random poses (closest 2.3 mm)"}
     - {pair: [joint3, gripper], reason: "never in contact in 10000 random poses (closest 54.0 mm)"}
     - {pair: [joint1, floor], reason: "5.0 mm apart in every one of 10000 random poses: no joint moves them"}
+    - {pair: [joint3, gripper_sub], reason: "never in contact in 10000 random poses (closest 54.1 mm)"}
+    - {pair: [gripper, gripper_sub], reason: "never in contact in 10000 random poses (closest 7.2 mm)"}

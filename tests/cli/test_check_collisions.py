@@ -50,7 +50,7 @@ def test_a_named_pose_in_collision_exits_1(tmp_path, capsys):
 def test_a_clear_config_says_what_was_checked(capsys):
     assert main(["check", str(OMX)]) == 0
     out = capsys.readouterr().out
-    assert "collisions: 12 pairs checked; the named poses (home, rest) are clear" in out
+    assert "collisions: 16 pairs checked; the named poses (home, rest) are clear" in out
 
 
 def test_play_refuses_an_animation_through_the_table_before_opening_the_bus(tmp_path, capsys,

@@ -93,7 +93,7 @@ def test_listing_without_suggest_changes_nothing(capsys):
     before = OMX.read_text()
     assert main(["collisions", str(OMX)]) == 0
     out = capsys.readouterr().out
-    assert "12 pairs checked, 3 allowed" in out and "checked: joint2 – floor" in out
+    assert "16 pairs checked, 5 allowed" in out and "checked: joint2 – floor" in out
     assert "allowed: joint1 – floor (5.0 mm apart" in out
     assert OMX.read_text() == before
 

@@ -14,8 +14,8 @@ def test_export_writes_every_joint_at_the_rate(tmp_path, suffix, reader, capsys)
     out = tmp_path / f"wave{suffix}"
     assert main(["export", CONFIG, WAVE, "--out", str(out), "--rate", "50"]) == 0
     traj = reader(out)
-    assert traj.names == ("joint1", "joint2", "joint3", "joint4", "gripper")
-    assert traj.units == ("rad", "rad", "rad", "rad", "m")
+    assert traj.names == ("joint1", "joint2", "joint3", "joint4", "gripper", "gripper_sub")
+    assert traj.units == ("rad", "rad", "rad", "rad", "m", "m")
     assert np.allclose(np.diff(traj.times), 1 / 50)
     assert "wrote" in capsys.readouterr().out
 
