@@ -392,3 +392,21 @@ def test_a_save_through_a_symbolic_link_edits_its_target(tmp_path: Path) -> None
     assert link.is_symlink()
     assert comment_lines(target.read_text()) == comment_lines(REPORTED)
     assert "wave" in dict(load_arm(link).poses)
+
+
+def test_saving_over_a_hostile_file_is_refused_by_the_bounded_loader(tmp_path: Path) -> None:
+    """The file a save merges into is read like every load: an alias bomb there is refused
+    at its line before anything is built, and the file is left as it is."""
+    from robopose.errors import ConfigError
+
+    source = tmp_path / "arm.yaml"
+    source.write_text(REPORTED)
+    arm = load_arm(source)
+    lines = ["a: &a [lol, lol, lol, lol, lol, lol, lol, lol, lol]"]
+    lines += [f"{chr(97 + i)}: &{chr(97 + i)} [{', '.join([f'*{chr(96 + i)}'] * 9)}]"
+              for i in range(1, 10)]
+    bomb = "\n".join(lines) + "\n"
+    source.write_text(bomb)
+    with pytest.raises(ConfigError, match=r"arm.yaml:\d+: YAML: more than 250,000 values.*not saved"):
+        save_arm(arm, source)
+    assert source.read_text() == bomb
