@@ -80,6 +80,9 @@ def _settled(before: EditorState, after: EditorState, command: Command) -> Edito
         after = replace(after, focus=Focus.TIMELINE)
     if after.doc.arm is not after.timeline.arm and after.doc.arm != after.timeline.arm:
         after = replace(after, timeline=rebase(after.timeline, after.doc.arm))
+    if after.doc.pose != before.doc.pose or after.doc.targets != before.doc.targets:
+        # the residuals are those of the pose shown, however it moved (a solve's verdict stays)
+        after = replace(after, solver=posing.measured(after, after.solver is not before.solver))
     ts, h = after.timeline, after.hardware
     if ts.effects or h.effects:
         after = replace(after, effects=(*after.effects, *ts.effects, *h.effects),

@@ -24,13 +24,16 @@ VIEW_OPTIONS = DrawOptions(unit=1.0)  # the window keeps one size of lines and t
 
 
 def scene_of(state: EditorState) -> Scene:
-    """What the viewport shows of ``state``: the arm, its targets, collisions, onion ghosts."""
+    """What the viewport shows of ``state``: the arm, its targets (not while the timeline is
+    scrubbed or played: the arm follows the animation then), collisions, onion ghosts."""
     doc = state.doc
     found = look(doc.arm, doc.pose)
+    ts = state.timeline
+    following = ts.drag is not None or ts.playback.playing
     return Scene(
         doc.arm.tree,
         doc.pose,
-        targets=doc.target_points,
+        targets={} if following else doc.target_points,
         unreachable=state.unreachable,
         selected=state.selected,
         hovered=state.hovered,

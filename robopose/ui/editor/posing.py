@@ -75,6 +75,23 @@ def select_joint(state: EditorState, offset: int) -> EditorState:
 # -- the solver ------------------------------------------------------------------------------
 
 
+def measured(state: EditorState, solved: bool) -> SolverStatus:
+    """The solver status for the pose on screen as it is: each target's distance [m] from its
+    effector, after the pose or the targets changed. Unless the change was a solve (``solved``:
+    its verdict stands), the last solve's verdict no longer holds: a joint drag, a mirror, a
+    library pose, undo, a structure edit, the timeline."""
+    doc, tree = state.doc, state.tree
+    if not doc.targets:
+        return SolverStatus()
+    effectors = arm_geometry(tree, doc.pose).effectors
+    errors = tuple(sorted((t.effector, float(np.linalg.norm(
+        effectors[tree.effector_index(t.effector)] - np.asarray(t.position))))
+        for t in doc.targets))
+    if solved or errors == state.solver.errors:
+        return replace(state.solver, errors=errors)
+    return SolverStatus(errors, converged=False, note="posed")
+
+
 def _status(result, note: str, blocked: tuple[str, ...] = ()) -> SolverStatus:
     return SolverStatus(tuple(sorted(result.errors.items())), bool(result.converged),
                         int(result.iterations), note, blocked)
