@@ -80,6 +80,8 @@ def _settled(before: EditorState, after: EditorState, command: Command) -> Edito
         after = replace(after, focus=Focus.TIMELINE)
     if after.doc.arm is not after.timeline.arm and after.doc.arm != after.timeline.arm:
         after = replace(after, timeline=rebase(after.timeline, after.doc.arm))
+    if isinstance(command, tf.Opened) and after.timeline.animation is not before.timeline.animation:
+        after = session.frame_animation(after)  # the whole motion in view, as a new arm is
     if after.doc.pose != before.doc.pose or after.doc.targets != before.doc.targets:
         # the residuals are those of the pose shown, however it moved (a solve's verdict stays)
         after = replace(after, solver=posing.measured(after, after.solver is not before.solver))

@@ -17,6 +17,13 @@ from robopose.ui.hardware.view import hardware_panel_layout
 from robopose.ui.state import PANEL_WIDTH, STATUS_HEIGHT, Layout, initial_state
 from tests.helpers import CONFIGS
 
+
+@pytest.fixture(autouse=True)
+def own_settings(tmp_path, monkeypatch):
+    """The recent-files list goes to a folder of the test's own, not the user's."""
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "settings"))
+
+
 MIN_HEIGHT = 13  # [px]
 MIN_CONTRAST = 4.5
 

@@ -5,6 +5,7 @@ applied and keyed (by its name), and a config pose as before."""
 import argparse
 
 import pygame
+import pytest
 
 from robopose.cli.edit_panels import with_panels
 from robopose.config import load_arm
@@ -12,6 +13,13 @@ from robopose.ui.app import run
 from robopose.ui.editor.library import Home, entries, selected
 from robopose.ui.state import Layout, initial_state
 from tests.helpers import CONFIGS, ROOT
+
+
+@pytest.fixture(autouse=True)
+def own_settings(tmp_path, monkeypatch):
+    """The recent-files list goes to a folder of the test's own, not the user's."""
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "settings"))
+
 
 DANCE = ROOT / "examples" / "branching_dance.yaml"
 

@@ -16,6 +16,12 @@ from robopose.ui.state import Layout, Question, initial_state
 from tests.helpers import CONFIGS, ROOT
 
 
+@pytest.fixture(autouse=True)
+def own_settings(tmp_path, monkeypatch):
+    """The recent-files list goes to a folder of the test's own, not the user's."""
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "settings"))
+
+
 class FakeClock:
     def __init__(self):
         self.t = 0.0

@@ -33,6 +33,18 @@ def fit_view(state: EditorState) -> EditorState:
     return replace(state, camera=camera)
 
 
+def frame_animation(state: EditorState, samples: int = 32) -> EditorState:
+    """The camera zoomed to show the arm all through the animation on the timeline (at
+    ``samples`` + 1 evenly spaced times) and the targets."""
+    motion = state.timeline.timeline
+    if len(motion) == 0:
+        return state
+    poses = [motion.sample(motion.duration * k / samples).clip(state.tree)
+             for k in range(samples + 1)]
+    camera = framed(state.camera, state.tree, poses, [t.position for t in state.doc.targets])
+    return replace(state, camera=camera)
+
+
 def zoom(state: EditorState, x: float, y: float, steps: float) -> EditorState:
     if not state.layout.in_viewport(x, y):
         return state
