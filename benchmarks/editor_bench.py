@@ -121,8 +121,10 @@ def measure_playback(frames: int, live: bool) -> tuple[float, float]:
     streamed live to a simulated bus when ``live``."""
     from robopose.cli.edit_panels import SimPorts
     from robopose.config.animation_file import load_animation
+    from robopose.drivers import open_live_follower
     from robopose.motion import Loop
     from robopose.ui import effects as fx
+    from robopose.ui.hardware.ports import follow_ports
     from robopose.ui.hardware.session import HardwareSession
     from robopose.ui.hardware.state import LinkStatus
     from robopose.ui.runner import Runner
@@ -138,7 +140,8 @@ def measure_playback(frames: int, live: bool) -> tuple[float, float]:
     timeline = replace(timeline, playback=replace(timeline.playback, playing=True))
     effects = (fx.Connect("sim://"), fx.Live(True)) if live else ()
     state = replace(state, timeline=timeline, effects=effects)
-    hardware = HardwareSession(arm, SimPorts(arm, animation.first_pose)) if live else None
+    connect = follow_ports(open_live_follower, SimPorts(arm, animation.first_pose))
+    hardware = HardwareSession(arm, connect) if live else None
     walls: list[float] = []
     result = run(state, max_frames=frames + 10, clock=time.process_time, fps=None,
                  before_frame=lambda k, s: walls.append(time.perf_counter()),

@@ -68,8 +68,10 @@ def with_panels(state, arm, args: argparse.Namespace):
     (its arm storage is left for the caller)."""
     from dataclasses import replace
 
+    from robopose.drivers import open_live_follower
     from robopose.errors import RoboposeError
     from robopose.ui import effects as fx
+    from robopose.ui.hardware.ports import follow_ports
     from robopose.ui.hardware.session import HardwareSession
     from robopose.ui.hardware.state import SIM_PORT, HardwareState, SidePage
     from robopose.ui.runner import Runner
@@ -90,7 +92,8 @@ def with_panels(state, arm, args: argparse.Namespace):
     side = SidePage.HARDWARE if args.connect or args.live else state.side
     state = replace(state, timeline=timeline, hardware=hardware, side=side,
                     effects=(*state.effects, *effects))
-    runner = Runner(HardwareSession(arm, SimPorts(arm)), AnimationFiles())
+    connect = follow_ports(open_live_follower, SimPorts(arm))  # the ui never builds a bus
+    runner = Runner(HardwareSession(arm, connect), AnimationFiles())
     if args.animation is not None:
         state = runner.carry_out(apply(state, OpenFile(args.animation)))
         timeline = state.timeline

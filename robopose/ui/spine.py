@@ -18,6 +18,7 @@ step). While a question or a typed entry is open only :data:`MODAL` commands rea
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 from pathlib import Path
 
@@ -249,6 +250,8 @@ def _bridge(s: EditorState, command: EditorCommand) -> EditorState:
             out = replace(s, hardware=hardware)
             if hardware.message and hardware.message != s.hardware.message:
                 out = replace(out, message=hardware.message)
+            if hardware.play_time is not None and hardware.play_time != s.hardware.play_time:
+                out = on_timeline(out, follow_the_bus(out.timeline, hardware.play_time))
             return out
         case c.CapturedPose(pose, target):
             if target is CaptureTarget.KEY:
@@ -258,6 +261,15 @@ def _bridge(s: EditorState, command: EditorCommand) -> EditorState:
                         if f"captured_{k}" not in names)
             return editing.save_pose(replace(s, doc=replace(s.doc, pose=pose)), name)
     raise TypeError(f"not an editor command: {command!r}")
+
+
+def follow_the_bus(ts: TimelineState, t: float) -> TimelineState:
+    """``ts`` with the playhead where the driver is, ``t`` [s] into the animation it plays on
+    the bus (a loop wraps), so the screen shows what the arm is commanded."""
+    duration = ts.duration
+    if duration > 0 and t > duration:
+        t = math.fmod(t, duration) if ts.repeats else duration
+    return replace(ts, playhead=max(0.0, t))
 
 
 def _double_click(s: EditorState, x: float, y: float, button: c.Button) -> EditorState:

@@ -18,7 +18,7 @@ from robopose.ui.runner import Runner
 from robopose.ui.state import Layout, initial_state
 from robopose.ui.timeline.state import initial_timeline
 
-from .timeline_support import OMX_FILE, ROOT, SimPorts, omx_arm
+from .timeline_support import OMX_FILE, ROOT, SimPorts, connector, omx_arm
 
 FRAME = 1.0 / 60.0
 
@@ -50,7 +50,7 @@ class Rig:
         self.state = replace(state, timeline=ts, hardware=hardware, doc=replace(state.doc,
                                                                                   pose=rest))
         self.ports = SimPorts(arm)
-        self.runtime = Recording(HardwareSession(arm, self.ports, driver_clock=self.ports.clock))
+        self.runtime = Recording(HardwareSession(arm, connector(self.ports)))
         self.frame = frame  # [s] of app time per frame
         self.t = 0.0
         self.seen: list[dict] = []  # goal ticks by id, at the start of each frame

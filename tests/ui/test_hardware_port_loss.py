@@ -5,12 +5,14 @@ from __future__ import annotations
 
 import errno
 import os
+from functools import partial
 
 import pytest
 
+from robopose.drivers import open_live_follower
 from robopose.sim import BusTime, SimBus, VirtualClock
 from robopose.ui.hardware import state as hs
-from robopose.ui.hardware.ports import PortLease
+from robopose.ui.hardware.ports import PortLease, follow_ports
 from robopose.ui.hardware.session import HardwareSession
 from robopose.ui.hardware.state import HardwareState, LinkStatus, apply_hardware
 from tests.drivers.scripted_port import scripted
@@ -29,8 +31,9 @@ class LosingRig:
         self.bus = SimBus.from_arm(self.arm, joint_values=rest, clock=VirtualClock())
         self.fail_at: int | None = None  # the request at which the cable goes
         self.url, self.script = scripted(self._answer)
-        self.session = HardwareSession(self.arm, lambda port: PortLease(self.url, 0.5),
-                                       list_ports=lambda: [], driver_clock=BusTime(self.bus),
+        connect = follow_ports(partial(open_live_follower, clock=BusTime(self.bus)),
+                               lambda port: PortLease(self.url, 0.5))
+        self.session = HardwareSession(self.arm, connect, list_ports=lambda: [],
                                        **session_options)
         self.state = HardwareState(port="/dev/ttyUSB7")
         self.now = 0.0

@@ -6,12 +6,11 @@ from dataclasses import replace
 import pytest
 
 from robopose.motion import Animation, Loop, Timeline
-from robopose.sim import BusTime
 from robopose.ui.hardware import state as hs
 from robopose.ui.hardware.session import HardwareSession
 from robopose.ui.hardware.state import CaptureTarget, HardwareState, LinkStatus, apply_hardware
 
-from .timeline_support import SimPorts, omx_arm
+from .timeline_support import SimPorts, connector, omx_arm
 
 FRAME = 1.0 / 60.0
 
@@ -23,8 +22,8 @@ class Rig:
         self.arm = omx_arm()
         self.ports = SimPorts(self.arm)
         kwargs = {"spawn": spawn} if spawn is not None else {}
-        self.session = HardwareSession(self.arm, self.ports, list_ports=lambda: ["/dev/ttyUSB7"],
-                                       driver_clock=self.ports.clock, **kwargs)
+        self.session = HardwareSession(self.arm, connector(self.ports),
+                                       list_ports=lambda: ["/dev/ttyUSB7"], **kwargs)
         self.state = HardwareState()
         self.now = 0.0
         self.pose = self.arm.named_pose("rest")
@@ -79,7 +78,7 @@ def test_missing_servo_is_reported_and_nothing_connects(rig):
         rig.ports.bus.remove(13)
         return lease
 
-    rig.session.resolve_port = without_13
+    rig.session.connect = connector(rig.ports, resolve=without_13)
     state = rig.do(hs.ToggleConnect())
     assert state.status is LinkStatus.DISCONNECTED
     assert state.check[0].startswith("Found 4 of the 5 servos")
@@ -225,7 +224,6 @@ def test_play_on_the_bus_reports_the_driver_statistics():
     rig = Rig(spawn=lambda work: work())  # inline: virtual time runs it to the end at once
     try:
         connected(rig)
-        rig.session.driver_clock = BusTime(rig.bus)
         rig.state = apply_hardware(rig.state, hs.PlayOnBus())
         state = rig.frame(two_key_animation(rig.arm))
         assert not state.playing and state.fault is None
@@ -241,7 +239,6 @@ def test_stop_halts_playback_on_the_bus():
     rig = Rig()
     try:
         connected(rig)
-        rig.session.driver_clock = BusTime(rig.bus)
         rig.state = apply_hardware(rig.state, hs.PlayOnBus())
         state = rig.frame(two_key_animation(rig.arm, forever=True))
         assert state.playing

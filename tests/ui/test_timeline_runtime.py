@@ -15,7 +15,7 @@ from robopose.ui.spine import apply
 from robopose.ui.state import initial_state
 from robopose.ui.timeline import files as tf
 
-from .timeline_support import SimPorts, omx_arm
+from .timeline_support import SimPorts, connector, omx_arm
 
 
 class Files:
@@ -64,7 +64,7 @@ def test_save_and_render_happen_in_the_frames(tmp_path):
 def test_captured_pose_lands_as_a_key_or_in_the_library():
     arm = omx_arm()
     ports = SimPorts(arm, joint1=0.4)
-    runtime = Runner(HardwareSession(arm, ports))
+    runtime = Runner(HardwareSession(arm, connector(ports, clock=None)))
     state = keyed()
     state = apply(state, hs.ToggleConnect())
     state = runtime.frame(state, 0.0)

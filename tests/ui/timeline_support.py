@@ -1,5 +1,6 @@
 """Shared pieces of the timeline and hardware tests: the bundled OpenMANIPULATOR-X."""
 
+import functools
 import itertools
 from functools import lru_cache
 from pathlib import Path
@@ -45,8 +46,19 @@ class SimPorts:
     @property
     def clock(self):
         """A driver clock on the latest bus's virtual time (what a live stream measures its
-        steps by), for ``HardwareSession(driver_clock=...)``."""
+        steps by), for the driver (see :func:`connector`)."""
         return _LatestBusTime(self)
+
+
+def connector(ports, clock="bus", resolve=None):
+    """The hardware session's connector over ``ports``, as the command line builds it, with
+    the driver on the latest simulated bus's virtual time (``clock=None``: the wall clock)."""
+    from robopose.drivers import open_live_follower
+    from robopose.ui.hardware.ports import follow_ports
+
+    driver_clock = ports.clock if clock == "bus" else clock
+    return follow_ports(functools.partial(open_live_follower, clock=driver_clock),
+                        resolve or ports)
 
 
 class _LatestBusTime:

@@ -17,7 +17,10 @@ from robopose.drivers import (
     ArmLink,
     Clock,
     EndAction,
+    Phase,
+    PlaybackReport,
     PlayOptions,
+    Progress,
     Streamer,
     StreamOptions,
     play,
@@ -35,14 +38,17 @@ class BusRun:
                  clock: Clock | None, spawn: Callable[[Callable[[], None]], None]) -> None:
         self.streamer = Streamer(link, StreamOptions(rate_hz=options.play_rate_hz), clock)
         self.streamer.start(base=animation.first_pose.clip(link.arm.tree))
-        self.progress = None
-        self.report = None
+        self.progress: Progress | None = None
+        self.report: PlaybackReport | None = None
+        self.animation_time: float | None = None  # [s] the driver's last tick in the animation
         self.error: BaseException | None = None
         self.done = threading.Event()
         play_options = PlayOptions(transition_speed=options.transition_speed)
 
-        def on_progress(p) -> None:
+        def on_progress(p: Progress) -> None:
             self.progress = p
+            if p.phase is Phase.ANIMATION:
+                self.animation_time = p.time
 
         def work() -> None:
             try:
@@ -62,23 +68,25 @@ class BusRun:
         """``state`` with the latest progress; whether the run ended, and its fault if any."""
         p = self.progress
         if p is not None:
-            state = replace(state, measured=p.measured,
+            rows = tuple(replace(r, position=float(p.measured[r.joint])) for r in state.servos)
+            state = replace(state, measured=p.measured, servos=rows, play_time=self.animation_time,
                             progress=f"{p.phase.value} {p.time:.2f} / {p.duration:.2f} s")
         if not self.done.is_set():
             return state, False, None
-        state = replace(state, playing=False, progress="")
+        state = replace(state, playing=False, progress="")  # the playhead stays where it got
         if self.error is not None:
             if isinstance(self.error, BusError):
                 return state, True, self.error
             raise self.error
         report = self.report
+        assert report is not None  # the run ended without an error
         state = replace(state, stats=tuple(report.format().splitlines()),
                         clamps=report.stream.clamps.total,
                         message=_outcome(report))
         return state, True, report.fault
 
 
-def _outcome(report) -> str:
+def _outcome(report: PlaybackReport) -> str:
     """The status line for a finished run."""
     if report.collision is not None:
         return f"refused: {report.collision}; the arm did not move"

@@ -85,6 +85,7 @@ class HardwareState:
     settling: bool = False
     taught: tuple[str, ...] = ()  # joints released for teaching
     playing: bool = False  # the animation runs on the bus
+    play_time: float | None = None  # [s] into the animation on the bus, as the driver reports
     progress: str = ""
     fault: str | None = None
     stats: tuple[str, ...] = ()
