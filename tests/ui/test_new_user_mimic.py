@@ -3,6 +3,7 @@ turns (or slides) as far as the mouse says, the leader by what the rule asks, an
 follower of the leader with it."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pygame
@@ -101,3 +102,31 @@ def test_sliding_one_finger_opens_the_gripper_and_moves_the_other():
     pose = out.doc.pose
     assert pose["right"] == pytest.approx(0.015, abs=1e-3)
     assert pose["left"] == pytest.approx(pose["right"], abs=1e-12)  # the leader moved
+
+
+def test_removing_a_leader_takes_its_followers_along():
+    """Ctrl+Delete on the OpenMANIPULATOR-X's gripper, answered yes: its mimic finger goes too
+    (it would mimic a joint that is gone), and the arm stays editable."""
+    from robopose.config import load_arm
+    from tests.helpers import CONFIGS
+
+    arm = load_arm(CONFIGS / "openmanipulator_x.yaml")
+    followers = [n for n in arm.tree.followers if arm.tree.leader_of(n) == "gripper"]
+    state = initial_state(arm, layout=Layout(1280, 800))
+    state = replace(state, selected="gripper")
+
+    def key(k, mod=0, text=""):
+        pygame.event.post(pygame.event.Event(pygame.KEYDOWN, key=k, mod=mod, unicode=text))
+
+    frames = [lambda: key(pygame.K_DELETE, pygame.KMOD_CTRL), lambda: key(pygame.K_y, text="y")]
+
+    def script(frame, s):
+        if frame < len(frames):
+            frames[frame]()
+
+    out = run(state, max_frames=3, clock=FakeClock(), fps=None, before_frame=script).state
+    assert "gripper" not in out.tree
+    for name in followers:
+        assert name not in out.tree
+    assert all(n in out.tree for n in ("joint1", "joint2", "joint3", "joint4"))
+    assert f"removed gripper{''.join(', ' + n for n in followers)}" in out.message

@@ -8,13 +8,14 @@ value. Servos and mirror pairs of removed joints are dropped; renames carry over
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import replace
 
 import numpy as np
 
 from robopose.errors import ModelError, UnknownNameError
 from robopose.model import Arm, Effector, Joint, JointKind, JointTree, MirrorPair, Pose
+from robopose.ui.draw.camera import point3
 
 DEFAULT_PRISMATIC_TRAVEL = (-0.05, 0.05)  # [m] limits given to a joint turned prismatic
 
@@ -72,9 +73,13 @@ def add_child(arm: Arm, parent: str, name: str | None = None) -> tuple[Arm, str]
 
 
 def remove_joint(arm: Arm, name: str) -> tuple[Arm, tuple[str, ...]]:
-    """``arm`` without joint ``name`` and its subtree; also returns the names removed."""
+    """``arm`` without joint ``name`` and its subtree, and the followers (mimic joints) of
+    anything removed with theirs; also returns the names removed."""
     tree = arm.tree
     gone = set(tree.subtree(name))
+    while more := {n for j in tree.joints if j.mimic is not None and j.mimic.joint in gone
+                   for n in tree.subtree(j.name)} - gone:
+        gone |= more
     joints = [j for j in tree.joints if j.name not in gone]
     if not joints:
         raise ModelError("cannot remove the last joints of an arm", name)
@@ -128,12 +133,12 @@ def set_limits(arm: Arm, name: str, lower: float, upper: float) -> Arm:
     return rebuild(arm, arm.tree.replace_joint(name, lower=float(lower), upper=float(upper)))
 
 
-def place_effector(arm: Arm, name: str, joint: str, point) -> Arm:
+def place_effector(arm: Arm, name: str, joint: str, point: Sequence[float]) -> Arm:
     """Effector ``name`` on ``joint`` at ``point`` [m] in its frame: added, or moved if it exists."""
     tree = arm.tree
     if joint not in tree:
         raise UnknownNameError("joint", joint, tree.names)
-    effector = Effector(name, joint, tuple(float(v) for v in np.asarray(point, dtype=float)))
+    effector = Effector(name, joint, point3(point))
     effectors = [e for e in tree.effectors if e.name != name]
     index = next((k for k, e in enumerate(tree.effectors) if e.name == name), len(effectors))
     effectors.insert(index, effector)
