@@ -16,7 +16,7 @@ from robopose.drivers import ArmLink, DynamixelBus
 from robopose.drivers.calibration_frames import adopt, clear
 from robopose.errors import ServoMismatch
 from robopose.model.servo_registers import ServoRegisters
-from tests.drivers.calibration_arms import comment_lines, copy_config
+from tests.drivers.calibration_arms import CONFIGS, comment_lines, copy_config
 
 KOCH = textwrap.dedent("""\
     # Koch v1.1 follower as LeRobot wires it: IDs 1-6, XL430-W250 x2 and XL330-M288 x4.
@@ -40,7 +40,7 @@ KOCH = textwrap.dedent("""\
       gripper: {id: 6, model: XL330-M288, offset: 0.4}
     bus: {port: null, baudrate: 1000000, protocol: 2}
     """)
-LEROBOT_MIDDLE = {"shoulder_pan": 0.1, "shoulder_lift": -0.4, "elbow_flex": 0.6, "wrist_flex": 0.2,
+LEROBOT_MIDDLE = {"shoulder_pan": 0.1, "shoulder_lift": -0.6, "elbow_flex": 0.6, "wrist_flex": 0.2,
                   "wrist_roll": 0.0, "gripper": 0.5}  # the pose the person held at homing [rad]
 
 
@@ -93,9 +93,20 @@ def koch(tmp_path):
     return path
 
 
+BUNDLED_KOCH = CONFIGS / "koch_v1_1.yaml"
+
+
+@pytest.mark.parametrize("source", [
+    "written here",
+    pytest.param("bundled", marks=pytest.mark.skipif(not BUNDLED_KOCH.exists(),
+                                                     reason="no bundled Koch config")),
+])
 @pytest.mark.parametrize("reversed_joints", [(), ("elbow_flex",)], ids=["follower", "elbow reversed"])
 def test_a_lerobot_calibrated_koch_is_refused_then_adopted_and_moves_to_the_right_angles(
-        koch, reversed_joints, capsys):
+        koch, source, reversed_joints, capsys):
+    if source == "bundled":
+        koch.write_text(BUNDLED_KOCH.read_text())
+    original = koch.read_text()
     arm = load_arm(koch)
     sim_bus = sim.SimBus.from_arm(arm, clock=sim.RealClock())
     _lerobot(sim_bus, arm, reversed_joints)
@@ -113,7 +124,7 @@ def test_a_lerobot_calibrated_koch_is_refused_then_adopted_and_moves_to_the_righ
 
         assert main(["calibrate", str(koch), "--port", url, "--adopt"]) == 0
         assert "shoulder_pan: registers Homing Offset 0, normal -> Homing Offset" in capsys.readouterr().out
-        assert comment_lines(koch.read_text()) == comment_lines(KOCH)
+        assert comment_lines(koch.read_text()) == comment_lines(original)
         adopted = load_arm(koch)
         for spec in adopted.servos:
             assert spec.registers == ServoRegisters(sim_bus[spec.id].get("Homing Offset"),
@@ -121,8 +132,8 @@ def test_a_lerobot_calibrated_koch_is_refused_then_adopted_and_moves_to_the_righ
                                                     5 if spec.joint == "gripper" else 4)
             assert sim_bus[spec.id].get("Homing Offset") != 0  # the servos keep their calibration
 
-        pose = {"shoulder_pan": -0.7, "shoulder_lift": 0.9, "elbow_flex": -1.1, "wrist_flex": 1.2,
-                "wrist_roll": 2.5, "gripper": 0.05}
+        pose = {"shoulder_pan": 0.8, "shoulder_lift": 0.3, "elbow_flex": -0.2, "wrist_flex": 0.4,
+                "wrist_roll": 0.5, "gripper": 0.0}  # clear of the table, as a move must start
         for spec in arm.servos:  # a person poses the limp arm
             _turn_raw(sim_bus[spec.id], _raw(spec, pose[spec.joint]))
         link = _link(adopted, url).connect()
@@ -133,8 +144,10 @@ def test_a_lerobot_calibrated_koch_is_refused_then_adopted_and_moves_to_the_righ
         for spec in arm.servos:
             assert read[spec.joint] == pytest.approx(pose[spec.joint], abs=2 * math.pi / 4096)
 
-        goal = {"shoulder_pan": 0.3, "shoulder_lift": -0.2, "elbow_flex": 0.4, "wrist_flex": -0.3,
-                "wrist_roll": 2.3, "gripper": 0.1}
+        # shoulder_lift goes 1.2 rad from where it was homed, past the 2047 ± 700 ticks in
+        # its position limit registers: in extended mode the servo ignores them
+        goal = {"shoulder_pan": 0.0, "shoulder_lift": 0.6, "elbow_flex": -0.3, "wrist_flex": 0.2,
+                "wrist_roll": 0.0, "gripper": 0.8}
         target = ",".join(f"{j}={q}" for j, q in goal.items())
         assert main(["move", str(koch), target, "--port", url, "--speed-fraction", "1"]) == 0
         for spec in arm.servos:  # where the shafts really are, through the hand calibration
@@ -241,3 +254,19 @@ def test_an_ax12_has_no_registers_to_record(tmp_path):
         "base: {id: 1, model: AX-12A,", "base: {id: 1, model: AX-12A, registers: {reverse: true},"))
     with pytest.raises(ConfigError, match="AX-12A has no Homing Offset"):
         load_arm(path)
+
+
+def test_a_save_writes_the_recorded_registers_back(koch, tmp_path):
+    from robopose.config import save_arm
+
+    koch.write_text(KOCH.replace("gripper: {id: 6, model: XL330-M288, offset: 0.4}",
+                                 "gripper: {id: 6, model: XL330-M288, offset: 0.4,\n"
+                                 "            registers: {homing_offset: 1024, reverse: true, "
+                                 "operating_mode: 5}}"))
+    arm = load_arm(koch)
+    save_arm(arm, tmp_path / "fresh.yaml")
+    save_arm(arm, koch)  # into the file it came from
+    for path in (tmp_path / "fresh.yaml", koch):
+        assert load_arm(path).servo("gripper").registers == ServoRegisters(1024, True, 5)
+        assert load_arm(path).servo("wrist_roll").registers == ServoRegisters()
+    assert "registers" not in (tmp_path / "fresh.yaml").read_text().split("gripper:")[0]
