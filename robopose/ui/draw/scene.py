@@ -7,6 +7,8 @@ Surface, not a window, so it runs headless. Widths scale with the surface (see
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pygame
 
@@ -260,13 +262,59 @@ def draw_scene(
     return geo
 
 
-# Where a label may go around its point: (anchor of the text rect, offset in units).
-_LABEL_SPOTS = (
-    ("bottomleft", (12, -12)),
-    ("topleft", (12, 10)),
-    ("bottomright", (-12, -12)),
-    ("topright", (-12, 10)),
+# Where a label may go around its point: (anchor of the text rect, offset in units), nearest
+# first, then farther out.
+_LABEL_SPOTS = tuple(
+    (anchor, (dx * k, dy * k))
+    for k in (1, 2, 3)
+    for anchor, (dx, dy) in (
+        ("bottomleft", (12, -12)),
+        ("topleft", (12, 10)),
+        ("bottomright", (-12, -12)),
+        ("topright", (-12, 10)),
+        ("midleft", (14, 0)),
+        ("midright", (-14, 0)),
+        ("midbottom", (0, -14)),
+        ("midtop", (0, 14)),
+    )
 )
+
+
+def label_layout(scene: Scene, joint_px: np.ndarray, eff_px: np.ndarray, unit: float,
+                 bounds: pygame.Rect) -> list[tuple[str, pygame.Rect, bool]]:
+    """Where each joint and effector name goes [px]: (name, rect, is an effector), each at the
+    first spot around its point that no label before it took and that lies inside ``bounds``;
+    when none is free, at the spot overlapping the others least."""
+    size = label_size(unit)
+    tree = scene.tree
+    labels = [(name, joint_px[i], False) for i, name in enumerate(tree.names)]
+    for e, name in enumerate(tree.effector_names):
+        if name in tree and np.hypot(*(eff_px[e] - joint_px[tree.index(name)])) < 16 * unit:
+            continue  # the joint of the same name is labelled right there
+        labels.append((name, eff_px[e], True))
+    taken: list[pygame.Rect] = []
+    out = []
+    for name, point, is_effector in labels:
+        w, h = pr.font(size).size(name)
+        best, best_cost = None, math.inf
+        for anchor, (dx, dy) in _LABEL_SPOTS:
+            rect = pygame.Rect(0, 0, w, h)
+            setattr(rect, anchor, (int(point[0] + dx * unit), int(point[1] + dy * unit)))
+            cost = sum(rect.clip(t).width * rect.clip(t).height for t in taken)
+            cost += 0 if bounds.contains(rect) else w * h
+            if cost < best_cost:
+                best, best_cost = rect, cost
+            if cost == 0:
+                break
+        assert best is not None
+        taken.append(best)
+        out.append((name, best, is_effector))
+    return out
+
+
+def label_size(unit: float) -> int:
+    """The font size of joint and effector names."""
+    return max(12, round(21 * unit))
 
 
 def _draw_labels(
@@ -278,25 +326,9 @@ def _draw_labels(
     unit: float,
     aa: bool,
 ) -> None:
-    """Joint and effector names, each at the first spot around its point not already taken."""
-    size = max(12, round(21 * unit))
-    tree = scene.tree
-    labels = [(name, joint_px[i], theme.label) for i, name in enumerate(tree.names)]
-    for e, name in enumerate(tree.effector_names):
-        if name in tree and np.hypot(*(eff_px[e] - joint_px[tree.index(name)])) < 16 * unit:
-            continue  # the joint of the same name is labelled right there
-        labels.append((name, eff_px[e], theme.effector))
-    taken: list[pygame.Rect] = []
-    bounds = surface.get_rect()
-    for name, point, colour in labels:
-        w, h = pr.font(size).size(name)
-        chosen = None
-        for anchor, (dx, dy) in _LABEL_SPOTS:
-            rect = pygame.Rect(0, 0, w, h)
-            setattr(rect, anchor, (int(point[0] + dx * unit), int(point[1] + dy * unit)))
-            if rect.collidelist(taken) < 0 and bounds.contains(rect):
-                chosen = rect
-                break
-        chosen = chosen or pygame.Rect(int(point[0] + 12 * unit), int(point[1] - 12 * unit - h), w, h)
-        taken.append(chosen)
-        pr.text(surface, name, chosen.topleft, size, colour, aa, "topleft", theme.background)
+    """Joint and effector names, laid out by :func:`label_layout`."""
+    size = label_size(unit)
+    for name, rect, is_effector in label_layout(scene, joint_px, eff_px, unit,
+                                                surface.get_rect()):
+        colour = theme.effector if is_effector else theme.label
+        pr.text(surface, name, rect.topleft, size, colour, aa, "topleft", theme.background)
