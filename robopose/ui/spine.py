@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from robopose.ui import commands as c
 from robopose.ui.commands import Command, EditorCommand
@@ -28,14 +29,22 @@ from robopose.ui.editor import editing, library, posing, session
 from robopose.ui.editor.picking import target_at
 from robopose.ui.effects import CaptureTarget
 from robopose.ui.hardware import state as hs
-from robopose.ui.hardware.state import HARDWARE_COMMANDS, HardwareState, SidePage
+from robopose.ui.hardware.state import (
+    HARDWARE_COMMANDS,
+    HardwareCommand,
+    HardwareState,
+    SidePage,
+)
 from robopose.ui.state import EditorState, Entry, EntryPurpose, Question
 from robopose.ui.timeline import commands as tc
 from robopose.ui.timeline import edit as te
 from robopose.ui.timeline import files as tf
-from robopose.ui.timeline.commands import TIMELINE_COMMANDS
-from robopose.ui.timeline.files import FILE_COMMANDS
+from robopose.ui.timeline.commands import TIMELINE_COMMANDS, TimelineCommand
+from robopose.ui.timeline.files import FILE_COMMANDS, FileCommand
 from robopose.ui.timeline.state import Focus, TimelineQuestion, TimelineState, rebase
+
+if TYPE_CHECKING:  # typing_extensions ships with mypy; nothing needs it at run time
+    from typing_extensions import TypeIs
 
 TIMELINE_ENTRIES = frozenset({EntryPurpose.KEY_HOLD, EntryPurpose.ANIMATION_OPEN,
                               EntryPurpose.ANIMATION_SAVE_AS, EntryPurpose.RENDER_FOLDER})
@@ -56,18 +65,26 @@ def apply(state: EditorState, command: Command) -> EditorState:
     """The state after ``command``. Never raises for user mistakes: they become a message."""
     if (state.question is not None or state.entry is not None) and not isinstance(command, MODAL):
         return state
-    if isinstance(command, _PANEL_COMMANDS):
+    if _for_the_timeline(command):
         out = on_timeline(state, te.apply_timeline(state.timeline, command))
     elif isinstance(command, hs.Stop):
         playback = replace(state.timeline.playback, playing=False)
         out = replace(state, hardware=hs.apply_hardware(state.hardware, command),
                       timeline=replace(state.timeline, playback=playback),
                       message="STOP: the arm holds where it is")
-    elif isinstance(command, HARDWARE_COMMANDS):
+    elif _for_the_hardware(command):
         out = replace(state, hardware=hs.apply_hardware(state.hardware, command))
     else:
         out = _editor(state, command)
     return _settled(state, out, command)
+
+
+def _for_the_timeline(command: Command) -> TypeIs[TimelineCommand | FileCommand]:
+    return isinstance(command, _PANEL_COMMANDS)
+
+
+def _for_the_hardware(command: Command) -> TypeIs[HardwareCommand]:
+    return isinstance(command, HARDWARE_COMMANDS)
 
 
 def _settled(before: EditorState, after: EditorState, command: Command) -> EditorState:

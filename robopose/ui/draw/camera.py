@@ -15,6 +15,7 @@ An orthographic camera maps ``scale`` pixels to one metre everywhere; a perspect
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, replace
 from enum import Enum
 from functools import cached_property
@@ -22,6 +23,12 @@ from functools import cached_property
 import numpy as np
 
 from robopose.errors import RoboposeError
+
+
+def point3(values: Iterable[float]) -> tuple[float, float, float]:
+    """Three numbers [m] as a plain (x, y, z) tuple of floats."""
+    x, y, z = (float(v) for v in values)
+    return (x, y, z)
 
 ISO_ELEVATION = math.atan(1.0 / math.sqrt(2.0))  # [rad] true isometric: 35.26°
 _MIN_DEPTH = 1e-3  # [m] points closer than this to a perspective camera are pushed out to it
@@ -182,7 +189,7 @@ class Camera:
         """Move the view so the scene follows the mouse by (dx, dy) [px]."""
         right, up, _ = self.basis
         shift = (-dx * right + dy * up) / self.scale
-        return replace(self, target=tuple(float(v) for v in np.asarray(self.target) + shift))
+        return replace(self, target=point3(np.asarray(self.target) + shift))
 
     def zoom(self, factor: float, about: tuple[float, float] | None = None) -> Camera:
         """Zoom by ``factor`` (>1 enlarges), keeping the world point under ``about`` [px] fixed."""
@@ -224,7 +231,7 @@ class Camera:
         radius = float(np.max(np.linalg.norm(p - centre, axis=1)))
         distance = max(3.0 * radius, 0.05)
         fitted = replace(
-            self, target=tuple(float(v) for v in centre), scale=scale, distance=distance
+            self, target=point3(centre), scale=scale, distance=distance
         )
         if self.projection is Projection.PERSPECTIVE:
             # Near points grow and shift: re-centre and re-zoom on the projected box a few times.

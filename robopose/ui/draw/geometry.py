@@ -94,7 +94,7 @@ class ArmGeometry:
         count = max(6, math.ceil(segments * (hi - lo) / (2 * math.pi)) + 1)
         return np.linspace(lo, hi, count) - q
 
-    def arc_points(self, index: int, phi: np.ndarray, radius: float) -> np.ndarray:
+    def arc_points(self, index: int, phi: np.ndarray, radius: float | np.ndarray) -> np.ndarray:
         """Points at angles ``phi`` [rad] from joint ``index``'s needle, ``radius`` [m] from it.
 
         ``radius`` may be one number or one per angle.

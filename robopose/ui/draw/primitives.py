@@ -17,7 +17,7 @@ import pygame.gfxdraw
 
 from robopose.ui.draw.style import Colour
 
-Point = tuple[float, float]
+Point = Sequence[float]  # (x, y) [px]: a pair, or a row of pixels()
 
 # gfxdraw takes 16-bit coordinates; anything projected far outside the surface is clamped.
 _LIMIT = 30000

@@ -95,16 +95,18 @@ def entry_commit(state: EditorState) -> EditorState:
 
 
 def _commit(state: EditorState, purpose: EntryPurpose, text: str) -> EditorState:
-    name = state.selected
-    if purpose is EntryPurpose.JOINT_VALUE:
-        kind = state.tree.joint(name).kind
-        return posing.set_joint(state, name, internal_value(kind, _numbers(text, 1)[0]))
     if purpose is EntryPurpose.TARGET_WEIGHT:
         return posing.set_weight(state, _numbers(text, 1)[0])
     if purpose is EntryPurpose.POSE_NAME:
         return save_pose(state, text)
     if purpose is EntryPurpose.POSE_RENAME:
         return rename_pose(state, text)
+    name = state.selected  # the rest are about the selected joint
+    if name is None:
+        raise RoboposeError("select a joint first (click it, or Tab)")
+    if purpose is EntryPurpose.JOINT_VALUE:
+        kind = state.tree.joint(name).kind
+        return posing.set_joint(state, name, internal_value(kind, _numbers(text, 1)[0]))
     if purpose is EntryPurpose.JOINT_RENAME:
         arm = structure.rename_joint(state.doc.arm, name, text)
         out = restructure(state, arm, f"renamed {name} to {text}", {name: text})
@@ -241,6 +243,8 @@ def ask_remove_joint(state: EditorState) -> EditorState:
 
 
 def remove_joint(state: EditorState) -> EditorState:
+    if state.selected is None:
+        return replace(state, message="select the joint to remove first")
     try:
         arm, removed = structure.remove_joint(state.doc.arm, state.selected)
     except RoboposeError as exc:

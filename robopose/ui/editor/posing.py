@@ -14,6 +14,7 @@ import numpy as np
 from robopose.model import JointKind
 from robopose.solver import step
 from robopose.ui.document import Document, Target
+from robopose.ui.draw.camera import point3
 from robopose.ui.draw.geometry import arm_geometry
 from robopose.ui.editor.picking import joint_at, link_joint_at, nearest_effector, target_at
 from robopose.ui.editor.solving import solve_targets
@@ -149,7 +150,7 @@ def add_target(state: EditorState, x: float, y: float) -> EditorState:
     if name is None:
         return replace(state, message="this arm has no effectors to target")
     through = geo.effectors[state.tree.effector_index(name)]
-    point = tuple(float(v) for v in state.camera.unproject(x, y, through))
+    point = point3(state.camera.unproject(x, y, through))
     old = state.doc.target(name)
     weight = old.weight if old is not None else 1.0
     placed = replace(state, doc=state.doc.with_target(Target(name, point, weight)))
@@ -235,6 +236,8 @@ def press(state: EditorState, x: float, y: float, pan: bool) -> EditorState:
 
 def _drag_joint(state: EditorState, drag: Drag, x: float, y: float) -> EditorState:
     tree, camera = state.tree, state.camera
+    if drag.name is None:  # a joint drag always names its joint
+        return state
     i = tree.index(drag.name)
     joint = tree.joints[i]
     # Where the joint was when the drag began: a joint's own centre and axis do not move as it
@@ -286,7 +289,7 @@ def motion(state: EditorState, x: float, y: float) -> EditorState:
     target = state.doc.target(drag.name)
     if target is None:
         return replace(state, drag=None)
-    point = tuple(float(v) for v in state.camera.unproject(x, y, target.position))
+    point = point3(state.camera.unproject(x, y, target.position))
     moved = replace(state, doc=state.doc.with_target(replace(target, position=point)),
                     drag=replace(drag, last=(x, y)))
     return solve_live(moved)

@@ -24,6 +24,7 @@ from robopose.errors import ConfigError, RoboposeError
 from robopose.model import Arm
 from robopose.motion import Animation
 from robopose.ui.document import Document, Target
+from robopose.ui.draw.camera import point3
 
 RECOVERY_VERSION = 1
 
@@ -69,7 +70,7 @@ def decode(text: str, parse: Callable[[str], Arm], file: str = "<recovery>") -> 
         pose = arm.tree.pose({k: float(v) for k, v in data.get("pose", {}).items()
                               if k in arm.tree})
         targets = tuple(
-            Target(str(t["effector"]), tuple(float(v) for v in t["position"]),
+            Target(str(t["effector"]), point3(t["position"]),
                    float(t.get("weight", 1.0)))
             for t in data.get("targets", [])
             if t["effector"] in arm.tree.effector_names

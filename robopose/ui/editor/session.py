@@ -143,7 +143,7 @@ def tick(state: EditorState, now: float) -> EditorState:
     if state.doc == state.saved and animation is None:
         if not state.recovery_written:
             return replace(state, last_autosave=now)
-        effect = fx.DeleteRecovery(state.recovery)
+        effect: fx.Effect = fx.DeleteRecovery(state.recovery)
         return replace(state, effects=(*state.effects, effect), last_autosave=now,
                        recovery_written=False)
     effect = fx.WriteRecovery(state.recovery, state.doc, animation)

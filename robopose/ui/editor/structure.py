@@ -11,8 +11,6 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
 
-import numpy as np
-
 from robopose.errors import ModelError, UnknownNameError
 from robopose.model import Arm, Effector, Joint, JointKind, JointTree, MirrorPair, Pose
 from robopose.ui.draw.camera import point3

@@ -62,7 +62,8 @@ def draw_panel(surface: pygame.Surface, state: EditorState, theme: Theme) -> Non
     poses = entries(state)
     reserve = ROW * (5 + len(state.doc.targets) + min(len(poses), 6))
     rows = max(3, (bottom - reserve - y) // (ROW + 6))
-    selected = tree.index(state.selected) if state.selected in tree else None
+    name = state.selected
+    selected = tree.index(name) if name is not None and name in tree else None
     first = 0
     if selected in movable and movable.index(selected) >= rows:
         first = movable.index(selected) - rows + 1

@@ -23,6 +23,7 @@ import contextlib
 import threading
 from collections.abc import Callable
 from dataclasses import replace
+from functools import partial
 
 from robopose.drivers import (
     ArmLink,
@@ -133,8 +134,8 @@ class HardwareSession:
             state = replace(self.hold(state), message="STOP: the arm holds where it is")
         for effect in effects:
             if not isinstance(effect, fx.Hold):
-                state = self._guarded(state, lambda s, e=effect: self._do(s, e, pose, now,
-                                                                           animation))
+                state = self._guarded(state, partial(self._do, effect=effect, pose=pose,
+                                                     now=now, animation=animation))
         if self.bus_run is not None:
             state, finished, fault = self.bus_run.poll(state)
             if finished:

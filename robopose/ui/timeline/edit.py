@@ -38,7 +38,7 @@ from robopose.ui.timeline.commands import (
     ToggleOnion,
     TogglePlay,
 )
-from robopose.ui.timeline.files import FILE_COMMANDS, FileCommand, apply_file_command
+from robopose.ui.timeline.files import FileCommand, apply_file_command
 from robopose.ui.timeline.layout import StripZone, key_at
 from robopose.ui.timeline.state import (
     SPEEDS,
@@ -288,7 +288,7 @@ def motion(state: TimelineState, c: StripMotion) -> TimelineState:
     if drag is None:
         return state
     t = c.layout.x_to_time(c.x, drag.span)
-    if drag.kind is TimelineDragKind.PLAYHEAD:
+    if drag.kind is TimelineDragKind.PLAYHEAD or drag.index is None:
         return scrub(state, t)
     wanted = drag.key_time + (t - drag.grab)
     wanted = max(0.0, wanted) if c.fine else snap(wanted)
@@ -311,7 +311,7 @@ def release(state: TimelineState) -> TimelineState:
     return state
 
 
-def _apply(state: TimelineState, command: TimelineCommand) -> TimelineState:
+def _apply(state: TimelineState, command: TimelineCommand | FileCommand) -> TimelineState:
     match command:
         case AddKey(pose):
             return add_key(state, pose)
@@ -354,15 +354,14 @@ def _apply(state: TimelineState, command: TimelineCommand) -> TimelineState:
             return motion(state, command)
         case StripRelease():
             return release(state)
-    raise TypeError(f"not a timeline command: {command!r}")
+        case _:
+            return apply_file_command(state, command)
 
 
 def apply_timeline(state: TimelineState,
                    command: TimelineCommand | FileCommand) -> TimelineState:
     """The timeline state after ``command``; user mistakes become a message, never a raise."""
     try:
-        if isinstance(command, FILE_COMMANDS):
-            return apply_file_command(state, command)
         return _apply(state, command)
     except RoboposeError as exc:
         return replace(state, message=str(exc))
