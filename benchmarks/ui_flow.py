@@ -117,7 +117,7 @@ def main(argv: list[str] | None = None) -> int:
 
     try:
         result = run(state, max_frames=measured + 2, fps=None, before_frame=script,
-                     runtime=runtime)
+                     runner=runtime)
     finally:
         sys.setprofile(None)
     hw = result.state.hardware

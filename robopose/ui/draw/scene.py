@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pygame
 
-from robopose.model import JointKind
+from robopose.model import JointKind, JointTree
 from robopose.model.collision_spec import base_link_name
 from robopose.ui.draw import primitives as pr
 from robopose.ui.draw.backdrop import backdrop
@@ -175,7 +175,7 @@ def _draw_arm(
     return joint_px
 
 
-def _colliding_sources(tree, scene: Scene) -> set[int]:
+def _colliding_sources(tree: JointTree, scene: Scene) -> set[int]:
     """Joint indices whose bodies collide in ``scene`` (-1 for the base)."""
     if not scene.colliding:
         return set()

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import replace
 
 from robopose.errors import RoboposeError
-from robopose.model import Arm, JointKind
+from robopose.model import Arm, JointKind, Pose
 from robopose.ui.editor import library, posing, structure
 from robopose.ui.state import EditorState, Entry, EntryPurpose, Question, SolverStatus
 
@@ -135,7 +136,8 @@ def _commit(state: EditorState, purpose: EntryPurpose, text: str) -> EditorState
 # -- pose library ----------------------------------------------------------------------------
 
 
-def _with_library(state: EditorState, poses, message: str, index: int | None = None):
+def _with_library(state: EditorState, poses: Sequence[tuple[str, Pose]], message: str,
+                  index: int | None = None) -> EditorState:
     arm = replace(state.doc.arm, poses=tuple(poses))
     out = posing.commit(state, replace(state.doc, arm=arm), message)
     if index is None:
@@ -214,7 +216,8 @@ def mirror_pose(state: EditorState) -> EditorState:
 # -- structure -------------------------------------------------------------------------------
 
 
-def restructure(state: EditorState, arm: Arm, message: str, renames=None) -> EditorState:
+def restructure(state: EditorState, arm: Arm, message: str,
+                renames: Mapping[str, str] | None = None) -> EditorState:
     """``arm`` as the new structure; the pose and targets carry over, as one undo step."""
     pose = structure.remap_pose(state.doc.pose, arm.tree, renames)
     targets = tuple(t for t in state.doc.targets if t.effector in arm.tree.effector_names)

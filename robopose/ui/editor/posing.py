@@ -12,7 +12,7 @@ from dataclasses import replace
 import numpy as np
 
 from robopose.model import JointKind
-from robopose.solver import step
+from robopose.solver import IKResult, step
 from robopose.ui.document import Document, Target
 from robopose.ui.draw.camera import point3
 from robopose.ui.draw.geometry import arm_geometry
@@ -93,7 +93,7 @@ def measured(state: EditorState, solved: bool) -> SolverStatus:
     return SolverStatus(errors, converged=False, note="posed")
 
 
-def _status(result, note: str, blocked: tuple[str, ...] = ()) -> SolverStatus:
+def _status(result: IKResult, note: str, blocked: tuple[str, ...] = ()) -> SolverStatus:
     return SolverStatus(tuple(sorted(result.errors.items())), bool(result.converged),
                         int(result.iterations), note, blocked)
 

@@ -8,7 +8,7 @@ value. Servos and mirror pairs of removed joints are dropped; renames carry over
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import replace
 
 from robopose.errors import ModelError, UnknownNameError
@@ -43,7 +43,7 @@ def rebuild(arm: Arm, tree: JointTree, renames: Mapping[str, str] | None = None)
     return replace(arm, tree=tree, servos=servos, mirror=mirror, poses=poses, collision=collision)
 
 
-def unique_name(base: str, taken) -> str:
+def unique_name(base: str, taken: Iterable[str]) -> str:
     """``base``, or ``base_2``, ``base_3``... whichever is not in ``taken``."""
     if base not in taken:
         return base
@@ -119,11 +119,11 @@ def set_kind(arm: Arm, name: str, kind: JointKind) -> Arm:
     return out
 
 
-def set_axis(arm: Arm, name: str, axis) -> Arm:
+def set_axis(arm: Arm, name: str, axis: Sequence[float]) -> Arm:
     return rebuild(arm, arm.tree.replace_joint(name, axis=tuple(float(v) for v in axis)))
 
 
-def set_origin(arm: Arm, name: str, xyz) -> Arm:
+def set_origin(arm: Arm, name: str, xyz: Sequence[float]) -> Arm:
     return rebuild(arm, arm.tree.replace_joint(name, origin_xyz=tuple(float(v) for v in xyz)))
 
 

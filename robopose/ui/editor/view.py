@@ -9,7 +9,7 @@ import pygame
 from robopose.model import JointKind
 from robopose.ui.draw import primitives as pr
 from robopose.ui.draw.geometry import LimitSide, arm_geometry
-from robopose.ui.draw.style import Theme, mix
+from robopose.ui.draw.style import Colour, Theme, mix
 from robopose.ui.editor.collisions import clearance_text, look
 from robopose.ui.editor.editing import display_value
 from robopose.ui.editor.library import entries
@@ -38,7 +38,8 @@ def _heading(surface: pygame.Surface, text: str, x: int, y: int, theme: Theme) -
     return y + ROW + 4
 
 
-def _bar(surface, x, y, w, fraction, colour, theme: Theme) -> None:
+def _bar(surface: pygame.Surface, x: int, y: int, w: int, fraction: float, colour: Colour,
+         theme: Theme) -> None:
     """A thin gauge of where a value sits between its limits."""
     pygame.draw.rect(surface, theme.panel_edge, (x, y, w, 3))
     if 0.0 <= fraction <= 1.0:

@@ -14,7 +14,7 @@ from dataclasses import replace
 
 from robopose.errors import ModelError, RoboposeError
 from robopose.model import Pose
-from robopose.motion import Interpolation, Loop, PartialPose, retime
+from robopose.motion import Interpolation, Loop, PartialPose, PoseLibrary, Timeline, retime
 from robopose.ui.timeline.commands import (
     AddKey,
     AddLibraryKey,
@@ -72,7 +72,8 @@ def _key_near(state: TimelineState, t: float) -> int | None:
     return None
 
 
-def _insert(state: TimelineState, pose: PartialPose | str, what: str, library=None) -> TimelineState:
+def _insert(state: TimelineState, pose: PartialPose | str, what: str,
+            library: PoseLibrary | None = None) -> TimelineState:
     """A key frame for ``pose`` at the playhead, or a new pose for the key already there."""
     timeline = state.timeline if library is None else state.timeline.with_library(library)
     t = state.playhead
@@ -164,7 +165,7 @@ def set_hold(state: TimelineState, hold: float, index: int | None) -> TimelineSt
                   f"key {index} holds {float(hold):.2f} s (later keys shift)")
 
 
-def _moved(state: TimelineState, index: int, time: float):
+def _moved(state: TimelineState, index: int, time: float) -> tuple[Timeline, int] | None:
     """The timeline with key ``index`` at ``time`` [s] and the key's new index, or None."""
     key = state.timeline[index]
     try:

@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass, field, replace
 from enum import Enum
 from pathlib import Path
+from typing import Any
 
 from robopose.errors import ModelError, RoboposeError
 from robopose.model import Arm, Pose
@@ -220,7 +221,7 @@ def _contacts(arm: Arm, animation: Animation) -> CollisionReport:
     return report
 
 
-def with_animation(state: TimelineState, animation: Animation, **changes) -> TimelineState:
+def with_animation(state: TimelineState, animation: Animation, **changes: Any) -> TimelineState:
     """``state`` showing ``animation`` (marks recomputed, selection and playhead kept in range)."""
     report, marks = preflight(state.arm, animation)
     n = len(animation.timeline)
@@ -232,7 +233,7 @@ def with_animation(state: TimelineState, animation: Animation, **changes) -> Tim
 
 
 def edited(state: TimelineState, animation: Animation, message: str,
-           before: Animation | None = None, **changes) -> TimelineState:
+           before: Animation | None = None, **changes: Any) -> TimelineState:
     """``state`` after an edit to ``animation``: one undo step back to ``before`` (default:
     the current animation); nothing is recorded when the animation did not change."""
     before = state.animation if before is None else before
