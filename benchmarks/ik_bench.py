@@ -24,6 +24,7 @@ import sys
 import time
 import warnings
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -33,7 +34,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from ik_cases import CASES, Case, ikpy_chain
 
 from robopose.model import forward
-from robopose.solver import Ordering, solve
+from robopose.solver import Ordering, SolveOptions, solve
 
 TOLERANCES = (1e-3, 1e-6)
 CLOCKS = {"wall": time.perf_counter, "cpu": time.thread_time}
@@ -102,15 +103,16 @@ class Tally:
 
 
 #: Plain CCD as in the original editor: tip first, no polish, no restarts.
-PLAIN = {"ordering": Ordering.TIP_FIRST, "polish_steps": None, "restarts": 0, "max_iterations": 500}
+PLAIN = SolveOptions(ordering=Ordering.TIP_FIRST, polish=False, restarts=0, iterations_per_attempt=500)
 
 
-def run_robopose(case: Case, targets, tol: float, options: dict) -> Tally:
+def run_robopose(case: Case, targets, tol: float, options: SolveOptions) -> Tally:
     tree, tally = case.tree, Tally()
     zero = tree.zero_pose()
+    options = replace(options, tolerance=tol)
     for t in targets:
         start = clock()
-        result = solve(tree, zero, t, tol=tol, **options)
+        result = solve(tree, zero, t, options)
         elapsed = clock() - start
         tally.add(elapsed, worst_error(case, result.pose, t), tol, tree.within_limits(result.pose))
     return tally
@@ -152,11 +154,12 @@ def ikpy_tally(case: Case, runs, targets, tol: float) -> Tally:
 
 def warm_robopose(case: Case, paths, tol: float) -> Tally:
     tree, tally = case.tree, Tally()
+    options = SolveOptions(tolerance=tol)
     for path in paths:
-        pose = solve(tree, tree.zero_pose(), path[0], tol=tol).pose
+        pose = solve(tree, tree.zero_pose(), path[0], options).pose
         for t in path[1:]:
             start = clock()
-            result = solve(tree, pose, t, tol=tol)
+            result = solve(tree, pose, t, options)
             elapsed = clock() - start
             pose = result.pose
             tally.add(elapsed, worst_error(case, pose, t), tol, tree.within_limits(pose))
@@ -196,10 +199,10 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"unknown case(s) {', '.join(unknown)}; cases: {', '.join(CASES)}")
     count = args.targets or (60 if args.quick else 500)
     paths, steps = (3, 40) if args.quick else (10, 100)
-    variants = {"robopose": {}}
+    variants = {"robopose": SolveOptions()}
     if args.orderings:
-        variants["robopose root-first"] = {"ordering": Ordering.ROOT_FIRST}
-        variants["robopose tip-first"] = {"ordering": Ordering.TIP_FIRST}
+        variants["robopose root-first"] = SolveOptions(ordering=Ordering.ROOT_FIRST)
+        variants["robopose tip-first"] = SolveOptions(ordering=Ordering.TIP_FIRST)
         variants["plain CCD"] = PLAIN
     for name in names:
         index = list(CASES).index(name)  # a case's targets do not depend on --cases

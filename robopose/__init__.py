@@ -21,7 +21,7 @@ from robopose.errors import (
     ServoTimeout,
 )
 from robopose.model import Arm, Effector, Joint, JointKind, JointTree, Mimic, Pose, forward
-from robopose.solver import IKResult, Ordering, solve, step
+from robopose.solver import IKResult, Ordering, SolveOptions, solve, step
 
 __version__ = "0.1.0"
 
@@ -42,6 +42,7 @@ __all__ = [
     "RoboposeError",
     "ServoFault",
     "ServoTimeout",
+    "SolveOptions",
     "forward",
     "load_arm",
     "save_arm",

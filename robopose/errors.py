@@ -194,3 +194,12 @@ class WrongFileKind(ConfigError):
         self.expected = expected
         self.arm = arm
         super().__init__(message, file=file, line=line)
+
+
+class OptionError(RoboposeError, ValueError):
+    """An option given a value outside its range (``option`` names it, ``value`` is what it got)."""
+
+    def __init__(self, option: str, value: object, expected: str) -> None:
+        self.option = option
+        self.value = value
+        super().__init__(f"{option} must be {expected}, got {value!r}")

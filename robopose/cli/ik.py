@@ -49,7 +49,7 @@ def register(subparsers) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     from robopose.config import load_arm
     from robopose.model import forward
-    from robopose.solver import solve, step
+    from robopose.solver import SolveOptions, solve, step
 
     arm = load_arm(args.config)
     tree = arm.tree
@@ -71,11 +71,11 @@ def run(args: argparse.Namespace) -> int:
             raise TargetError("--steps must be at least 1")
         pose = start
         for _ in range(args.steps):
-            result = step(tree, pose, targets, tol=args.tol)
+            result = step(tree, pose, targets, SolveOptions(tolerance=args.tol))
             pose = result.pose
         result = result._replace(iterations=args.steps)
     else:
-        result = solve(tree, start, targets, tol=args.tol)
+        result = solve(tree, start, targets, SolveOptions(tolerance=args.tol))
     reached = forward(tree, result.pose)
     width = max(len(n) for n in tree.names)
     print(f"{arm.name}: {'converged' if result.converged else 'NOT converged'} after "

@@ -102,12 +102,11 @@ def _joint(node: Node) -> Joint:
         )
     if node.get("mimic"):  # mimic: {joint: LEADER, multiplier: M, offset: O}
         mimic = node["mimic"].mapping(required=("joint",), optional=("multiplier", "offset"))
-        rule = {"joint": mimic["joint"].as_str()}
-        for key in ("multiplier", "offset"):
-            if mimic.has(key):
-                rule[key] = mimic[key].as_float(bound=MAX_VALUE)
+        leader = mimic["joint"].as_str()
+        gain = mimic["multiplier"].as_float(bound=MAX_VALUE) if mimic.has("multiplier") else 1.0
+        offset = mimic["offset"].as_float(bound=MAX_VALUE) if mimic.has("offset") else 0.0
         fields["mimic"] = _located(mimic["multiplier"] if mimic.has("multiplier") else mimic,
-                                   lambda: Mimic(**rule))
+                                   lambda: Mimic(leader, gain, offset))
     return _located(node, lambda: Joint(**fields))
 
 

@@ -252,6 +252,8 @@ class _Runs:
         self.last_t = float(t[-1])
 
     def _close(self, after: float | None) -> None:
+        if self.open is None:  # nothing to close
+            return
         before, first, last, deep_t, _ = self.open
         self.done.append((before, first, last, after, deep_t))
         self.open = None

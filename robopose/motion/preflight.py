@@ -309,7 +309,8 @@ class _JointScan:
                 else:
                     at = grid.time(w + centre)
                 out.append(Excess(self.name, quantity, clip(at), clip(grid.time(a)),
-                                  clip(grid.time(b + span)), value, float(limit), self.unit,
+                                  clip(grid.time(b + span)), value,
+                                  math.inf if limit is None else float(limit), self.unit,
                                   self.via.get(key)))
         return out
 

@@ -1,12 +1,14 @@
 """Inverse kinematics: closed-form cyclic coordinate descent, polished by damped least squares.
 
 :func:`solve` moves named effectors to target points [m] and returns an :class:`IKResult`;
-:func:`step` runs exactly one CCD sweep. See docs/solver.md for the algorithm and its figures.
+:func:`step` runs exactly one CCD sweep; :class:`SolveOptions` says how they search. See
+docs/solver.md for the algorithm and its figures.
 """
 
 from robopose.solver.angle import best_angle
 from robopose.solver.avoid import CollisionAvoidance
-from robopose.solver.ik import DEFAULT_RELATIVE_TOL, IKResult, Ordering, solve, step
+from robopose.solver.ik import IKResult, solve, step
+from robopose.solver.options import DEFAULT_RELATIVE_TOL, Ordering, SolveOptions
 
-__all__ = ["DEFAULT_RELATIVE_TOL", "CollisionAvoidance", "IKResult", "Ordering", "best_angle", "solve",
-           "step"]
+__all__ = ["DEFAULT_RELATIVE_TOL", "CollisionAvoidance", "IKResult", "Ordering", "SolveOptions", "best_angle",
+           "solve", "step"]

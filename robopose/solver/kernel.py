@@ -68,10 +68,14 @@ class Kernel:
         # the kind the polish's whole-turn wrap sees: a leader with followers never wraps, since
         # its followers would turn by their multiple of the turn
         self.wrap_kind = tuple(FIXED if followers[i] else k for i, k in enumerate(self.kind))
-        consts, axial = [], []
+        # Per joint (K, D, S, origin, world axis) for a revolute joint; (R0, R0, R0, origin, world
+        # axis) otherwise, so every entry has one shape.
+        consts: list[tuple[Mat3, Mat3, Mat3, Vec3, Vec3]] = []
+        axial: list[tuple[int, float] | None] = []
         for i in range(self.n):
             o = tree.origins[i]
-            r0 = tuple(float(v) for v in o[:3, :3].reshape(9))
+            m = o[:3, :3].reshape(9).tolist()
+            r0: Mat3 = (m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8])
             t0 = (float(o[0, 3]), float(o[1, 3]), float(o[2, 3]))
             ax, ay, az = (float(v) for v in tree.axes[i])
             u = mat3_apply(r0, (ax, ay, az))
@@ -79,15 +83,17 @@ class Kernel:
             if self.kind[i] == REVOLUTE:
                 k = (u[0] * ax, u[0] * ay, u[0] * az, u[1] * ax, u[1] * ay, u[1] * az,
                      u[2] * ax, u[2] * ay, u[2] * az)  # fmt: skip
-                d = tuple(r - kk for r, kk in zip(r0, k))
+                d = (r0[0] - k[0], r0[1] - k[1], r0[2] - k[2], r0[3] - k[3], r0[4] - k[4],
+                     r0[5] - k[5], r0[6] - k[6], r0[7] - k[7], r0[8] - k[8])  # fmt: skip
                 s = mat3_mul(r0, (0.0, -az, ay, az, 0.0, -ax, -ay, ax, 0.0))
                 consts.append((k, d, s, t0, u))
             else:
-                consts.append((r0, t0, u))
+                consts.append((r0, r0, r0, t0, u))
         self.consts = tuple(consts)
         self.axial = tuple(axial)
         self.effector_joint = tuple(int(j) for j in tree.effector_joints)
-        self.effector_point = tuple(tuple(float(v) for v in p) for p in tree.effector_points)
+        self.effector_point: tuple[Vec3, ...] = tuple(
+            (float(p[0]), float(p[1]), float(p[2])) for p in tree.effector_points)
         self.chain_reach = tuple(self._chain_reach(e) for e in range(len(self.effector_joint)))
         self.layouts: dict[tuple[tuple[int, ...], tuple[bool, ...]], tuple] = {}  # see problem.py
 
@@ -100,7 +106,7 @@ class Kernel:
         total = math.hypot(*self.effector_point[effector])
         i = self.effector_joint[effector]
         while i >= 0:
-            total += math.hypot(*self.consts[i][3 if self.kind[i] == REVOLUTE else 1])
+            total += math.hypot(*self.consts[i][3])
             if self.kind[i] == PRISMATIC:
                 total += max(abs(self.lower[i]), abs(self.upper[i]))
             i = self.parent[i]
@@ -151,7 +157,7 @@ class Kernel:
                     k[6] + cq * d[6] + sq * s[6], k[7] + cq * d[7] + sq * s[7], k[8] + cq * d[8] + sq * s[8],
                 )  # fmt: skip
             else:
-                local, t, u = c
+                local, _, _, t, u = c
                 if kind[i] == PRISMATIC:
                     v = q[i]
                     t = (t[0] + u[0] * v, t[1] + u[1] * v, t[2] + u[2] * v)
@@ -183,7 +189,7 @@ class Kernel:
         return (t[0] + x, t[1] + y, t[2] + z)
 
 
-_CACHE: dict[int, tuple[weakref.ref, Kernel]] = {}
+_CACHE: dict[int, tuple[weakref.ref[JointTree], Kernel]] = {}
 
 
 def kernel_for(tree: JointTree) -> Kernel:
@@ -193,5 +199,9 @@ def kernel_for(tree: JointTree) -> Kernel:
     if hit is not None and hit[0]() is tree:
         return hit[1]
     kernel = Kernel(tree)
-    _CACHE[key] = (weakref.ref(tree, lambda _ref, key=key: _CACHE.pop(key, None)), kernel)
+
+    def forget(_ref: weakref.ref[JointTree], key: int = key) -> None:
+        _CACHE.pop(key, None)
+
+    _CACHE[key] = (weakref.ref(tree, forget), kernel)
     return kernel

@@ -182,7 +182,7 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
         feasible = None  # nothing to keep from an infeasible start
     while worst > tol and steps < max_steps:
         steps += 1
-        r = []
+        r: list[float] = []
         for k in range(ntargets):
             w = roots[k]
             ex, ey, ez = e[k]

@@ -1,4 +1,4 @@
-"""solve(..., avoid_collisions=...): the result keeps its clearance where it can."""
+"""solve(..., SolveOptions(avoid_collisions=...)): the result keeps its clearance where it can."""
 
 import numpy as np
 import pytest
@@ -6,7 +6,7 @@ import pytest
 from robopose.collision import CollisionChecker
 from robopose.model import joint_frames
 from robopose.model.collision_spec import Box, CollisionSpec, KeepOut
-from robopose.solver import CollisionAvoidance, solve
+from robopose.solver import CollisionAvoidance, SolveOptions, solve
 from tests.helpers import planar_chain
 
 TREE = planar_chain((0.3, 0.25, 0.15))
@@ -23,7 +23,7 @@ def test_a_post_on_the_plain_solutions_elbow_is_walked_around():
     plain = solve(TREE, START, TARGET)
     avoid = _avoidance(joint_frames(TREE, plain.pose)[1][:3, 3])  # a post where its elbow is
     assert plain.converged and avoid.clearance(plain.pose.q) < 0 and plain.clearance is None
-    result = solve(TREE, START, TARGET, avoid_collisions=avoid)
+    result = solve(TREE, START, TARGET, SolveOptions(avoid_collisions=avoid))
     assert result.converged and result.errors["tip"] <= 1e-5 * TREE.reach
     assert result.clearance == pytest.approx(avoid.clearance(result.pose.q))
     assert result.clearance > avoid.margin
@@ -31,7 +31,7 @@ def test_a_post_on_the_plain_solutions_elbow_is_walked_around():
 
 def test_a_target_inside_the_post_is_not_converged_and_says_its_clearance():
     avoid = _avoidance((0.45, 0.25, 0.0))
-    result = solve(TREE, START, TARGET, avoid_collisions=avoid, restarts=6)
+    result = solve(TREE, START, TARGET, SolveOptions(avoid_collisions=avoid, restarts=6))
     assert not result.converged
     assert result.clearance is not None and result.clearance > avoid.margin  # it stayed out
 
@@ -42,7 +42,7 @@ def test_converged_results_always_keep_the_margin():
     converged = 0
     for seed in range(8):
         target = {"tip": (*rng.uniform(-0.5, 0.5, 2), 0.0)}
-        result = solve(TREE, START, target, avoid_collisions=avoid, restarts=10, seed=seed)
+        result = solve(TREE, START, target, SolveOptions(avoid_collisions=avoid, restarts=10, seed=seed))
         converged += result.converged
         assert not result.converged or result.clearance > avoid.margin
     assert converged >= 4
@@ -57,5 +57,5 @@ def test_a_drag_towards_the_post_stops_outside_it():
     post = KeepOut("post", Box((0.01, 0.01, 0.2), tuple(goal)))
     avoid = CollisionAvoidance(CollisionChecker(TREE, CollisionSpec(radius=0.01, floor=None, boxes=(post,))))
     assert avoid.clear(start.q)
-    result = solve(TREE, start, {"tip": tuple(goal)}, avoid_collisions=avoid, restarts=0)
+    result = solve(TREE, start, {"tip": tuple(goal)}, SolveOptions(avoid_collisions=avoid, restarts=0))
     assert not result.converged and result.clearance > avoid.margin

@@ -9,10 +9,10 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import robopose
-from robopose.errors import ModelError, UnknownNameError
+from robopose.errors import ModelError, OptionError, UnknownNameError
 from robopose.model import Effector, Joint, JointKind, JointTree, Pose, forward
-from robopose.solver import IKResult, Ordering, solve, step
-from robopose.solver.ik import _half_turn, _near
+from robopose.solver import IKResult, Ordering, SolveOptions, solve, step
+from robopose.solver.attempts import half_turn, near
 from robopose.solver.kernel import REVOLUTE, kernel_for
 
 # Reachable by construction; the benchmark shows no misses in thousands of such targets, so a
@@ -64,7 +64,7 @@ def test_results_are_always_within_limits(arms, draw, name, seed, scale, offset)
     goal = forward(tree, draw(tree, seed))
     targets = {n: goal[n] * scale for n in REACHABLE[name]}
     start = Pose(tree.names, draw(tree, seed + 1) + offset)
-    result = solve(tree, start, targets, restarts=3)
+    result = solve(tree, start, targets, SolveOptions(restarts=3))
     assert within(tree, result.pose)
     assert result.total_error == pytest.approx(sum(e * e for e in result.errors.values()), abs=1e-12)
 
@@ -112,10 +112,10 @@ def test_weights_decide_between_conflicting_targets(heavy):
 def test_step_is_one_sweep_and_solve_repeats_it(arms):
     tree = arms["planar3"]
     targets = {"tip": (0.2, 0.4, 0.0)}
-    one = step(tree, tree.zero_pose(), targets, ordering=Ordering.TIP_FIRST)
+    one = step(tree, tree.zero_pose(), targets, SolveOptions(ordering=Ordering.TIP_FIRST))
     assert one.iterations == 1
-    plain = solve(tree, tree.zero_pose(), targets, ordering=Ordering.TIP_FIRST,
-                  polish_steps=None, restarts=0, max_iterations=1)
+    plain = solve(tree, tree.zero_pose(), targets, SolveOptions(
+        ordering=Ordering.TIP_FIRST, polish=False, restarts=0, iterations_per_attempt=1))
     assert plain.pose == one.pose
     pose, errors = tree.zero_pose(), []
     for _ in range(5):
@@ -129,7 +129,7 @@ def test_every_ordering_solves_a_branching_tree_with_three_targets(arms, draw, o
     tree = arms["figure"]
     for seed in range(10):
         goal = forward(tree, draw(tree, 100 + seed))
-        result = solve(tree, tree.zero_pose(), goal, ordering=ordering)
+        result = solve(tree, tree.zero_pose(), goal, SolveOptions(ordering=ordering))
         assert result.converged, (seed, result.errors)
 
 
@@ -137,8 +137,8 @@ def test_every_ordering_solves_a_branching_tree_with_three_targets(arms, draw, o
 def test_plain_ccd_converges_on_an_easy_target(arms, ordering):
     tree = arms["planar3"]
     targets = {"tip": (0.35, 0.3, 0.0)}
-    result = solve(tree, tree.zero_pose(), targets, ordering=ordering, polish_steps=None, restarts=0,
-                   max_iterations=2000, tol=1e-6)
+    result = solve(tree, tree.zero_pose(), targets, SolveOptions(
+        ordering=ordering, polish=False, restarts=0, iterations_per_attempt=2000, tolerance=1e-6))
     assert result.converged and result.restarts == 0
 
 
@@ -185,10 +185,31 @@ def test_continuous_joint_takes_the_short_way(arms):
     assert abs(result.pose["a"] - start["a"]) < math.pi
 
 
-@pytest.mark.parametrize("bad", [{"max_iterations": 0}, {"restarts": -1}])
-def test_bad_options_are_rejected(arms, bad):
-    with pytest.raises(ValueError):
-        solve(arms["planar3"], arms["planar3"].zero_pose(), {"tip": (0.2, 0.2, 0)}, **bad)
+@pytest.mark.parametrize(("bad", "message"), [
+    ({"iterations_per_attempt": 0}, "iterations_per_attempt must be an integer ≥ 1, got 0"),
+    ({"restarts": -1}, "restarts must be an integer ≥ 0, got -1"),
+    ({"ccd_sweeps": 1.5}, "ccd_sweeps must be an integer ≥ 0, got 1.5"),
+    ({"tolerance": float("nan")}, "tolerance must be a finite number ≥ 0 [m] or None, got nan"),
+    ({"warm_start_radius": -0.1}, "warm_start_radius must be a finite number ≥ 0, got -0.1"),
+    ({"ordering": "tip-first"}, "ordering must be an Ordering, got 'tip-first'"),
+    ({"seed": True}, "seed must be an integer, got True"),
+])
+def test_bad_options_are_rejected(bad, message):
+    with pytest.raises(OptionError) as caught:
+        SolveOptions(**bad)
+    assert str(caught.value) == message
+    assert caught.value.option == next(iter(bad))
+
+
+def test_options_are_one_frozen_value_with_the_old_defaults():
+    options = SolveOptions()
+    assert (options.tolerance, options.ordering, options.iterations_per_attempt, options.ccd_sweeps,
+            options.polish, options.polish_steps, options.restarts, options.seed) == (
+        None, Ordering.ALTERNATE, 100, 2, True, 30, 30, 0)
+    assert options.tolerance_for(2.0) == pytest.approx(2e-5)
+    with pytest.raises(AttributeError):
+        options.restarts = 3  # type: ignore[misc]
+    assert robopose.SolveOptions is SolveOptions
 
 
 def test_an_effector_nothing_can_move_is_reported_not_raised():
@@ -204,7 +225,7 @@ def test_alternate_ordering_rescues_a_straight_arm_saddle(arms):
     on a saddle; the default tries tip-first from the same start before any random restart."""
     tree = arms["scara"]
     targets = {"tool": (0.2, 0.25, 0.2)}
-    stuck = solve(tree, tree.zero_pose(), targets, ordering=Ordering.ROOT_FIRST, restarts=0)
+    stuck = solve(tree, tree.zero_pose(), targets, SolveOptions(ordering=Ordering.ROOT_FIRST, restarts=0))
     assert not stuck.converged
     rescued = solve(tree, tree.zero_pose(), targets)
     assert rescued.converged and rescued.restarts == 1
@@ -228,7 +249,7 @@ def test_both_omx_effectors_are_reached_from_zero(arms, yaw_upper):
     for i in range(300):
         goal = forward(tree, rng.uniform(tree.lower, tree.upper))
         targets = {n: goal[n] for n in ("end_effector", "gripper")}
-        result = solve(tree, tree.zero_pose(), targets, tol=1e-6 * tree.reach)
+        result = solve(tree, tree.zero_pose(), targets, SolveOptions(tolerance=1e-6 * tree.reach))
         assert within(tree, result.pose)
         if not result.converged:
             missed.append(i)
@@ -243,10 +264,10 @@ def test_restart_seeds_stay_inside_the_limits(arms):
         lo, hi = np.maximum(tree.lower, -10.0), np.minimum(tree.upper, 10.0)
         for _ in range(50):
             best = [rng.uniform(a, b) for a, b in zip(lo, hi)]
-            assert within(tree, Pose(tree.names, _near(kernel, best, rng))), name
+            assert within(tree, Pose(tree.names, near(kernel, best, rng))), name
             for j in range(len(tree)):
                 if kernel.kind[j] == REVOLUTE:
-                    turned = _half_turn(kernel, j, best[j])
+                    turned = half_turn(kernel, j, best[j])
                     assert tree.lower[j] <= turned <= tree.upper[j], name
                     if tree.upper[j] - tree.lower[j] >= 2 * math.pi:
                         assert math.cos(turned - best[j]) == pytest.approx(-1.0)

@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robopose.model import JointTree, Pose, forward
-from robopose.solver import Ordering, solve, step
+from robopose.solver import Ordering, SolveOptions, solve, step
 from robopose.solver.ccd import sweep_root_first, sweep_tip_first
 from robopose.solver.coupled import coupled_update
 from robopose.solver.kernel import kernel_for
@@ -43,7 +43,7 @@ def test_targets_reached_only_through_mimic_joints_converge(case):
     for _ in range(60):
         points = forward(tree, random_reachable(tree, rng))
         targets = {e: points[e] for e in effectors}
-        result = solve(tree, tree.zero_pose(), targets, tol=1e-7)
+        result = solve(tree, tree.zero_pose(), targets, SolveOptions(tolerance=1e-7))
         assert result.converged, (case, targets, result)
         assert consistent(tree, result.pose)
         assert tree.within_limits(result.pose, tol=0.0)
@@ -54,7 +54,7 @@ def test_targets_reached_only_through_mimic_joints_converge(case):
 def test_a_target_on_the_follower_moves_the_leader():
     tree = gripper_arm()
     target = forward(tree, tree.pose(pitch=0.3, left=0.02))["right_tip"]
-    result = solve(tree, tree.zero_pose(), {"right_tip": target}, tol=1e-9)
+    result = solve(tree, tree.zero_pose(), {"right_tip": target}, SolveOptions(tolerance=1e-9))
     assert result.converged
     assert result.pose["right"] == pytest.approx(-result.pose["left"], abs=0.0)
     assert result.pose["left"] > 0.0
@@ -80,8 +80,8 @@ def test_every_result_is_consistent_even_unreachable(case, ordering):
     for _ in range(10):
         targets = {e: rng.uniform(-0.6, 0.6, 3) for e in effectors}
         start = Pose(tree.names, rng.uniform(-1.0, 1.0, len(tree)))  # followers off on purpose
-        for result in (solve(tree, start, targets, ordering=ordering),
-                       step(tree, start, targets, ordering=ordering)):
+        options = SolveOptions(ordering=ordering)
+        for result in (solve(tree, start, targets, options), step(tree, start, targets, options)):
             assert consistent(tree, result.pose)
             assert tree.within_limits(result.pose, tol=0.0)
 

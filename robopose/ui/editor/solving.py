@@ -8,10 +8,11 @@ while the pose on screen keeps that margin.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
-from robopose.solver import IKResult, solve
+from robopose.solver import IKResult, SolveOptions, solve
 from robopose.ui.document import Document
 from robopose.ui.draw.geometry import arm_geometry
 from robopose.ui.editor.collisions import avoidance_for
@@ -34,16 +35,16 @@ def solve_targets(state: EditorState, live: bool) -> tuple[IKResult, tuple[str, 
     pose keeps it: the quick live solve's CCD sweeps may cross a shape, so it falls back to the
     full solve with restarts, and then to the current pose."""
     doc, tree = state.doc, state.tree
-    budget = {"max_iterations": LIVE_ITERATIONS, "restarts": 0} if live else {}
+    budget = SolveOptions(iterations_per_attempt=LIVE_ITERATIONS, restarts=0) if live else SolveOptions()
     avoid = avoidance_for(doc.arm) if state.avoid else None
-    result = solve(tree, doc.pose, doc.target_points, weights=doc.target_weights,
-                   avoid_collisions=avoid, **budget)
+    result = solve(tree, doc.pose, doc.target_points, replace(budget, avoid_collisions=avoid),
+                   weights=doc.target_weights)
     if avoid is None:
         return result, ()
     if not avoid.clear(result.pose.q) and avoid.clear(doc.pose.q):
         if live:
-            result = solve(tree, doc.pose, doc.target_points, weights=doc.target_weights,
-                           avoid_collisions=avoid)
+            result = solve(tree, doc.pose, doc.target_points, SolveOptions(avoid_collisions=avoid),
+                           weights=doc.target_weights)
         if not avoid.clear(result.pose.q):
             result = result._replace(pose=doc.pose, errors=_residuals(tree, doc.pose, doc),
                                      converged=False, clearance=avoid.clearance(doc.pose.q))
@@ -51,5 +52,5 @@ def solve_targets(state: EditorState, live: bool) -> tuple[IKResult, tuple[str, 
     short = [n for n, e in result.errors.items() if e > limit]
     if not short:
         return result, ()
-    free = solve(tree, result.pose, doc.target_points, weights=doc.target_weights, **budget)
+    free = solve(tree, result.pose, doc.target_points, budget, weights=doc.target_weights)
     return result, tuple(sorted(n for n in short if free.errors.get(n, math.inf) <= limit))
