@@ -16,8 +16,8 @@ class PartialPose(Mapping[str, float]):
 
     Names are kept in the tree's order, so two partial poses with the same values compare
     equal however they were built. Immutable. A follower (mimic joint) is never set: its value
-    comes from its leader. A follower given with its leader at the value the leader gives it
-    (a full pose's values) is left out; given alone or at another value, it is a
+    comes from its leader. A follower given with its leader (a full pose's values) is left out,
+    the leader's value standing as in :meth:`JointTree.assign`; given without it, it is a
     :class:`ModelError` that names the leader.
     """
 
@@ -27,9 +27,10 @@ class PartialPose(Mapping[str, float]):
         for name in values:
             if name not in tree:
                 raise UnknownNameError("joint", name, tree.names)
-            rule = tree.mimic(name)
-            if rule is not None:
-                _check_follower(name, rule.joint, values, rule.value)
+            leader = tree.leader_of(name)
+            if leader is not None and leader not in values:
+                raise ModelError(f"joint {name!r} follows {leader!r} (a mimic joint): it cannot be "
+                                 f"keyed; key {leader!r} instead", name)
         names = tuple(n for n in tree.independent if n in values)
         out = []
         for n in names:
@@ -90,22 +91,6 @@ class PartialPose(Mapping[str, float]):
     def __repr__(self) -> str:
         body = ", ".join(f"{n}={v:.6g}" for n, v in zip(self._names, self._values))
         return f"PartialPose({body})"
-
-
-#: How far [rad or m] a follower's given value may be from the one its leader gives it.
-FOLLOWER_TOLERANCE = 1e-9
-
-
-def _check_follower(name: str, leader: str, values: Mapping[str, float], rule) -> None:
-    """Refuse follower ``name`` in ``values`` unless its leader is there and gives it its value."""
-    if leader not in values:
-        raise ModelError(f"joint {name!r} follows {leader!r} (a mimic joint): it cannot be keyed; "
-                         f"key {leader!r} instead", name)
-    derived = rule(float(values[leader]))
-    if not abs(float(values[name]) - derived) <= FOLLOWER_TOLERANCE:
-        raise ModelError(f"joint {name!r} follows {leader!r} (a mimic joint): {leader!r} at "
-                         f"{float(values[leader]):g} puts it at {derived:g}, not {float(values[name]):g}; "
-                         f"key {leader!r} only", name)
 
 
 class PoseLibrary(Mapping[str, PartialPose]):

@@ -98,3 +98,19 @@ def test_a_goal_given_through_the_follower_moves_both_servos(connect):
     assert report.ok, report.fault
     assert sim_bus[3].get("Goal Position") == ticks(arm, "finger_l", 0.8)
     assert sim_bus[4].get("Goal Position") == ticks(arm, "finger_r", -0.7)
+
+
+def test_a_follower_without_a_servo_of_its_own_plays(connect):
+    # as the OpenMANIPULATOR-X's gripper_sub: the tree has more joints than the bus has servos,
+    # so what the player streams must be put into the link's order
+    full = gripper_arm()
+    arm = Arm(full.name, full.tree, tuple(s for s in full.servos if s.joint != "finger_r"))
+    tree = arm.tree
+    link, sim_bus, clock = connect(arm, joint_values=tree.zero_pose().as_dict())
+    keys = [Keyframe(0.0, PartialPose(tree, {"pitch": 0.0, "finger_l": 0.0})),
+            Keyframe(1.0, PartialPose(tree, {"pitch": 0.5, "finger_l": 0.7}))]
+    report = play(_streamer(link, clock), Animation("arm.yaml", Timeline(tree, keys)),
+                  PlayOptions(soft_stop=False))
+    assert report.ok, report.fault
+    assert sim_bus[2].get("Goal Position") == ticks(arm, "pitch", 0.5)
+    assert sim_bus[3].get("Goal Position") == ticks(arm, "finger_l", 0.7)

@@ -31,10 +31,9 @@ def test_a_key_that_names_a_follower_is_refused_naming_its_leader():
         PartialPose(tree, {"right": -0.01})
     with pytest.raises(ModelError, match="follows 'left'"):
         Timeline(tree).add_pose(0.0, {"pitch": 0.2, "right": -0.01})
-    with pytest.raises(ModelError, match=r"'left' at 0.01 puts it at -0.01, not -0.02; key 'left' only"):
-        PartialPose(tree, {"left": 0.01, "right": -0.02})
-    # a full pose's values, follower included, are accepted: the follower is left out
+    # given with its leader (a full pose's values), the follower is left out: the leader decides
     assert PartialPose(tree, tree.pose(left=0.01).as_dict()).names == ("yaw", "pitch", "left")
+    assert PartialPose(tree, {"left": 0.01, "right": 0.5}).as_dict() == {"left": 0.01}
 
 
 def test_keying_a_full_pose_keys_the_independent_joints_only():
