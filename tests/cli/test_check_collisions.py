@@ -28,8 +28,11 @@ def test_an_animation_through_the_table_exits_1_naming_time_and_pair(tmp_path, c
     out = capsys.readouterr().out
     assert "ok: every joint stays within its limits and caps" in out  # only the collision fails
     assert "1 contact(s):" in out and "overlap by" in out
-    printed = float(re.search(r"gripper hits floor at ([0-9.]+) s", out).group(1))
+    found = re.search(r"gripper hits floor at ([0-9.]+) s", out)
+    assert found is not None
+    printed = float(found.group(1))
     arm = load_arm(OMX)
+    assert arm.collision is not None
     timeline = load_animation(path, arm).timeline
     t = np.arange(0.0, timeline.duration, 1e-4)
     clear = CollisionChecker(arm.tree, arm.collision).clearance(timeline.sample_many(t))

@@ -17,8 +17,7 @@ from robopose.ui.hardware.session import HardwareSession
 from robopose.ui.hardware.state import LinkStatus
 from robopose.ui.runner import Runner
 from robopose.ui.state import Layout, initial_state
-
-from .timeline_support import OMX_FILE, SimPorts, connector, omx_arm
+from tests.ui.timeline_support import OMX_FILE, SimPorts, connector, omx_arm
 
 FRAME = 1 / 60  # [s]
 

@@ -4,6 +4,7 @@ follower of the leader with it."""
 
 import math
 from dataclasses import replace
+from functools import partial
 
 import numpy as np
 import pygame
@@ -30,14 +31,13 @@ def mouse(kind, pos, **fields):
 
 def drag(state, start, path):
     """Press at ``start``, move through ``path``, release: one step per frame."""
-    frames = [lambda: mouse(pygame.MOUSEBUTTONDOWN, start, button=1)]
+    frames = [partial(mouse, pygame.MOUSEBUTTONDOWN, start, button=1)]
     last = start
     for point in path:
         rel = (point[0] - last[0], point[1] - last[1])
-        frames.append(lambda p=point, r=rel: mouse(pygame.MOUSEMOTION, p, rel=r,
-                                                   buttons=(1, 0, 0)))
+        frames.append(partial(mouse, pygame.MOUSEMOTION, point, rel=rel, buttons=(1, 0, 0)))
         last = point
-    frames.append(lambda: mouse(pygame.MOUSEBUTTONUP, last, button=1))
+    frames.append(partial(mouse, pygame.MOUSEBUTTONUP, last, button=1))
     seen = []
 
     def script(frame, s):

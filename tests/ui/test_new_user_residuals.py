@@ -3,6 +3,8 @@
 screen, and targets are not drawn while the timeline is scrubbed or played."""
 
 import math
+from collections.abc import Callable
+from functools import partial
 
 import numpy as np
 import pygame
@@ -75,12 +77,12 @@ def test_a_joint_drag_and_its_undo_recompute_the_residuals(planar_state):
     cx, cy = px(s, geo.positions[0])
     grab = (cx + 40, cy)
     path = [(cx + 40 * math.cos(a), cy - 40 * math.sin(a)) for a in np.linspace(0, 1.2, 6)]
-    frames = [lambda: double_click(aim),
-              lambda: mouse(pygame.MOUSEBUTTONDOWN, grab, button=1)]
-    frames += [lambda p=p: mouse(pygame.MOUSEMOTION, p, rel=(0, 0), buttons=(1, 0, 0))
+    frames: list[Callable[[], None] | None] = [
+        partial(double_click, aim), partial(mouse, pygame.MOUSEBUTTONDOWN, grab, button=1)]
+    frames += [partial(mouse, pygame.MOUSEMOTION, p, rel=(0, 0), buttons=(1, 0, 0))
                for p in path]
-    frames += [lambda: mouse(pygame.MOUSEBUTTONUP, path[-1], button=1), None,
-               lambda: key(pygame.K_z, mod=pygame.KMOD_CTRL), None]
+    frames += [partial(mouse, pygame.MOUSEBUTTONUP, path[-1], button=1), None,
+               partial(key, pygame.K_z, mod=pygame.KMOD_CTRL), None]
     seen, out = drive(s, frames)
     reached = seen[1]
     assert dict(reached.solver.errors)["tip"] < 1e-3 and not reached.unreachable
