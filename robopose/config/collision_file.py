@@ -42,9 +42,13 @@ _SHAPE_KEYS = {
 }
 
 
-def _point(node: Node) -> tuple[float, float, float]:
-    x, y, z = node.as_floats(3, bound=MAX_LENGTH)
+def _triple(node: Node, bound: float) -> tuple[float, float, float]:
+    x, y, z = node.as_floats(3, bound=bound)
     return (x, y, z)
+
+
+def _point(node: Node) -> tuple[float, float, float]:
+    return _triple(node, MAX_LENGTH)
 
 
 def _radius(node: Node) -> float:
@@ -52,12 +56,12 @@ def _radius(node: Node) -> float:
 
 
 def _box(node: Node) -> Box:
-    size = node["size"].as_floats(3, bound=MAX_LENGTH)
+    size = _triple(node["size"], MAX_LENGTH)
     for k, value in enumerate(size):
         if not value > 0:
             raise node["size"][k].error(f"expected a positive length, got {value:g}")
     xyz = _point(node["xyz"]) if node.has("xyz") else (0.0, 0.0, 0.0)
-    rpy = node["rpy"].as_floats(3, bound=MAX_ANGLE) if node.has("rpy") else (0.0, 0.0, 0.0)
+    rpy = _triple(node["rpy"], MAX_ANGLE) if node.has("rpy") else (0.0, 0.0, 0.0)
     return Box(size, xyz, rpy)
 
 

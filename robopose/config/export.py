@@ -66,7 +66,7 @@ class Trajectory:
         return (self.names == other.names and self.units == other.units
                 and np.array_equal(self.times, other.times) and np.array_equal(self.q, other.q))
 
-    __hash__ = None  # arrays inside: compared by value, not hashable
+    __hash__ = None  # type: ignore[assignment]  # arrays inside: compared by value, not hashable
 
 
 def _headers(traj: Trajectory) -> list[tuple[str, str]]:
