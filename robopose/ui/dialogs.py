@@ -88,6 +88,7 @@ class Dialogs:
     """The open question or entry (modal), and the help overlay listing ``entries``."""
 
     help: Help = ()  # its keys (H, Esc) are in the editor's list
+    interactive = True
 
     def __init__(self, entries: Help = ()) -> None:
         self.entries = entries

@@ -39,7 +39,7 @@ class InputMapper:
     window's ``panels`` (in drawing order)."""
 
     def __init__(self, panels: Sequence[Panel] = PANELS) -> None:
-        self.panels = tuple(reversed(panels))  # topmost first
+        self.panels = tuple(p for p in reversed(panels) if p.interactive)  # topmost first
         self._last_click: _Click | None = None
         self._cursor = (0.0, 0.0)
         self._shift = False  # held, as seen in key events (mouse events carry no modifiers)

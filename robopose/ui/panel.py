@@ -2,8 +2,8 @@
 and turns the input that lands on it into commands.
 
 The app loop holds one sequence of panels (:data:`robopose.ui.panels.PANELS`, in drawing
-order). Input goes to them topmost first: the input mapper offers each key press
-(:class:`Key`) and pointer action (:class:`Pointer`) to one panel after another until one
+order). Input goes to the interactive ones topmost first: the input mapper offers each key
+press (:class:`Key`) and pointer action (:class:`Pointer`) to one panel after another until one
 answers with commands (an empty list: taken, nothing to do; ``None``: not mine). Drawing goes
 bottom up, each panel reading the state and never changing it.
 """
@@ -65,6 +65,7 @@ class Panel(Protocol):
     """One part of the editor window."""
 
     help: Help  # its keys, for the help overlay
+    interactive: bool  # whether it takes input at all (the input mapper skips it if not)
 
     def rect(self, state: EditorState) -> Rect | None:
         """Where the panel is in the window [px], or None while it is not shown."""

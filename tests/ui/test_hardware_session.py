@@ -295,8 +295,10 @@ def test_a_structure_edit_while_live_stops_streaming(rig):
     for _ in range(3):
         rig.frame()
     tree = rig.arm.tree
-    smaller = JointTree([j for j in tree.joints if j.name != "gripper"],
-                        [e for e in tree.effectors if e.joint != "gripper"])
+    gone = {"gripper"} | {j.name for j in tree.joints  # and its followers (mimic joints)
+                          if j.mimic is not None and j.mimic.joint == "gripper"}
+    smaller = JointTree([j for j in tree.joints if j.name not in gone],
+                        [e for e in tree.effectors if e.joint not in gone])
     sent = rig.goal_ticks()
     rig.pose = smaller.zero_pose()
     state = rig.frame()

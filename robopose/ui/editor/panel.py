@@ -76,6 +76,7 @@ class Viewport:
     the editor's."""
 
     help: Help = HELP
+    interactive = True
 
     def __init__(self, options: DrawOptions = VIEW_OPTIONS) -> None:
         self.options = options
@@ -113,6 +114,7 @@ class PosePage:
     """The side panel's pose page: joints, targets, the pose library (drawn only)."""
 
     help: Help = ()
+    interactive = False
 
     def rect(self, state: EditorState) -> Rect | None:
         if state.side is not SidePage.POSE:
@@ -134,6 +136,7 @@ class StatusBar:
     """The status bar: solver state, residuals, clearance, the file, the last message."""
 
     help: Help = ()
+    interactive = False
 
     def rect(self, state: EditorState) -> Rect | None:
         return (0, state.layout.height - STATUS_HEIGHT, state.layout.width, STATUS_HEIGHT)

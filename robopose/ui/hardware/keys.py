@@ -42,7 +42,10 @@ def stop_keys(key: Key, state: EditorState) -> list[Command] | None:
 
 
 def hardware_keys(key: Key, state: EditorState) -> list[Command] | None:
-    """The hardware panel's commands for ``key``, or None when it is not one of its keys."""
+    """The hardware panel's commands for ``key``, or None when it is not one of its keys (or
+    a question or an entry is open)."""
+    if state.question is not None or state.entry is not None:
+        return None
     if key.ctrl:
         if key.key == pygame.K_t:
             if key.shift:

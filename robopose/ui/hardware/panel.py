@@ -17,15 +17,17 @@ from robopose.ui.state import PANEL_WIDTH, STATUS_HEIGHT, EditorState
 
 
 class StopOverlay:
-    """The STOP button in the viewport's corner (and Esc), and the measured arm as a ghost."""
+    """The STOP button in the viewport's corner and the hardware panel's keys (Esc stops, and
+    the panel's keys work from either side page), and the measured arm as a ghost."""
 
-    help: Help = ()
+    help: Help = ()  # listed by the hardware page
+    interactive = True
 
     def rect(self, state: EditorState) -> Rect | None:
         return stop_button_rect(state.layout.viewport)
 
     def key(self, key: Key, state: EditorState) -> list[Command] | None:
-        return stop_keys(key, state)
+        return stop_keys(key, state) or hardware_keys(key, state)
 
     def pointer(self, pointer: Pointer, state: EditorState) -> list[Command] | None:
         if pointer.kind is PointerKind.PRESS and in_rect(self.rect(state), pointer.x, pointer.y):
@@ -45,6 +47,7 @@ class HardwarePage:
     """The side panel's hardware page (F11): port, connect check, servo table, live, stats."""
 
     help: Help = HELP
+    interactive = False  # its keys are the overlay's, so they work from the pose page too
 
     def rect(self, state: EditorState) -> Rect | None:
         if state.side is not SidePage.HARDWARE:
@@ -53,7 +56,7 @@ class HardwarePage:
                 state.layout.height - STATUS_HEIGHT)
 
     def key(self, key: Key, state: EditorState) -> list[Command] | None:
-        return hardware_keys(key, state)  # its keys work from either page
+        return None
 
     def pointer(self, pointer: Pointer, state: EditorState) -> list[Command] | None:
         return None

@@ -21,6 +21,7 @@ def strip_layout(state: EditorState) -> StripLayout:
 
 class TimelineStrip:
     help: Help = HELP
+    interactive = True
 
     def rect(self, state: EditorState) -> Rect | None:
         return state.layout.strip if state.layout.timeline_height > 0 else None
