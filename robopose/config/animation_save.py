@@ -6,9 +6,10 @@ animation's library. Into an existing animation file, the animation's data is re
 with the file (:func:`~robopose.config.roundtrip.reconcile`): every key frame, pose and
 setting the animation the file loads as agrees on is written as the file states it (a
 default left out, ``interpolation: smooth`` or ``loop: 1``, stays out; ``1.50`` stays
-``1.50``). A library pose renamed in place (same position, new name) is renamed where it is
-defined; the key frames that use it get the new name. The result is merged into the file's
-text and checked to load back as the animation before the file is replaced.
+``1.50``). A library pose renamed (the same values under a new name, or a new name at the
+same place) is renamed where it is defined; the key frames that use it get the new name. The
+result is merged into the file's text and checked to load back as the animation before the
+file is replaced.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from robopose.config.animation_file import animation_to_data, dump_animation, parse_animation
-from robopose.config.roundtrip import positional_renames, reconcile, write_merged
+from robopose.config.roundtrip import reconcile, renamed_entries, write_merged
 from robopose.config.source import Document
 from robopose.config.yaml_text import YamlText
 from robopose.errors import ConfigError, ModelError
@@ -33,8 +34,9 @@ def animation_file_data(animation: Animation, doc: YamlText) -> tuple[Any, dict[
         old_animation = parse_animation(Document(doc.text, doc.file), Arm("check", animation.tree))
     except ConfigError:  # not an animation of this arm (any more): merged by value
         return new, {}
-    renames = positional_renames(list(old_animation.library), list(animation.library))
-    return reconcile(new, animation_to_data(old_animation), doc.data, renames), renames
+    old = animation_to_data(old_animation)
+    renames = renamed_entries(old["poses"], new["poses"])
+    return reconcile(new, old, doc.data, renames), renames
 
 
 def save_animation(animation: Animation, path: str | Path) -> Animation:

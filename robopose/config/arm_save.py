@@ -11,8 +11,9 @@ they agree on is written as the file states it. So:
   number written ``0.30`` stay as they are;
 - a config built on ``urdf:`` keeps its ``urdf:`` while the kinematics are unchanged; once a
   structure edit changes them, the joints are written inline (and ``urdf:`` goes);
-- a joint renamed in the editor (same place in the tree, new name) is renamed in place in
-  its joint entry, its ``parent:`` references, its servo, its poses and collision entries.
+- a joint renamed in the editor (same parent, kind, axis and origin, new name; also when
+  joints were added or removed in the same session) is renamed in place in its joint entry,
+  its ``parent:`` references, its servo, its poses and collision entries.
 
 The result is merged into the file's text (:mod:`robopose.config.yaml_merge`) and checked to
 load back as the arm before the file is replaced.
@@ -25,11 +26,11 @@ from pathlib import Path
 from typing import Any
 
 from robopose.config.arm_file import arm_to_data, dump_arm, parse_arm
-from robopose.config.roundtrip import positional_renames, reconcile, write_merged
+from robopose.config.roundtrip import reconcile, write_merged
 from robopose.config.source import Document
 from robopose.config.yaml_text import YamlText
 from robopose.errors import ConfigError
-from robopose.model import Arm
+from robopose.model import Arm, JointTree
 
 
 def _pose_defaults_left_out(data: dict, raw: Any, renames: dict[str, str]) -> None:
@@ -64,6 +65,22 @@ def _written_limits_kept(new: dict, old: dict, old_arm: Arm, arm: Arm,
             entry["limits"] = old_entries[was]["limits"]
 
 
+def joint_renames(old: JointTree, new: JointTree) -> dict[str, str]:
+    """Joints renamed between two trees: a joint gone from ``new`` and one added to it with the
+    same (renamed) parent, kind, axis and origin, when exactly one added joint fits."""
+    gone = [j for j in old.joints if j.name not in new]
+    added = [j for j in new.joints if j.name not in old]
+    renames: dict[str, str] = {}
+    for joint in gone:  # tree order: a parent's rename is known before its children's
+        parent = renames.get(joint.parent, joint.parent) if joint.parent is not None else None
+        fits = [n for n in added if n.name not in renames.values() and n.parent == parent
+                and (n.kind, n.axis, n.origin_xyz, n.origin_rpy)
+                == (joint.kind, joint.axis, joint.origin_xyz, joint.origin_rpy)]
+        if len(fits) == 1:
+            renames[joint.name] = fits[0].name
+    return renames
+
+
 def arm_file_data(arm: Arm, doc: YamlText, base_dir: Path) -> tuple[Any, dict[str, str]]:
     """The data the config ``doc`` should hold to describe ``arm``, reconciled with what the
     file says (see the module), and the joint renames to make in place."""
@@ -74,7 +91,7 @@ def arm_file_data(arm: Arm, doc: YamlText, base_dir: Path) -> tuple[Any, dict[st
     except ConfigError:  # not an arm config (any more): its values are merged as they are
         return new, {}
     old = arm_to_data(old_arm)
-    renames = positional_renames(list(old_arm.tree.names), list(arm.tree.names))
+    renames = joint_renames(old_arm.tree, arm.tree)
     _written_limits_kept(new, old, old_arm, arm, renames)
     data = reconcile(new, old, raw, renames)
     if not isinstance(data, dict):
@@ -88,6 +105,13 @@ def arm_file_data(arm: Arm, doc: YamlText, base_dir: Path) -> tuple[Any, dict[st
     return data, renames
 
 
+def _in_force(arm: Arm) -> dict:
+    """The arm's data with the limits in force (two files may write a joint's limits
+    differently, ``3.14159`` or the ``3.1400586728019073`` its servo narrows it to, and load
+    as the same arm)."""
+    return arm_to_data(replace(arm, written_limits=()))
+
+
 def save_arm(arm: Arm, path: str | Path) -> Arm:
     """Write ``arm`` to ``path`` atomically and return it with ``source`` set to ``path``.
 
@@ -98,11 +122,10 @@ def save_arm(arm: Arm, path: str | Path) -> Arm:
     path = Path(path)
     fresh = dump_arm(arm)
     # never write what cannot be read back; a merged text must load as the fresh one does
-    expected = arm_to_data(parse_arm(Document(fresh, str(path)), path.parent))
+    expected = _in_force(parse_arm(Document(fresh, str(path)), path.parent))
 
     def verify(text: str) -> None:
-        back = parse_arm(Document(text, str(path)), path.parent)
-        if arm_to_data(back) != expected:
+        if _in_force(parse_arm(Document(text, str(path)), path.parent)) != expected:
             raise ValueError("the merged text does not load back as the arm")
 
     write_merged(path, fresh, lambda doc: arm_file_data(arm, doc, path.parent), verify)

@@ -238,10 +238,19 @@ def reconcile(new: Any, old: Any, raw: Any, renames: Mapping[str, str] | None = 
     return new
 
 
-def positional_renames(old: list[str], new: list[str]) -> dict[str, str]:
-    """Names that changed in place: at the same position, the old one gone from ``new`` and
-    the new one not in ``old`` (a rename, not a removal and an addition)."""
-    before, after = set(old), set(new)
-    if len(old) != len(new):
-        return {}
-    return {o: n for o, n in zip(old, new) if o != n and o not in after and n not in before}
+def renamed_entries(old: Mapping[str, Any], new: Mapping[str, Any]) -> dict[str, str]:
+    """Entries renamed between two ordered mappings (a rename, not a removal and an
+    addition): a name gone from ``new`` paired with an added one holding an equal value when
+    exactly one does, else with the added one at its position when the lengths agree."""
+    gone = [k for k in old if k not in new]
+    added = [k for k in new if k not in old]
+    renames: dict[str, str] = {}
+    for name in gone:
+        equal = [k for k in added if k not in renames.values() and same(old[name], new[k])]
+        if len(equal) == 1:
+            renames[name] = equal[0]
+    if len(old) == len(new):
+        for o, n in zip(old, new):
+            if o in gone and o not in renames and n in added and n not in renames.values():
+                renames[o] = n
+    return renames

@@ -29,8 +29,8 @@ from robopose.motion import Animation, Loop, Timeline
 from robopose.ui.editor import structure
 
 ROOT = Path(__file__).resolve().parents[2]
-CONFIGS = sorted((ROOT / "configs").glob("*.yaml"))
-ANIMATIONS = sorted((ROOT / "examples").glob("*.yaml"))
+CONFIGS = sorted(p for p in (ROOT / "configs").glob("*.yaml") if not p.name.startswith("."))
+ANIMATIONS = sorted(p for p in (ROOT / "examples").glob("*.yaml") if not p.name.startswith("."))
 _NUMBER_TAGS = ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float")
 
 
@@ -159,11 +159,16 @@ ARM_CHANGES: dict[str, Callable[[Arm], Arm]] = {
 }
 
 
+def in_force(arm: Arm) -> dict:
+    """The arm's data with its limits in force (not as a file writes them)."""
+    return arm_to_data(replace(arm, written_limits=()))
+
+
 def _loads_as(path: Path, text: str, model_text: str) -> None:
     """``text`` at ``path`` loads as the arm the fresh dump ``model_text`` loads as."""
     back = parse_arm(Document(text, str(path)), path.parent)
     wanted = parse_arm(Document(model_text, str(path)), path.parent)
-    assert arm_to_data(back) == arm_to_data(wanted)
+    assert in_force(back) == in_force(wanted)
 
 
 @pytest.mark.parametrize("change", list(ARM_CHANGES))
