@@ -67,6 +67,7 @@ class CollisionGuard:
         self._clear = np.inf
         self._floor = 0.0  # [m] the deepest a stream that started in contact may go
         self._checked: tuple[bytes, bool] | None = None  # the last wanted pose tried while held
+        self._tree = arm.tree
 
     @property
     def holding(self) -> bool:
@@ -113,6 +114,24 @@ class CollisionGuard:
             self.stops += 1
         self.stop = self._why(goal, clear)
         return False
+
+    def admit_servo_goal(self, base: np.ndarray, indices: np.ndarray, goal: np.ndarray,
+                         wanted: np.ndarray) -> bool:
+        """:meth:`admit` for a stream's goal: ``goal`` and ``wanted`` [rad or m] are the
+        servoed joints' values (link order, ``wanted`` already inside the limits), at tree
+        ``indices`` of the full pose ``base``. Full pose arrays rather than Pose objects, since
+        this runs every tick. Mimic joints follow their leaders."""
+        full = base.copy()
+        full[indices] = goal
+        if self._tree.followers:
+            full = self._tree.complete(full)
+        if not self.holding:  # the wanted pose only matters for ending a hold
+            return self.admit(full, full)
+        inside = full.copy()
+        inside[indices] = wanted
+        if self._tree.followers:
+            inside = self._tree.complete(inside)
+        return self.admit(full, inside)
 
     def _why(self, goal: np.ndarray, clear: float) -> CollisionStop:
         contacts = self.checker.contacts(goal)

@@ -14,12 +14,12 @@ values, since the two would compose silently, mirroring or shifting every goal.
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from robopose.drivers.bus import DynamixelBus
 from robopose.drivers.calibration_check import calibration_problem
 from robopose.drivers.registers import (
     EXTENDED_RANGE,
@@ -31,8 +31,16 @@ from robopose.drivers.registers import (
     RegisterTable,
     register_table,
 )
+from robopose.drivers.servo_bus import ServoBus, SyncResult
 from robopose.drivers.units import TickMap, intersect, joint_range_to_ticks, ticks_range_to_joint
-from robopose.errors import BusError, PortLost, ServoMismatch, ServoTimeout, UnknownNameError
+from robopose.errors import (
+    BusError,
+    PortLost,
+    ServoMismatch,
+    ServoSilent,
+    ServoTimeout,
+    UnknownNameError,
+)
 from robopose.model import Arm, Pose, ServoModel, ServoSpec
 from robopose.model.servo_models import MODELS_BY_NUMBER
 
@@ -74,14 +82,14 @@ def _model_name(number: int) -> str:
 class ArmLink:
     """``arm``'s servos on ``bus``. The constructor does no I/O; :meth:`connect` does."""
 
-    def __init__(self, arm: Arm, bus: DynamixelBus) -> None:
+    def __init__(self, arm: Arm, bus: ServoBus) -> None:
         if bus.protocol != arm.bus.protocol:
             raise BusError(f"the bus speaks protocol {bus.protocol}, {arm.name}'s servos "
                            f"protocol {arm.bus.protocol}")
         self.arm = arm
         self.bus = bus
         self.servos: tuple[ServoLink, ...] = ()
-        self.ticks: TickMap | None = None
+        self._ticks: TickMap | None = None
         self.ids: list[int] = []
 
     # ------------------------------------------------------------------ connect
@@ -116,9 +124,9 @@ class ArmLink:
         links.sort(key=lambda s: s.index)
         self.servos = tuple(links)
         self.ids = [s.id for s in links]
-        self.ticks = TickMap([s.spec for s in links], [s.model for s in links],
-                             [s.tick_low for s in links], [s.tick_high for s in links],
-                             [s.hard_low for s in links], [s.hard_high for s in links])
+        self._ticks = TickMap([s.spec for s in links], [s.model for s in links],
+                              [s.tick_low for s in links], [s.tick_high for s in links],
+                              [s.hard_low for s in links], [s.hard_high for s in links])
         return self
 
     def _inspect(self, spec: ServoSpec, firmware: int, problems: list[str]) -> ServoLink | None:
@@ -179,8 +187,50 @@ class ArmLink:
 
     # ------------------------------------------------------------------ helpers
     @property
+    def connected(self) -> bool:
+        """Whether :meth:`connect` checked the servos (and the port is still open)."""
+        return self._ticks is not None and self.bus.connected
+
+    @property
+    def ticks(self) -> TickMap:
+        """Joint values ↔ ticks for the servos in link order; :class:`BusError` before
+        :meth:`connect`."""
+        if self._ticks is None:
+            raise BusError(f"connect the arm link to {self.bus.port_name!r} first")
+        return self._ticks
+
+    @property
     def protocol(self) -> int:
         return self.bus.protocol
+
+    @property
+    def retry_count(self) -> int:
+        """The bus's retries so far."""
+        return self.bus.retry_count
+
+    def to_ticks(self, values: np.ndarray) -> np.ndarray:
+        """Goal Position [ticks, link order] for joint values [rad or m]; refuses what is not
+        finite or not within the goal range (see :meth:`TickMap.to_ticks`)."""
+        return self.ticks.to_ticks(values)
+
+    def to_joint(self, ticks: np.ndarray) -> np.ndarray:
+        """Joint values [rad or m, link order] at positions ``ticks``."""
+        return self.ticks.to_joint(ticks)
+
+    @property
+    def tick_low(self) -> np.ndarray:
+        """The lowest goal each servo may get now [ticks, link order]."""
+        return self.ticks.tick_low
+
+    @property
+    def tick_high(self) -> np.ndarray:
+        """The highest goal each servo may get now [ticks, link order]."""
+        return self.ticks.tick_high
+
+    @property
+    def joint_per_tick(self) -> np.ndarray:
+        """One tick in joint units [rad or m], per servo."""
+        return self.ticks.joint_per_tick
 
     @property
     def table(self) -> RegisterTable:
@@ -221,6 +271,33 @@ class ArmLink:
             raise ServoTimeout(first.id, f"reading Present Position of joint {first.joint!r}")
         ticks = np.array([result.values[i] for i in self.ids], dtype=float)
         return self.ticks.to_joint(ticks)
+
+    def read_present_ticks(self, retries: int | None = None) -> np.ndarray:
+        """Present Position of every servo now [ticks, link order], re-read up to
+        ``retries`` times (default: the bus's); raises :class:`ServoSilent` naming a servo that
+        stays silent."""
+        result = self.bus.read_group(self.table.present_position, self.ids, retries=retries)
+        if result.missing:
+            servo = next(s for s in self.servos if s.id == result.missing[0])
+            attempts = 1 + (self.bus.retries if retries is None else retries)
+            raise ServoSilent(servo.id, servo.joint, "Present Position", attempts)
+        return np.array([result.values[i] for i in self.ids], dtype=np.int64)
+
+    def read_all(self, reg: Register, *, fast: bool = False,
+                 retries: int | None = None) -> SyncResult:
+        """One group read of ``reg`` from every servo (``fast``: Fast Sync Read), re-reading the
+        silent ones up to ``retries`` times (default: the bus's); those still silent are left
+        in ``missing``, the status error bytes of the others in ``errors``."""
+        return self.bus.read_group(reg, self.ids, fast=fast, retries=retries)
+
+    def read_positions(self, *, fast: bool = False, retries: int | None = None) -> SyncResult:
+        """:meth:`read_all` of Present Position."""
+        return self.bus.read_group(self.table.present_position, self.ids, fast=fast,
+                                   retries=retries)
+
+    def read_register(self, servo_id: int, reg: Register) -> int:
+        """One register of one servo (see :meth:`ServoBus.read`)."""
+        return self.bus.read(servo_id, reg)
 
     def pose_from(self, values: np.ndarray, base: Pose | None = None) -> Pose:
         """A full pose: ``values`` [link order] for the servoed joints, the rest from ``base``
@@ -349,3 +426,26 @@ class ArmLink:
     def send_ticks(self, ticks: np.ndarray) -> None:
         """Sync-write Goal Position ``ticks`` [ticks, link order] as they are (callers check)."""
         self.bus.sync_write(self.table.goal_position, zip(self.ids, np.asarray(ticks).tolist()))
+
+    def holding_ticks(self, present: np.ndarray) -> np.ndarray:
+        """The goal [ticks, link order] that holds each servo where it stands at ``present``
+        [ticks]: that position, kept in the goal range."""
+        ticks = self.ticks
+        return np.minimum(np.maximum(np.asarray(present, dtype=np.int64), ticks.tick_low),
+                          ticks.tick_high)
+
+    def hold_at_present(self, last: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Hold every servo where it is now: Present Position read once more (a servo on its
+        way to the last goal has moved on since ``last`` [ticks, link order] was read, and
+        holding at that older reading would pull it back; one that does not answer holds at
+        ``last``), then Goal := that position, kept in the goal range. Returns ``(present,
+        goal)`` [ticks]. Raises :class:`BusError` only when the goals cannot be sent."""
+        present = np.asarray(last, dtype=np.int64)
+        with contextlib.suppress(BusError):
+            fresh = self.read_positions(retries=0).values
+            if fresh:
+                present = np.array([fresh.get(i, t) for i, t in zip(self.ids, present.tolist())],
+                                   dtype=np.int64)
+        goal = self.holding_ticks(present)
+        self.send_ticks(goal)
+        return present, goal

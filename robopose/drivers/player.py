@@ -105,41 +105,59 @@ class _Run:
     def transition(self, phase: Phase, plan: Transition) -> None:
         rate = self.pacer.rate_hz
         ticks = max(1, math.ceil(plan.duration * rate - 1e-9) + 1)
-        self.stream(phase, plan.duration, _transition_targets(plan, rate, ticks), ticks)
+        targets = _transition_targets(plan, rate, ticks, self.streamer.link.indices)
+        self.stream(phase, plan.duration, targets, ticks)
 
 
-def _transition_targets(plan: Transition, rate: float, ticks: int):
-    """``target(k)`` for transition tick ``k`` of ``ticks``, computed in chunks (a long, slow
-    move at a high rate must not be sampled whole up front); the last tick is the goal."""
-    cache: dict[str, object] = {"start": -1, "q": None}
+def _transition_targets(plan: Transition, rate: float, ticks: int,
+                        indices: np.ndarray) -> Callable[[int], np.ndarray]:
+    """``target(k)`` [link order: the servoed joints at tree ``indices``] for transition tick
+    ``k`` of ``ticks``, computed in chunks (a long, slow move at a high rate must not be sampled
+    whole up front); the last tick is the goal."""
+    chunk = _Chunk()
+    goal = plan.goal.q[indices]
 
     def target(k: int) -> np.ndarray:
         if k >= ticks - 1:
-            return plan.goal.q
-        start = cache["start"]
-        if not (0 <= k - start < CHUNK_TICKS) or cache["q"] is None:
+            return goal
+        if not chunk.holds(k):
             ks = np.arange(k, min(k + CHUNK_TICKS, ticks))
-            cache["q"], cache["start"] = plan.sample_many(ks / rate), k
-            start = k
-        return cache["q"][k - start]
+            chunk.fill(k, plan.sample_many(ks / rate)[:, indices])
+        return chunk.row(k)
 
     return target
 
 
-def _animation_targets(animation: Animation, rate: float, speed: float):
-    """``target(k)`` for animation tick ``k``, computed in chunks on the tick grid."""
-    cache: dict[str, object] = {"start": -1, "q": None}
+def _animation_targets(animation: Animation, rate: float, speed: float,
+                       indices: np.ndarray) -> Callable[[int], np.ndarray]:
+    """``target(k)`` [link order] for animation tick ``k``, computed in chunks on the tick grid."""
+    chunk = _Chunk()
 
     def target(k: int) -> np.ndarray:
-        start = cache["start"]
-        if not (0 <= k - start < CHUNK_TICKS) or cache["q"] is None:
-            ks = np.arange(k, k + CHUNK_TICKS)
-            times = [animation.playback_time(v * speed / rate) for v in ks]
-            cache["q"], cache["start"] = animation.timeline.sample_many(times), k
-            start = k
-        return cache["q"][k - start]
+        if not chunk.holds(k):
+            times = [animation.playback_time(v * speed / rate) for v in range(k, k + CHUNK_TICKS)]
+            chunk.fill(k, animation.timeline.sample_many(times)[:, indices])
+        return chunk.row(k)
 
     return target
+
+
+class _Chunk:
+    """Targets of ticks ``start ..`` computed at once, shape (ticks, servos)."""
+
+    def __init__(self) -> None:
+        self.start = -1
+        self.q: np.ndarray | None = None
+
+    def holds(self, k: int) -> bool:
+        return self.q is not None and 0 <= k - self.start < len(self.q)
+
+    def fill(self, start: int, q: np.ndarray) -> None:
+        self.start, self.q = start, q
+
+    def row(self, k: int) -> np.ndarray:
+        assert self.q is not None
+        return self.q[k - self.start]
 
 
 def _finish(run: _Run, streamer: Streamer, options: PlayOptions, fault: BusError | None) -> PlaybackReport:
@@ -224,7 +242,8 @@ def play(streamer: Streamer, animation: Animation, options: PlayOptions | None =
         if not run.stopping() and not run.halted:
             duration = animation.playback_duration / options.speed
             ticks = None if math.isinf(duration) else max(1, math.ceil(duration * run.pacer.rate_hz) + 1)
-            targets = _animation_targets(animation, run.pacer.rate_hz, options.speed)
+            targets = _animation_targets(animation, run.pacer.rate_hz, options.speed,
+                                         streamer.link.indices)
             run.stream(Phase.ANIMATION, duration, targets, ticks)
         _soft_stop(run, streamer, options, rest)
     except BusError as exc:

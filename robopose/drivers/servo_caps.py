@@ -65,7 +65,7 @@ def acceleration_units(cap: float, velocity_cap: float, ratio: float, rate_hz: f
 
 
 def _read_all(link: ArmLink, reg: Register, what: str) -> dict[int, int]:
-    result = link.bus.read_group(reg, link.ids)
+    result = link.read_all(reg)
     if result.missing:
         servo = next(s for s in link.servos if s.id == result.missing[0])
         raise ServoTimeout(servo.id, f"reading {reg.name} of joint {servo.joint!r} {what}")

@@ -1,36 +1,21 @@
-"""The reads a streaming session makes besides its per-tick Present Position: a fresh reading
-of every servo, the Fast Sync Read probe, and the questions asked when a servo misbehaves (is
-its Bus Watchdog tripped? what does its Hardware Error Status say?)."""
+"""The reads a streaming session makes besides its per-tick Present Position: the Fast Sync
+Read probe, the questions asked when a servo misbehaves (is its Bus Watchdog tripped? what
+does its Hardware Error Status say?), and re-arming or disarming the watchdog."""
 
 from __future__ import annotations
 
 import contextlib
 
-import numpy as np
-
 from robopose.drivers.link import ArmLink
 from robopose.drivers.registers import WATCHDOG_TRIPPED, hardware_error_names
-from robopose.errors import BusError, HardwareFault, ServoSilent
-
-
-def read_present_ticks(link: ArmLink, retries: int) -> np.ndarray:
-    """Present Position of every servo now [ticks, link order], re-read up to ``retries``
-    times; raises :class:`ServoSilent` naming a servo that stays silent."""
-    result = link.bus.read_group(link.table.present_position, link.ids, retries=retries)
-    if result.missing:
-        servo = next(s for s in link.servos if s.id == result.missing[0])
-        raise ServoSilent(servo.id, servo.joint, "Present Position", 1 + retries)
-    return np.array([result.values[i] for i in link.ids], dtype=np.int64)
+from robopose.errors import BusError, HardwareFault
 
 
 def fast_read_works(link: ArmLink) -> bool:
     """Whether every servo answers a Fast Sync Read (Protocol 2.0 only; two tries)."""
     if link.protocol != 2:
         return False
-    for _ in range(2):
-        if not link.bus.sync_read(link.table.present_position, link.ids, fast=True).missing:
-            return True
-    return False
+    return any(not link.read_positions(fast=True, retries=0).missing for _ in range(2))
 
 
 def tripped_watchdog(link: ArmLink) -> int | None:
@@ -50,7 +35,7 @@ def watchdog_tripped_on(link: ArmLink, k: int) -> bool:
     if reg is None:
         return False
     with contextlib.suppress(BusError):
-        return link.bus.read(servo.id, reg) == WATCHDOG_TRIPPED
+        return link.read_register(servo.id, reg) == WATCHDOG_TRIPPED
     return False
 
 
@@ -61,8 +46,24 @@ def hardware_fault(link: ArmLink, k: int, status_error: int) -> HardwareFault:
     reg = servo.table.hardware_error
     if reg is not None:
         try:
-            bits = link.bus.read(servo.id, reg)
+            bits = link.read_register(servo.id, reg)
         except BusError:
             bits = 0
     return HardwareFault(servo.id, servo.joint, bits,
                          hardware_error_names(link.protocol, bits) or ("unreported",))
+
+
+def rearm_watchdog(link: ArmLink, timeout_s: float) -> bool:
+    """After a pause that may have tripped it: clear every servo's Bus Watchdog and arm it
+    again at ``timeout_s`` [s]; ``False`` when there is none (or ``timeout_s`` is 0)."""
+    if timeout_s > 0 and link.arm_watchdog_all(0):
+        link.arm_watchdog_all(timeout_s)
+        return True
+    return False
+
+
+def disarm_watchdog(link: ArmLink) -> None:
+    """Disarm every servo's Bus Watchdog that answers; a silent servo cannot be disarmed, and
+    its own watchdog stops it."""
+    with contextlib.suppress(BusError):
+        link.set_watchdog(0)

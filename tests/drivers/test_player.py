@@ -19,7 +19,10 @@ ANY_PATH = {"avoid_collisions": False}
 
 def _animation(arm, keys, loop=1):
     tree = arm.tree
-    frames = [Keyframe(t, PartialPose(tree, dict(zip(tree.names, q))), interp) for t, q, interp in keys]
+    # Mimic joints are never keyed: their leaders carry them.
+    frames = [Keyframe(t, PartialPose(tree, {n: v for n, v in zip(tree.names, q)
+                                              if n not in tree.followers}), interp)
+              for t, q, interp in keys]
     return Animation("arm.yaml", Timeline(tree, frames), Loop(count=loop))
 
 
@@ -98,9 +101,9 @@ def test_play_runs_soft_start_animation_and_soft_stop_to_rest(omx, connect):
     first = {"joint1": 0.3, "joint2": -0.5, "joint3": 0.4, "joint4": 0.2, "gripper": 0.01}
     last = {"joint1": -0.3, "joint2": -0.6, "joint3": 0.5, "joint4": 0.1, "gripper": 0.0}
     tree = omx.tree
-    animation = _animation(omx, [(0.0, [first[n] for n in tree.names], "smooth"),
-                                 (1.0, [last[n] for n in tree.names], "smooth"),
-                                 (2.0, [first[n] for n in tree.names], "smooth")], loop=2)
+    animation = _animation(omx, [(0.0, [first.get(n, 0.0) for n in tree.names], "smooth"),
+                                 (1.0, [last.get(n, 0.0) for n in tree.names], "smooth"),
+                                 (2.0, [first.get(n, 0.0) for n in tree.names], "smooth")], loop=2)
     rec = Recorder(sim_bus, link)
     report = play(Streamer(link, StreamOptions(), clock), animation, on_progress=rec)
     assert report.ok and not report.interrupted

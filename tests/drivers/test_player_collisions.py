@@ -80,8 +80,8 @@ def test_play_refuses_a_colliding_animation_and_sends_nothing(omx, connect, moti
 def _seam_animation(arm, loop):
     """A and B are clear and so is A → home → B, but the straight way back from B to A is not."""
     home = arm.named_pose("home")
-    a = home.with_q(np.array([0.0, 0.37, 0.32, 1.97, 0.0]))
-    b = home.with_q(np.array([0.0, 1.2, -1.46, -0.59, 0.0]))
+    a = home.replace(joint1=0.0, joint2=0.37, joint3=0.32, joint4=1.97, gripper=0.0)
+    b = home.replace(joint1=0.0, joint2=1.2, joint3=-1.46, joint4=-0.59, gripper=0.0)
     return _animation(arm, [(0.0, a), (1.5, home), (3.0, b)], loop)
 
 
