@@ -47,7 +47,7 @@ def plan_move(servo: SimServo) -> motion.Limits | None:
     """Caps for the move a new Goal Position starts; ``None``: follow the registers live."""
     if servo.is_ax or not servo.get("Drive Mode") & 0b100:
         return None
-    target = servo._shaft_from_present(servo.get("Goal Position"))
+    target = servo.shaft_from_present(servo.get("Goal Position"))
     return motion.time_based_limits(
         target - servo.shaft, servo.get("Profile Velocity"), servo.get("Profile Acceleration"),
         velocity_limits(servo),
@@ -92,24 +92,24 @@ def _speed(servo: SimServo, mode: int) -> float:
         raw = servo.get("Moving Speed")
         return (raw & 0x3FF) * AX_SPEED_UNIT * (-1 if raw & 0x400 else 1)
     if mode == 1:
-        return servo.get("Goal Velocity") * VELOCITY_UNIT * servo._direction()
+        return servo.get("Goal Velocity") * VELOCITY_UNIT * servo.direction()
     if mode == 16:
         share = servo.get("Goal PWM") / max(1, servo.get("PWM Limit"))
-        return share * rated_speed(servo) * servo._direction()
+        return share * rated_speed(servo) * servo.direction()
     return 0.0
 
 
 def inputs(servo: SimServo) -> Inputs:
     """The servo's :class:`Inputs`, recomputed only when a host-written item other than Goal
     Position changed, or a new time-based move was planned."""
-    key = (servo.version, servo._move_limits)
-    cached = servo._inputs_cache
+    key = (servo.version, servo.move_limits)
+    cached = servo.inputs_cache
     if cached is not None and cached[0] == key:
         return cached[1]
     mode = _mode(servo) if servo.torque else 0
     if mode not in (*POSITION_MODES, 1, 16):
         mode = 0
-    limits = servo._move_limits or velocity_limits(servo)
+    limits = servo.move_limits or velocity_limits(servo)
     if mode == 16:
         limits = motion.Limits(rated_speed(servo))
     ax = servo.is_ax
@@ -119,14 +119,14 @@ def inputs(servo: SimServo) -> Inputs:
         heat_limit=servo.get("Temperature Limit"),
         volts=range(servo.get("Min Voltage Limit"), servo.get("Max Voltage Limit") + 1),
         threshold=0.0 if ax else servo.get("Moving Threshold") * VELOCITY_UNIT,
-        profiled=bool(servo._move_limits) or (not ax and servo.get("Profile Acceleration") > 0),
+        profiled=bool(servo.move_limits) or (not ax and servo.get("Profile Acceleration") > 0),
         pwm_limit=0 if ax else servo.get("PWM Limit"),
         current_limit=servo.get("Current Limit") if servo.has("Current Limit") else 0,
         goal_range=_goal_range(servo),
         goals_blocked=not ax and servo.get("Bus Watchdog") < 0,
         time_based=not ax and bool(servo.get("Drive Mode") & 0b100),
     )
-    servo._inputs_cache = (key, value)
+    servo.inputs_cache = (key, value)
     return value
 
 
@@ -141,7 +141,7 @@ def _goal_range(servo: SimServo) -> range:
 
 
 def _target(servo: SimServo) -> float:
-    return servo._shaft_from_present(servo.get("Goal Position"))
+    return servo.shaft_from_present(servo.get("Goal Position"))
 
 
 def settled(servo: SimServo, given: Inputs) -> bool:
@@ -166,18 +166,18 @@ def advance(servo: SimServo, t: float) -> None:
         _heat(servo, t - servo.time, given.heat_limit)
         servo.time = t
         if given.mode and not servo.torque:
-            servo._stale = True
+            servo.stale = True
             return
         if round(servo.supply_voltage * 10) not in given.volts:
             servo.trip(HardwareError.INPUT_VOLTAGE)
-        servo._stale = True
+        servo.stale = True
         return
     while servo.time < t:
         if deadline is not None and deadline <= servo.time:
             # the host went quiet: stop where it is and refuse goals until Bus Watchdog := 0
             servo.set("Bus Watchdog", -1)
-            servo.set("Goal Position", servo._present_from_shaft(servo.shaft))
-            servo._move_limits = None
+            servo.set("Goal Position", servo.present_from_shaft(servo.shaft))
+            servo.move_limits = None
             servo.state = motion.State(servo.shaft)
             given, deadline = inputs(servo), None
             target = _target(servo)
@@ -201,7 +201,7 @@ def advance(servo: SimServo, t: float) -> None:
             given = inputs(servo)
     if round(servo.supply_voltage * 10) not in given.volts:
         servo.trip(HardwareError.INPUT_VOLTAGE)
-    servo._stale = True
+    servo.stale = True
 
 
 def effort(servo: SimServo) -> float:
@@ -216,9 +216,9 @@ def effort(servo: SimServo) -> float:
 
 def _heat(servo: SimServo, dt: float, limit: int) -> None:
     # minutes of time constant: integrating every 50 ms is plenty, and cheap
-    servo._heat_debt += dt
-    if servo._heat_debt >= HEAT_STEP:
-        dt, servo._heat_debt = servo._heat_debt, 0.0
+    servo.heat_debt += dt
+    if servo.heat_debt >= HEAT_STEP:
+        dt, servo.heat_debt = servo.heat_debt, 0.0
         rise = 45.0 * abs(effort(servo)) + (3.0 if servo.torque else 0.0)
         target = AMBIENT + rise
         servo.temperature += (target - servo.temperature) * (1.0 - math.exp(-dt / HEAT_TIME))

@@ -42,7 +42,7 @@ def writer(table: ControlTable) -> tuple[Run, ...]:
 
 def publish(servo: SimServo) -> None:
     """Write the servo-produced items from the physical state into the register image."""
-    servo._stale = False
+    servo.stale = False
     if servo._writer is None:
         servo._writer = writer(servo.table)
     # the published items depend on the physical state and the host-written items; when
@@ -62,9 +62,9 @@ def publish(servo: SimServo) -> None:
 
 def _published(servo: SimServo) -> dict[str, int]:
     given = inputs(servo)
-    present = servo._present_from_shaft(servo.shaft)
+    present = servo.present_from_shaft(servo.shaft)
     push = effort(servo)
-    velocity = servo.state.velocity * servo._direction()
+    velocity = servo.state.velocity * servo.direction()
     moving = not settled(servo, given)
     volts = max(0, round(servo.supply_voltage * 10 - 3 * abs(push)))
     values = {"Present Position": present, "Present Temperature": round(servo.temperature),

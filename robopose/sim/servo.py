@@ -34,6 +34,12 @@ class SimServo:
 
     ``position`` is the initial Present Position [ticks] (default: the model's zero tick) and
     ``goal`` the Goal Position left in RAM (default: equal to ``position``).
+
+    :mod:`robopose.sim.physics` and :mod:`robopose.sim.publish` work through a small public
+    part: ``shaft`` and ``state`` (the physical state), :meth:`direction`,
+    :meth:`present_from_shaft` and :meth:`shaft_from_present` (the servo's frame), ``move_limits``
+    (the move under way), ``stale`` (the published items lag the physical state),
+    ``inputs_cache`` and ``heat_debt`` (physics' own bookkeeping, kept per servo).
     """
 
     def __init__(self, model: str, id: int = 1, *, baudrate: int | None = None,
@@ -56,13 +62,14 @@ class SimServo:
         self._present_slot = slice(present.address, present.end)
         self._present_size, self._present_mask = present.size, (1 << (8 * present.size)) - 1
         self.version = 0
-        self._stale = False  # published items lag the physical state until the next read
+        # What robopose.sim.physics works with (the rest is the servo's own):
+        self.stale = False  # published items lag the physical state until the next read
         self._published: object = None  # what the published items were computed from
         self._published_values: dict[str, int] | None = None
         self._writer: tuple | None = None  # see publish.writer
         self._frame_cache: tuple[int, tuple[int, int]] | None = None
-        self._inputs_cache: tuple | None = None  # see physics.inputs
-        self._heat_debt = 0.0  # [s] not yet integrated into the temperature
+        self.inputs_cache: tuple | None = None  # physics.inputs' memo, keyed on version
+        self.heat_debt = 0.0  # [s] not yet integrated into the temperature
         self._hears_cache: tuple[int, float, bool] = (-1, 0.0, False)
         self._eeprom_defaults = bytes(self.image)
         self.indirect = indirect.data_map(self)  # Indirect Data address → its pointer
@@ -76,7 +83,7 @@ class SimServo:
         self.hardware_error = HardwareError.NONE
         self.registered: tuple[int, bytes] | None = None
         self.last_contact = 0.0
-        self._move_limits: motion.Limits | None = None
+        self.move_limits: motion.Limits | None = None  # the move under way, planned by physics
         start = self.model.zero_tick if position is None else position
         self.shaft = 0.0
         self.state = motion.State(0.0)
@@ -92,7 +99,7 @@ class SimServo:
         except KeyError:
             self.table[name]  # raises UnknownNameError listing the items
             raise
-        if self._stale and start >= self.inputs_end:
+        if self.stale and start >= self.inputs_end:
             self._publish()
         return int.from_bytes(self.image[start:end], "little", signed=signed)
 
@@ -161,14 +168,14 @@ class SimServo:
         if address + length > self.table.size:
             return Result.ACCESS, b""
         if self._indirect(address, length):
-            if self._stale:
+            if self.stale:
                 self._publish()
             return Result.OK, indirect.read(self, address, bytes(self.image[address:address + length]))
-        if self._stale:
+        if self.stale:
             if address == self._present_slot.start and length == self._present_size:
                 # the read of every control cycle: Present Position alone, refreshed alone
                 self.image[self._present_slot] = (
-                    self._present_from_shaft(self.shaft) & self._present_mask
+                    self.present_from_shaft(self.shaft) & self._present_mask
                 ).to_bytes(length, "little")
             else:
                 self._publish()
@@ -209,14 +216,14 @@ class SimServo:
     def reboot(self) -> None:
         """Restart: RAM back to its initial values, errors cleared, position within one turn."""
         self.hardware_error = HardwareError.NONE
-        present = self._present_from_shaft(self.shaft)
+        present = self.present_from_shaft(self.shaft)
         defaults = self.table.initial_image()
         for item in self.table.items:
             if not item.eeprom:
                 self.image[item.address:item.end] = defaults[item.address:item.end]
         self.version += 1
         self.registered = None
-        self._move_limits = None
+        self.move_limits = None
         self._place(present % self.model.ticks if not self.is_ax else present)
         self.set("Goal Position", self.present_position)
         self.state = motion.State(self.shaft)
@@ -263,8 +270,8 @@ class SimServo:
         if len(values) == 1 and values[0][0] is self._goal_item:
             # a goal alone: read fresh at every step, so no cache needs invalidating
             self.image[self.goal_slot] = data
-            if self._move_limits is not None or physics.inputs(self).time_based:
-                self._move_limits = self._plan_move()
+            if self.move_limits is not None or physics.inputs(self).time_based:
+                self.move_limits = self._plan_move()
             return
         shutdown = self.shut_down
         self.image[address:address + len(data)] = data
@@ -275,7 +282,7 @@ class SimServo:
         if "Torque Enable" in names and not self.torque:
             self.state = motion.State(self.shaft)
         if "Goal Position" in names:
-            self._move_limits = self._plan_move()
+            self.move_limits = self._plan_move()
         if "Homing Offset" in names or "Drive Mode" in names:
             self._publish()
 
@@ -298,19 +305,23 @@ class SimServo:
         self._frame_cache = (self.version, frame)
         return frame
 
-    def _direction(self) -> int:
+    def direction(self) -> int:
+        """+1, or -1 when Drive Mode reverses the servo's frame against its shaft."""
         return self._frame()[0]
 
-    def _present_from_shaft(self, shaft: float) -> int:
+    def present_from_shaft(self, shaft: float) -> int:
+        """The Present Position [ticks] at shaft angle ``shaft`` [ticks from the shaft's zero]:
+        Drive Mode's direction and the Homing Offset applied."""
         direction, shift = self._frame()
         return round(direction * shaft + shift)
 
-    def _shaft_from_present(self, present: float) -> float:
+    def shaft_from_present(self, present: float) -> float:
+        """The shaft angle [ticks] where the servo reports ``present`` [ticks]."""
         direction, shift = self._frame()
         return direction * (present - shift)
 
     def _place(self, present: int) -> None:
-        self.shaft = self._shaft_from_present(present)
+        self.shaft = self.shaft_from_present(present)
         self.state = motion.State(self.shaft)
         self._publish()
 
