@@ -7,9 +7,10 @@ events. With ``sys.setprofile`` it follows every Python call into robopose code 
 - **path**: the distinct robopose modules called in one steady drag frame, from the mouse
   event to the driver's Sync Write of Goal Position (the call that puts the dragged value on
   the bus), and how many of them are ui modules;
-- **returns**: over the first 400 calls into ``robopose.ui`` from the press that starts the
-  drag, how many times a call enters a ui module other than the previous call's, having been
-  there before (the spine coming back to a file it had left), with the modules most returned to.
+- **returns**: how many times a call enters a module other than the previous call's, having
+  been there before (the spine coming back to a file it had left): on that path, and over the
+  first 400 calls into ``robopose.ui`` from the press that starts the drag (drawing included),
+  with the modules most returned to.
 
     python benchmarks/ui_flow.py
 """
@@ -128,9 +129,13 @@ def main(argv: list[str] | None = None) -> int:
     distinct = list(dict.fromkeys(tracer.path))
     ui = [m for m in distinct if m.startswith("ui/")]
     total, by_module = returns(tracer.ui_steps)
+    on_path, _ = returns(tracer.path)
+    on_ui_path, path_modules = returns([m for m in tracer.path if m.startswith("ui/")])
     print(f"path of a dragged joint value, mouse event -> Sync Write ({len(tracer.path)} calls):")
     print(f"  {len(distinct)} distinct robopose modules, {len(ui)} of them in ui:")
     print("    " + " ".join(ui))
+    print(f"  returns to a module left earlier on that path: {on_path} (in ui: {on_ui_path}: "
+          + ", ".join(f"{m} {n}" for m, n in path_modules.most_common(4)) + ")")
     print(f"returns to a ui module left earlier, first {len(tracer.ui_steps)} ui calls from the "
           f"press: {total}")
     print("    " + ", ".join(f"{m} {n}" for m, n in by_module.most_common(6)))

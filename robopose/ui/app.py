@@ -16,7 +16,6 @@ from pathlib import Path
 
 import pygame
 
-from robopose.ui import commands as c
 from robopose.ui.input import InputMapper
 from robopose.ui.panel import Panel
 from robopose.ui.panels import PANELS
@@ -77,11 +76,12 @@ def run(
             for event in pygame.event.get():
                 for command in mapper.translate(event, start, state):
                     state = apply(state, command)
-                state = runner.carry_out(state)
+                if state.effects:  # a save's outcome lands before the next event applies
+                    state = runner.carry_out(state)
                 if event.type == pygame.VIDEORESIZE:
                     window = pygame.display.get_surface()
             # In the same frame as the events: a stop reaches the bus before the next draw.
-            state = runner.frame(apply(state, c.Tick(start)), start)
+            state = runner.frame(state, start)
             draw_editor(window, state, panels=panels)
             pygame.display.flip()
             frames += 1

@@ -76,7 +76,9 @@ class Runner:
     # -- the frame -------------------------------------------------------------------------
 
     def frame(self, state: EditorState, now: float) -> EditorState:
-        """``state`` after this frame's I/O; ``now`` [s] is the loop's clock."""
+        """``state`` after this frame's I/O; ``now`` [s] is the loop's clock (``Tick``: the
+        autosave's)."""
+        state = apply(state, c.Tick(now))
         dt = 0.0 if self._last is None else min(max(now - self._last, 0.0), MAX_FRAME_DT)
         self._last = now
         if self.hardware is not None:  # live: the playback keeps to the driver's ticks
