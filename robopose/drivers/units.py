@@ -1,8 +1,7 @@
 """Joint values [rad or m] ↔ servo positions [ticks]: pure functions and a vectorised map.
 
-A servo's angle [rad, 0 at the model's zero tick] is ``direction·ratio·q + offset`` for joint
-value ``q`` (see :class:`robopose.model.ServoSpec`); its position is
-``zero_tick + angle / rad_per_tick`` ticks.
+The conversion itself is :mod:`robopose.model.ticks` (the simulator uses it too); this module
+rounds, converts ranges and maps many servos at once, refusing what must not reach the wire.
 """
 
 from __future__ import annotations
@@ -14,25 +13,17 @@ import numpy as np
 
 from robopose.errors import UnsafeCommand
 from robopose.model import ServoModel, ServoSpec
+from robopose.model.ticks import joint_to_ticks_exact, tick_line, ticks_to_joint
+
+__all__ = ["ROUNDING_SLACK", "TickMap", "intersect", "joint_range_to_ticks", "joint_to_ticks",
+           "joint_to_ticks_exact", "ticks_range_to_joint", "ticks_to_joint"]
 
 ROUNDING_SLACK = 1.0  # [ticks] how far past its range a goal may round before it is refused
-
-
-def joint_to_ticks_exact(value: float, spec: ServoSpec, model: ServoModel) -> float:
-    """The servo position [ticks, not rounded] for joint value ``value`` [rad or m]."""
-    angle = spec.direction * spec.ratio * value + spec.offset
-    return model.zero_tick + angle / model.rad_per_tick
 
 
 def joint_to_ticks(value: float, spec: ServoSpec, model: ServoModel) -> int:
     """The nearest servo position [ticks] for joint value ``value`` [rad or m]."""
     return round(joint_to_ticks_exact(value, spec, model))
-
-
-def ticks_to_joint(ticks: float, spec: ServoSpec, model: ServoModel) -> float:
-    """The joint value [rad or m] at servo position ``ticks``."""
-    angle = (ticks - model.zero_tick) * model.rad_per_tick
-    return (angle - spec.offset) / (spec.direction * spec.ratio)
 
 
 def ticks_range_to_joint(low: int, high: int, spec: ServoSpec, model: ServoModel) -> tuple[float, float]:
@@ -75,10 +66,9 @@ class TickMap:
                  tick_low: Sequence[int], tick_high: Sequence[int],
                  hard_low: Sequence[int] | None = None, hard_high: Sequence[int] | None = None) -> None:
         self.names = tuple(s.joint for s in specs)
-        rad = np.array([m.rad_per_tick for m in models], dtype=float)
-        self._scale = np.array([s.direction * s.ratio for s in specs], dtype=float) / rad
-        self._bias = np.array([m.zero_tick for m in models], dtype=float) + \
-            np.array([s.offset for s in specs], dtype=float) / rad
+        lines = [tick_line(s, m) for s, m in zip(specs, models)]
+        self._scale = np.array([scale for scale, _ in lines], dtype=float)
+        self._bias = np.array([bias for _, bias in lines], dtype=float)
         self.strict_low = np.array(tick_low, dtype=np.int64)
         self.strict_high = np.array(tick_high, dtype=np.int64)
         self.hard_low = self.strict_low if hard_low is None else np.array(hard_low, dtype=np.int64)

@@ -16,6 +16,7 @@ from typing import NamedTuple
 
 from robopose.errors import UnknownNameError
 from robopose.model.arm import Arm
+from robopose.model.ticks import joint_to_ticks_exact
 from robopose.sim import codec1, codec2, dispatch1, dispatch2
 from robopose.sim.clock import Clock, VirtualClock
 from robopose.sim.faults import Faults
@@ -106,9 +107,8 @@ class SimBus:
         values = joint_values or {}
         servos = []
         for spec in arm.servos:
-            model = spec.servo_model
-            angle = spec.direction * spec.ratio * float(values.get(spec.joint, 0.0)) + spec.offset
-            tick = round(model.zero_tick + angle / model.rad_per_tick)
+            tick = round(joint_to_ticks_exact(float(values.get(spec.joint, 0.0)), spec,
+                                              spec.servo_model))
             tick = (positions or {}).get(spec.id, tick)
             servo = SimServo(spec.model, spec.id, baudrate=arm.bus.baudrate, position=tick,
                              goal=(goals or {}).get(spec.id))

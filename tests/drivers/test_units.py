@@ -118,3 +118,16 @@ def test_to_ticks_refuses_what_is_not_a_finite_value_in_range(bad):
 def test_exact_ticks_are_not_rounded():
     spec = ServoSpec("j", 1, "XM430-W350")
     assert joint_to_ticks_exact(X.rad_per_tick / 4, spec, X) == 2048.25
+
+
+def test_the_simulator_places_servos_with_the_drivers_conversion(omx):
+    import robopose.sim as sim
+    from robopose.drivers.units import joint_to_ticks
+
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        values = {s.joint: float(rng.uniform(*omx.tree.limits(s.joint))) for s in omx.servos}
+        bus = sim.SimBus.from_arm(omx, joint_values=values)
+        for spec in omx.servos:
+            expected = joint_to_ticks(values[spec.joint], spec, spec.servo_model)
+            assert bus[spec.id].get("Present Position") == expected
