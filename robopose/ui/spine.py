@@ -269,9 +269,9 @@ def _bridge(s: EditorState, command: EditorCommand) -> EditorState:
                 out = replace(out, message=hardware.message)
             if hardware.play_time is not None and hardware.play_time != s.hardware.play_time:
                 out = on_timeline(out, follow_the_bus(out.timeline, hardware.play_time))
-                pose = out.timeline.pose_at_playhead()  # also at 0 s, where the playhead waited
-                if pose is not None:
-                    out = replace(out, doc=replace(out.doc, pose=pose.clip(out.tree)))
+                shown = out.timeline.pose_at_playhead()  # also at 0 s, where the playhead waited
+                if shown is not None:
+                    out = replace(out, doc=replace(out.doc, pose=shown.clip(out.tree)))
             return out
         case c.CapturedPose(pose, target):
             if target is CaptureTarget.KEY:
