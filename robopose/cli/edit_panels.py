@@ -7,6 +7,14 @@ import argparse
 import itertools
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # the ui is imported inside the functions, on the edit path only
+    from robopose.model import Arm, Pose
+    from robopose.motion import Animation
+    from robopose.ui.hardware.ports import PortLease
+    from robopose.ui.runner import Runner
+    from robopose.ui.state import EditorState
 
 _names = itertools.count()
 
@@ -29,11 +37,11 @@ class SimPorts:
     """``sim://`` → a simulated bus for ``arm`` in real time, its servos at ``start`` (default:
     the ``rest`` pose), registered under a fresh name for as long as the editor holds it."""
 
-    def __init__(self, arm, start=None) -> None:
+    def __init__(self, arm: Arm, start: Pose | None = None) -> None:
         self.arm = arm
         self.start = start
 
-    def __call__(self, port: str):
+    def __call__(self, port: str) -> PortLease:
         from robopose.ui.hardware.ports import PortLease
         from robopose.ui.hardware.state import SIM_PORT
 
@@ -52,18 +60,19 @@ class SimPorts:
 class AnimationFiles:
     """The timeline's file access, through the config layer."""
 
-    def load_animation(self, path, arm):
+    def load_animation(self, path: Path, arm: Arm) -> Animation:
         from robopose.config.animation_file import load_animation
 
         return load_animation(path, arm)
 
-    def save_animation(self, animation, path):
+    def save_animation(self, animation: Animation, path: Path) -> Animation:
         from robopose.config.animation_file import save_animation
 
         return save_animation(animation, path)
 
 
-def with_panels(state, arm, args: argparse.Namespace):
+def with_panels(state: EditorState, arm: Arm,
+                args: argparse.Namespace) -> tuple[EditorState, Runner]:
     """``state`` with the panels set up from the arguments, and the runner that serves them
     (its arm storage is left for the caller)."""
     from dataclasses import replace
