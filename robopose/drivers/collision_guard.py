@@ -77,10 +77,14 @@ class CollisionGuard:
         """``q`` (full pose [rad or m]) is commanded now without a check: the pose the servos
         stand at (torque on, a hold, a lead-in). Ends a hold."""
         self._q = np.array(q, dtype=float)
-        self._clear = self.checker.clearance(self._q) - self.margin
+        self._clear = self._clearance(self._q)
         self._floor = min(self._clear, 0.0)
         self.stop = None
         self._checked = None
+
+    def _clearance(self, q: np.ndarray) -> float:
+        """The clearance of one pose beyond the margin [m] (negative: closer, or overlap)."""
+        return float(self.checker.clearance(q)) - self.margin
 
     def closing(self, dq: np.ndarray) -> float:
         """How far [m] any pair can close in over a step ``dq``: the two largest link moves."""
@@ -99,7 +103,7 @@ class CollisionGuard:
             return self._clear > 0
         if self._clear > 0 and self.stop is not None and not self._may_follow(wanted):
             return False
-        clear = self.checker.clearance(goal) - self.margin
+        clear = self._clearance(goal)
         if self._clear > 0:
             ok = clear > 0 and (clear + self._clear > self.closing(goal - self._q)
                                 or self.path_clear(self._q, self._clear, goal, clear, STEP_QUERIES))
@@ -144,6 +148,7 @@ class CollisionGuard:
         key = np.asarray(wanted, dtype=float).tobytes()
         if self._checked is not None and self._checked[0] == key:
             return self._checked[1]
+        assert self._q is not None, "only a guard that commanded a pose holds"
         ok = self.path_clear(self._q, self._clear, np.asarray(wanted, dtype=float))
         self._checked = (key, ok)
         return ok
@@ -154,10 +159,10 @@ class CollisionGuard:
         [m]; ``clear_b`` computed when not given) stays clear, halving until every piece is
         cleared by the bound; more than ``budget`` queries count as blocked."""
         if clear_b is None:
-            clear_b = self.checker.clearance(b) - self.margin
+            clear_b = self._clearance(b)
         if clear_a <= 0 or clear_b <= 0:
             return False
-        pending = [(a, clear_a, b, clear_b)]
+        pending: list[tuple[np.ndarray, float, np.ndarray, float]] = [(a, clear_a, b, clear_b)]
         while pending:
             lo, c_lo, hi, c_hi = pending.pop()
             if c_lo + c_hi > self.closing(hi - lo):
@@ -166,7 +171,7 @@ class CollisionGuard:
             if budget < 0:
                 return False
             mid = 0.5 * (lo + hi)
-            c_mid = self.checker.clearance(mid) - self.margin
+            c_mid = self._clearance(mid)
             if c_mid <= 0:
                 return False
             pending += [(lo, c_lo, mid, c_mid), (mid, c_mid, hi, c_hi)]

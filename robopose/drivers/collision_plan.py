@@ -54,8 +54,10 @@ def _first_contact(arm: Arm, guard: CollisionGuard, what: str, path, rate_hz: fl
     """The first contact of ``path`` as one line naming ``what``, time, pair and depth."""
     tree = arm.tree
     timeline = path.timeline if isinstance(path, Animation) else path
-    report = check_collisions(arm, _AsCommanded(timeline, tree.lower, tree.upper), rate_hz,
-                              guard.margin, guard.checker)
+    # check_collisions reads only .duration and .sample_many(times) of what it is given, though
+    # it is annotated with the two motion types; _AsCommanded has both.
+    report = check_collisions(arm, _AsCommanded(timeline, tree.lower, tree.upper),  # type: ignore[arg-type]
+                              rate_hz, guard.margin, guard.checker)
     for span in report.spans:
         if from_contact and span.start == 0.0 and span.end < report.duration:
             continue  # it stands there now and the path leads out

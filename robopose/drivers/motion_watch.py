@@ -22,7 +22,7 @@ Units: [rad or m] for positions, [s] for times, per servo in link order.
 from __future__ import annotations
 
 from collections import deque
-from typing import NamedTuple
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -30,7 +30,8 @@ WINDOW_S = 0.1  # [s] the span each check looks over
 PROGRESS_SHARE = 0.25  # a following servo moves at least this share of its cap toward the goal
 
 
-class Finding(NamedTuple):
+@dataclass(frozen=True)
+class Finding:
     """Servo ``index`` (link order) misbehaves: ``kind`` is "not following" or "too fast"."""
 
     index: int

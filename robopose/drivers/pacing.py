@@ -134,15 +134,14 @@ class Pacer:
 
     def wait(self) -> float:
         """Sleep until the next deadline; returns that deadline [s] (the tick's nominal time)."""
-        if self._start is None:
-            self.start()
-        deadline = self._start + self._k * self.period
+        start = self.start() if self._start is None else self._start
+        deadline = start + self._k * self.period
         now = self.clock.now()
         if now - deadline >= self.period:  # overran: skip to the latest deadline that passed
             missed = int((now - deadline) / self.period)
             self._skipped += missed
             self._k += missed
-            deadline = self._start + self._k * self.period
+            deadline = start + self._k * self.period
         else:
             self.clock.sleep_until(deadline)
         woke = self.clock.now()

@@ -98,9 +98,9 @@ class PlaybackReport:
         ]
         if self.interrupted:
             last = self.phases[-1][0] if self.phases else None
+            ends = {Phase.SOFT_STOP: "blended to the exit pose", Phase.BRAKE: "braked to rest"}
             how = ("held where it was on a second stop request" if self.held else
-                   {Phase.SOFT_STOP: "blended to the exit pose",
-                    Phase.BRAKE: "braked to rest"}.get(last, "held where it was"))
+                   ends.get(last, "held where it was") if last is not None else "held where it was")
             lines.append(f"stopped   interrupted: {how}")
         if self.collision is not None:
             lines.append(f"refused   {self.collision}; nothing moved")

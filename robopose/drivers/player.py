@@ -41,8 +41,9 @@ class _Run:
     def __init__(self, follower: LiveFollower, clock_rate: float,
                  on_progress: Callable[[Progress], None] | None) -> None:
         self.follower = follower
-        self.streamer = follower.streamer
-        assert self.streamer is not None
+        streamer = follower.streamer
+        assert streamer is not None, "a run's follower drives the run's streamer"
+        self.streamer: Streamer = streamer
         self.pacer = Pacer(self.streamer.clock, clock_rate)
         self.on_progress = on_progress
         self.phases: list[tuple[Phase, float]] = []

@@ -75,6 +75,8 @@ class UrlPortHandler(PortHandler):
     lowered, or a simulated one, does not wait 34 ms for a servo that will never answer.
     """
 
+    is_open: bool  # the SDK's own flag (its PortHandler is untyped)
+
     def __init__(self, port_name: str, latency_timer_ms: float = DEFAULT_LATENCY_MS) -> None:
         super().__init__(port_name)
         self.latency_timer_ms = float(latency_timer_ms)
@@ -84,7 +86,9 @@ class UrlPortHandler(PortHandler):
 
     def _refuse(self) -> PortLost:
         """A fresh :class:`PortLost` for a port already lost (no I/O is attempted)."""
-        return PortLost(self.port_name, self.lost.detail)
+        lost = self.lost
+        assert lost is not None, "only a lost port is refused"
+        return PortLost(self.port_name, lost.detail)
 
     def _lose(self, exc: Exception, doing: str) -> PortLost:
         if self.lost is None:

@@ -156,7 +156,7 @@ P2_ERRORS = {1: "Result Fail", 2: "Instruction Error", 3: "CRC Error", 4: "Data 
 
 
 def _flag_names(flags: IntFlag, enum: type[IntFlag]) -> tuple[str, ...]:
-    names = [m.name.lower().replace("_", " ") for m in enum if m & flags]
+    names = [(m.name or "").lower().replace("_", " ") for m in enum if m & flags]
     unknown = int(flags) & ~sum(int(m) for m in enum)
     if unknown:
         names.append(f"unknown bits 0x{unknown:02X}")

@@ -112,7 +112,7 @@ def check_wire(names: Sequence[str], ticks: np.ndarray, previous: np.ndarray | N
         step_bad = np.zeros(len(names), dtype=bool)
     if bad.any() or step_bad.any():
         k = int(np.flatnonzero(bad | step_bad)[0])
-        if bad[k]:
+        if bad[k] or previous is None or max_step is None:
             reason = f"{int(ticks[k])} ticks is outside {int(low[k])}..{int(high[k])} on the wire"
         else:
             reason = (f"{int(ticks[k])} ticks is {int(abs(ticks[k] - previous[k]))} ticks from the "

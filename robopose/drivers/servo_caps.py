@@ -97,11 +97,11 @@ def apply_servo_caps(link: ArmLink, rate_hz: float, acceleration: bool = False) 
     written[table.profile_velocity] = [
         (s.id, velocity_units(s.spec.velocity_cap, s.spec.ratio, table.velocity_unit, top[s.id]))
         for s in link.servos]
-    capped = [s for s in link.servos if s.spec.max_acceleration is not None]
+    capped = [(s, cap) for s in link.servos if (cap := s.spec.max_acceleration) is not None]
     if acceleration and table.profile_acceleration is not None and capped:
         written[table.profile_acceleration] = [
-            (s.id, acceleration_units(s.spec.max_acceleration, s.spec.velocity_cap, s.spec.ratio,
-                                      rate_hz, table.acceleration_unit)) for s in capped]
+            (s.id, acceleration_units(cap, s.spec.velocity_cap, s.spec.ratio, rate_hz,
+                                      table.acceleration_unit)) for s, cap in capped]
     previous = {}
     for reg, values in written.items():
         found = _read_all(link, reg, "before writing its cap")

@@ -92,6 +92,6 @@ def _broadcast(servos: Sequence[SimServo], by_id: dict[int, SimServo], inst: int
     elif inst == SYNC_WRITE and len(params) >= 2:
         address, length = params[0], params[1]
         for at in range(2, len(params) - length, length + 1):
-            servo = by_id.get(params[at])
-            if servo is not None:
-                servo.write(address, params[at + 1:at + 1 + length])
+            addressed = by_id.get(params[at])
+            if addressed is not None:
+                addressed.write(address, params[at + 1:at + 1 + length])

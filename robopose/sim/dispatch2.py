@@ -155,16 +155,16 @@ def _broadcast(servos: Sequence[SimServo], by_id: dict[int, SimServo], inst: int
     elif inst == SYNC_WRITE and len(params) >= 4:
         address, length = _u16(params, 0), _u16(params, 2)
         for at in range(4, len(params) - length, length + 1):
-            servo = by_id.get(params[at])
-            if servo is not None:
-                servo.write(address, params[at + 1:at + 1 + length])
+            addressed = by_id.get(params[at])
+            if addressed is not None:
+                addressed.write(address, params[at + 1:at + 1 + length])
     elif inst == BULK_WRITE:
         at = 0
         while at + 5 <= len(params):
             length = _u16(params, at + 3)
-            servo = by_id.get(params[at])
-            if servo is not None and length:
-                servo.write(_u16(params, at + 1), params[at + 5:at + 5 + length])
+            addressed = by_id.get(params[at])
+            if addressed is not None and length:
+                addressed.write(_u16(params, at + 1), params[at + 5:at + 5 + length])
             at += 5 + length
     return []
 
@@ -196,7 +196,7 @@ def _fast(reads: list[tuple[SimServo | None, int, int]]) -> list[Answer]:
         shares.append((servo, error_byte(servo, result), data if result is Result.OK else bytes(length)))
     packet = bytearray(codec2.PREFIX + bytes((codec2.BROADCAST_ID, (total - 7) & 0xFF,
                                               (total - 7) >> 8, codec2.STATUS)))
-    answers = []
+    answers: list[Answer] = []
     for servo, err, data in shares:
         start = len(packet)
         packet += bytes((err, servo.id)) + data

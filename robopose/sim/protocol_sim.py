@@ -63,6 +63,8 @@ def bus_for_url(url: str) -> SimBus:
 class Serial(SerialBase):
     """A serial port wired to a simulated bus; the bus answers synchronously in ``write()``."""
 
+    is_open: bool  # pyserial's own flag (SerialBase is untyped)
+
     def __init__(self, *args, **kwargs) -> None:
         self.bus: SimBus | None = None
         self._rx = bytearray()
