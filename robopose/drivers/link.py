@@ -1,82 +1,26 @@
-"""The arm link: an arm's servo map on one bus — connect check, units, torque, teach.
+"""The arm link: an arm's servo map on one :class:`~robopose.drivers.servo_bus.ServoBus` —
+units, torque, watchdog, goals, and the reads and holds a stream needs.
 
-:meth:`ArmLink.connect` pings every configured servo, compares model numbers with the config
-and reads each servo's position limits and operating mode; anything missing or mismatched is
-reported in one :class:`~robopose.errors.ServoMismatch` and nothing moves. The limits used
-afterwards are the tree's (already narrowed by the config's servo limits) intersected with the
-servo's own Min/Max Position Limit registers.
-
-The config's ``direction`` and ``offset`` are measured in the frame of the servo's own
-calibration registers (Homing Offset, Drive Mode's reverse bit), which the config records;
-:func:`~robopose.drivers.calibration_check.calibration_problem` refuses a servo that holds other
-values, since the two would compose silently, mirroring or shifting every goal.
+:meth:`ArmLink.connect` runs the connect check (:mod:`robopose.drivers.link_check`: models,
+limits, operating modes, calibration registers; nothing written). Everything above the link
+talks to it, never to the bus: it reads Present Position (:meth:`ArmLink.read_present_ticks`,
+:meth:`ArmLink.read_positions`), converts (:meth:`ArmLink.to_ticks`, :meth:`ArmLink.to_joint`,
+the goal range), sends goals and holds every servo where it stands
+(:meth:`ArmLink.hold_at_present`, the one statement of "hold at present").
 """
-
 from __future__ import annotations
 
 import contextlib
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
-from robopose.drivers.calibration_check import calibration_problem
-from robopose.drivers.registers import (
-    EXTENDED_RANGE,
-    OPERATING_MODE_NAMES,
-    POSITION_MODE,
-    POSITION_MODES,
-    WATCHDOG_UNIT_S,
-    Register,
-    RegisterTable,
-    register_table,
-)
+from robopose.drivers.link_check import ServoLink, check_servos
+from robopose.drivers.registers import WATCHDOG_UNIT_S, Register, RegisterTable
 from robopose.drivers.servo_bus import ServoBus, SyncResult
-from robopose.drivers.units import TickMap, intersect, joint_range_to_ticks, ticks_range_to_joint
-from robopose.errors import (
-    BusError,
-    PortLost,
-    ServoMismatch,
-    ServoSilent,
-    ServoTimeout,
-    UnknownNameError,
-)
-from robopose.model import Arm, Pose, ServoModel, ServoSpec
-from robopose.model.servo_models import MODELS_BY_NUMBER
-
-
-@dataclass(frozen=True)
-class ServoLink:
-    """One connected servo: its spec and model, where its joint sits in the tree (``index``),
-    the limits in force [rad or m], the goal range they allow [ticks] and the goal range the
-    servo itself accepts (``hard_low``/``hard_high`` [ticks]: its position limit registers, or
-    the extended range in modes 4 and 5)."""
-
-    spec: ServoSpec
-    model: ServoModel
-    table: RegisterTable
-    index: int
-    lower: float
-    upper: float
-    tick_low: int
-    tick_high: int
-    operating_mode: int
-    firmware: int
-    hard_low: int
-    hard_high: int
-
-    @property
-    def id(self) -> int:
-        return self.spec.id
-
-    @property
-    def joint(self) -> str:
-        return self.spec.joint
-
-
-def _model_name(number: int) -> str:
-    model = MODELS_BY_NUMBER.get(number)
-    return model.name if model else f"model {number}"
+from robopose.drivers.units import TickMap
+from robopose.errors import BusError, PortLost, ServoSilent, ServoTimeout, UnknownNameError
+from robopose.model import Arm, Pose
 
 
 class ArmLink:
@@ -94,87 +38,16 @@ class ArmLink:
 
     # ------------------------------------------------------------------ connect
     def connect(self) -> ArmLink:
-        """Open the bus and check every servo; raises :class:`ServoMismatch` listing all
-        problems at once. Writes nothing."""
+        """Open the bus and check every servo (:func:`~robopose.drivers.link_check.check_servos`);
+        raises :class:`ServoMismatch` listing all problems at once. Writes nothing."""
         self.bus.connect()
-        specs = sorted(self.arm.servos, key=lambda s: s.id)
-        found: list[tuple[int, str]] = []
-        problems: list[str] = []
-        pings = {}
-        for spec in specs:
-            answer = self.bus.ping(spec.id)
-            if answer is None:
-                problems.append(f"id {spec.id} ({spec.model}, joint {spec.joint}): no reply")
-                continue
-            pings[spec.id] = answer
-            found.append((spec.id, _model_name(answer.model_number)))
-            expected = spec.servo_model.number
-            if answer.model_number != expected:
-                problems.append(f"id {spec.id} (joint {spec.joint}): expected {spec.model} "
-                                f"(model {expected}), found {_model_name(answer.model_number)} "
-                                f"(model {answer.model_number})")
-        links: list[ServoLink] = []
-        if not problems:
-            for spec in specs:
-                link = self._inspect(spec, pings[spec.id].firmware, problems)
-                if link is not None:
-                    links.append(link)
-        if problems:
-            raise ServoMismatch([(s.id, s.model) for s in specs], found, problems)
-        links.sort(key=lambda s: s.index)
-        self.servos = tuple(links)
+        links = check_servos(self.arm, self.bus)
+        self.servos = links
         self.ids = [s.id for s in links]
         self._ticks = TickMap([s.spec for s in links], [s.model for s in links],
                               [s.tick_low for s in links], [s.tick_high for s in links],
                               [s.hard_low for s in links], [s.hard_high for s in links])
         return self
-
-    def _inspect(self, spec: ServoSpec, firmware: int, problems: list[str]) -> ServoLink | None:
-        model = spec.servo_model
-        table = register_table(model)
-        who = f"id {spec.id} (joint {spec.joint})"
-        try:
-            low = self.bus.read(spec.id, table.min_position)
-            high = self.bus.read(spec.id, table.max_position)
-            mode = POSITION_MODE
-            if table.operating_mode is not None:
-                mode = self.bus.read(spec.id, table.operating_mode)
-            calibrated = calibration_problem(self.bus, spec, table, mode, self.arm.source)
-        except PortLost:
-            raise  # no servo can answer now: not a mismatch of this one
-        except BusError as exc:
-            problems.append(f"{who}: {exc}")
-            return None
-        if calibrated:
-            problems.append(f"{who}: {calibrated}")
-            return None
-        if table.operating_mode is None and low == 0 and high == 0:
-            problems.append(f"{who}: in wheel mode (both angle limits 0); robopose needs joint mode")
-            return None
-        if mode not in POSITION_MODES:
-            name = OPERATING_MODE_NAMES.get(mode, str(mode))
-            problems.append(f"{who}: operating mode {name}; robopose needs position control (3, 4 or 5)")
-            return None
-        tree = self.arm.tree
-        index = tree.index(spec.joint)
-        tree_range = (float(tree.lower[index]), float(tree.upper[index]))
-        if mode == POSITION_MODE or table.operating_mode is None:
-            servo_range = ticks_range_to_joint(low, high, spec, model)
-            span = intersect(tree_range, servo_range)
-            if span is None:
-                problems.append(f"{who}: the servo's position limits {low}..{high} ticks "
-                                f"({servo_range[0]:+.4g}..{servo_range[1]:+.4g}) do not overlap the "
-                                f"joint's limits {tree_range[0]:+.4g}..{tree_range[1]:+.4g}")
-                return None
-            tick_low, tick_high = joint_range_to_ticks(*span, spec, model)
-            tick_low, tick_high = max(tick_low, low), min(tick_high, high)
-            hard = (low, high)
-        else:  # extended modes ignore the limit registers
-            span = tree_range
-            tick_low, tick_high = joint_range_to_ticks(*span, spec, model)
-            hard = EXTENDED_RANGE
-        return ServoLink(spec, model, table, index, span[0], span[1], tick_low, tick_high, mode,
-                         firmware, *hard)
 
     def close(self) -> None:
         self.bus.close()
