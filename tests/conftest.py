@@ -1,11 +1,14 @@
 """Test-wide settings: pygame runs headless, and hypothesis is deterministic and patient."""
 
 import os
+import tempfile
 
 # Set before anything imports pygame, so no test needs a display or a sound card.
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+# The editor keeps a recent-files list in the user's settings folder: tests get their own.
+os.environ["XDG_CONFIG_HOME"] = tempfile.mkdtemp(prefix="robopose-test-config-")
 
 from hypothesis import HealthCheck, settings
 
