@@ -1,6 +1,8 @@
 """Test-wide settings: pygame runs headless, and hypothesis is deterministic and patient."""
 
+import atexit
 import os
+import shutil
 import tempfile
 
 # Set before anything imports pygame, so no test needs a display or a sound card.
@@ -11,6 +13,8 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 os.environ["XDG_CONFIG_HOME"] = tempfile.mkdtemp(prefix="robopose-test-config-")
 
 from hypothesis import HealthCheck, settings
+
+atexit.register(shutil.rmtree, os.environ["XDG_CONFIG_HOME"], ignore_errors=True)
 
 # No per-example deadline: the machine is shared and timing is measured in benchmarks/.
 settings.register_profile(
