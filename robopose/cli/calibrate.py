@@ -23,6 +23,7 @@ if TYPE_CHECKING:
     from robopose.drivers.calibration_frames import SpecChange
 
 EXIT_FAULT = 1
+EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
 SAMPLE_PERIOD = 0.02  # [s] between readings while the joints are moved through their range
 
@@ -89,10 +90,11 @@ def _say(text: str) -> None:
     print(text, flush=True)
 
 
-def _guided(arm, bus, margin_deg: float, lines: LineInput):
-    """The three steps, prompting on stdout; returns the session's result."""
+def _guided(arm, bus, margin_deg: float):
+    """The three steps, prompting on stdout and reading Enter from stdin; returns the result."""
     from robopose.drivers.calibration import CalibrationError, CalibrationSession, positive_sense
 
+    lines = LineInput()
     session = CalibrationSession(arm, bus, math.radians(margin_deg))
     try:
         session.begin()
@@ -150,7 +152,7 @@ def run(args: argparse.Namespace) -> int:
             if args.adopt or args.clear:
                 changes = adopt(arm, bus) if args.adopt else clear(arm, bus)
             else:
-                changes = _guided(arm, bus, args.margin, LineInput())
+                changes = _guided(arm, bus, args.margin)
     except (KeyboardInterrupt, EOFError):
         print(f"robopose calibrate: interrupted; torque as it was, {args.config} unchanged",
               file=sys.stderr)
@@ -162,7 +164,14 @@ def run(args: argparse.Namespace) -> int:
     for change in changes:
         for line in change.describe():
             _say(f"  {line}")
-    written = write_changes(args.config, changes)
+    try:
+        written = write_changes(args.config, changes)
+    except ConfigError as exc:  # e.g. a named pose outside the measured limits
+        print(f"robopose calibrate: not written, {args.config} unchanged: {exc}", file=sys.stderr)
+        for change in changes:
+            for key, value in change.values().items():
+                print(f"  servos.{change.joint}.{key}: {value}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     _say(f"wrote {written} value(s) into {args.config}" if written else
          f"{args.config} already holds this calibration")
     return 0

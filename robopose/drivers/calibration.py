@@ -138,11 +138,12 @@ class CalibrationSession:
         Raises :class:`CalibrationError` naming the joints that barely moved."""
         self.sample()
         assert self.low is not None and self.high is not None
+        needed = MIN_RANGE + 2 * self.margin  # [rad of servo rotation] a range left after the margin
         small = [s.joint for s, lo, hi in zip(self.specs, self.low, self.high)
-                 if (hi - lo) * s.servo_model.rad_per_tick < max(MIN_RANGE, 2 * self.margin + MIN_RANGE)]
+                 if (hi - lo) * s.servo_model.rad_per_tick < needed]
         if small:
             raise CalibrationError("these joints did not move through a range (at least "
-                                   f"{math.degrees(MIN_RANGE + 2 * self.margin):.0f}° with the "
+                                   f"{math.degrees(needed):.0f}° with the "
                                    f"margin): {', '.join(small)}; move each from end to end")
         self.reference = self.read_ticks()
         self.step = Step.DIRECTION

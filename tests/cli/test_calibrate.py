@@ -203,3 +203,25 @@ def test_a_margin_outside_0_to_45_degrees_is_refused(capsys):
     config = str(ROOT / "configs" / "openmanipulator_x.yaml")
     assert main(["calibrate", config, "--port", "sim://none", "--margin", "90"]) == 2
     assert "--margin 90: expected degrees in 0..45" in capsys.readouterr().err
+
+
+def test_a_calibration_the_config_cannot_take_is_printed_not_written(tmp_path, capsys, monkeypatch):
+    """A named pose outside the measured limits: the file stays, the values are on stderr."""
+    from dataclasses import replace
+
+    from robopose.cli import calibrate
+    from robopose.drivers.calibration_frames import SpecChange
+
+    path = copy_config("openmanipulator_x.yaml", tmp_path)
+    before = path.read_text()
+    arm = load_arm(path)
+    spec = arm.servo("joint2")
+    assert spec is not None
+    narrow = SpecChange(spec, replace(spec, limits=(-0.5, 0.5)))  # home has joint2 at -1.05
+    monkeypatch.setattr(calibrate, "_guided", lambda *a: [narrow])
+    with sim.registered("cli-calibrate-refused", sim.SimBus.from_arm(arm)) as url:
+        assert main(["calibrate", str(path), "--port", url]) == 2
+    err = capsys.readouterr().err
+    assert f"not written, {path} unchanged" in err and "poses.home.joint2" in err
+    assert "servos.joint2.limits: [-0.5, 0.5]" in err
+    assert path.read_text() == before
