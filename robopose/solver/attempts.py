@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 import random
 from collections.abc import Iterator
-from dataclasses import dataclass
 from enum import Enum
+from typing import NamedTuple
 
 from robopose.solver.kernel import REVOLUTE, Kernel
 from robopose.solver.options import Ordering
@@ -26,11 +26,10 @@ class Seed(Enum):
     """The best pose so far with every joint moved by a random fraction of its range."""
 
 
-@dataclass(frozen=True)
-class Attempt:
+class Attempt(NamedTuple):
     """One attempt: where it starts, the CCD sweep order (``ROOT_FIRST`` or ``TIP_FIRST``) and
     whether it runs CCD sweeps before the polish (``ccd=False``: polish only; without the polish
-    such an attempt runs CCD in ``order`` all the same)."""
+    such an attempt runs CCD in ``order`` all the same). A tuple: made per attempt, it is cheap."""
 
     start: Seed
     order: Ordering

@@ -153,6 +153,28 @@ def _linear_gain(r: list[float], cols: list[list[float]], free: list[int], dq: l
     return sum(map(mul, r, r)) - sum(map(mul, left, left))
 
 
+def _group_column(members, revolute: bool, axes, pos, e, roots, ntargets: int) -> list[float]:
+    """The chain-rule column of a leader whose followers carry targets: each member's column
+    (the leader's own and its followers') times its multiplier, summed."""
+    col = [0.0] * (3 * ntargets)
+    for member, m, mine in members:
+        ax, ay, az = axes[member]
+        px, py, pz = pos[member]
+        for k in mine:
+            w = m * roots[k]
+            if revolute:
+                ex, ey, ez = e[k]
+                vx, vy, vz = ex - px, ey - py, ez - pz
+                col[3 * k] += w * (ay * vz - az * vy)
+                col[3 * k + 1] += w * (az * vx - ax * vz)
+                col[3 * k + 2] += w * (ax * vy - ay * vx)
+            else:
+                col[3 * k] += w * ax
+                col[3 * k + 1] += w * ay
+                col[3 * k + 2] += w * az
+    return col
+
+
 def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_steps: int, frames=None,
            feasible=None):
     """Damped Gauss–Newton steps on ``q`` (in place) until every target is within ``tol`` [m].
@@ -168,6 +190,7 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
     lower, upper, kind, wrap_kind = kernel.lower, kernel.upper, kernel.kind, kernel.wrap_kind
     active, reaches = problem.active, problem.reaches
     members, coupled = problem.members, problem.coupled
+    has_followers = bool(kernel.mimic.followers)
     points, roots = problem.points, problem.roots
     ntargets = len(points)
     rots, pos, axes = frames or kernel.frames(q)
@@ -191,24 +214,26 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
         cols = []
         scale = 0.0
         for n, j in enumerate(active):
+            if coupled[n]:
+                col = _group_column(members[n], kind[j] == REVOLUTE, axes, pos, e, roots, ntargets)
+                cols.append(col)
+                scale += sum(map(mul, col, col))
+                continue
             col = [0.0] * (3 * ntargets)
-            for member, m, mine in members[n] if coupled[n] else ((j, 1.0, reaches[n]),):
-                ax, ay, az = axes[member]
-                if kind[j] == REVOLUTE:
-                    px, py, pz = pos[member]
-                    for k in mine:
-                        w = m * roots[k]
-                        ex, ey, ez = e[k]
-                        vx, vy, vz = ex - px, ey - py, ez - pz
-                        col[3 * k] += w * (ay * vz - az * vy)
-                        col[3 * k + 1] += w * (az * vx - ax * vz)
-                        col[3 * k + 2] += w * (ax * vy - ay * vx)
-                else:
-                    for k in mine:
-                        w = m * roots[k]
-                        col[3 * k] += w * ax
-                        col[3 * k + 1] += w * ay
-                        col[3 * k + 2] += w * az
+            ax, ay, az = axes[j]
+            if kind[j] == REVOLUTE:
+                px, py, pz = pos[j]
+                for k in reaches[n]:
+                    w = roots[k]
+                    ex, ey, ez = e[k]
+                    vx, vy, vz = ex - px, ey - py, ez - pz
+                    col[3 * k] = w * (ay * vz - az * vy)
+                    col[3 * k + 1] = w * (az * vx - ax * vz)
+                    col[3 * k + 2] = w * (ax * vy - ay * vx)
+            else:
+                for k in reaches[n]:
+                    w = roots[k]
+                    col[3 * k], col[3 * k + 1], col[3 * k + 2] = w * ax, w * ay, w * az
             cols.append(col)
             scale += sum(map(mul, col, col))
         scale = scale / len(cols) or 1.0
@@ -248,7 +273,8 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                 elif v > upper[j]:
                     v = v - TAU if _wraps(wrap_kind[j], v, lower[j], upper[j]) else upper[j]
                 trial[j] = v
-            kernel.complete(trial)
+            if has_followers:
+                kernel.complete(trial)
             if rejected and mu <= 1e-2 and _linear_gain(r, cols, free, dq) <= STATIONARY * cost:
                 # Even the linear model sees no way down: a saddle, a limit or the closest point.
                 stationary = True
