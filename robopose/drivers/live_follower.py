@@ -13,7 +13,8 @@ follower
 - when the soft start ends while the wanted pose is more than one capped step away from the
   last goal (it moved meanwhile: an edit, a scrub), plans another soft start from there rather
   than letting the step cap bend the path (the step rule is the limiter's,
-  :meth:`~robopose.drivers.safety.CommandLimiter.within_step`);
+  :meth:`~robopose.drivers.safety.CommandLimiter.within_step`); not while the collision guard
+  holds the arm, and not for the player (``replan``), whose target stands still;
 - sends every goal through the streamer, so each one is clamped to the limits and the step cap,
   checked against collisions, checked on the wire, and read back with the fault checks; a fault
   holds the arm and is raised from :meth:`tick`;
@@ -91,6 +92,7 @@ class LiveFollower:
         self.owns_link = owns_link
         self._streamer: Streamer | None = None
         self._reuse = False  # around a given streamer (the player's): never replaced
+        self.replan = True  # a soft start that ends short of a moved target plans another
         self._lock = threading.RLock()
         self._wanted: Pose | np.ndarray | None = None
         self._soft: Transition | None = None
@@ -106,6 +108,7 @@ class LiveFollower:
         follower = cls(streamer.link, FollowOptions(streamer.options, transition_speed, end),
                        streamer.clock)
         follower._streamer, follower._reuse = streamer, True
+        follower.replan = False  # the player's target stands still during its soft start
         return follower
 
     # ------------------------------------------------------------------ state
@@ -211,7 +214,10 @@ class LiveFollower:
         if t >= soft.duration - SETTLE_SLACK:
             wanted = self._wanted_values(streamer)
             sent = streamer.commanded().q[self.link.indices]
-            if streamer.limiter.within_step(wanted, sent, self.period):
+            # Another soft start only helps a target that moved on; one the collision guard
+            # holds the arm short of is said by collision_stop and would never be reached.
+            if not self.replan or streamer.collision_stop is not None or \
+                    streamer.limiter.within_step(wanted, sent, self.period):
                 self._soft = None
                 return self._wanted
             soft = self._plan(streamer.commanded(), self._wanted_pose(streamer))

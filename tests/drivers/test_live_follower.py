@@ -278,3 +278,22 @@ def test_open_live_follower_refuses_a_mismatch_and_closes_the_port(omx, pincher,
     _sim_bus, url = simbus(pincher)  # another arm's servos on the port
     with pytest.raises(ServoMismatch):
         open_live_follower(omx, url, latency_ms=0.5)
+
+
+def test_a_soft_start_the_guard_holds_short_of_a_collision_ends_there(omx, connect):
+    link, _sim_bus, clock = connect(omx)
+    follower = _follower(link, clock)
+    home = omx.named_pose("home")
+    follower.start(home)
+    _settle(follower, clock)
+    follower.stop()
+    follower.start(home.replace(joint2=1.2, joint3=0.3))  # leans the arm into the table
+    ticks = _settle(follower, clock)  # it ends, not planned again and again
+    assert ticks > 10 and follower.soft_starts == 2
+    assert follower.collision_stop is not None
+    assert "holding at the last collision-free pose" in follower.collision_stop.describe()
+    held = follower.commanded()
+    for _ in range(50):  # it keeps holding there, tick after tick
+        assert _tick(follower, clock) and not follower.settling
+    assert np.allclose(follower.commanded().q, held.q)
+    follower.stop()
