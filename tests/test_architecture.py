@@ -80,19 +80,6 @@ def test_sim_and_drivers_never_know_each_other():
 
 OPTIONAL_EXTRAS = {"PIL", "imageio_ffmpeg"}  # pyproject's media / video extras
 
-# Breaches of the two rules below that predate them, outside ui; each goes when its layer's
-# owner fixes it (test_known_breaches_still_exist then says to drop it from here).
-KNOWN_CIRCLES = [
-    ["robopose.config.animation_file", "robopose.config.animation_save"],
-    ["robopose.config.arm_file", "robopose.config.arm_save", "robopose.config.roundtrip"],
-]
-KNOWN_PRIVATE = {
-    "robopose.cli.init imports robopose.cli.scan._ids",
-    "robopose.config.urdf_collision imports robopose.config.urdf._Reader",
-    "robopose.model.collision_spec imports robopose.model.joint._vec3",
-}
-
-
 def _module_name(parts: tuple[str, ...]) -> str:
     names = ("robopose", *parts)
     return ".".join(names[:-1] if names[-1] == "__init__" else names)
@@ -184,7 +171,7 @@ def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
 def test_no_import_circle_between_modules():
     """Imports inside functions count too: hiding an import in a function does not break a
     circle, it only moves where it bites."""
-    assert [c for c in _cycles(_graph()) if c not in KNOWN_CIRCLES] == []
+    assert _cycles(_graph()) == []
 
 
 def _private(name: str) -> bool:
@@ -209,13 +196,7 @@ def _private_uses() -> list[str]:
 
 
 def test_no_private_names_across_modules():
-    assert [f for f in _private_uses() if f not in KNOWN_PRIVATE] == []
-
-
-def test_known_breaches_still_exist():
-    circles = _cycles(_graph())
-    assert [c for c in KNOWN_CIRCLES if c not in circles] == []
-    assert KNOWN_PRIVATE - set(_private_uses()) == set()
+    assert list(_private_uses()) == []
 
 
 def _imports_in_functions(path: Path):

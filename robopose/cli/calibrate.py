@@ -128,7 +128,7 @@ def _guided(arm, bus, margin_deg: float):
 def write_changes(config: str | Path, changes: Sequence[SpecChange]) -> int:
     """Write what changed into ``config`` as targeted edits (everything else kept as written,
     the result checked to load before the atomic write); returns how many values were set."""
-    from robopose.config.roundtrip import set_config_values
+    from robopose.config.config_edits import set_config_values
 
     values: dict[str | tuple, object] = {
         ("servos", c.joint, key): value for c in changes for key, value in c.values().items()}

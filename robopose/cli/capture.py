@@ -40,7 +40,8 @@ def save_pose(path: Path, name: str, pose, arm) -> str:
     plain ``poses:`` mapping, created when missing."""
     import yaml
 
-    from robopose.config.animation_file import load_animation, save_animation
+    from robopose.config.animation_file import load_animation
+    from robopose.config.animation_save import save_animation
     from robopose.config.atomic import write_text_atomic
     from robopose.config.bounded_yaml import load_yaml
     from robopose.config.files import read_text
@@ -65,7 +66,7 @@ def save_pose(path: Path, name: str, pose, arm) -> str:
     poses[chosen] = {n: round(float(v), 6) for n, v in pose.as_dict().items()}
     data["poses"] = poses
     if path.exists():  # the user's file: only the new pose is written into it
-        from robopose.config.roundtrip import update_config_file
+        from robopose.config.config_edits import update_config_file
 
         update_config_file(path, lambda _: data)
     else:

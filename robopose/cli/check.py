@@ -102,7 +102,8 @@ def _preflight(arm: Arm, args: argparse.Namespace) -> int:
     import os
     from pathlib import Path
 
-    from robopose.config.animation_file import load_animation, save_animation
+    from robopose.config.animation_file import load_animation
+    from robopose.config.animation_save import save_animation
     from robopose.motion import check, retime
     from robopose.motion.bounds import MAX_CHECK_SAMPLES
 

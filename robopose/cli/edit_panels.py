@@ -66,7 +66,7 @@ class AnimationFiles:
         return load_animation(path, arm)
 
     def save_animation(self, animation: Animation, path: Path) -> Animation:
-        from robopose.config.animation_file import save_animation
+        from robopose.config.animation_save import save_animation
 
         return save_animation(animation, path)
 

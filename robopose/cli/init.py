@@ -209,7 +209,7 @@ def _named(pairs: Sequence[str]) -> dict[str, int]:
 def run(args: argparse.Namespace) -> int:
     import sys
 
-    from robopose.cli.scan import _ids
+    from robopose.cli.scan import parse_ids
     from robopose.config.arm_file import parse_arm
     from robopose.config.atomic import write_text_atomic
     from robopose.config.source import Document
@@ -227,7 +227,7 @@ def run(args: argparse.Namespace) -> int:
                           f"{', '.join(map(str, SDK_BAUD_RATES))}")
     named = _named(args.joint)
     try:
-        found = list(scan_iter(args.port, args.baud, args.protocol, _ids(args.ids)))
+        found = list(scan_iter(args.port, args.baud, args.protocol, parse_ids(args.ids)))
     except BusError as exc:
         print(f"robopose init: {exc}", file=sys.stderr)
         return 1

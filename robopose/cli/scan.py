@@ -9,7 +9,7 @@ import sys
 DEFAULT_BAUDS = (1_000_000,)
 
 
-def _ids(text: str | None) -> list[int] | None:
+def parse_ids(text: str | None) -> list[int] | None:
     from robopose.errors import ConfigError
 
     if text is None:
@@ -58,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
                           f"{', '.join(map(str, SDK_BAUD_RATES))}")
     found = []
     try:
-        for servo in scan_iter(args.port, args.baud, args.protocol, _ids(args.ids)):
+        for servo in scan_iter(args.port, args.baud, args.protocol, parse_ids(args.ids)):
             found.append(servo)
             print(servo.format(), flush=True)
     except PortLost as exc:

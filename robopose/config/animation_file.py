@@ -191,16 +191,3 @@ def dump_animation(animation: Animation) -> str:
     """The animation as file text (YAML). Floats are written exactly (shortest repr)."""
     return yaml.dump(animation_to_data(animation), Dumper=_Dumper, sort_keys=False,
                      allow_unicode=True, width=4096)
-
-
-def save_animation(animation: Animation, path: str | Path) -> Animation:
-    """Write ``animation`` to ``path`` atomically (temporary file + rename).
-
-    Returns the animation with ``source`` set to ``path``. The text is parsed back before
-    the file is replaced, so a file that could not be read again is never written. Into an
-    existing file only what changed is written; comments, order, style and numbers stay as
-    the user wrote them (:mod:`robopose.config.animation_save`).
-    """
-    from robopose.config.animation_save import save_animation as save_into  # builds on this
-
-    return save_into(animation, path)

@@ -395,16 +395,3 @@ def dump_arm(arm: Arm) -> str:
     """The arm as config text (YAML, stable key order)."""
     return yaml.dump(arm_to_data(arm), Dumper=_Dumper, sort_keys=False, allow_unicode=True,
                      width=100)
-
-
-def save_arm(arm: Arm, path: str | Path) -> Arm:
-    """Write ``arm`` to ``path`` atomically and return it with ``source`` set to ``path``.
-
-    A new file gets the layout above (joints inline, also for an arm imported from URDF);
-    into an existing config only what changed is written and everything else stays as the
-    user wrote it: comments, order, style, numbers, limits (:mod:`robopose.config.arm_save`).
-    """
-    from robopose.config.arm_save import save_arm as save_into  # it builds on this module
-
-    return save_into(arm, path)
-

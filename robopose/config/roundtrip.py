@@ -6,8 +6,8 @@ new content is merged into the file's text as the smallest edit of it
 (:mod:`robopose.config.yaml_merge`): comments, key order, flow or block style, quoting and
 every number the change does not touch stay byte for byte.
 
-- :func:`set_config_values` / :func:`update_config_file`: targeted edits of a file (e.g.
-  calibration writing ``servos.<joint>.offset``), checked and written atomically.
+- :func:`update_yaml_file` / :func:`set_values`: targeted edits of a file, written atomically
+  (:mod:`robopose.config.config_edits` checks that an arm config still loads as one).
 - :func:`write_merged`: what ``save_arm`` and ``save_animation`` use: the file's new data,
   plus the fresh text to write when there is no file yet.
 - :func:`reconcile`: the new data with each part the model did not change taken from the
@@ -35,16 +35,16 @@ from robopose.errors import ConfigError
 KeyPath = tuple[Any, ...]
 
 
-class _Missing:
+class Missing:
     """No value: the key is absent (the file leaves it to its default)."""
 
     def __repr__(self) -> str:
         return "MISSING"
 
 
-MISSING: Any = _Missing()
+MISSING: Any = Missing()
 DELETE: Any = type("_Delete", (), {"__repr__": lambda self: "DELETE"})()
-"""A value for :func:`set_config_values` that removes the key."""
+"""A value for :func:`set_values` that removes the key."""
 
 
 def _key_path(path: str | KeyPath) -> KeyPath:
@@ -102,29 +102,15 @@ def _read_document(path: Path) -> YamlText:
         raise _refusal(path, exc) from None
 
 
-def _check_arm_text(text: str, file: str) -> None:
-    from robopose.config.arm_file import parse_arm
-    from robopose.config.source import Document
-
-    parse_arm(Document(text, file), Path(file).parent)
-
-
-def _default_check(data: Any) -> Callable[[str, str], object] | None:
-    """An arm config is checked as one; any other YAML only as YAML."""
-    if isinstance(data, dict) and ("joints" in data or "urdf" in data):
-        return _check_arm_text
-    return None
-
-
-def update_config_file(path: str | Path, edit: Callable[[Any], Any],
-                       check: Callable[[str, str], object] | _Missing | None = MISSING) -> str:
+def update_yaml_file(path: str | Path, edit: Callable[[Any], Any],
+                     check: Callable[[str, str], object] | None = None) -> str:
     """Apply ``edit`` to the plain data of the YAML file ``path`` and write the result back as
     the smallest edit of the file's text (comments, order, style and untouched numbers kept).
 
     ``edit`` receives a deep copy of the data (mappings, lists, scalars) and either changes it
-    in place and returns None, or returns the new data. ``check(text, file)`` is run on the
-    new text before anything is written and may raise (default: an arm config must still load
-    as one; pass None to skip). The write is atomic. Returns the new text.
+    in place and returns None, or returns the new data. ``check(text, file)``, when given, is
+    run on the new text before anything is written and may raise. The write is atomic.
+    Returns the new text. :mod:`robopose.config.config_edits` gives the arm-aware form.
 
     Raises :class:`ConfigError` (located) when the file cannot be read or does not parse, or
     when the check refuses the result; the file is then left untouched.
@@ -134,36 +120,23 @@ def update_config_file(path: str | Path, edit: Callable[[Any], Any],
     data = copy.deepcopy(doc.data)
     result = edit(data)
     new = data if result is None else result
-    checker = _default_check(doc.data) if isinstance(check, _Missing) else check
     try:
         text = merge_text(doc, new)
     except CannotMerge as exc:
         raise ConfigError(f"cannot edit in place: {exc}", file=str(path)) from None
-    if checker is not None:
-        checker(text, str(path))
+    if check is not None:
+        check(text, str(path))
     if text != doc.text:
         write_text_atomic(path, text)
     return text
 
 
-def set_config_values(path: str | Path, values: Mapping[str | KeyPath, Any],
-                      check: Callable[[str, str], object] | _Missing | None = MISSING) -> str:
-    """Set values in the YAML file ``path`` by key path, keeping everything else as written.
-
-    Keys are dotted strings (``"servos.joint1.offset"``) or tuples (``("joints", 0,
-    "limits")``, for list indices or keys holding dots). Missing mappings on the way are made;
-    :data:`DELETE` as a value removes the key. Otherwise as :func:`update_config_file`
-    (checked, atomic, refused with a located error on a broken file). Returns the new text.
-
-    >>> set_config_values("arm.yaml", {"servos.joint1.offset": 0.0123,
-    ...                                "servos.joint1.direction": -1})  # doctest: +SKIP
-    """
-    def edit(data: Any) -> Any:
-        for key, value in values.items():
-            data = set_in(data, _key_path(key), value if value is DELETE else copy.deepcopy(value))
-        return data
-
-    return update_config_file(path, edit, check)
+def set_values(data: Any, values: Mapping[str | KeyPath, Any]) -> Any:
+    """``data`` with each key path of ``values`` set (dotted strings or tuples; missing
+    mappings on the way are made; :data:`DELETE` removes the key)."""
+    for key, value in values.items():
+        data = set_in(data, _key_path(key), value if value is DELETE else copy.deepcopy(value))
+    return data
 
 
 def write_merged(path: str | Path, fresh: str,

@@ -43,7 +43,9 @@ def _quoted(text: str, limit: int = 40) -> str:
     return text if len(text) <= limit else text[:limit] + "..."
 
 
-class _Reader:
+class UrdfReader:
+    """Reads the attributes of one description's elements, refusing bad ones at their line."""
+
     def __init__(self, file: str) -> None:
         self.file = file
 
@@ -133,7 +135,7 @@ class _Reader:
         return lower, upper
 
 
-def _mimic(joint: Element, reader: _Reader, seen: dict[str, tuple[Element, Element]]) -> Mimic | None:
+def _mimic(joint: Element, reader: UrdfReader, seen: dict[str, tuple[Element, Element]]) -> Mimic | None:
     """A joint's ``<mimic joint multiplier offset>`` (defaults 1 and 0), checked at ``<mimic>``."""
     element = joint.find("mimic")
     if element is None:
@@ -156,7 +158,7 @@ def _child_link(joint: Element) -> str:
     return child.attrs["link"]
 
 
-def _structure(robot: Element, reader: _Reader) -> tuple[dict[str, list[Element]], str]:
+def _structure(robot: Element, reader: UrdfReader) -> tuple[dict[str, list[Element]], str]:
     """Links by name, joints by parent link, and the one root link; every reference checked."""
     links: dict[str, Element] = {}
     for link in robot.findall("link"):
@@ -209,14 +211,14 @@ def _structure(robot: Element, reader: _Reader) -> tuple[dict[str, list[Element]
 def parse_urdf(text: str, file: str = "<string>") -> tuple[str, JointTree]:
     """The robot's name and joint tree from URDF text."""
     robot = parse_xml(text, file, "robot")
-    name, tree, _ = build_tree(robot, _Reader(file))
+    name, tree, _ = build_tree(robot, UrdfReader(file))
     return name, tree
 
 
 LinkFrames = dict[str, tuple[str | None, np.ndarray]]
 
 
-def build_tree(robot: Element, reader: _Reader) -> tuple[str, JointTree, LinkFrames]:
+def build_tree(robot: Element, reader: UrdfReader) -> tuple[str, JointTree, LinkFrames]:
     """The robot's name, joint tree, and where each URDF link sits: the joint whose link it
     is part of (None: the base link) and the 4x4 transform from that joint's frame to the
     URDF link's frame (fixed joints merged; the identity for a joint's own child link)."""

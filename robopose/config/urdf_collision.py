@@ -32,7 +32,7 @@ from robopose.config.files import read_text
 from robopose.config.limits import MAX_ANGLE, MAX_LENGTH
 from robopose.config.packages import PackageIndex
 from robopose.config.stl import bounding_capsule, read_stl
-from robopose.config.urdf import _Reader, build_tree
+from robopose.config.urdf import UrdfReader, build_tree
 from robopose.config.urdf_xml import Element, parse_xml
 from robopose.config.xacro_expand import expand, is_xacro
 from robopose.errors import ConfigError, ModelError
@@ -61,7 +61,7 @@ class UrdfRobot:
     warnings: tuple[str, ...]
 
 
-def _positive(reader: _Reader, element: Element, attr: str, owner: Element) -> float:
+def _positive(reader: UrdfReader, element: Element, attr: str, owner: Element) -> float:
     value = reader.number(element, attr, owner, MAX_LENGTH)
     if not value > 0:
         raise reader.error(element, f"{element.tag} {attr}: expected a positive length [m], "
@@ -87,7 +87,7 @@ def _mesh_path(filename: str, folder: Path, packages: PackageIndex | None = None
 class _Shapes:
     """Reads the collision elements of one URDF file."""
 
-    def __init__(self, reader: _Reader, folder: Path, packages: PackageIndex | None) -> None:
+    def __init__(self, reader: UrdfReader, folder: Path, packages: PackageIndex | None) -> None:
         self.reader, self.folder, self.packages = reader, folder, packages
         self.warnings: list[str] = []
 
@@ -166,7 +166,7 @@ def robot_from_element(robot: Element, file: str, folder: Path,
                        packages: PackageIndex | None = None) -> UrdfRobot:
     """:func:`parse_urdf_robot` of a parsed ``<robot>``; ``packages`` finds the packages of
     ``package://`` mesh names (default: folders of that name above ``folder``)."""
-    reader = _Reader(file)
+    reader = UrdfReader(file)
     name, tree, frames = build_tree(robot, reader)
     reader_shapes = _Shapes(reader, folder, packages)
     base = base_link_name(tree)

@@ -14,7 +14,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 
 from robopose.errors import ModelError, UnknownNameError
-from robopose.model.joint import _vec3
+from robopose.model.joint import finite_vec3
 from robopose.model.transforms import Vec3
 from robopose.model.tree import JointTree
 
@@ -42,7 +42,7 @@ class Sphere:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "radius", _radius(self.radius, "sphere"))
-        object.__setattr__(self, "center", _vec3(self.center, "center", "sphere", ""))
+        object.__setattr__(self, "center", finite_vec3(self.center, "center", "sphere", ""))
 
 
 @dataclass(frozen=True)
@@ -55,8 +55,8 @@ class Capsule:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "radius", _radius(self.radius, "capsule"))
-        object.__setattr__(self, "start", _vec3(self.start, "start", "capsule", ""))
-        object.__setattr__(self, "end", _vec3(self.end, "end", "capsule", ""))
+        object.__setattr__(self, "start", finite_vec3(self.start, "start", "capsule", ""))
+        object.__setattr__(self, "end", finite_vec3(self.end, "end", "capsule", ""))
 
 
 @dataclass(frozen=True)
@@ -68,12 +68,12 @@ class Box:
     rpy: Vec3 = (0.0, 0.0, 0.0)
 
     def __post_init__(self) -> None:
-        size = _vec3(self.size, "size", "box", "")
+        size = finite_vec3(self.size, "size", "box", "")
         if not all(v > 0 for v in size):
             raise ModelError(f"box: size must be 3 positive lengths [m], got {self.size!r}")
         object.__setattr__(self, "size", size)
-        object.__setattr__(self, "xyz", _vec3(self.xyz, "xyz", "box", ""))
-        object.__setattr__(self, "rpy", _vec3(self.rpy, "rpy", "box", ""))
+        object.__setattr__(self, "xyz", finite_vec3(self.xyz, "xyz", "box", ""))
+        object.__setattr__(self, "rpy", finite_vec3(self.rpy, "rpy", "box", ""))
 
 
 Shape = Sphere | Capsule | Box

@@ -23,7 +23,8 @@ class JointKind(str, Enum):
         return {"revolute": "rad", "prismatic": "m", "fixed": ""}[self.value]
 
 
-def _vec3(value, what: str, owner: str, subject: str) -> Vec3:
+def finite_vec3(value, what: str, owner: str, subject: str) -> Vec3:
+    """``value`` as 3 finite floats, or a :class:`ModelError` naming ``owner``'s ``what``."""
     try:
         x, y, z = (float(v) for v in value)
     except (TypeError, ValueError):
@@ -108,15 +109,15 @@ class Joint:
         kind = JointKind(self.kind) if not isinstance(self.kind, JointKind) else self.kind
         object.__setattr__(self, "kind", kind)
         owner = f"joint {self.name!r}"
-        axis = _vec3(self.axis, "axis", owner, self.name)
+        axis = finite_vec3(self.axis, "axis", owner, self.name)
         norm = math.sqrt(sum(v * v for v in axis))
         if kind is not JointKind.FIXED and norm < 1e-12:
             raise ModelError(f"joint {self.name!r}: axis is the zero vector", self.name)
         if norm >= 1e-12:
             axis = (axis[0] / norm, axis[1] / norm, axis[2] / norm)
         object.__setattr__(self, "axis", axis)
-        object.__setattr__(self, "origin_xyz", _vec3(self.origin_xyz, "origin xyz", owner, self.name))
-        object.__setattr__(self, "origin_rpy", _vec3(self.origin_rpy, "origin rpy", owner, self.name))
+        object.__setattr__(self, "origin_xyz", finite_vec3(self.origin_xyz, "origin xyz", owner, self.name))
+        object.__setattr__(self, "origin_rpy", finite_vec3(self.origin_rpy, "origin rpy", owner, self.name))
         lower, upper = float(self.lower), float(self.upper)
         if kind is JointKind.FIXED:
             lower = upper = 0.0
@@ -167,5 +168,5 @@ class Effector:
             raise ModelError(f"effector name must be a non-empty string, got {self.name!r}")
         if not isinstance(self.joint, str) or not self.joint:
             raise ModelError(f"effector {self.name!r}: joint must be a joint name", self.name)
-        point = _vec3(self.point, "point", f"effector {self.name!r}", self.name)
+        point = finite_vec3(self.point, "point", f"effector {self.name!r}", self.name)
         object.__setattr__(self, "point", point)

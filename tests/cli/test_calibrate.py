@@ -83,7 +83,7 @@ def _start(argv):
 
 
 def _uncalibrated(path):
-    from robopose.config.roundtrip import DELETE, set_config_values
+    from robopose.config.config_edits import DELETE, set_config_values
 
     arm = load_arm(path)
     set_config_values(path, {("servos", s.joint, key): DELETE

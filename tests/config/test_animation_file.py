@@ -11,8 +11,8 @@ from robopose.config.animation_file import (
     load_animation,
     load_animation_and_arm,
     parse_animation,
-    save_animation,
 )
+from robopose.config.animation_save import save_animation
 from robopose.config.source import Document
 from robopose.errors import ConfigError
 from robopose.model import Arm

@@ -4,7 +4,8 @@ import pytest
 
 from robopose.collision import CollisionChecker
 from robopose.config import load_arm
-from robopose.config.arm_file import parse_arm, save_arm
+from robopose.config.arm_file import parse_arm
+from robopose.config.arm_save import save_arm
 from robopose.config.source import Document
 from robopose.errors import ConfigError
 from robopose.model.collision_spec import Box, Capsule, Sphere

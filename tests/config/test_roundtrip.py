@@ -19,8 +19,8 @@ from robopose.config.animation_file import (
     dump_animation,
     load_animation,
     parse_animation,
-    save_animation,
 )
+from robopose.config.animation_save import save_animation
 from robopose.config.arm_file import arm_to_data, dump_arm
 from robopose.config.source import Document
 from robopose.config.yaml_text import YamlText

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from robopose.config import load_arm
-from robopose.config.roundtrip import DELETE, set_config_values, update_config_file
+from robopose.config.config_edits import DELETE, set_config_values, update_config_file
 from robopose.errors import ConfigError
 
 

@@ -19,7 +19,7 @@ CONFIGS = {"omx": "openmanipulator_x.yaml", "pincher": "phantomx_pincher.yaml"}
 
 def _uncalibrated(path):
     """Blank out the calibration the config has (as if nobody had measured it yet)."""
-    from robopose.config.roundtrip import DELETE, set_config_values
+    from robopose.config.config_edits import DELETE, set_config_values
 
     arm = load_arm(path)
     values = {}

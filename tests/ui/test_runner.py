@@ -11,8 +11,8 @@ from robopose.config.animation_file import (
     dump_animation,
     load_animation,
     parse_animation,
-    save_animation,
 )
+from robopose.config.animation_save import save_animation
 from robopose.config.source import Document as Source
 from robopose.motion import Animation, Timeline
 from robopose.ui import effects as fx

@@ -5,7 +5,8 @@ from pathlib import Path
 
 import pytest
 
-from robopose.config.animation_file import load_animation, save_animation
+from robopose.config.animation_file import load_animation
+from robopose.config.animation_save import save_animation
 from robopose.ui import effects as fx
 from robopose.ui.runner import Runner
 from robopose.ui.spine import apply

@@ -4,7 +4,8 @@ from dataclasses import replace
 
 import pytest
 
-from robopose.config.animation_file import load_animation, save_animation
+from robopose.config.animation_file import load_animation
+from robopose.config.animation_save import save_animation
 from robopose.ui import commands as c
 from robopose.ui.draw.render import RenderSettings
 from robopose.ui.hardware import state as hs
