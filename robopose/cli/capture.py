@@ -47,7 +47,7 @@ def save_pose(path: Path, name: str, pose, arm) -> str:
     from robopose.config.files import read_text
     from robopose.errors import ConfigError
 
-    data = {}
+    data: dict[str, object] = {}
     if path.exists():
         data = load_yaml(read_text(path), str(path)) or {}
         if not isinstance(data, dict):
@@ -127,7 +127,7 @@ def run(args: argparse.Namespace) -> int:
             finally:
                 # Goal := Present first: holds where it was left. Not on a lost port: nothing
                 # more may be sent to it.
-                if EndAction(args.end) is EndAction.HOLD and link.bus.lost is None:
+                if EndAction(args.end) is EndAction.HOLD and link.lost is None:
                     link.torque_on(released)
     except PortLost as exc:
         print(f"robopose capture: {exc}; {captured} pose(s) captured before", file=sys.stderr)

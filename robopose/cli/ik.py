@@ -62,7 +62,8 @@ def run(args: argparse.Namespace) -> int:
                           f"--target EFFECTOR=X,Y,Z (effectors: {', '.join(tree.effector_names)})")
     else:
         home = forward(tree, arm.named_pose("home"))
-        targets = {name: tuple(float(v) for v in home[name]) for name in tree.effector_names}
+        targets = {name: (float(home[name][0]), float(home[name][1]), float(home[name][2]))
+                   for name in tree.effector_names}
         print("demo: targets are where the 'home' pose puts the effectors")
     for name in targets:
         tree.effector(name)  # an unknown name raises with the list of effectors

@@ -18,8 +18,14 @@ import sys
 import threading
 from collections.abc import Iterator
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from robopose.cli.options import MAX_RATE_HZ, MAX_SPEED, MIN_SPEED, rate_argument
+
+if TYPE_CHECKING:  # the bus commands import the driver when they run, not at start-up
+    from robopose.drivers import ArmLink
+    from robopose.drivers.pacing import Clock
+    from robopose.sim import SimBus
 
 EXIT_FAULT = 1
 EXIT_INTERRUPTED = 130
@@ -49,10 +55,10 @@ def add_bus_options(parser: argparse.ArgumentParser) -> None:
 class Session:
     """A connected arm: the link, the driver clock, and the simulated bus behind a dry run."""
 
-    link: object
-    clock: object
+    link: ArmLink
+    clock: Clock
     where: str
-    sim_bus: object | None = None
+    sim_bus: SimBus | None = None
 
 
 
@@ -83,7 +89,7 @@ def open_session(arm, args: argparse.Namespace) -> Iterator[Session]:
             print(f"warning: {problem}", file=sys.stderr)
     port = None if args.dry_run else (args.port or arm.bus.port)
     sim_name = None
-    clock = MonotonicClock()
+    clock: Clock = MonotonicClock()
     sim_bus = None
     latency = None
     if port is None:
@@ -132,7 +138,7 @@ def port_lost(link):
     """The :class:`~robopose.errors.PortLost` that ended ``link``'s bus, or ``None``."""
     from robopose.errors import PortLost
 
-    lost = link.bus.lost
+    lost = link.lost
     return None if lost is None else PortLost(lost.port, lost.detail)
 
 

@@ -16,7 +16,7 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 
 from robopose.drivers.link_check import ServoLink, check_servos
-from robopose.drivers.registers import WATCHDOG_UNIT_S, Register, RegisterTable
+from robopose.drivers.registers import WATCHDOG_UNIT_S, Register, RegisterTable, StatusError
 from robopose.drivers.servo_bus import ServoBus, SyncResult
 from robopose.drivers.units import TickMap
 from robopose.errors import BusError, PortLost, ServoSilent, ServoTimeout, UnknownNameError
@@ -63,6 +63,11 @@ class ArmLink:
     def connected(self) -> bool:
         """Whether :meth:`connect` checked the servos (and the port is still open)."""
         return self._ticks is not None and self.bus.connected
+
+    @property
+    def lost(self) -> PortLost | None:
+        """The error that lost the port for good, or ``None`` while it stands."""
+        return self.bus.lost
 
     @property
     def ticks(self) -> TickMap:
@@ -171,6 +176,11 @@ class ArmLink:
     def read_register(self, servo_id: int, reg: Register) -> int:
         """One register of one servo (see :meth:`ServoBus.read`)."""
         return self.bus.read(servo_id, reg)
+
+    def read_register_status(self, servo_id: int, reg: Register) -> tuple[int, StatusError]:
+        """One register of one servo with the status error byte of its reply (Protocol 1.0
+        carries the hardware-error bits there)."""
+        return self.bus.read_status(servo_id, reg)
 
     def pose_from(self, values: np.ndarray, base: Pose | None = None) -> Pose:
         """A full pose: ``values`` [link order] for the servoed joints, the rest from ``base``

@@ -159,8 +159,8 @@ class HardwareSession:
         elif due:
             state = self._poll(state, link, pose)
         # Polls take a silent servo in their stride; a lost port ends the connection.
-        if self.link is not None and link.bus.lost is not None:
-            state = self._faulted(state, link.bus.lost)
+        if self.link is not None and link.lost is not None:
+            state = self._faulted(state, link.lost)
         return state
 
     def _guarded(self, state: HardwareState,
@@ -192,8 +192,8 @@ class HardwareSession:
         if self.follower is not None:
             self.follower.stop()  # held already when the driver raised; idempotent
         link = self.link
-        if link is not None and link.bus.lost is not None:
-            lost = link.bus.lost
+        if link is not None and link.lost is not None:
+            lost = link.lost
             self.close()
             return replace(state, live=False, settling=False, playing=False,
                            status=LinkStatus.DISCONNECTED, fault=str(lost),

@@ -50,19 +50,19 @@ def read_health(link: ArmLink, index: int, row: ServoRow) -> ServoRow:
     read now; a servo that does not answer keeps its old figures and shows ``no reply``."""
     servo = link.servos[index]
     items = HEALTH.get(servo.model.name)
-    bus = link.bus
     try:
         errors: tuple[str, ...] = ()
         temperature = load = None
         if items is not None:
-            temperature = float(bus.read(servo.id, items.temperature))
-            raw, status = bus.read_status(servo.id, items.load)
+            temperature = float(link.read_register(servo.id, items.temperature))
+            raw, status = link.read_register_status(servo.id, items.load)
             load = _load_value(items, raw)
             if servo.table.hardware_error is None:  # Protocol 1.0: bits in every status
                 errors = hardware_error_names(1, status.raw)
         if servo.table.hardware_error is not None:
-            errors = hardware_error_names(2, bus.read(servo.id, servo.table.hardware_error))
-        torque = bool(bus.read(servo.id, servo.table.torque_enable))
+            errors = hardware_error_names(
+                2, link.read_register(servo.id, servo.table.hardware_error))
+        torque = bool(link.read_register(servo.id, servo.table.torque_enable))
     except BusError:
         return ServoRow(row.id, row.joint, row.model, row.position, row.temperature, row.load,
                         row.load_unit, ("no reply",), row.torque)
