@@ -14,7 +14,8 @@ holds the pose commanded last — keeps sending it — and :attr:`CollisionGuard
 follows again once the wanted pose is clear and the straight path from the held pose to it is
 clear (checked by halving, up to :data:`PATH_QUERIES` queries); each step after that is checked
 as before. A stream that takes over an arm standing in contact (resting on the table) may move
-it anywhere not deeper in contact than it stood, until it is clear; from then on the rules above.
+it anywhere not deeper in contact than it stood, until it stands :data:`ESCAPE_CLEARANCE` clear
+(right at the surface no step could be shown clear by the bound); from then on the rules above.
 """
 
 from __future__ import annotations
@@ -25,10 +26,11 @@ import numpy as np
 
 from robopose.collision import CollisionChecker
 from robopose.model import Arm
-from robopose.motion.collision_check import motion_bounds
+from robopose.motion.collision_check import motion_bounds, pair_closing
 
 PATH_QUERIES = 64  # clearance queries a path check may spend before it counts as blocked
 STEP_QUERIES = 8  # the same for one tick's step, where the bound alone is too coarse
+ESCAPE_CLEARANCE = 0.002  # [m] beyond the margin: a stream that started in contact has left it
 
 
 @dataclass(frozen=True)
@@ -87,12 +89,13 @@ class CollisionGuard:
         return float(self.checker.clearance(q)) - self.margin
 
     def closing(self, dq: np.ndarray) -> float:
-        """How far [m] any pair can close in over a step ``dq``: the two largest link moves."""
-        move = np.abs(dq) @ self.weights
-        if len(move) < 2:
-            return float(move.max(initial=0.0))
-        move.sort()
-        return float(move[-1] + move[-2])
+        """How far [m] any checked pair can close in over a step ``dq``: the most any pair's two
+        link moves add up to. Pairs the config allows are not counted, nor is a world body's
+        move (it has none): two fingers moving alike do not double a bound on finger–table."""
+        bodies = self.checker.pair_bodies
+        if not len(bodies):
+            return 0.0
+        return float(pair_closing(self.weights, bodies, np.asarray(dq)[None, :]).max())
 
     def admit(self, goal: np.ndarray, wanted: np.ndarray) -> bool:
         """Whether ``goal`` (the full pose about to be sent; kept, not copied, when admitted)
@@ -104,13 +107,18 @@ class CollisionGuard:
         if self._clear > 0 and self.stop is not None and not self._may_follow(wanted):
             return False
         clear = self._clearance(goal)
-        if self._clear > 0:
+        if self._floor < 0 or self._clear <= 0:
+            # Leaving the contact it stood in when the stream took over: never deeper than
+            # that. Right at the surface no step could be shown clear by the bound, so this
+            # holds until the arm stands ESCAPE_CLEARANCE away.
+            ok = clear >= self._floor
+        else:
             ok = clear > 0 and (clear + self._clear > self.closing(goal - self._q)
                                 or self.path_clear(self._q, self._clear, goal, clear, STEP_QUERIES))
-        else:  # it stood in contact when the stream took over: never deeper than that
-            ok = clear >= self._floor
         if ok:
             self._q, self._clear = goal, clear  # the caller hands over a fresh array
+            if clear >= ESCAPE_CLEARANCE:
+                self._floor = 0.0  # out of contact: from here on every step is checked
             self.stop = None
             self._checked = None
             return True

@@ -118,8 +118,9 @@ def _closing(weights: np.ndarray, dq: np.ndarray) -> np.ndarray:
     return top.sum(axis=1)
 
 
-def _pair_closing(weights: np.ndarray, bodies: np.ndarray, dq: np.ndarray) -> np.ndarray:
-    """Bound on how much each pair (M, 2 body indices) can close in over each step, (K, M)."""
+def pair_closing(weights: np.ndarray, bodies: np.ndarray, dq: np.ndarray) -> np.ndarray:
+    """Bound [m] on how much each pair (M, 2 body indices) can close in over each step ``dq``
+    (K, N), as (K, M): the two bodies' own link moves added (a world body does not move)."""
     move = np.concatenate([np.abs(dq) @ weights, np.zeros((len(dq), 1))], axis=1)
     links = weights.shape[1]
     first, second = (np.where(bodies[:, k] < links, bodies[:, k], links) for k in (0, 1))
@@ -183,7 +184,7 @@ def _check_chunk(timeline, checker, weights, times, margin) -> tuple[np.ndarray,
     at_ends = checker.pair_lower_bounds(q[ends]) - margin
     at_lo, at_hi = np.searchsorted(ends, lo), np.searchsorted(ends, hi)
     lo_p, hi_p = at_ends[at_lo], at_ends[at_hi]
-    closing = _pair_closing(weights, checker.pair_bodies, q[hi] - q[lo])
+    closing = pair_closing(weights, checker.pair_bodies, q[hi] - q[lo])
     k, m = np.nonzero((lo_p <= 0) | (hi_p <= 0) | (lo_p + hi_p <= closing))
     need = np.zeros(at_ends.shape, dtype=bool)
     need[at_lo[k], m] = need[at_hi[k], m] = True
@@ -192,7 +193,7 @@ def _check_chunk(timeline, checker, weights, times, margin) -> tuple[np.ndarray,
     lo_p, hi_p = at_ends[at_lo], at_ends[at_hi]
     lo_t, hi_t, lo_q, hi_q = times[lo], times[hi], q[lo], q[hi]
     while len(lo_t):
-        closing = _pair_closing(weights, checker.pair_bodies, hi_q - lo_q)
+        closing = pair_closing(weights, checker.pair_bodies, hi_q - lo_q)
         open_ = ((lo_p > 0) & (hi_p > 0) & (lo_p + hi_p <= closing)).any(axis=1)
         tiny = open_ & (hi_t - lo_t < MIN_STEP)
         if tiny.any():  # cannot be ruled out: count the interval as touching
