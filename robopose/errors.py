@@ -184,6 +184,17 @@ class MotionFault(BusError):
         super().__init__(f"servo {servo_id}: joint {joint!r}: {detail}; arm stopped")
 
 
+class CollisionHeld(BusError):
+    """The collision guard held the arm short of where it was sent for ``seconds`` [s] on end:
+    the way there collides, or it started in contact and every way on goes deeper. The arm
+    holds at the last collision-free pose; ``reason`` names the pair and the distance."""
+
+    def __init__(self, reason: str, seconds: float) -> None:
+        self.reason = reason
+        self.seconds = seconds
+        super().__init__(f"{reason}; no way on for {seconds:.1f} s, so the run ends there")
+
+
 class WrongFileKind(ConfigError):
     """An animation given where an arm config is expected, or an arm config where an animation
     is. ``expected`` is ``"arm config"`` or ``"animation"``; ``arm`` is the arm config an

@@ -7,7 +7,8 @@ soft start from the measured pose to the first frame, the animation, a repeating
 seam (its last frame back to its first, along the straight joint path the stream chases), the
 soft stop from the last frame to the exit pose, and a move's planned path. A contact where the
 path starts — the arm already stands in it, e.g. resting on the table — is allowed as long as
-the path leaves it and does not touch again; the stream's guard then never lets it go deeper.
+the path leaves it without going deeper first and does not touch again: the stream's guard never
+lets it go deeper, so such a path would be held in contact.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from robopose.motion import Animation, Transition
 from robopose.motion.collision_check import check_collisions
 
 SEAM_TOLERANCE = 1e-9  # [rad or m] a seam this small is no motion
+DEEPER_TOLERANCE = 1e-4  # [m] a way out of contact this much deeper than the start still counts
 
 
 class _Line:
@@ -60,7 +62,16 @@ def _first_contact(arm: Arm, guard: CollisionGuard, what: str, path, rate_hz: fl
                               rate_hz, guard.margin, guard.checker)
     for span in report.spans:
         if from_contact and span.start == 0.0 and span.end < report.duration:
-            continue  # it stands there now and the path leads out
+            # It stands in contact now and the path leads out: the guard lets it, but never
+            # deeper than it stands, so a way out that first goes deeper would be held there.
+            here = float(guard.checker.clearance(timeline.sample_many([0.0])[0])) - guard.margin
+            if span.contact.distance - guard.margin >= here - DEEPER_TOLERANCE:
+                continue
+            c = span.contact
+            return (f"{what}: the arm stands in contact ({-here * 1000:.1f} mm too close) and the "
+                    f"way out goes deeper first ({c.first} on {c.second}: {c.describe()} at "
+                    f"{span.time:.3f} s); move it clear by hand, or choose a goal it leaves "
+                    f"contact towards")
         return f"{what}: {span.describe()}"
     return None
 

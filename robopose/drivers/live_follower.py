@@ -14,7 +14,13 @@ follower
   last goal (it moved meanwhile: an edit, a scrub), plans another soft start from there rather
   than letting the step cap bend the path (the step rule is the limiter's,
   :meth:`~robopose.drivers.safety.CommandLimiter.within_step`); not while the collision guard
-  holds the arm, and not for the player (``replan``), whose target stands still;
+  holds the arm, and not for the player (``replan``), whose target stands still: its soft
+  start goes on past the plan's end, the limiter chasing the target at the caps, until the arm
+  is within a step of it (a hold or a clamp on the way leaves it behind the plan);
+- gives up when the collision guard has held the arm short of the wanted pose for
+  ``give_up_after`` seconds on end (the player's runs: a move whose way on collides must end,
+  not wait forever), raising :class:`~robopose.errors.CollisionHeld` with the arm held; the
+  editor's live mode (``None``) holds as long as it takes the user to move the target;
 - sends every goal through the streamer, so each one is clamped to the limits and the step cap,
   checked against collisions, checked on the wire, and read back with the fault checks; a fault
   holds the arm and is raised from :meth:`tick`;
@@ -42,28 +48,37 @@ from robopose.drivers.link import ArmLink
 from robopose.drivers.pacing import Clock, MonotonicClock
 from robopose.drivers.stream_types import EndAction, StreamOptions, StreamReport, StreamState
 from robopose.drivers.streamer import Streamer
-from robopose.errors import BusError, ServoMismatch
+from robopose.errors import BusError, CollisionHeld, ServoMismatch
 from robopose.model import Arm, Pose
 from robopose.motion import Transition, plan_transition
 
 __all__ = ["FollowOptions", "LiveFollower", "LiveFollowerFactory", "open_live_follower"]
 
 SETTLE_SLACK = 1e-9  # [s] a soft start counts as over this close to its end (sums of periods)
+PLAYER_GIVE_UP_S = 2.0  # [s] a player's run ends after the guard held the arm this long on end
 
 
 @dataclass(frozen=True)
 class FollowOptions:
     """``stream`` configures the streamer of each start (its ``rate_hz`` [Hz] is the nominal
     tick rate: the editor's frame rate, the player's control rate); ``transition_speed`` ∈
-    (0, 1] scales the caps for the soft start; ``end`` is what the servos do once stopped."""
+    (0, 1] scales the caps for the soft start; ``end`` is what the servos do once stopped;
+    ``give_up_after`` [s] is how long the collision guard may hold the arm short of the wanted
+    pose, on end, before :meth:`LiveFollower.tick` raises
+    :class:`~robopose.errors.CollisionHeld` (``None``: hold as long as it takes)."""
 
     stream: StreamOptions = field(default_factory=StreamOptions)
     transition_speed: float = 0.5
     end: EndAction = EndAction.HOLD
+    give_up_after: float | None = None
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.transition_speed) and 0.0 < self.transition_speed <= 1.0):
             raise ValueError(f"transition_speed must be in (0, 1], got {self.transition_speed!r}")
+        if self.give_up_after is not None and not (math.isfinite(self.give_up_after)
+                                                   and self.give_up_after > 0.0):
+            raise ValueError(f"give_up_after must be a positive number of seconds or None, "
+                             f"got {self.give_up_after!r}")
 
 
 class LiveFollower:
@@ -98,15 +113,17 @@ class LiveFollower:
         self._soft: Transition | None = None
         self._soft_t: float | None = None  # [s] into the soft start; None before its first tick
         self._last: float | None = None  # [s] the caller's time of the last tick
+        self._held_for = 0.0  # [s] of ticks, on end, the collision guard held the arm
         self.soft_starts = 0  # soft starts planned since construction
 
     @classmethod
     def around(cls, streamer: Streamer, transition_speed: float = 0.5,
-               end: EndAction = EndAction.HOLD) -> LiveFollower:
+               end: EndAction = EndAction.HOLD,
+               give_up_after: float | None = PLAYER_GIVE_UP_S) -> LiveFollower:
         """A follower that drives ``streamer`` as it is (the player's): :meth:`start` starts
         that streamer, so a stop requested on it before the run is never undone."""
-        follower = cls(streamer.link, FollowOptions(streamer.options, transition_speed, end),
-                       streamer.clock)
+        follower = cls(streamer.link, FollowOptions(streamer.options, transition_speed, end,
+                                                    give_up_after), streamer.clock)
         follower._streamer, follower._reuse = streamer, True
         follower.replan = False  # the player's target stands still during its soft start
         return follower
@@ -178,6 +195,7 @@ class LiveFollower:
             present = self._streamer.start(base=pose)
             self._wanted = pose
             self._last = self.clock.now() if now is None else now
+            self._held_for = 0.0
             self._plan(present, pose)
             return present
 
@@ -202,7 +220,21 @@ class LiveFollower:
             goal: Pose | np.ndarray = self._wanted
             if self._soft is not None:
                 goal = self._soft_target(streamer, step)
-            return streamer.try_command(goal)
+            sent = streamer.try_command(goal)
+            self._count_hold(streamer, step)
+            return sent
+
+    def _count_hold(self, streamer: Streamer, step: float) -> None:
+        """Add this tick to the time the guard has held the arm on end; give up past the limit
+        (the streamer keeps holding; the caller's stop makes it final)."""
+        stop = streamer.collision_stop
+        if stop is None:
+            self._held_for = 0.0
+            return
+        self._held_for += step
+        limit = self.options.give_up_after
+        if limit is not None and self._held_for >= limit - SETTLE_SLACK:
+            raise CollisionHeld(stop.describe(), self._held_for)
 
     def _soft_target(self, streamer: Streamer, step: float) -> Pose | np.ndarray:
         """The soft start's pose for this tick (its first tick at 0 s); when it ends short of a
@@ -212,12 +244,16 @@ class LiveFollower:
         t = 0.0 if self._soft_t is None else self._soft_t + step
         self._soft_t = t
         if t >= soft.duration - SETTLE_SLACK:
-            wanted = self._wanted_values(streamer)
+            wanted = np.clip(self._wanted_values(streamer), self.link.lower(), self.link.upper())
             sent = streamer.commanded().q[self.link.indices]
+            if streamer.limiter.within_step(wanted, sent, self.period):
+                self._soft = None
+                return self._wanted
+            if not self.replan:  # the player's target stands still: chase it at the caps
+                return self._wanted
             # Another soft start only helps a target that moved on; one the collision guard
             # holds the arm short of is said by collision_stop and would never be reached.
-            if not self.replan or streamer.collision_stop is not None or \
-                    streamer.limiter.within_step(wanted, sent, self.period):
+            if streamer.collision_stop is not None:
                 self._soft = None
                 return self._wanted
             soft = self._plan(streamer.commanded(), self._wanted_pose(streamer))

@@ -22,6 +22,13 @@ def omx():
 
 
 @pytest.fixture(scope="session")
+def koch():
+    from robopose.config import load_arm
+
+    return load_arm(CONFIGS / "koch_v1_1.yaml")
+
+
+@pytest.fixture(scope="session")
 def pincher():
     from robopose.config import load_arm
 

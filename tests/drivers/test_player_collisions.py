@@ -169,3 +169,70 @@ def test_a_held_stream_follows_again_once_the_wanted_pose_is_clear(omx, connect)
     assert streamer.commanded().q == pytest.approx(home.q, abs=1e-3)
     assert not np.allclose(held.q, home.q, atol=1e-3)
     streamer.stop()
+
+
+def _koch_poses_in_contact(koch, count, seed=7):
+    """Random in-limit Koch poses at least 10 mm into the arm itself or the table."""
+    checker = CollisionChecker(koch.tree, koch.collision)
+    rng = np.random.default_rng(seed)
+    found = []
+    while len(found) < count:
+        q = rng.uniform(koch.tree.lower, koch.tree.upper)
+        if checker.clearance(q) < -0.01:
+            found.append(koch.tree.zero_pose().replace(dict(zip(koch.tree.names, q))))
+    return found
+
+
+def test_a_move_out_of_contact_arrives_or_is_refused_before_anything_moves(koch, connect):
+    # An arm switched on in contact (resting on the table, folded into itself) may leave it,
+    # never deeper than it stands: each move either gets home or is refused up front, naming
+    # the way deeper; none stops half way, none waits for ever.
+    home = koch.named_pose("home")
+    checker = CollisionChecker(koch.tree, koch.collision)
+    outcomes = {"arrived": 0, "refused": 0}
+    for start in _koch_poses_in_contact(koch, 8):
+        link, sim_bus, clock = connect(koch, joint_values=start.as_dict())
+        goals = _goal_poses(sim_bus, link)
+        report = move_to(Streamer(link, StreamOptions(rate_hz=RATE), clock), home)
+        assert report.fault is None, report.format()
+        if report.refused:
+            assert "stands in contact" in report.collision and "deeper first" in report.collision
+            assert goals == []
+            outcomes["refused"] += 1
+            continue
+        assert link.read_pose().q == pytest.approx(home.clip(koch.tree).q, abs=2e-3)
+        clearances = checker.clearance(np.array(goals))
+        # Never deeper than where torque came on (the measured pose, in whole ticks).
+        assert clearances.min() >= clearances[0] - 1e-9
+        outcomes["arrived"] += 1
+    assert outcomes["arrived"] and outcomes["refused"], outcomes
+
+
+def test_a_player_held_short_of_a_collision_gives_up_and_holds(omx, connect):
+    # The guard holds a target it cannot reach without a contact; a run (unlike the editor's
+    # live mode) does not wait for ever: after give_up_after it ends with the arm held there.
+    from robopose.drivers import LiveFollower
+    from robopose.errors import CollisionHeld
+
+    link, sim_bus, clock = connect(omx)
+    streamer = Streamer(link, StreamOptions(rate_hz=RATE), clock)
+    follower = LiveFollower.around(streamer, give_up_after=1.5)
+    home = omx.named_pose("home")
+    follower.start(home)
+    for _ in range(300):
+        clock.sleep_until(clock.now() + 1.0 / RATE)
+        follower.tick()
+    follower.target(home.replace(joint2=1.2, joint3=0.3))  # in the table
+    held_ticks = 0
+    with pytest.raises(CollisionHeld) as raised:
+        for _ in range(2000):
+            clock.sleep_until(clock.now() + 1.0 / RATE)
+            follower.tick()
+            held_ticks += streamer.collision_stop is not None
+    assert "floor" in str(raised.value) and "1.5 s" in str(raised.value)
+    assert held_ticks == pytest.approx(1.5 * RATE, abs=2)
+    held = streamer.commanded()
+    assert CollisionChecker(omx.tree, omx.collision).clearance(held) > 0
+    follower.stop()
+    assert link.read_pose().q == pytest.approx(held.q, abs=2e-3)  # torque on where it held
+    assert all(sim_bus[i].get("Torque Enable") == 1 for i in link.ids)
