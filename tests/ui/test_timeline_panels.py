@@ -7,6 +7,7 @@ from pathlib import Path
 import pygame
 import pytest
 
+from robopose.motion import Keyframe, PartialPose
 from robopose.ui import commands as c
 from robopose.ui import effects as fx
 from robopose.ui.hardware import state as hs
@@ -166,3 +167,24 @@ def test_panel_logic_imports_no_pygame():
     code += "; import sys; print('pygame' in sys.modules, 'robopose.sim' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False False"
+
+
+def test_a_joint_that_becomes_a_follower_hands_its_keys_to_its_leader(state):
+    from robopose.model import Mimic
+    from robopose.ui.editor.structure import rebuild
+    from robopose.ui.timeline.state import rebase
+
+    state = keyed(state)  # home at 0 s, joint1 = 0.5 at 2 s
+    ts = state.timeline
+    # joint4 alone at 4 s, then joint4 becomes joint1's follower (joint4 = -2 × joint1 + 0.1)
+    only_joint4 = ts.timeline.add(Keyframe(4.0, PartialPose(ts.arm.tree, {"joint4": 0.3})))
+    ts = replace(ts, animation=ts.animation.with_timeline(only_joint4))
+    arm = rebuild(ts.arm, ts.arm.tree.replace_joint("joint4", mimic=Mimic("joint1", -2.0, 0.1)))
+    out = rebase(ts, arm)
+    assert out.message == "the animation follows the new joint structure"
+    keys = out.timeline.keys
+    assert len(keys) == 3  # nothing emptied
+    assert all("joint4" not in out.timeline.resolved(i).names for i in range(3))
+    assert out.timeline.resolved(1)["joint1"] == pytest.approx(0.5)  # its own value wins
+    assert out.timeline.resolved(2)["joint1"] == pytest.approx((0.3 - 0.1) / -2.0)
+    assert out.timeline.sample(4.0)["joint4"] == pytest.approx(0.3)  # the motion it had

@@ -269,7 +269,16 @@ def clamp_playhead(state: TimelineState, t: float) -> float:
 
 
 def _carry(arm: Arm, pose: PartialPose) -> dict[str, float]:
-    return {n: v for n, v in pose.items() if n in arm.tree}
+    """``pose``'s values for ``arm``'s tree: joints that are gone are dropped, and a joint that
+    became a follower (mimic) hands its value to its leader where the pose does not set the
+    leader itself (followers are never keyed)."""
+    tree = arm.tree
+    kept = {n: v for n, v in pose.items() if n in tree and n not in tree.followers}
+    for name, value in pose.items():
+        leader = tree.leader_of(name) if name in tree else None
+        if leader is not None and leader not in kept:
+            kept[leader] = tree.leader_value(name, value)
+    return kept
 
 
 def rebase(ts: TimelineState, arm: Arm) -> TimelineState:
