@@ -196,7 +196,8 @@ class ArmLink:
 
     def torque_on(self, joints: Sequence[str] | None = None) -> np.ndarray:
         """Enable torque without moving: Goal Position := Present Position first, then Torque
-        Enable. Returns the present positions [rad or m, link order] the servos now hold.
+        Enable. Returns the present positions [rad or m, link order] the servos now hold (a
+        servo one tick past a limit holds at the limit, one tick away).
 
         A servo that stands outside the goal range it accepts (moved there by hand) would refuse
         that goal and, torque on, run to whatever goal it held before; so then nothing is written
@@ -216,8 +217,12 @@ class ArmLink:
             raise BusError("torque stays off: " + "; ".join(outside) + ". The servo would refuse "
                            "Goal Position there and run to an earlier goal; move the joint back "
                            "inside its position limits by hand")
-        self.ticks.lead_in_from(np.array([result.values[i] for i in self.ids]))
-        goals = [(i, result.values[i]) for i in self.ids if i in chosen]
+        present = np.array([result.values[i] for i in self.ids], dtype=np.int64)
+        self.ticks.lead_in_from(present)
+        # Goal := Present, kept in the goal range: it differs only for a servo one tick past a
+        # limit, which the range's rounding puts at the limit (no jump: one tick).
+        holding = self.holding_ticks(present)
+        goals = [(i, int(t)) for i, t in zip(self.ids, holding.tolist()) if i in chosen]
         self.sync_write_confirmed(table.goal_position, goals, "torque stays off")
         for servo_id in self.ids:
             if servo_id in chosen:

@@ -81,6 +81,13 @@ class TickMap:
         outside the limits' range, so a command limiter can lead a servo in at its capped speed
         instead of the clamp snapping it to the edge; always within the hard range."""
         ticks = np.asarray(ticks, dtype=np.int64)
+        # A servo standing one tick past a limit is at the limit: its value rounds there (the
+        # range's ends are the limits rounded inwards). The hold is moved that tick, no wider
+        # range is opened for it.
+        ticks = np.where((ticks > self.strict_high) & (ticks <= self.strict_high + 1),
+                         self.strict_high, ticks)
+        ticks = np.where((ticks < self.strict_low) & (ticks >= self.strict_low - 1),
+                         self.strict_low, ticks)
         self.tick_low = np.maximum(np.minimum(self.strict_low, ticks), self.hard_low)
         self.tick_high = np.minimum(np.maximum(self.strict_high, ticks), self.hard_high)
 

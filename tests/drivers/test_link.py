@@ -97,6 +97,20 @@ def test_torque_on_with_a_stale_goal_does_not_move(omx, simbus):
     link.close()
 
 
+def test_a_servo_standing_at_a_limit_holds_inside_the_goal_range(omx, simbus):
+    # joint2's upper limit, 1.5 rad, is 3025.85 ticks: the range ends at 3025, the servo stands
+    # at 3026. Torque on holds it at the limit, one tick away, and opens no wider range.
+    sim_bus, url = simbus(omx, joint_values={"joint2": 1.5})
+    link = _link(omx, url).connect()
+    k = link.ids.index(12)
+    high = int(link.ticks.strict_high[k])
+    assert sim_bus[12].get("Present Position") == high + 1
+    link.torque_on()
+    assert sim_bus[12].get("Goal Position") == high
+    assert int(link.ticks.tick_high[k]) == high
+    link.close()
+
+
 def test_protocol_1_link_reads_and_converts(pincher, simbus):
     values = {"base": 0.5, "elbow": -0.3}
     _sim_bus, url = simbus(pincher, joint_values=values)
