@@ -86,6 +86,7 @@ def with_panels(state: EditorState, arm: Arm,
     from robopose.ui.runner import Runner
     from robopose.ui.spine import apply
     from robopose.ui.state import framed
+    from robopose.ui.system_clipboard import SystemClipboard
     from robopose.ui.timeline import commands as tc
     from robopose.ui.timeline.files import OpenFile, read_recent, recent_path
 
@@ -102,7 +103,7 @@ def with_panels(state: EditorState, arm: Arm,
     state = replace(state, timeline=timeline, hardware=hardware, side=side,
                     effects=(*state.effects, *effects))
     connect = follow_ports(open_live_follower, SimPorts(arm))  # the ui never builds a bus
-    runner = Runner(HardwareSession(arm, connect), AnimationFiles())
+    runner = Runner(HardwareSession(arm, connect), AnimationFiles(), clipboard=SystemClipboard())
     if args.animation is not None:
         state = runner.carry_out(apply(state, OpenFile(args.animation)))
         timeline = state.timeline

@@ -289,6 +289,16 @@ class KeyFromLibrary:
 
 
 @dataclass(frozen=True)
+class CopyPose:
+    """The pose on screen onto the clipboard, as a config's ``poses:`` entry holds it."""
+
+
+@dataclass(frozen=True)
+class PastePose:
+    """The pose on the clipboard onto the arm (an undo step); read by the runner first."""
+
+
+@dataclass(frozen=True)
 class TeachSelected:
     every: bool = False  # all servos instead of the selected joint
 
@@ -314,6 +324,22 @@ class HardwareReport:
 
 
 @dataclass(frozen=True)
+class Copied:
+    """The clipboard took ``what``; ``shared``: the system's clipboard (else only this
+    editor's own, where the system has none)."""
+
+    what: str
+    shared: bool
+
+
+@dataclass(frozen=True)
+class Pasted:
+    """The clipboard's text (``None``: it holds none)."""
+
+    text: str | None
+
+
+@dataclass(frozen=True)
 class CapturedPose:
     """A measured pose to keep: as a key frame at the playhead, or in the pose library."""
 
@@ -329,6 +355,7 @@ EditorCommand = (
     | LibrarySelect | LibraryApply | LibraryDelete | MirrorPose | AddChildJoint
     | RemoveSelectedJoint | CycleKind | KeyFromPose | KeyFromLibrary | TeachSelected
     | TorqueSelected | ToggleSidePage | HardwareReport | CapturedPose | CycleTargetEffector
+    | CopyPose | PastePose | Copied | Pasted
 )
 Command = EditorCommand | TimelineCommand | FileCommand | HardwareCommand
 

@@ -3,7 +3,7 @@
 ``apply(state, command)`` (:mod:`robopose.ui.spine`) never does I/O: it queues effects on the
 state, and the runner (:mod:`robopose.ui.runner`) carries them out once per frame — files, the
 bus, rendering — and feeds each outcome back as a command (``Saved``, ``Opened``,
-``FileFailed``, ``HardwareReport``, ...). Every effect is a small frozen dataclass; the panel
+``FileFailed``, ``HardwareReport``, ``Pasted``, ...). Every effect is a small frozen dataclass; the panel
 states queue theirs too (the timeline its file work, the hardware panel its bus work), and the
 spine gathers them into the editor state's one queue.
 """
@@ -72,6 +72,23 @@ class RenderAnimation:
 
     animation: Animation
     folder: Path
+
+
+# -- the clipboard ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class CopyText:
+    """Put ``text`` on the clipboard; ``what`` names it for the status line (``pose``);
+    back as ``Copied``."""
+
+    text: str
+    what: str
+
+
+@dataclass(frozen=True)
+class ReadClipboard:
+    """Read the clipboard's text; back as ``Pasted`` (``None``: it holds no text)."""
 
 
 # -- the bus (the hardware panel) ------------------------------------------------------------
@@ -143,7 +160,8 @@ FileEffect = (WriteArm | WriteRecovery | DeleteRecovery | ReadAnimation | WriteA
               | WriteRecent | RenderAnimation)
 BusEffect = (ListPorts | Connect | Disconnect | Torque | Live | ReleaseServos | CaptureMeasured
              | PlayOnServos | Hold)
-Effect = FileEffect | BusEffect
+ClipboardEffect = CopyText | ReadClipboard
+Effect = FileEffect | BusEffect | ClipboardEffect
 
 BUS_EFFECTS = (ListPorts, Connect, Disconnect, Torque, Live, ReleaseServos, CaptureMeasured,
                PlayOnServos, Hold)

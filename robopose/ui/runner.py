@@ -8,7 +8,8 @@ time: advances the playhead by the time that passed (at the driver's ticks while
 out the queued effects in order (a stop first), renders a few frames, and lets the hardware
 session carry out the bus effects and tick. Outcomes come back as commands: ``Saved`` /
 ``Failed`` for the arm, ``Opened`` / ``SavedAnimation`` / ``FileFailed`` / ``RenderProgress``
-for the timeline, ``HardwareReport`` / ``CapturedPose`` for the bus.
+for the timeline, ``Copied`` / ``Pasted`` for the clipboard, ``HardwareReport`` /
+``CapturedPose`` for the bus.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from robopose.model import Arm
 from robopose.motion import Animation
 from robopose.ui import commands as c
 from robopose.ui import effects as fx
+from robopose.ui.clipboard import Clipboard, MemoryClipboard
 from robopose.ui.document import Document
 from robopose.ui.draw.render import RenderSettings
 from robopose.ui.editor import recovery
@@ -60,16 +62,19 @@ class Storage(Protocol):
 
 class Runner:
     """The editor's I/O; every part is optional (tests leave some out): without ``storage``
-    saving says so, without ``animations`` animation files do, without ``hardware`` the bus."""
+    saving says so, without ``animations`` animation files do, without ``hardware`` the bus;
+    without ``clipboard`` copies stay inside the editor."""
 
     def __init__(self, hardware: HardwareSession | None = None,
                  animations: AnimationStorage | None = None,
                  render_settings: RenderSettings | None = None,
-                 storage: Storage | None = None) -> None:
+                 storage: Storage | None = None,
+                 clipboard: Clipboard | None = None) -> None:
         self.hardware = hardware
         self.animations = animations
         self.render_settings = render_settings
         self.storage = storage
+        self.clipboard: Clipboard = clipboard if clipboard is not None else MemoryClipboard()
         self.render: RenderJob | None = None
         self._last: float | None = None
 
@@ -105,9 +110,18 @@ class Runner:
             bus = tuple(e for e in queued if isinstance(e, fx.BUS_EFFECTS))
             state = replace(state, effects=bus)
             for effect in queued:
-                if not isinstance(effect, fx.BUS_EFFECTS):
+                if isinstance(effect, (fx.CopyText, fx.ReadClipboard)):
+                    state = self._clipboard(state, effect)
+                elif not isinstance(effect, fx.BUS_EFFECTS):
                     state = self._file(state, effect)
         return state
+
+    def _clipboard(self, state: EditorState, effect: fx.ClipboardEffect) -> EditorState:
+        match effect:
+            case fx.CopyText(text, what):
+                return apply(state, c.Copied(what, self.clipboard.put(text)))
+            case fx.ReadClipboard():
+                return apply(state, c.Pasted(self.clipboard.get()))
 
     # -- files -----------------------------------------------------------------------------
 

@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING
 
 from robopose.ui import commands as c
 from robopose.ui.commands import Command, EditorCommand
-from robopose.ui.editor import editing, library, posing, session
+from robopose.ui.editor import clipboard_edit, editing, library, posing, session
 from robopose.ui.editor.picking import target_at
 from robopose.ui.effects import CaptureTarget
 from robopose.ui.hardware import state as hs
@@ -55,7 +55,7 @@ _ASKED_BY_TIMELINE = frozenset(TIMELINE_QUESTIONS.values())
 # While a question or a text entry is open, only these reach the state: the prompt's own
 # commands, a stop, and what time and the runner bring.
 MODAL = (c.Answer, c.SaveAndQuit, c.Cancel, c.EntryInput, c.EntryBackspace, c.EntryCommit, c.Resize, c.Tick,
-         c.Saved, c.Failed, c.Motion, c.HardwareReport, c.CapturedPose, hs.Stop, tc.Advance,
+         c.Saved, c.Failed, c.Motion, c.HardwareReport, c.CapturedPose, c.Copied, hs.Stop, tc.Advance,
          tf.Opened, tf.SavedAnimation, tf.FileFailed, tf.RenderProgress)
 _UNDO_STEPS = (c.Undo, c.Redo, tc.TimelineUndo, tc.TimelineRedo)
 _PANEL_COMMANDS = TIMELINE_COMMANDS + FILE_COMMANDS
@@ -239,6 +239,14 @@ def _editor(s: EditorState, command: EditorCommand) -> EditorState:
             return editing.ask_remove_joint(s)
         case c.CycleKind():
             return editing.cycle_kind(s)
+        case c.CopyPose():
+            return clipboard_edit.copy_pose(s)
+        case c.Copied(what, shared):
+            return clipboard_edit.copied(s, what, shared)
+        case c.PastePose():
+            return clipboard_edit.request_paste(s)
+        case c.Pasted(text):
+            return clipboard_edit.paste_pose(s, text)
     return _bridge(s, command)
 
 

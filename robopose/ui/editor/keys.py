@@ -36,6 +36,7 @@ HELP: Help = (
     ("F2, K", "rename the selected joint; change its kind"),
     ("F3, F4, F5, F6", "set axis, origin, limits; add or move an effector"),
     ("Ctrl+Z, Ctrl+Y", "undo, redo"),
+    ("Ctrl+C, Ctrl+V", "copy the pose (as a config's poses: entry); paste a pose onto the arm"),
     ("Ctrl+S", "save the arm config (poses included)"),
     ("H or F1", "this help"),
     ("Esc", "cancel / close"),
@@ -70,6 +71,8 @@ def _ctrl_keys(key: Key) -> list[Command]:
         pygame.K_q: c.RequestQuit(),
         pygame.K_n: c.AddChildJoint(),
         pygame.K_DELETE: c.RemoveSelectedJoint(),
+        pygame.K_c: c.CopyPose(),
+        pygame.K_v: c.PastePose(),
     }
     return [table[key.key]] if key.key in table else []
 
