@@ -8,7 +8,7 @@ Layout (every angle in [rad], every length in [m])::
       - {name: shoulder, type: revolute, axis: [0, 0, 1], xyz: [0, 0, 0.05], limits: [-2, 2]}
       - {name: elbow, parent: shoulder, axis: [0, 1, 0], xyz: [0, 0, 0.1], limits: [-2, 2]}
     effectors:
-      - {name: tip, joint: elbow, point: [0.1, 0, 0]}
+      - {name: tip, joint: elbow, point: [0.1, 0, 0], axis: [1, 0, 0]}   # axis / rpy: optional frame
     servos:
       shoulder: {id: 1, model: XL430-W250, direction: 1, offset: 0.0, max_velocity: 2.0}
     bus: {port: null, baudrate: 1000000, protocol: 2}
@@ -233,11 +233,12 @@ def parse_arm(doc: Document, base_dir: Path | None = None) -> Arm:
         default_name = Path(doc.file).stem
     effector_nodes = root["effectors"].list() if root.get("effectors") else []
     for node in effector_nodes:
-        node.mapping(required=("name", "joint"), optional=("point",))
+        node.mapping(required=("name", "joint"), optional=("point", "axis", "rpy"))
         point = node["point"].as_floats(3, bound=MAX_LENGTH) if node.has("point") else (0.0, 0.0, 0.0)
-        effectors.append(
-            _located(node, lambda n=node, p=point: Effector(n["name"].as_str(), n["joint"].as_str(), p))
-        )
+        axis = node["axis"].as_floats(3, bound=MAX_AXIS) if node.has("axis") else None
+        rpy = node["rpy"].as_floats(3, bound=MAX_ANGLE) if node.has("rpy") else None
+        effectors.append(_located(node, lambda n=node, p=point, a=axis, r=rpy: Effector(
+            n["name"].as_str(), n["joint"].as_str(), p, a, r)))
     try:
         tree = JointTree(joints, effectors)
     except ModelError as exc:  # at the follower's mimic: when a mimic is at fault, else at joints
@@ -310,6 +311,17 @@ def load_arm(path: str | Path) -> Arm:
 # -- writing -----------------------------------------------------------------------------------
 
 
+def _effector_entry(effector: Effector) -> dict:
+    """An effector as its config entry; ``axis`` and ``rpy`` only when it has them."""
+    entry: dict = {"name": effector.name, "joint": effector.joint,
+                   "point": [_number(v) for v in effector.point]}
+    if effector.axis is not None:
+        entry["axis"] = [_number(v) for v in effector.axis]
+    if effector.rpy is not None:
+        entry["rpy"] = [_number(v) for v in effector.rpy]
+    return entry
+
+
 def _number(value: float) -> float:
     """A float rounded to 12 decimals, so 0.1 + 0.2 is written as 0.3 (infinities kept)."""
     return float(value) if math.isinf(value) else round(float(value), 12)
@@ -353,10 +365,7 @@ def arm_to_data(arm: Arm) -> dict:
                               "offset": _number(joint.mimic.offset)}
         joints.append(entry)
     data: dict = {"version": FORMAT_VERSION, "name": arm.name, "joints": joints}
-    data["effectors"] = [
-        {"name": e.name, "joint": e.joint, "point": [_number(v) for v in e.point]}
-        for e in arm.tree.effectors
-    ]
+    data["effectors"] = [_effector_entry(e) for e in arm.tree.effectors]
     if arm.servos:
         servos = {}
         for s in arm.servos:

@@ -3,8 +3,9 @@
 Revolute, continuous, prismatic and fixed joints are read with their origin, axis and limits.
 Fixed joints are merged into the joint above them (their transform folds into the origins of
 the joints below), and every link without a child joint becomes an effector named after the
-link. ``<mimic joint multiplier offset>`` makes a joint a follower (defaults 1 and 0). Other
-joint types are refused with the file and line, and so is any
+link, carrying the link's frame (its ``rpy`` in the owning joint's frame, when the link is turned
+from it by fixed joints). ``<mimic joint multiplier offset>`` makes a joint a follower (defaults
+1 and 0). Other joint types are refused with the file and line, and so is any
 missing name or link reference, and any number that is not finite or beyond a sane bound
 (:mod:`robopose.config.limits`). The tree is walked without recursion, so a chain of any
 length loads.
@@ -22,7 +23,7 @@ from robopose.config.limits import MAX_ANGLE, MAX_AXIS, MAX_LENGTH, MAX_VALUE
 from robopose.config.urdf_xml import Element, parse_xml
 from robopose.errors import ConfigError, ModelError
 from robopose.model import Effector, Joint, JointKind, JointTree, Mimic
-from robopose.model.transforms import matrix_rpy, origin_transform
+from robopose.model.transforms import Vec3, matrix_rpy, origin_transform
 
 _KINDS = {
     "revolute": JointKind.REVOLUTE,
@@ -151,6 +152,13 @@ def _mimic(joint: Element, reader: UrdfReader, seen: dict[str, tuple[Element, El
     return Mimic(leader, multiplier, offset)
 
 
+def _frame_rpy(to_link: np.ndarray) -> Vec3 | None:
+    """The effector frame's rpy [rad] of a link ``to_link`` away from its joint, None if unturned."""
+    if np.allclose(to_link[:3, :3], np.eye(3), atol=1e-12):
+        return None
+    return matrix_rpy(to_link[:3, :3])
+
+
 def _child_link(joint: Element) -> str:
     """The child link's name of a joint :func:`_structure` has checked."""
     child = joint.find("child")
@@ -262,7 +270,8 @@ def build_tree(robot: Element, reader: UrdfReader) -> tuple[str, JointTree, Link
         below = by_parent.get(child, [])
         if not below and child_owner is not None:
             try:
-                out_effectors.append(Effector(child, child_owner, tuple(child_to_link[:3, 3])))
+                out_effectors.append(Effector(child, child_owner, tuple(child_to_link[:3, 3]),
+                                              rpy=_frame_rpy(child_to_link)))
             except ModelError as exc:
                 raise reader.error(element, str(exc)) from None
         pending.extend((e, child_owner, child_to_link) for e in reversed(below))

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 
 from robopose.errors import ModelError
-from robopose.model.transforms import Vec3
+from robopose.model.transforms import Mat3, Vec3, rpy_matrix
 
 
 class JointKind(str, Enum):
@@ -157,16 +157,55 @@ class Joint:
 
 @dataclass(frozen=True)
 class Effector:
-    """A named point fixed in a joint's frame: ``point`` [m] in the frame of ``joint``."""
+    """A named point fixed in a joint's frame: ``point`` [m] in the frame of ``joint``.
+
+    An effector may carry a frame too, for targets that ask for an orientation: ``rpy`` [rad]
+    (URDF fixed-axis roll, pitch, yaw) turns the joint's frame into the effector's, and ``axis``
+    is a unit direction in the joint's frame (a gripper's approach axis) that direction targets
+    point. Without ``axis`` it is the effector frame's z axis; without ``rpy`` the effector's
+    frame is its joint's. ``has_frame`` says whether either was given.
+    """
 
     name: str
     joint: str
     point: Vec3 = field(default=(0.0, 0.0, 0.0))
+    axis: Vec3 | None = None
+    rpy: Vec3 | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
             raise ModelError(f"effector name must be a non-empty string, got {self.name!r}")
         if not isinstance(self.joint, str) or not self.joint:
             raise ModelError(f"effector {self.name!r}: joint must be a joint name", self.name)
-        point = finite_vec3(self.point, "point", f"effector {self.name!r}", self.name)
+        owner = f"effector {self.name!r}"
+        point = finite_vec3(self.point, "point", owner, self.name)
         object.__setattr__(self, "point", point)
+        if self.rpy is not None:
+            object.__setattr__(self, "rpy", finite_vec3(self.rpy, "rpy", owner, self.name))
+        if self.axis is not None:
+            x, y, z = finite_vec3(self.axis, "axis", owner, self.name)
+            norm = math.sqrt(x * x + y * y + z * z)
+            if norm < 1e-9:
+                raise ModelError(f"{owner}: axis must not be zero, got {self.axis!r}", self.name)
+            object.__setattr__(self, "axis", (x / norm, y / norm, z / norm))
+
+    @property
+    def has_frame(self) -> bool:
+        """True when the effector was given an axis or an orientation."""
+        return self.axis is not None or self.rpy is not None
+
+    @property
+    def rotation(self) -> Mat3:
+        """The effector frame in its joint's frame (row-major 9-tuple; identity without ``rpy``)."""
+        if self.rpy is None:
+            return (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
+        m = rpy_matrix(*self.rpy).reshape(9).tolist()
+        return (m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8])
+
+    @property
+    def direction(self) -> Vec3:
+        """The unit axis direction targets point, in the joint's frame."""
+        if self.axis is not None:
+            return self.axis
+        r = self.rotation
+        return (r[2], r[5], r[8])

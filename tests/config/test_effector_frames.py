@@ -1,0 +1,78 @@
+"""Effector frames (``axis`` and ``rpy``) in arm configs and from URDF links."""
+
+import math
+
+import numpy as np
+import pytest
+
+from robopose.config import dump_arm, load_arm, parse_urdf
+from robopose.errors import ConfigError
+from robopose.model.transforms import rpy_matrix
+
+CONFIG = """version: 1
+name: framed
+joints:
+  - {name: base, axis: [0, 0, 1], limits: [-2, 2]}
+  - {name: wrist, parent: base, axis: [0, 1, 0], xyz: [0, 0, 0.1], limits: [-2, 2]}
+effectors:
+  - {name: tool, joint: wrist, point: [0.1, 0, 0], axis: [2, 0, 0]}
+  - {name: camera, joint: wrist, point: [0, 0, 0.02], rpy: [0, 1.5, 0]}
+  - {name: plain, joint: base}
+"""
+
+
+def test_a_config_gives_axis_and_rpy_and_saves_them_again(tmp_path):
+    path = tmp_path / "framed.yaml"
+    path.write_text(CONFIG)
+    tree = load_arm(path).tree
+    tool, camera, plain = tree.effectors
+    assert tool.axis == (1.0, 0.0, 0.0)  # normalised
+    assert tool.direction == (1.0, 0.0, 0.0)
+    assert camera.axis is None and camera.rpy == (0.0, 1.5, 0.0)
+    # without an axis, direction targets point the frame's z axis
+    assert camera.direction == pytest.approx((math.sin(1.5), 0.0, math.cos(1.5)))
+    assert not plain.has_frame and plain.direction == (0.0, 0.0, 1.0)
+    again = tmp_path / "again.yaml"
+    again.write_text(dump_arm(load_arm(path)))
+    assert load_arm(again).tree.effectors == tree.effectors
+
+
+@pytest.mark.parametrize(("entry", "words"), [
+    ("axis: [0, 0, 0]", "axis must not be zero"),
+    ("axis: [1, 0]", "axis"),
+    ("rpy: [0, 0, .nan]", "rpy"),
+])
+def test_a_bad_frame_names_its_line(tmp_path, entry, words):
+    path = tmp_path / "bad.yaml"
+    path.write_text(CONFIG.replace("point: [0.1, 0, 0], axis: [2, 0, 0]", f"point: [0.1, 0, 0], {entry}"))
+    with pytest.raises(ConfigError) as info:
+        load_arm(path)
+    assert info.value.line == 7
+    assert words in str(info.value)
+
+
+URDF = """<?xml version="1.0"?>
+<robot name="gripper">
+  <link name="base"/><link name="l1"/><link name="tcp"/><link name="flat"/>
+  <joint name="spin" type="revolute">
+    <parent link="base"/><child link="l1"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1"/>
+  </joint>
+  <joint name="tcp_mount" type="fixed">
+    <parent link="l1"/><child link="tcp"/>
+    <origin xyz="0.1 0 0" rpy="0 1.5707963267948966 0"/>
+  </joint>
+  <joint name="flat_mount" type="fixed">
+    <parent link="l1"/><child link="flat"/>
+    <origin xyz="0 0.1 0"/>
+  </joint>
+</robot>
+"""
+
+
+def test_a_urdf_link_reached_through_a_turned_fixed_joint_carries_its_frame():
+    _, tree = parse_urdf(URDF, "gripper.urdf")
+    tcp, flat = tree.effector("tcp"), tree.effector("flat")
+    assert tcp.point == pytest.approx((0.1, 0.0, 0.0))
+    np.testing.assert_allclose(np.reshape(tcp.rotation, (3, 3)), rpy_matrix(0.0, math.pi / 2, 0.0), atol=1e-12)
+    assert flat.rpy is None and not flat.has_frame
