@@ -74,5 +74,6 @@ def test_a_urdf_link_reached_through_a_turned_fixed_joint_carries_its_frame():
     _, tree = parse_urdf(URDF, "gripper.urdf")
     tcp, flat = tree.effector("tcp"), tree.effector("flat")
     assert tcp.point == pytest.approx((0.1, 0.0, 0.0))
-    np.testing.assert_allclose(np.reshape(tcp.rotation, (3, 3)), rpy_matrix(0.0, math.pi / 2, 0.0), atol=1e-12)
+    turned = rpy_matrix(0.0, math.pi / 2, 0.0)
+    np.testing.assert_allclose(np.reshape(tcp.rotation, (3, 3)), turned, atol=1e-12)
     assert flat.rpy is None and not flat.has_frame
