@@ -16,6 +16,7 @@ from robopose.config.animation_save import save_animation
 from robopose.config.source import Document as Source
 from robopose.motion import Animation, Timeline
 from robopose.ui import effects as fx
+from robopose.ui.clipboard import MemoryClipboard
 from robopose.ui.draw.render import RenderSettings
 from robopose.ui.editor import recovery
 from robopose.ui.effects import CaptureTarget
@@ -125,6 +126,21 @@ def test_write_recent_writes_the_list(state, tmp_path):
     recent = (tmp_path / "a.yaml", tmp_path / "b.yaml")
     Runner().carry_out(queue(state, fx.WriteRecent(tmp_path / "recent.txt", recent)))
     assert read_recent(tmp_path / "recent.txt") == recent
+
+
+@case(fx.CopyText)
+def test_copy_text_puts_it_on_the_clipboard_and_says_so(state):
+    clipboard = MemoryClipboard()
+    out = Runner(clipboard=clipboard).carry_out(queue(state, fx.CopyText("{joint1: 0.5}", "pose")))
+    assert clipboard.get() == "{joint1: 0.5}" and "copied the pose" in out.message
+
+
+@case(fx.ReadClipboard)
+def test_read_clipboard_brings_its_text_back_as_a_paste(state):
+    clipboard = MemoryClipboard()
+    clipboard.put("{joint1: 0.5}")
+    out = Runner(clipboard=clipboard).carry_out(queue(state, fx.ReadClipboard()))
+    assert out.doc.pose["joint1"] == 0.5 and "pasted a pose" in out.message
 
 
 @case(fx.RenderAnimation)
