@@ -146,15 +146,23 @@ def test_a_late_reply_never_passes_for_the_next_one():
     # The host gives up after 2·1 + 2 ms and then waits as long again before its retry: a reply
     # 6 ms late lands mid-wait. (At 8 ms it would race the retry itself, which no wait can tell
     # from the retry's own reply.)
-    server = LateFirstReply(delay=0.006)
-    try:
-        dyn = DynamixelBus(server.path, latency_timer_ms=1, retries=2).connect()
-        ping = dyn.ping(11)
-        dyn.close()
-    finally:
-        server.close()
-    assert dyn.retry_count >= 1
-    assert (ping.model_number, ping.firmware) == (1020, 46)
+    # On a busy machine the host itself may be descheduled past the reply's arrival and take it
+    # in time, with no retry: that run proves nothing about late replies, so try again (each
+    # run's ping must be right either way).
+    retried = 0
+    for _ in range(5):
+        server = LateFirstReply(delay=0.006)
+        try:
+            dyn = DynamixelBus(server.path, latency_timer_ms=1, retries=2).connect()
+            ping = dyn.ping(11)
+            dyn.close()
+        finally:
+            server.close()
+        assert (ping.model_number, ping.firmware) == (1020, 46)
+        retried += dyn.retry_count >= 1
+        if retried:
+            break
+    assert retried, "the reply never came late enough to need the retry"
 
 
 def _status2(servo_id: int, params: list[int], error: int = 0) -> bytes:
