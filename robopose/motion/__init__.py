@@ -17,7 +17,8 @@ from robopose.motion.preflight import (
     check,
 )
 from robopose.motion.retime import RetimeResult, Stretch, retime
-from robopose.motion.timeline import Keyframe, Timeline, uniform_times
+from robopose.motion.tangents import Tangent, TangentMap, TangentMode
+from robopose.motion.timeline import Keyframe, KeyTangent, Timeline, uniform_times
 from robopose.motion.transition import (
     Profile,
     Transition,
@@ -32,6 +33,7 @@ __all__ = [
     "Excess",
     "Interpolation",
     "JointSummary",
+    "KeyTangent",
     "Keyframe",
     "Loop",
     "PartialPose",
@@ -41,6 +43,9 @@ __all__ = [
     "Quantity",
     "RetimeResult",
     "Stretch",
+    "Tangent",
+    "TangentMap",
+    "TangentMode",
     "Timeline",
     "Transition",
     "check",

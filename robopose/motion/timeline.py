@@ -3,14 +3,17 @@
 A key frame sits at ``time`` [s] and names a pose: a (possibly masked) :class:`PartialPose`
 or the name of a pose in the timeline's :class:`PoseLibrary`. It holds that pose for
 ``hold`` [s], then moves to the next key frame along its ``interpolation``, arriving at the
-next key's time. Every edit returns a new timeline, so an editor's undo is a stack of them.
+next key's time. Where that interpolation is smooth (a cubic), the key's tangents
+(:mod:`robopose.motion.tangents`) may set the curve's slope at the key per joint. Every edit
+returns a new timeline, so an editor's undo is a stack of them.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
+from typing import NamedTuple
 
 import numpy as np
 
@@ -19,6 +22,7 @@ from robopose.model import JointTree, Pose
 from robopose.motion.bounds import MAX_SAMPLES, MAX_TIME, require_time, sample_count
 from robopose.motion.interpolation import Interpolation
 from robopose.motion.poses import PartialPose, PoseLibrary, as_partial
+from robopose.motion.tangents import NO_TANGENTS, Tangent, TangentMap, TangentMode, stretch_factors
 from robopose.motion.tracks import KeySpec, Tracks
 
 MIN_SEGMENT = 1e-6  # [s] the shortest motion between two key frames
@@ -27,12 +31,17 @@ MIN_SEGMENT = 1e-6  # [s] the shortest motion between two key frames
 @dataclass(frozen=True)
 class Keyframe:
     """A key frame: at ``time`` [s] the arm is at ``pose`` (a partial pose, or a library
-    pose name), stays there for ``hold`` [s], then follows ``interpolation`` to the next key."""
+    pose name), stays there for ``hold`` [s], then follows ``interpolation`` to the next key.
+
+    ``tangents`` holds the joints whose tangent at this key is not auto-clamped (a mapping of
+    joint name to :class:`~robopose.motion.tangents.Tangent`, made a ``TangentMap``). A
+    timeline drops the entries of joints the key does not set."""
 
     time: float
     pose: PartialPose | str
     interpolation: Interpolation = Interpolation.SMOOTH
     hold: float = 0.0
+    tangents: TangentMap = field(default=NO_TANGENTS)
 
     def __post_init__(self) -> None:
         time = require_time(self.time, "key frame time")
@@ -40,6 +49,8 @@ class Keyframe:
         object.__setattr__(self, "time", time)
         object.__setattr__(self, "hold", hold)
         object.__setattr__(self, "interpolation", Interpolation(self.interpolation))
+        if not isinstance(self.tangents, TangentMap):
+            object.__setattr__(self, "tangents", TangentMap(self.tangents))
         if not isinstance(self.pose, (PartialPose, str)) or self.pose == "":
             raise ModelError("a key frame's pose is a PartialPose or a pose name")
 
@@ -47,6 +58,15 @@ class Keyframe:
     def departure(self) -> float:
         """When the motion to the next key starts: ``time + hold`` [s]."""
         return self.time + self.hold
+
+
+class KeyTangent(NamedTuple):
+    """A joint's tangent at a key as the curve has it: the stored ``mode`` and the slopes
+    [unit/s] the curve arrives with (``in_slope``) and leaves with (``out_slope``)."""
+
+    mode: TangentMode
+    in_slope: float
+    out_slope: float
 
 
 class Timeline:
@@ -87,7 +107,8 @@ class Timeline:
                     f"key frame {i} at {key.time:g} s must come after key frame {i - 1}'s "
                     f"time {prev.time:g} s + hold {prev.hold:g} s"
                 )
-        self._keys = keys
+        self._keys = tuple(replace(k, tangents=k.tangents.only(p)) if k.tangents else k
+                           for k, p in zip(keys, resolved))
         self._resolved = tuple(resolved)
         self._tracks: Tracks | None = None
 
@@ -144,7 +165,8 @@ class Timeline:
     def tracks(self) -> Tracks:
         """The compiled per-joint curves (built once, on first use)."""
         if self._tracks is None:
-            specs = [KeySpec(k.time, k.hold, k.interpolation, p) for k, p in zip(self._keys, self._resolved)]
+            specs = [KeySpec(k.time, k.hold, k.interpolation, p, k.tangents)
+                     for k, p in zip(self._keys, self._resolved)]
             self._tracks = Tracks.build(self._tree, specs)
         return self._tracks
 
@@ -152,15 +174,97 @@ class Timeline:
         """The pose at time ``t`` [s]; before 0 and after the end the ends are held."""
         return Pose(self._tree.names, self.tracks.sample_one(float(t)), tree=self._tree)
 
-    def sample_many(self, times: Sequence[float] | np.ndarray) -> np.ndarray:
-        """Joint values at ``times`` [s], shape (T, N) in tree order."""
-        return self.tracks.sample(np.asarray(times, dtype=float))
+    def sample_many(self, times: Sequence[float] | np.ndarray, derivative: int = 0) -> np.ndarray:
+        """Joint values at ``times`` [s], shape (T, N) in tree order; ``derivative`` 1 gives
+        the velocities [unit/s] and 2 the accelerations [unit/s²] of the curves instead.
+
+        Derivatives are exact (the segment cubics differentiated, not differences): at a key
+        they are the right-sided ones (the segment that leaves it), zero before a joint's
+        first key and from its last, and zero on a step segment (a step's jump has no finite
+        velocity; :func:`~robopose.motion.check`'s differences of streamed samples show it).
+        A follower's are its leader's times the mimic multiplier.
+        """
+        return self.tracks.sample(np.asarray(times, dtype=float), derivative)
+
+    def sample_derivatives(self, times: Sequence[float] | np.ndarray
+                           ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Values [unit], velocities [unit/s] and accelerations [unit/s²] at ``times`` [s],
+        each (T, N) in tree order (see :meth:`sample_many`)."""
+        t = np.asarray(times, dtype=float)
+        return self.tracks.sample(t), self.tracks.sample(t, 1), self.tracks.sample(t, 2)
 
     def sample_uniform(self, rate_hz: float) -> tuple[np.ndarray, np.ndarray]:
         """Samples every ``1/rate_hz`` s from 0 through the duration: ``(times, q)`` with
         shapes (T,) and (T, N)."""
         times = uniform_times(self.duration, rate_hz)
         return times, self.tracks.sample(times)
+
+    # -- tangents ------------------------------------------------------------------------
+
+    def tangents(self, index: int, joint: str) -> KeyTangent:
+        """Joint ``joint``'s tangent at key frame ``index``: its mode (``AUTO_CLAMPED`` when
+        none is stored) and the slopes [unit/s] the curve actually has there, for every mode —
+        the auto-clamped and vector ones computed — so a graph view can draw the handles.
+
+        ``in_slope`` is the end slope of the segment arriving at the key, ``out_slope`` the
+        start slope of the one leaving it after its hold. A side whose segment is not smooth
+        reports that segment's slope (linear: its secant; step, ease: 0), a side with no
+        segment (before the joint's first key, after its last) 0. Raises ModelError for a key
+        or joint that does not exist, a follower, or a key that does not set the joint.
+        """
+        self._check_keyed(index, joint)
+        track = self.tracks.tracks[self._tree.index(joint)]
+        slope_in, slope_out = track.slopes_at(index)
+        return KeyTangent(self._keys[index].tangents.mode(joint), slope_in, slope_out)
+
+    def with_tangent(self, index: int, joint: str, mode: TangentMode | str,
+                     in_slope: float | None = None, out_slope: float | None = None) -> Timeline:
+        """A timeline with joint ``joint``'s tangent at key frame ``index`` set.
+
+        * ``AUTO_CLAMPED`` (removes the stored tangent) and ``VECTOR``: no slopes;
+        * ``FREE``: ``in_slope`` and ``out_slope`` [unit/s]; one left None keeps the slope the
+          curve has on that side now (so switching to free changes nothing until a handle moves);
+        * ``ALIGNED``: one slope for both sides, given as ``in_slope`` or ``out_slope`` (both:
+          they must be equal; a graph view passes the side whose handle is dragged); neither
+          takes the mean of the current slopes of the sides that have a segment.
+
+        Slopes are finite numbers; anything else, a key that does not set the joint, or slopes
+        given to a mode that takes none is a ModelError. The tangent shapes only the smooth
+        segments next to the key; it is kept (and saved) when they are not smooth.
+        """
+        self._check_keyed(index, joint)
+        try:
+            mode = TangentMode(mode)
+        except ValueError:
+            raise ModelError(f"unknown tangent mode {mode!r}; modes: "
+                             f"{', '.join(m.value for m in TangentMode)}") from None
+        if mode is TangentMode.FREE and (in_slope is None or out_slope is None):
+            now = self.tangents(index, joint)
+            in_slope = now.in_slope if in_slope is None else in_slope
+            out_slope = now.out_slope if out_slope is None else out_slope
+        elif mode is TangentMode.ALIGNED and in_slope is None and out_slope is None:
+            now = self.tangents(index, joint)
+            track = self.tracks.tracks[self._tree.index(joint)]
+            arrival, departure = track.key_knots[index]
+            sides = [now.in_slope] if arrival > 0 else []
+            sides += [now.out_slope] if departure < track.knots - 1 else []
+            in_slope = sum(sides) / len(sides) if sides else 0.0
+        tangent = Tangent(mode, in_slope, out_slope)
+        return self._replace(index, tangents=self._keys[index].tangents.with_tangent(joint, tangent))
+
+    def _check_keyed(self, index: int, joint: str) -> None:
+        self._check_index(index)
+        if joint not in self._tree:
+            raise ModelError(f"unknown joint {joint!r}; the arm's joints: {', '.join(self._tree.names)}")
+        leader = self._tree.leader_of(joint)
+        if leader is not None:
+            raise ModelError(f"joint {joint!r} follows {leader!r} (a mimic joint) and has no keys; "
+                             f"its curve is {leader!r}'s")
+        if joint not in self._resolved[index]:
+            raise ModelError(f"key frame {index} at {self._keys[index].time:g} s does not set "
+                             f"joint {joint!r}, so it has no tangent for it")
+
+    # -- sampled keys --------------------------------------------------------------------
 
     def keyframe_at(self, t: float, interpolation: Interpolation = Interpolation.SMOOTH) -> Keyframe:
         """A key frame at ``t`` [s] holding the full interpolated pose there."""
@@ -227,8 +331,13 @@ class Timeline:
         durations[index] = duration
         return self.with_segment_durations(durations)
 
-    def with_segment_durations(self, durations: Sequence[float]) -> Timeline:
-        """Key times rebuilt from the first key's time, the holds and these motion durations [s]."""
+    def with_segment_durations(self, durations: Sequence[float], keep_shapes: bool = False) -> Timeline:
+        """Key times rebuilt from the first key's time, the holds and these motion durations [s].
+
+        Tangent slopes [unit/s] stay as they are, as a key dragged in time keeps its handles;
+        with ``keep_shapes`` each is scaled with the motion on its side (old / new duration),
+        so every segment keeps its shape, only slower or faster (the retime does this). An
+        aligned tangent between two segments stretched differently takes the smaller factor."""
         if len(durations) != max(len(self._keys) - 1, 0):
             raise ModelError(f"expected {len(self._keys) - 1} segment durations, got {len(durations)}")
         if not self._keys:
@@ -238,13 +347,36 @@ class Timeline:
             if not (math.isfinite(d) and d >= MIN_SEGMENT):
                 raise ModelError(f"a segment lasts at least {MIN_SEGMENT:g} s, got {d!r}")
             keys.append(replace(key, time=keys[-1].departure + float(d)))
-        return self._with(keys)
+        return self._with(self._reshaped(keys) if keep_shapes else keys)
+
+    def _reshaped(self, keys: Sequence[Keyframe]) -> list[Keyframe]:
+        """``keys`` (these key frames retimed) with every tangent scaled to keep its shape."""
+        old_times = [k.time for k in self._keys]
+        old_departures = [k.departure for k in self._keys]
+        new_times = [k.time for k in keys]
+        new_departures = [k.departure for k in keys]
+        out = list(keys)
+        for i, key in enumerate(keys):
+            if not key.tangents:
+                continue
+            scaled = {}
+            for joint, tangent in key.tangents.items():
+                sets = [joint in p for p in self._resolved]
+                f_in, f_out = stretch_factors(old_times, old_departures, sets, new_times,
+                                              new_departures, i)
+                scaled[joint] = tangent.scaled(f_in, f_out)
+            out[i] = replace(key, tangents=TangentMap(scaled))
+        return out
 
     def scaled(self, factor: float) -> Timeline:
-        """Every time and hold multiplied by ``factor`` (> 1 plays slower)."""
+        """Every time and hold multiplied by ``factor`` (> 1 plays slower), and every tangent
+        slope divided by it: the same curves, played slower or faster."""
         if not (math.isfinite(factor) and factor > 0):
             raise ModelError(f"time scale must be a positive number, got {factor!r}")
-        return self._with(replace(k, time=k.time * factor, hold=k.hold * factor) for k in self._keys)
+        return self._with(replace(k, time=k.time * factor, hold=k.hold * factor,
+                                  tangents=TangentMap({j: t.scaled(1 / factor, 1 / factor)
+                                                       for j, t in k.tangents.items()}))
+                          for k in self._keys)
 
     def with_library(self, library: PoseLibrary) -> Timeline:
         """The same key frames over another library (references are looked up again)."""

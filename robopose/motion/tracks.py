@@ -11,14 +11,20 @@ Samples are finite whenever the keys are: a track whose values are too large for
 coefficients (say a key at 1e308, where the secant alone overflows) is compiled in units of a
 power of two (exact) and each sample is clipped into its segment's end values before it is
 scaled back, so rounding cannot carry it past them (nor past the largest float); no shape leaves
-them (the monotone cubic, the eased cubic, a line or a constant).
+them (the monotone cubic, the eased cubic, a line or a constant) but a smooth segment with a free
+or aligned key tangent, whose bounds are widened by the most its slopes can carry it out
+(``4/27 · h · (|m0| + |m1|)``). The slopes count towards the scale (``h · |m|``), so such a
+segment's coefficients stay finite too.
+
+Besides values, :meth:`Tracks.sample` gives velocities and accelerations: the derivatives of
+the segment cubics (right-sided at a knot; zero before a track's first knot and from its last).
 """
 
 from __future__ import annotations
 
 import bisect
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -33,19 +39,23 @@ from robopose.motion.interpolation import (
     SHAPE_OF,
     Interpolation,
     coefficients,
+    derivatives,
     pchip_slope,
 )
 from robopose.motion.poses import PartialPose
+from robopose.motion.tangents import NO_TANGENTS, Tangent, TangentMap, TangentMode
 
 
 @dataclass(frozen=True)
 class KeySpec:
-    """What a track needs of one key frame: time [s], hold [s], interpolation, resolved pose."""
+    """What a track needs of one key frame: time [s], hold [s], interpolation, resolved pose,
+    and its stored tangents (joints left out are auto-clamped)."""
 
     time: float
     hold: float
     interpolation: Interpolation
     pose: PartialPose
+    tangents: TangentMap = NO_TANGENTS
 
 
 def _readonly(*arrays: np.ndarray) -> None:
@@ -63,6 +73,9 @@ class Track:
 
     ``first_key``/``last_key`` give, for each segment, the indices of the timeline key frames
     it runs between (equal for a hold); the retime uses them to find what to stretch.
+    ``key_knots`` maps each key frame that sets the joint to its (arrival, departure) knot
+    indices (equal without a hold). ``reach`` [unit] is, per segment, how far its curve may
+    leave its end values (nonzero only for a smooth segment with a free or aligned tangent).
     """
 
     times: np.ndarray
@@ -72,6 +85,21 @@ class Track:
     first_key: np.ndarray
     last_key: np.ndarray
     scale: float = 1.0
+    key_knots: Mapping[int, tuple[int, int]] = field(default_factory=dict)
+    reach: np.ndarray | None = None
+
+    def slopes_at(self, key: int) -> tuple[float, float]:
+        """The curve's slopes [unit/s] arriving at key frame ``key`` and leaving it (after its
+        hold): the end slope of the segment that arrives, the start slope of the one that
+        leaves; 0 where there is none. Raises KeyError for a key that does not set the joint."""
+        arrival, departure = self.key_knots[key]
+        slope_in = 0.0
+        if arrival > 0:
+            s = arrival - 1
+            h = float(self.times[arrival] - self.times[s])
+            slope_in = float(derivatives(self.coeffs[s], h)[0]) * self.scale
+        slope_out = float(self.coeffs[departure][1]) * self.scale if departure < len(self.coeffs) else 0.0
+        return slope_in, slope_out
 
     @property
     def knots(self) -> int:
@@ -84,6 +112,7 @@ def _track(keys: Sequence[KeySpec], name: str, default: float) -> Track:
     kinds: list[Interpolation | None] = []  # None: a hold
     first: list[int] = []
     last: list[int] = []
+    key_knots: dict[int, tuple[int, int]] = {}
     previous: int | None = None
     for k, key in enumerate(keys):
         if name not in key.pose:
@@ -93,6 +122,7 @@ def _track(keys: Sequence[KeySpec], name: str, default: float) -> Track:
             kinds.append(keys[previous].interpolation)
             first.append(previous)
             last.append(k)
+        arrival = len(times)
         times.append(key.time)
         values.append(value)
         if key.hold > 0.0:
@@ -101,19 +131,58 @@ def _track(keys: Sequence[KeySpec], name: str, default: float) -> Track:
             last.append(k)
             times.append(key.time + key.hold)
             values.append(value)
+        key_knots[k] = (arrival, len(times) - 1)
         previous = k
     if not times:
         times, values = [0.0], [default]
     t, v = np.array(times), np.array(values)
-    scale = scale_for(float(np.max(np.abs(v))))
     shapes = np.array([CONST if k is None else SHAPE_OF[k] for k in kinds], dtype=np.int8)
+    h = np.diff(t)
+    sides = _tangent_sides(keys, name, key_knots, kinds)
+    peak = float(np.max(np.abs(v)))
+    for segment, end, tangent in sides:
+        slope = tangent.out_slope if end == 0 else tangent.in_slope
+        if slope is not None:  # free or aligned: the slope, not the values, may set the scale
+            peak = max(peak, abs(slope) * float(h[segment]))
+    scale = scale_for(peak)
     vs = v / scale  # exact: the scale is a power of two
     m0, m1 = _slopes(t, vs, shapes, kinds)
-    h = np.diff(t)
+    widened = np.zeros(len(h), dtype=bool)
+    for segment, end, tangent in sides:
+        slope = tangent.out_slope if end == 0 else tangent.in_slope
+        if tangent.mode is TangentMode.VECTOR:  # the side's secant, towards the neighbour
+            value = (vs[segment + 1] - vs[segment]) / h[segment]
+        else:
+            assert slope is not None
+            value = slope / scale
+            widened[segment] = True
+        (m0 if end == 0 else m1)[segment] = value
     coeffs = coefficients(shapes, vs[:-1], vs[1:], h, m0, m1) if len(h) else np.zeros((0, 4))
+    reach = None
+    if widened.any():
+        with np.errstate(over="ignore"):
+            extra = 4.0 / 27.0 * h * (np.abs(m0) + np.abs(m1)) * scale
+        reach = np.where(widened, np.minimum(extra, np.finfo(float).max), 0.0)
+        _readonly(reach)
     arrays = (t, v, shapes, coeffs, np.array(first, dtype=int), np.array(last, dtype=int))
     _readonly(*arrays)
-    return Track(*arrays, scale=scale)
+    return Track(*arrays, scale=scale, key_knots=key_knots, reach=reach)
+
+
+def _tangent_sides(keys: Sequence[KeySpec], name: str, key_knots: Mapping[int, tuple[int, int]],
+                   kinds: Sequence[Interpolation | None]) -> list[tuple[int, int, Tangent]]:
+    """The smooth segment ends a stored tangent of joint ``name`` sets: (segment, end, tangent)
+    with end 0 for a segment's start (a key's out side), 1 for its end (the in side)."""
+    sides = []
+    for k, (arrival, departure) in key_knots.items():
+        tangent = keys[k].tangents.get(name)
+        if tangent is None:
+            continue
+        if arrival > 0 and kinds[arrival - 1] is Interpolation.SMOOTH:
+            sides.append((arrival - 1, 1, tangent))
+        if departure < len(kinds) and kinds[departure] is Interpolation.SMOOTH:
+            sides.append((departure, 0, tangent))
+    return sides
 
 
 # Below this magnitude [rad or m] no coefficient can overflow: segments last ≥ 0.5 µs, so
@@ -189,6 +258,10 @@ class Tracks:
             rows = np.vstack([track.coeffs, sentinel])
             ends = np.append(track.values, track.values[-1])
             lower, upper = np.minimum(ends[:-1], ends[1:]), np.maximum(ends[:-1], ends[1:])
+            if track.reach is not None:  # free or aligned slopes may carry a segment out
+                reach, big = np.append(track.reach, 0.0), np.finfo(float).max
+                with np.errstate(over="ignore"):
+                    lower, upper = np.maximum(lower - reach, -big), np.minimum(upper + reach, big)
             knots.append(track.times + offset)
             starts.append(track.times)
             coeffs.append(rows)
@@ -212,8 +285,18 @@ class Tracks:
         mimic = tree.mimic_map if tree.followers else None
         return cls(tree.names, tracks, *arrays, tuple(lists), columns, scaled, mimic)
 
-    def sample(self, times: np.ndarray) -> np.ndarray:
-        """Joint values at ``times`` [s], shape (T, N)."""
+    def sample(self, times: np.ndarray, derivative: int = 0) -> np.ndarray:
+        """Joint values at ``times`` [s], shape (T, N); with ``derivative`` 1 the velocities
+        [unit/s], with 2 the accelerations [unit/s²] of the curves.
+
+        Derivatives are right-sided at a knot (the segment that starts there), zero before a
+        track's first knot and from its last (the ends are held), and zero on a step segment
+        (its jump at the next knot has no finite velocity; the pre-flight's differences show
+        it). A follower's are its leader's times its multiplier.
+        """
+        if derivative not in (0, 1, 2):
+            raise ModelError(f"derivative must be 0 (value), 1 (velocity) or 2 (acceleration), "
+                             f"got {derivative!r}")
         t = np.asarray(times, dtype=float).reshape(1, -1)
         if np.isnan(t).any():
             raise ModelError("sample times must be numbers of seconds, got nan")
@@ -227,6 +310,8 @@ class Tracks:
         else:
             index = np.searchsorted(self._knots, shifted, side="right") - 1
         tau = clipped.ravel() - self._starts[index]
+        if derivative:
+            return self._derivative(t, index, tau, derivative)
         a, b, c, d = self._columns
         q = ((d[index] * tau + c[index]) * tau + b[index]) * tau + a[index]
         if self._bounds is not None:
@@ -237,6 +322,23 @@ class Tracks:
                         lower[index], upper[index])
         out = np.ascontiguousarray(q.reshape(clipped.shape).T)
         return out if self._mimic is None else self._mimic.complete(out)
+
+    def _derivative(self, t: np.ndarray, index: np.ndarray, tau: np.ndarray, order: int) -> np.ndarray:
+        _, b, c, d = self._columns
+        with np.errstate(over="ignore", invalid="ignore"):
+            if order == 1:
+                r = (3.0 * d[index] * tau + 2.0 * c[index]) * tau + b[index]
+            else:
+                r = 6.0 * d[index] * tau + 2.0 * c[index]
+            if self._bounds is not None:
+                r = r * self._bounds[0][index]
+        r = r.reshape(len(self.tracks), -1)
+        inside = (t >= self._first[:, None]) & (t < self._last[:, None])
+        out = np.ascontiguousarray(np.where(inside, r, 0.0).T)
+        if self._mimic is not None and self._mimic.followers:
+            mimic = self._mimic
+            out[:, list(mimic.followers)] = np.asarray(mimic.multipliers) * out[:, list(mimic.leaders)]
+        return out
 
     def sample_one(self, t: float) -> list[float]:
         """Joint values at one time [s], in plain floats (the per-sample path)."""
