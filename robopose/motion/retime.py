@@ -86,7 +86,8 @@ def retime(arm: Arm, motion: Timeline | Animation, rate_hz: float = DEFAULT_RATE
     Each round checks the motion and lengthens every segment an excess runs through: by the
     velocity ratio, or the square root of the acceleration ratio (acceleration falls with
     the square of a stretch), times ``margin``. Key poses, interpolations, holds and the
-    durations of segments that never exceeded a cap are left exactly as they were.
+    durations of segments that never exceeded a cap are left exactly as they were; key
+    tangent slopes are scaled with their segments, so a stretched segment keeps its shape.
     """
     timeline = motion.timeline if isinstance(motion, Animation) else motion
     original = list(timeline.segment_durations)
@@ -108,7 +109,7 @@ def retime(arm: Arm, motion: Timeline | Animation, rate_hz: float = DEFAULT_RATE
         for segment, factor in factors.items():
             longer[segment] *= factor
         try:
-            candidate = timeline.with_segment_durations(longer)
+            candidate = timeline.with_segment_durations(longer, keep_shapes=True)
             candidate_report = check(arm, candidate, rate_hz)
         except ModelError:
             break  # longer than a timeline (or its check) may be: the rest stays in the report
