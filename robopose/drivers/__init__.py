@@ -14,7 +14,8 @@ nothing here knows which one is underneath. Layers, bottom up:
   tick (soft start, step rule, one stop); the editor's live mode and the player both use it.
 - :mod:`~robopose.drivers.player` — :func:`play` / :func:`move_to`: soft start, paced playback,
   soft stop, statistics. :mod:`~robopose.drivers.pacing` — clocks and absolute deadlines.
-- :mod:`~robopose.drivers.teach` — teach mode; :mod:`~robopose.drivers.scan` — bus discovery.
+- :mod:`~robopose.drivers.teach` — teach mode; :mod:`~robopose.drivers.recorder` — recording
+  the measured motion; :mod:`~robopose.drivers.scan` — bus discovery.
 """
 
 from robopose.drivers.bus import DynamixelBus, Ping, SyncResult
@@ -28,6 +29,7 @@ from robopose.drivers.live_follower import (
 from robopose.drivers.pacing import Clock, MonotonicClock, Pacer, TimingStats, raise_priority
 from robopose.drivers.player import Phase, PlaybackReport, PlayOptions, Progress, move_to, play
 from robopose.drivers.port import UrlPortHandler, enable_url_handlers, tune_latency
+from robopose.drivers.recorder import RecordBuffer, Recording, RecordingEnd, record
 from robopose.drivers.registers import AX_SERIES, X_SERIES, Register, RegisterTable, register_table
 from robopose.drivers.safety import ClampCounts, CommandLimiter
 from robopose.drivers.scan import FoundServo, scan
@@ -56,6 +58,9 @@ __all__ = [
     "PlayOptions",
     "PlaybackReport",
     "Progress",
+    "RecordBuffer",
+    "Recording",
+    "RecordingEnd",
     "Register",
     "RegisterTable",
     "ServoBus",
@@ -75,6 +80,7 @@ __all__ = [
     "open_live_follower",
     "play",
     "raise_priority",
+    "record",
     "register_table",
     "release",
     "scan",

@@ -7,6 +7,7 @@ Pure numpy over :mod:`robopose.model`; no files and no drawing. The editor edits
 
 from robopose.motion.animation import Animation, Loop
 from robopose.motion.interpolation import Interpolation
+from robopose.motion.key_reduction import KeyReduction, joint_tolerances, reduce_keys
 from robopose.motion.poses import PartialPose, PoseLibrary
 from robopose.motion.preflight import (
     DEFAULT_RATE_HZ,
@@ -33,6 +34,7 @@ __all__ = [
     "Excess",
     "Interpolation",
     "JointSummary",
+    "KeyReduction",
     "KeyTangent",
     "Keyframe",
     "Loop",
@@ -49,9 +51,11 @@ __all__ = [
     "Timeline",
     "Transition",
     "check",
+    "joint_tolerances",
     "plan_soft_start",
     "plan_soft_stop",
     "plan_transition",
+    "reduce_keys",
     "retime",
     "uniform_times",
 ]
