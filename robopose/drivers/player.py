@@ -137,7 +137,7 @@ def _animation_targets(animation: Animation, rate: float, speed: float,
     def target(k: int) -> np.ndarray:
         if not chunk.holds(k):
             times = [animation.playback_time(v * speed / rate) for v in range(k, k + CHUNK_TICKS)]
-            chunk.fill(k, animation.timeline.sample_many(times)[:, indices])
+            chunk.fill(k, animation.sample_many(times)[:, indices])
         return chunk.row(k)
 
     return target

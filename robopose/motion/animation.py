@@ -10,8 +10,9 @@ import numpy as np
 
 from robopose.errors import ModelError
 from robopose.model import JointTree, Pose
+from robopose.motion.cartesian import StraightPaths
 from robopose.motion.poses import PoseLibrary
-from robopose.motion.timeline import Timeline
+from robopose.motion.timeline import Timeline, uniform_times
 
 SEAM_TOLERANCE = 1e-9  # [rad or m] first and last poses closer than this count as equal
 
@@ -51,12 +52,15 @@ class Animation:
     folder (or absolute). ``source`` is the file the animation was loaded from or saved to,
     if any (not part of equality). ``duration`` is one pass of the timeline; :meth:`sample`
     samples one pass, :meth:`playback_time` maps a time since playback started onto it.
+    ``paths`` are its straight-line segments (:mod:`robopose.motion.cartesian`): sampling
+    includes them, a :class:`~robopose.motion.cartesian.PathError` where one cannot be followed.
     """
 
     arm_path: Path
     timeline: Timeline
     loop: Loop = field(default_factory=Loop)
     source: Path | None = field(default=None, compare=False)
+    paths: StraightPaths = field(default_factory=StraightPaths)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "arm_path", Path(self.arm_path))
@@ -64,6 +68,7 @@ class Animation:
             object.__setattr__(self, "source", Path(self.source))
         if not isinstance(self.timeline, Timeline):
             raise ModelError("an animation needs a Timeline")
+        self.paths.validate(self.timeline)
 
     @property
     def resolved_arm_path(self) -> Path:
@@ -103,11 +108,21 @@ class Animation:
 
     def sample(self, t: float) -> Pose:
         """The pose at timeline time ``t`` [s] (one pass; see :meth:`playback_time`)."""
-        return self.timeline.sample(t)
+        if not self.paths:
+            return self.timeline.sample(t)
+        return Pose(self.tree.names, self.sample_many([t])[0], tree=self.tree)
+
+    def sample_many(self, times) -> np.ndarray:
+        """Joint values (T, N) at timeline ``times`` [s], straight-line segments included."""
+        times = np.asarray(times, dtype=float)
+        return self.paths.overlay(self.timeline, times, self.timeline.sample_many(times))
 
     def sample_uniform(self, rate_hz: float) -> tuple[np.ndarray, np.ndarray]:
         """One pass sampled every ``1/rate_hz`` s: ``(times, q)``."""
-        return self.timeline.sample_uniform(rate_hz)
+        if not self.paths:
+            return self.timeline.sample_uniform(rate_hz)
+        times = uniform_times(self.duration, rate_hz)
+        return times, self.sample_many(times)
 
     @property
     def first_pose(self) -> Pose:
@@ -131,7 +146,8 @@ class Animation:
                 + ", ".join(bad) + "; each repeat jumps")
 
     def with_timeline(self, timeline: Timeline) -> Animation:
-        return replace(self, timeline=timeline)
+        """The animation over ``timeline``; straight segments past its last key are dropped."""
+        return replace(self, timeline=timeline, paths=self.paths.within(timeline))
 
     def with_loop(self, loop: Loop) -> Animation:
         return replace(self, loop=loop)

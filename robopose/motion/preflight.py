@@ -205,7 +205,8 @@ def check(arm: Arm, motion: Timeline | Animation, rate_hz: float = DEFAULT_RATE_
     grid = Grid.over(duration, rate_hz)
     joints = [_JointScan(arm, j, name) for j, name in enumerate(tree.names)]
     with np.errstate(invalid="ignore", over="ignore"):  # non-finite samples are reported
-        for chunk in chunks(grid, timeline.sample_many):
+        sample = motion.sample_many if isinstance(motion, Animation) else timeline.sample_many
+        for chunk in chunks(grid, sample):
             for scan in joints:
                 scan.feed(chunk)
 
