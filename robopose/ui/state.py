@@ -111,18 +111,25 @@ class Layout:
     width: int = 1280
     height: int = 800
     timeline_height: int = TIMELINE_HEIGHT
+    sheet_height: int = 0  # [px] the dope sheet between the viewport and the strip (0: hidden)
 
     @property
     def viewport(self) -> tuple[int, int, int, int]:
         """(x, y, width, height) of the 3D view [px]."""
         return (0, 0, max(self.width - PANEL_WIDTH, 16),
-                max(self.height - STATUS_HEIGHT - self.timeline_height, 16))
+                max(self.height - STATUS_HEIGHT - self.timeline_height - self.sheet_height, 16))
+
+    @property
+    def sheet(self) -> tuple[int, int, int, int]:
+        """(x, y, width, height) of the dope sheet under the viewport [px]."""
+        _, vy, vw, vh = self.viewport
+        return (0, vy + vh, vw, self.sheet_height)
 
     @property
     def strip(self) -> tuple[int, int, int, int]:
         """(x, y, width, height) of the timeline strip under the viewport [px]."""
         _, vy, vw, vh = self.viewport
-        return (0, vy + vh, vw, self.timeline_height)
+        return (0, vy + vh + self.sheet_height, vw, self.timeline_height)
 
     def in_viewport(self, x: float, y: float) -> bool:
         vx, vy, vw, vh = self.viewport
