@@ -10,6 +10,11 @@ default left out, ``interpolation: smooth`` or ``loop: 1``, stays out; ``1.50`` 
 same place) is renamed where it is defined; the key frames that use it get the new name. The
 result is merged into the file's text and checked to load back as the animation before the
 file is replaced.
+
+The file's ``version:`` is the lowest that holds the animation, but never lower than the file
+says: a version-1 file is rewritten as version 2 only when a key tangent is saved into it, so
+it stays loadable by the robopose that wrote it until a new feature is used; a version-2 file
+stays version 2 when its tangents are removed.
 """
 
 from __future__ import annotations
@@ -17,7 +22,12 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from robopose.config.animation_file import animation_to_data, dump_animation, parse_animation
+from robopose.config.animation_file import (
+    animation_to_data,
+    dump_animation,
+    parse_animation,
+    required_version,
+)
 from robopose.config.roundtrip import reconcile, renamed_entries, write_merged
 from robopose.config.source import Document
 from robopose.config.yaml_text import YamlText
@@ -29,12 +39,13 @@ from robopose.motion import Animation
 def animation_file_data(animation: Animation, doc: YamlText) -> tuple[Any, dict[str, str]]:
     """The data the animation file ``doc`` should hold to describe ``animation``, reconciled
     with what the file says, and the library renames to make in place."""
-    new = animation_to_data(animation)
     try:
         old_animation = parse_animation(Document(doc.text, doc.file), Arm("check", animation.tree))
     except ConfigError:  # not an animation of this arm (any more): merged by value
-        return new, {}
-    old = animation_to_data(old_animation)
+        return animation_to_data(animation), {}
+    stated = doc.data["version"]  # parsed, so one this robopose reads
+    new = animation_to_data(animation, max(stated, required_version(animation)))
+    old = animation_to_data(old_animation, stated)
     renames = renamed_entries(old["poses"], new["poses"])
     return reconcile(new, old, doc.data, renames), renames
 
