@@ -17,8 +17,8 @@ from robopose.cli import paths
 from robopose.errors import RoboposeError, WrongFileKind
 
 # Order is the order shown in ``robopose --help``.
-COMMANDS = ("check", "ik", "export", "render", "edit", "sim", "play", "move", "capture", "scan", "init",
-            "calibrate", "collisions")
+COMMANDS = ("check", "ik", "export", "render", "edit", "sim", "play", "move", "capture", "record",
+            "scan", "init", "calibrate", "collisions")
 
 EXIT_OK = 0
 EXIT_FAILED = 1  # the command ran and found a problem (a limit exceeded, a fault)
