@@ -1,6 +1,7 @@
 """Inverse kinematics: closed-form cyclic coordinate descent, polished by damped least squares.
 
-:func:`solve` moves named effectors to target points [m] and returns an :class:`IKResult`;
+:func:`solve` moves named effectors to target points [m] (or :class:`Target` values that ask for a
+direction or an orientation too) and returns an :class:`IKResult`;
 :func:`step` runs exactly one CCD sweep; :class:`SolveOptions` says how they search. See
 docs/solver.md for the algorithm and its figures.
 """
@@ -8,7 +9,8 @@ docs/solver.md for the algorithm and its figures.
 from robopose.solver.angle import best_angle
 from robopose.solver.avoid import CollisionAvoidance
 from robopose.solver.ik import IKResult, solve, step
-from robopose.solver.options import DEFAULT_RELATIVE_TOL, Ordering, SolveOptions
+from robopose.solver.options import DEFAULT_ANGLE_TOL, DEFAULT_RELATIVE_TOL, Ordering, SolveOptions
+from robopose.solver.target import Aim, Part, Target
 
-__all__ = ["DEFAULT_RELATIVE_TOL", "CollisionAvoidance", "IKResult", "Ordering", "SolveOptions", "best_angle",
-           "solve", "step"]
+__all__ = ["DEFAULT_ANGLE_TOL", "DEFAULT_RELATIVE_TOL", "Aim", "CollisionAvoidance", "IKResult", "Ordering",
+           "Part", "SolveOptions", "Target", "best_angle", "solve", "step"]

@@ -7,6 +7,10 @@ For a revolute joint with world axis ``a`` through ``p``, an effector at ``e`` a
 sliding by ``d`` along ``a`` has a quadratic error, least at ``d* = Σ w a·(t − e) / Σ w``. Both
 are then brought into the joint's limits without ever raising the error, so a sweep never does.
 
+Orientation terms (:mod:`robopose.solver.orientation`) add ``w |R(δ) v − d|²`` for a term's world
+vector ``v`` and goal ``d``: the same form with ``r = v`` and ``s = d`` (a direction has no pivot),
+so they join the same two sums; a prismatic joint turns no vector and leaves them alone.
+
 Only independent joints are visited; followers (mimic joints) move with their leaders. A leader
 whose followers carry targets is updated by :func:`~robopose.solver.coupled.coupled_update`
 from fresh frames, and the frames are computed again after it, since its followers may sit
@@ -36,9 +40,10 @@ def _rotation(a: Vec3, c: float, s: float):
     )  # fmt: skip
 
 
-def _update(kernel: Kernel, problem: Problem, q: list[float], j: int, targets, e: list[Vec3], p, a):
+def _update(kernel: Kernel, problem: Problem, q: list[float], j: int, targets, turns, e: list[Vec3], p, a):
     """Move joint ``j`` to its best value.
 
+    ``targets`` are the positions it moves, ``turns`` the orientation term entries it turns.
     Returns ``(True, cos δ, sin δ)`` for a revolute joint turned by ``δ``, ``(False, d, 0)`` for a
     prismatic joint slid by ``d`` [m].
     """
@@ -56,6 +61,13 @@ def _update(kernel: Kernel, problem: Problem, q: list[float], j: int, targets, e
             ss += w * (ax * (ry * sz - rz * sy) + ay * (rz * sx - rx * sz) + az * (rx * sy - ry * sx))
             along = (ax * rx + ay * ry + az * rz) * (ax * sx + ay * sy + az * sz)
             cc += w * (rx * sx + ry * sy + rz * sz - along)
+        for i in turns:  # a term's vector turns with the joint but has no lever arm: r = v, s = d
+            w = weights[i]
+            rx, ry, rz = e[i]
+            sx, sy, sz = points[i]
+            ss += w * (ax * (ry * sz - rz * sy) + ay * (rz * sx - rx * sz) + az * (rx * sy - ry * sx))
+            along = (ax * rx + ay * ry + az * rz) * (ax * sx + ay * sy + az * sz)
+            cc += w * (rx * sx + ry * sy + rz * sz - along)
         old = q[j]
         new = best_angle(old, cc, ss, kernel.lower[j], kernel.upper[j])
         q[j] = new
@@ -69,6 +81,8 @@ def _update(kernel: Kernel, problem: Problem, q: list[float], j: int, targets, e
         num += w * (ax * (tx - ex) + ay * (ty - ey) + az * (tz - ez))
         den += w
     old = q[j]
+    if den <= 0.0:  # the targets it carries ask only for orientations, which a slide keeps
+        return False, 0.0, 0.0
     new = min(max(old + num / den, kernel.lower[j]), kernel.upper[j])
     q[j] = new
     return False, new - old, 0.0
@@ -99,7 +113,7 @@ def sweep_tip_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[Ve
     """
     rots, pos, axes = kernel.frames(q)
     e = problem.positions(kernel, rots, pos)
-    active, reaches, coupled = problem.active, problem.reaches, problem.coupled
+    active, reaches, turns, coupled = problem.active, problem.reaches, problem.turns, problem.coupled
     fresh = True
     for n in range(len(active) - 1, -1, -1):
         j = active[n]
@@ -107,11 +121,13 @@ def sweep_tip_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[Ve
             rots, pos, axes, e = _coupled(kernel, problem, q, n, (rots, pos, axes) if fresh else None)
             fresh = True
             continue
-        targets = reaches[n]
+        targets, turned = reaches[n], turns[n]
         p, a = pos[j], axes[j]
-        revolute, c, s = _update(kernel, problem, q, j, targets, e, p, a)
+        revolute, c, s = _update(kernel, problem, q, j, targets, turned, e, p, a)
         if c != 1.0 or s != 0.0 or not revolute:
             _carry(e, targets, p, a, revolute, c, s)
+            if turned:
+                _carry(e, turned, _ORIGIN, a, True, c, s)
             fresh = False
     kernel.complete(q)
     return e
@@ -132,7 +148,7 @@ def sweep_root_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[V
     """
     rots, pos, axes = kernel.frames(q)
     e = problem.positions(kernel, rots, pos)
-    active, reaches, coupled = problem.active, problem.reaches, problem.coupled
+    active, reaches, turns, coupled = problem.active, problem.reaches, problem.turns, problem.coupled
     below_of = problem.below
     fresh = True
     for n, j in enumerate(active):
@@ -140,13 +156,15 @@ def sweep_root_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[V
             rots, pos, axes, e = _coupled(kernel, problem, q, n, (rots, pos, axes) if fresh else None)
             fresh = True
             continue
-        targets = reaches[n]
+        targets, turned = reaches[n], turns[n]
         p, a = pos[j], axes[j]
-        revolute, c, s = _update(kernel, problem, q, j, targets, e, p, a)
+        revolute, c, s = _update(kernel, problem, q, j, targets, turned, e, p, a)
         if revolute and c == 1.0 and s == 0.0:
             continue
         fresh = False
         _carry(e, targets, p, a, revolute, c, s)
+        if turned:
+            _carry(e, turned, _ORIGIN, a, True, c, s)
         below = below_of[n]
         if below:
             _carry(pos, below, p, a, revolute, c, s)

@@ -17,6 +17,8 @@ exact closed form, as the plain CCD update does:
 Otherwise the update is a one-dimensional Gauss–Newton step along the group's combined motion
 (``g_k = Σ m a × (e_k − p)``), halved until the weighted error falls, and no move when it never
 does. Every case leaves the error no higher than before, so a sweep still never raises it.
+A revolute group that turns orientation terms always takes the fallback, its step including the
+terms' motion (``Σ m a × v``).
 """
 
 from __future__ import annotations
@@ -117,6 +119,18 @@ def _gauss_newton(problem: Problem, carriers, pos: list[Vec3], axes: list[Vec3],
         tx, ty, tz = problem.points[k]
         num += w * (gx * (tx - ex) + gy * (ty - ey) + gz * (tz - ez))
         den += w * (gx * gx + gy * gy + gz * gz)
+        for i in problem.target_terms[k]:  # a term's vector v turns at Σ m a × v
+            vx, vy, vz = e[i]
+            gx = gy = gz = 0.0
+            for joint, m in group:
+                ax, ay, az = axes[joint]
+                gx += m * (ay * vz - az * vy)
+                gy += m * (az * vx - ax * vz)
+                gz += m * (ax * vy - ay * vx)
+            w = problem.weights[i]
+            tx, ty, tz = problem.points[i]
+            num += w * (gx * (tx - vx) + gy * (ty - vy) + gz * (tz - vz))
+            den += w * (gx * gx + gy * gy + gz * gz)
     return num / den if den > 0.0 else 0.0
 
 
@@ -136,7 +150,7 @@ def coupled_update(kernel: Kernel, problem: Problem, q: list[float], n: int, fra
             q[j] = min(max(old + d, lo), hi)
             kernel.complete(q)
         return
-    exact = _one_rate(problem, carriers, pos, axes, e)
+    exact = None if problem.turns[n] else _one_rate(problem, carriers, pos, axes, e)
     if exact is not None:
         rate, cc, ss = exact
         if rate > 0.0:

@@ -15,10 +15,14 @@ from robopose.solver.kernel import Kernel, Vec3, kernel_for
 from robopose.solver.options import DEFAULT_OPTIONS, DEFAULT_RELATIVE_TOL, WARM_RADIUS, Ordering, SolveOptions
 from robopose.solver.polish import polish
 from robopose.solver.problem import Problem
+from robopose.solver.target import Part, Target
 
-__all__ = ["DEFAULT_RELATIVE_TOL", "WARM_RADIUS", "IKResult", "Ordering", "SolveOptions", "solve", "step"]
+__all__ = ["DEFAULT_RELATIVE_TOL", "WARM_RADIUS", "IKResult", "Ordering", "Part", "SolveOptions", "Target",
+           "solve", "step"]
 
 ArrayLike3 = Sequence[float]
+#: What a target may be: a :class:`Target` or a plain point (3 numbers [m]).
+TargetLike = Target | ArrayLike3
 Sweep = Callable[[Kernel, Problem, list[float]], list[Vec3]]
 
 #: Attempts ending on the best error found so far again that make solve stop looking.
@@ -32,12 +36,16 @@ _SWEEPS: dict[Ordering, Sweep] = {Ordering.ROOT_FIRST: sweep_root_first, Orderin
 class IKResult(NamedTuple):
     """The outcome of :func:`solve` or :func:`step`.
 
-    ``errors`` is the distance [m] of each targeted effector from its target; ``converged`` is
-    True when every positively weighted target is within the tolerance. ``total_error`` is the
-    weighted sum of squared distances [m²], ``restarts`` the number of attempts after the first
-    (from the start pose in another way, then from random poses). ``clearance`` is the pose's
-    least distance between counted pairs [m] when collisions were avoided, else ``None``; a
-    pose closer than the margin is never ``converged``.
+    ``errors`` is the distance [m] of each targeted effector from its target, ``angle_errors``
+    the angle [rad] between each direction or orientation asked for and the effector's;
+    ``converged`` is True when every positively weighted target is within the tolerances, and
+    ``missed`` lists ``(effector, Part)`` for each part that is not (an arm that cannot reach a
+    whole orientation gets the best weighted compromise, with ``Part.ORIENTATION`` and perhaps
+    ``Part.POSITION`` here). ``total_error`` is the weighted sum of squared distances [m²], an
+    angle ``φ`` counting as the arc ``2 sin(φ/2) × tree.reach``; ``restarts`` the number of
+    attempts after the first (from the start pose in another way, then from random poses).
+    ``clearance`` is the pose's least distance between counted pairs [m] when collisions were
+    avoided, else ``None``; a pose closer than the margin is never ``converged``.
     """
 
     pose: Pose
@@ -47,6 +55,8 @@ class IKResult(NamedTuple):
     total_error: float
     restarts: int = 0
     clearance: float | None = None
+    angle_errors: dict[str, float] = {}  # noqa: RUF012  # never mutated; every result makes its own
+    missed: tuple[tuple[str, Part], ...] = ()
 
 
 def _result(
@@ -55,50 +65,74 @@ def _result(
     q: list[float],
     e: list[Vec3],
     tol: float,
+    angle_tol: float,
     iterations: int,
     restarts: int,
     avoid: CollisionAvoidance | None = None,
 ) -> IKResult:
-    """The result for joint values ``q`` with effector positions ``e`` [m]."""
+    """The result for joint values ``q`` with entries ``e`` (:meth:`Problem.positions`)."""
     errors = {}
-    for name, (x, y, z), (tx, ty, tz) in zip(problem.names, e, problem.points):
-        errors[name] = math.sqrt((x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2)
-    cost, worst = problem.measure(e)
+    missed: list[tuple[str, Part]] = []
+    for name, (x, y, z), (tx, ty, tz), w in zip(problem.names, e, problem.points, problem.weights):
+        errors[name] = d = math.sqrt((x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2)
+        if w > 0.0 and d > tol:
+            missed.append((name, Part.POSITION))
+    angle_errors = {}
+    if problem.frames:
+        for k, angle in problem.angles(e).items():
+            name = problem.names[k]
+            angle_errors[name] = angle
+            if angle > angle_tol:
+                missed.append((name, Part.ORIENTATION))
+    cost = problem.cost(e)
     clearance = None if avoid is None else avoid.clearance(q)
-    converged = worst <= tol and (avoid is None or (clearance is not None and clearance > avoid.margin))
-    return IKResult(Pose(tree.names, q, tree=tree), errors, iterations, converged, cost, restarts, clearance)
+    converged = not missed and (avoid is None or (clearance is not None and clearance > avoid.margin))
+    return IKResult(Pose(tree.names, q, tree=tree), errors, iterations, converged, cost, restarts, clearance,
+                    angle_errors, tuple(missed))
 
 
 def _prepare(
-    tree: JointTree, start_pose: Pose, targets: Mapping[str, ArrayLike3], weights: Mapping[str, float] | None
+    tree: JointTree, start_pose: Pose, targets: Mapping[str, TargetLike], weights: Mapping[str, float] | None,
+    tol: float, angle_tol: float,
 ) -> tuple[Kernel, Problem, list[float]]:
     """The tree's kernel, the problem, and the start pose clipped into the limits as a complete list."""
     kernel = kernel_for(tree)
     values: list[float] = tree.check_pose(start_pose).tolist()
     q = [min(max(v, lo), hi) for v, lo, hi in zip(values, kernel.lower, kernel.upper)]
-    return kernel, Problem(tree, kernel, targets, weights), kernel.complete(q)
+    angle_length = tol / angle_tol if tol > 0.0 else 1.0
+    return kernel, Problem(tree, kernel, targets, weights, angle_length), kernel.complete(q)
+
+
+def _warm(problem: Problem, e: list[Vec3], radius: float, reach: float) -> bool:
+    """True when every target is within ``radius × reach`` and every angle within ``radius`` [rad]."""
+    for (x, y, z), (tx, ty, tz), w in zip(e, problem.points, problem.weights):
+        if w > 0.0 and (x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2 > (radius * reach) ** 2:
+            return False
+    return not problem.frames or max(problem.angles(e).values()) <= radius
 
 
 def step(
     tree: JointTree,
     pose: Pose,
-    targets: Mapping[str, ArrayLike3],
+    targets: Mapping[str, TargetLike],
     options: SolveOptions = DEFAULT_OPTIONS,
     *,
     weights: Mapping[str, float] | None = None,
 ) -> IKResult:
-    """Exactly one CCD sweep from ``pose`` towards ``targets`` (effector name → xyz [m]).
+    """Exactly one CCD sweep from ``pose`` towards ``targets`` (effector name → xyz [m] or a
+    :class:`Target`).
 
     The sweep runs in ``options.ordering`` (root first for :attr:`Ordering.ALTERNATE`); only
     ``options.tolerance`` is used besides, to decide ``converged``. ``weights`` (effector →
-    weight ≥ 0, default 1 each) weigh the squared errors. The total weighted squared error never
-    increases and the result is inside the limits (``pose`` is clipped into them first).
+    weight ≥ 0, default 1 each, in place of a :class:`Target`'s ``weight``) weigh the squared
+    errors. The total weighted squared error (orientation terms included) never increases and
+    the result is inside the limits (``pose`` is clipped into them first).
     """
-    kernel, problem, q = _prepare(tree, pose, targets, weights)
     tol = options.tolerance_for(tree.reach)
+    kernel, problem, q = _prepare(tree, pose, targets, weights, tol, options.angle_tolerance)
     _SWEEPS[sweep_orders(options.ordering)[0]](kernel, problem, q)
     rots, pos, _ = kernel.frames(q)
-    return _result(tree, problem, q, problem.positions(kernel, rots, pos), tol, 1, 0)
+    return _result(tree, problem, q, problem.positions(kernel, rots, pos), tol, options.angle_tolerance, 1, 0)
 
 
 def _ccd(kernel: Kernel, problem: Problem, q: list[float], sweep: Sweep, tol: float, budget: int,
@@ -127,12 +161,13 @@ def _ccd(kernel: Kernel, problem: Problem, q: list[float], sweep: Sweep, tol: fl
 def solve(
     tree: JointTree,
     start_pose: Pose,
-    targets: Mapping[str, ArrayLike3],
+    targets: Mapping[str, TargetLike],
     options: SolveOptions = DEFAULT_OPTIONS,
     *,
     weights: Mapping[str, float] | None = None,
 ) -> IKResult:
-    """Move the effectors of ``tree`` to ``targets`` (effector name → xyz [m]) from ``start_pose``.
+    """Move the effectors of ``tree`` to ``targets`` from ``start_pose``: effector name → xyz [m],
+    or a :class:`Target` that may ask for a direction or an orientation as well.
 
     ``options`` (:class:`SolveOptions`) says how to search; ``weights`` (effector → weight ≥ 0,
     default 1 each) weigh the targets' squared errors. Each attempt runs up to
@@ -146,7 +181,8 @@ def solve(
     with every joint moved at random, and from a random in-limit pose (seeded by
     ``options.seed``, so a call is deterministic); the best pose found is returned.
     ``options.iterations_per_attempt`` caps the sweeps plus steps of each attempt. Joint limits
-    always hold in the result, and mimic followers follow their leaders.
+    always hold in the result, and mimic followers follow their leaders. Converged means every
+    position within the tolerance and every angle within ``options.angle_tolerance``.
 
     With ``options.avoid_collisions`` the result keeps its clearance margin where it can: the
     polish rejects steps that would break it, an attempt counts as converged only with it kept,
@@ -156,18 +192,19 @@ def solve(
     tree :class:`~robopose.errors.ModelError`; an unreachable target is a normal result with
     ``converged=False`` and the closest pose found.
     """
-    kernel, problem, start = _prepare(tree, start_pose, targets, weights)
     tol = options.tolerance_for(tree.reach)
+    angle_tol = options.angle_tolerance
+    kernel, problem, start = _prepare(tree, start_pose, targets, weights, tol, angle_tol)
     frames = kernel.frames(start)
     e = problem.positions(kernel, frames[0], frames[1])
     _, worst = problem.measure(e)
     avoid = options.avoid_collisions
     feasible = None if avoid is None else avoid.clear
     if worst <= tol and (avoid is None or avoid.clear(start)):
-        return _result(tree, problem, start, e, tol, 0, 0, avoid)
+        return _result(tree, problem, start, e, tol, angle_tol, 0, 0, avoid)
     polish_steps = options.polish_budget
     budget = options.iterations_per_attempt
-    warm = polish_steps is not None and worst <= options.warm_start_radius * tree.reach
+    warm = polish_steps is not None and _warm(problem, e, options.warm_start_radius, tree.reach)
     flip = flip_joint(kernel, problem)
     rng: random.Random | None = None
     best_q, best_cost, best_e, iterations, repeats = start, math.inf, e, 0, 0
@@ -212,4 +249,4 @@ def solve(
             repeats += 1
             if repeats >= REPEATS_TO_GIVE_UP:
                 break
-    return _result(tree, problem, best_q, best_e, tol, iterations, tried - 1, avoid)
+    return _result(tree, problem, best_q, best_e, tol, angle_tol, iterations, tried - 1, avoid)

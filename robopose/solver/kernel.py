@@ -47,8 +47,9 @@ class Kernel:
     """
 
     __slots__ = (
-        "axial", "chain_reach", "consts", "effector_joint", "effector_point", "followers", "independent",
-        "kind", "layouts", "lower", "mimic", "n", "parent", "subtree_end", "upper", "wrap_kind",
+        "axial", "chain_reach", "consts", "effector_axis", "effector_joint", "effector_point",
+        "effector_rotation", "followers", "independent", "kind", "layouts", "lower", "mimic", "n",
+        "parent", "reach", "subtree_end", "upper", "wrap_kind",
     )  # fmt: skip
 
     def __init__(self, tree: JointTree) -> None:
@@ -94,8 +95,13 @@ class Kernel:
         self.effector_joint = tuple(int(j) for j in tree.effector_joints)
         self.effector_point: tuple[Vec3, ...] = tuple(
             (float(p[0]), float(p[1]), float(p[2])) for p in tree.effector_points)
+        # each effector's frame and axis in its joint's frame, for orientation targets
+        self.effector_rotation: tuple[Mat3, ...] = tuple(e.rotation for e in tree.effectors)
+        self.effector_axis: tuple[Vec3, ...] = tuple(e.direction for e in tree.effectors)
+        self.reach = float(tree.reach)
         self.chain_reach = tuple(self._chain_reach(e) for e in range(len(self.effector_joint)))
-        self.layouts: dict[tuple[tuple[int, ...], tuple[bool, ...]], tuple] = {}  # see problem.py
+        # see problem.py: (effectors, live positions, terms per target) → layout
+        self.layouts: dict[tuple[tuple[int, ...], tuple[bool, ...], tuple[int, ...]], tuple] = {}
 
     def complete(self, q: list[float]) -> list[float]:
         """``q`` with every follower set from its leader, in place [rad or m]; returns ``q``."""

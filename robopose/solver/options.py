@@ -11,6 +11,8 @@ from robopose.solver.avoid import CollisionAvoidance
 
 #: Default tolerance as a fraction of the tree's reach (``JointTree.reach``).
 DEFAULT_RELATIVE_TOL = 1e-5
+#: Default angle tolerance [rad] of direction and orientation targets.
+DEFAULT_ANGLE_TOL = 1e-3
 #: Start errors below this fraction of the reach count as a drag: polish without CCD first.
 WARM_RADIUS = 0.05
 
@@ -32,6 +34,7 @@ class SolveOptions:
 
     - ``tolerance`` [m]: every positively weighted target within it counts as converged;
       ``None`` is ``DEFAULT_RELATIVE_TOL × tree.reach``.
+    - ``angle_tolerance`` [rad]: the same for the angle of every direction or orientation target.
     - ``ordering``: the CCD sweep order (:class:`Ordering`); :func:`~robopose.solver.step`
       sweeps root first for :attr:`Ordering.ALTERNATE`.
     - ``iterations_per_attempt``: CCD sweeps plus polish steps one attempt may take (≥ 1).
@@ -43,7 +46,8 @@ class SolveOptions:
     - ``restarts``: attempts from other starts (half-turned, near the best pose, random) after
       those from the start pose.
     - ``warm_start_radius``: when every target is within this fraction of the reach of where
-      the start puts it (a drag in the editor), the first attempt only polishes.
+      the start puts it (a drag in the editor), and every angle within this many radians, the
+      first attempt only polishes.
     - ``seed``: the restarts' random draws (a call is deterministic).
     - ``avoid_collisions``: a clearance the result keeps where it can
       (:class:`~robopose.solver.avoid.CollisionAvoidance`); ``None`` checks nothing.
@@ -53,6 +57,7 @@ class SolveOptions:
     """
 
     tolerance: float | None = None
+    angle_tolerance: float = DEFAULT_ANGLE_TOL
     ordering: Ordering = Ordering.ALTERNATE
     iterations_per_attempt: int = 100
     ccd_sweeps: int = 2
@@ -66,6 +71,10 @@ class SolveOptions:
     def __post_init__(self) -> None:
         if self.tolerance is not None and not (math.isfinite(self.tolerance) and self.tolerance >= 0):
             raise OptionError("tolerance", self.tolerance, "a finite number ≥ 0 [m] or None")
+        if isinstance(self.angle_tolerance, bool) or not (
+                isinstance(self.angle_tolerance, (int, float)) and math.isfinite(self.angle_tolerance)
+                and self.angle_tolerance > 0):
+            raise OptionError("angle_tolerance", self.angle_tolerance, "a finite number > 0 [rad]")
         if not isinstance(self.ordering, Ordering):
             raise OptionError("ordering", self.ordering, "an Ordering")
         for name, least in (("iterations_per_attempt", 1), ("ccd_sweeps", 0), ("polish_steps", 0),

@@ -11,6 +11,10 @@ Mimic joints: the unknowns are the independent joints only. A leader's column is
 step is exact Gauss–Newton over the joints that are free; every trial pose is completed before
 its forward kinematics. A leader with followers never wraps by a whole turn (its followers
 would turn by the multiple of it).
+
+Orientation terms are entries like the positions: a term's residual is ``√w (d − v)`` and a
+revolute joint's column ``√w a × v`` (no lever arm), so the polish minimises the same cost as
+the sweeps.
 """
 
 from __future__ import annotations
@@ -153,9 +157,10 @@ def _linear_gain(r: list[float], cols: list[list[float]], free: list[int], dq: l
     return sum(map(mul, r, r)) - sum(map(mul, left, left))
 
 
-def _group_column(members, revolute: bool, axes, pos, e, roots, ntargets: int) -> list[float]:
+def _group_column(members, revolute: bool, axes, pos, e, roots, ntargets: int, terms) -> list[float]:
     """The chain-rule column of a leader whose followers carry targets: each member's column
-    (the leader's own and its followers') times its multiplier, summed."""
+    (the leader's own and its followers') times its multiplier, summed. ``ntargets`` counts the
+    entries, ``terms[k]`` are target ``k``'s orientation term entries."""
     col = [0.0] * (3 * ntargets)
     for member, m, mine in members:
         ax, ay, az = axes[member]
@@ -168,6 +173,12 @@ def _group_column(members, revolute: bool, axes, pos, e, roots, ntargets: int) -
                 col[3 * k] += w * (ay * vz - az * vy)
                 col[3 * k + 1] += w * (az * vx - ax * vz)
                 col[3 * k + 2] += w * (ax * vy - ay * vx)
+                for i in terms[k]:
+                    wi = m * roots[i]
+                    vx, vy, vz = e[i]
+                    col[3 * i] += wi * (ay * vz - az * vy)
+                    col[3 * i + 1] += wi * (az * vx - ax * vz)
+                    col[3 * i + 2] += wi * (ax * vy - ay * vx)
             else:
                 col[3 * k] += w * ax
                 col[3 * k + 1] += w * ay
@@ -188,7 +199,7 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
     the error stops falling (a local minimum, a limit or an unreachable target).
     """
     lower, upper, kind, wrap_kind = kernel.lower, kernel.upper, kernel.kind, kernel.wrap_kind
-    active, reaches = problem.active, problem.reaches
+    active, reaches, turns = problem.active, problem.reaches, problem.turns
     members, coupled = problem.members, problem.coupled
     has_followers = bool(kernel.mimic.followers)
     points, roots = problem.points, problem.roots
@@ -215,7 +226,8 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
         scale = 0.0
         for n, j in enumerate(active):
             if coupled[n]:
-                col = _group_column(members[n], kind[j] == REVOLUTE, axes, pos, e, roots, ntargets)
+                col = _group_column(members[n], kind[j] == REVOLUTE, axes, pos, e, roots, ntargets,
+                                    problem.target_terms)
                 cols.append(col)
                 scale += sum(map(mul, col, col))
                 continue
@@ -230,6 +242,12 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                     col[3 * k] = w * (ay * vz - az * vy)
                     col[3 * k + 1] = w * (az * vx - ax * vz)
                     col[3 * k + 2] = w * (ax * vy - ay * vx)
+                for i in turns[n]:  # d(R v)/dδ = a × v for a term's world vector v
+                    w = roots[i]
+                    vx, vy, vz = e[i]
+                    col[3 * i] = w * (ay * vz - az * vy)
+                    col[3 * i + 1] = w * (az * vx - ax * vz)
+                    col[3 * i + 2] = w * (ax * vy - ay * vx)
             else:
                 for k in reaches[n]:
                     w = roots[k]
