@@ -21,7 +21,7 @@ from robopose.errors import (
     ServoTimeout,
 )
 from robopose.model import Arm, Effector, Joint, JointKind, JointTree, Mimic, Pose, forward
-from robopose.solver import IKResult, Ordering, SolveOptions, solve, step
+from robopose.solver import IKResult, Ordering, SolveOptions, Target, solve, step
 
 __version__ = "0.1.0"
 
@@ -43,6 +43,7 @@ __all__ = [
     "ServoFault",
     "ServoTimeout",
     "SolveOptions",
+    "Target",
     "forward",
     "load_arm",
     "save_arm",
