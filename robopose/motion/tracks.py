@@ -39,7 +39,6 @@ from robopose.motion.interpolation import (
     SHAPE_OF,
     Interpolation,
     coefficients,
-    derivatives,
     pchip_slope,
 )
 from robopose.motion.poses import PartialPose
@@ -76,6 +75,7 @@ class Track:
     ``key_knots`` maps each key frame that sets the joint to its (arrival, departure) knot
     indices (equal without a hold). ``reach`` [unit] is, per segment, how far its curve may
     leave its end values (nonzero only for a smooth segment with a free or aligned tangent).
+    ``end_slopes`` (S, 2) [unit/s] are each segment's slopes at its start and its end.
     """
 
     times: np.ndarray
@@ -87,18 +87,16 @@ class Track:
     scale: float = 1.0
     key_knots: Mapping[int, tuple[int, int]] = field(default_factory=dict)
     reach: np.ndarray | None = None
+    end_slopes: np.ndarray | None = None
 
     def slopes_at(self, key: int) -> tuple[float, float]:
         """The curve's slopes [unit/s] arriving at key frame ``key`` and leaving it (after its
         hold): the end slope of the segment that arrives, the start slope of the one that
         leaves; 0 where there is none. Raises KeyError for a key that does not set the joint."""
         arrival, departure = self.key_knots[key]
-        slope_in = 0.0
-        if arrival > 0:
-            s = arrival - 1
-            h = float(self.times[arrival] - self.times[s])
-            slope_in = float(derivatives(self.coeffs[s], h)[0]) * self.scale
-        slope_out = float(self.coeffs[departure][1]) * self.scale if departure < len(self.coeffs) else 0.0
+        slopes = self.end_slopes if self.end_slopes is not None else np.zeros((len(self.shapes), 2))
+        slope_in = float(slopes[arrival - 1, 1]) if arrival > 0 else 0.0
+        slope_out = float(slopes[departure, 0]) if departure < len(slopes) else 0.0
         return slope_in, slope_out
 
     @property
@@ -158,6 +156,10 @@ def _track(keys: Sequence[KeySpec], name: str, default: float) -> Track:
             widened[segment] = True
         (m0 if end == 0 else m1)[segment] = value
     coeffs = coefficients(shapes, vs[:-1], vs[1:], h, m0, m1) if len(h) else np.zeros((0, 4))
+    line = shapes == LINE
+    with np.errstate(over="ignore"):
+        secant = np.where(line, coeffs[:, 1], 0.0)
+        end_slopes = np.stack([np.where(line, secant, m0), np.where(line, secant, m1)], axis=1) * scale
     reach = None
     if widened.any():
         with np.errstate(over="ignore"):
@@ -165,8 +167,8 @@ def _track(keys: Sequence[KeySpec], name: str, default: float) -> Track:
         reach = np.where(widened, np.minimum(extra, np.finfo(float).max), 0.0)
         _readonly(reach)
     arrays = (t, v, shapes, coeffs, np.array(first, dtype=int), np.array(last, dtype=int))
-    _readonly(*arrays)
-    return Track(*arrays, scale=scale, key_knots=key_knots, reach=reach)
+    _readonly(*arrays, end_slopes)
+    return Track(*arrays, scale=scale, key_knots=key_knots, reach=reach, end_slopes=end_slopes)
 
 
 def _tangent_sides(keys: Sequence[KeySpec], name: str, key_knots: Mapping[int, tuple[int, int]],
