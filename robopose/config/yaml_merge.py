@@ -350,4 +350,13 @@ def merge_text(doc: YamlText, new: Any, renames: Mapping[str, str] | None = None
         raise CannotMerge("the file holds no YAML document")
     merger = _Merger(doc, renames or {})
     merger.merge(doc.root, new)
-    return merger.edits.apply(doc.text)
+    return _newlines_like(doc.text, merger.edits.apply(doc.text))
+
+
+def _newlines_like(original: str, text: str) -> str:
+    """``text`` with the line ends the user's file uses: inserted lines are written with LF, so
+    in a file whose lines end in CR LF (as Windows editors write them) they get CR LF too."""
+    crlf = original.count("\r\n")
+    if not crlf or crlf < original.count("\n") - crlf:
+        return text
+    return re.sub(r"(?<!\r)\n", "\r\n", text)

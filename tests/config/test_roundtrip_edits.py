@@ -132,3 +132,22 @@ def test_a_captured_pose_is_added_to_a_poses_file_as_one_line(tmp_path: Path) ->
     after = path.read_text()
     assert after.startswith(text) and after.count("\n") == text.count("\n") + 1
     assert "a_2: {joint1: 0.5" in after
+
+
+def test_a_windows_file_keeps_its_line_ends_on_every_inserted_line(tmp_path: Path) -> None:
+    path = tmp_path / "arm.yaml"
+    path.write_bytes(ARM.replace("\n", "\r\n").encode())
+    set_config_values(path, {("poses", "wave"): {"joint1": 0.5},
+                             ("servos", "joint1", "offset"): 0.01,
+                             ("mirror",): [{"left": "joint1", "right": "joint2", "sign": -1}]})
+    data = path.read_bytes()
+    assert data.count(b"\n") == data.count(b"\r\n")  # no bare LF anywhere
+    assert load_arm(path).named_pose("wave")["joint1"] == 0.5
+    assert _changed_lines(ARM, data.decode().replace("\r\n", "\n"))  # the edit landed
+
+
+def test_a_unix_file_gets_no_carriage_returns(tmp_path: Path) -> None:
+    path = tmp_path / "arm.yaml"
+    path.write_text(ARM)
+    set_config_values(path, {("poses", "wave"): {"joint1": 0.5}})
+    assert b"\r" not in path.read_bytes()
