@@ -7,10 +7,11 @@ from robopose.ui.dialogs import Dialogs
 from robopose.ui.editor.panel import PosePage, StatusBar, Viewport
 from robopose.ui.hardware.panel import HardwarePage, StopOverlay
 from robopose.ui.panel import Help, Panel
+from robopose.ui.timeline.dope_panel import DopeSheet
 from robopose.ui.timeline.panel import TimelineStrip
 
 _PARTS: tuple[Panel, ...] = (Viewport(), PosePage(), HardwarePage(), TimelineStrip(),
-                             StatusBar())
+                             DopeSheet(), StatusBar())
 HELP: Help = tuple(entry for panel in (*_PARTS, Dialogs()) for entry in panel.help)
 
 # The STOP button last: drawn over everything, first to see every key and click.

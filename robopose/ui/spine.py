@@ -37,17 +37,21 @@ from robopose.ui.hardware.state import (
 )
 from robopose.ui.state import EditorState, Entry, EntryPurpose, Question
 from robopose.ui.timeline import commands as tc
+from robopose.ui.timeline import dope_commands as dk
 from robopose.ui.timeline import edit as te
 from robopose.ui.timeline import files as tf
 from robopose.ui.timeline.commands import TIMELINE_COMMANDS, TimelineCommand
+from robopose.ui.timeline.dope_edit import nearest
 from robopose.ui.timeline.files import FILE_COMMANDS, FileCommand
+from robopose.ui.timeline.sheet_sync import settle_sheet
 from robopose.ui.timeline.state import Focus, TimelineQuestion, TimelineState, rebase
 
 if TYPE_CHECKING:  # typing_extensions ships with mypy; nothing needs it at run time
     from typing_extensions import TypeIs
 
 TIMELINE_ENTRIES = frozenset({EntryPurpose.KEY_HOLD, EntryPurpose.ANIMATION_OPEN,
-                              EntryPurpose.ANIMATION_SAVE_AS, EntryPurpose.RENDER_FOLDER})
+                              EntryPurpose.ANIMATION_SAVE_AS, EntryPurpose.RENDER_FOLDER,
+                              EntryPurpose.MARKER_NAME})
 TIMELINE_QUESTIONS = {TimelineQuestion.DISCARD_FOR_OPEN: Question.DISCARD_ANIMATION_OPEN,
                       TimelineQuestion.DISCARD_FOR_NEW: Question.DISCARD_ANIMATION_NEW}
 _ASKED_BY_TIMELINE = frozenset(TIMELINE_QUESTIONS.values())
@@ -90,6 +94,7 @@ def _for_the_hardware(command: Command) -> TypeIs[HardwareCommand]:
 def _settled(before: EditorState, after: EditorState, command: Command) -> EditorState:
     """What follows every command: the undo focus, the animation over a new structure, and the
     panels' effects gathered into the one queue."""
+    after = settle_sheet(after, command)  # the dope sheet's room in the window and its focus
     if after.history.undo != before.history.undo:
         after = replace(after, focus=Focus.EDITOR)
     elif ((after.timeline.undo != before.timeline.undo
@@ -346,6 +351,9 @@ def timeline_entry(ts: TimelineState, purpose: EntryPurpose) -> Entry:
         text = str(ts.recent[0]) if ts.recent else ""
     elif purpose is EntryPurpose.ANIMATION_SAVE_AS:
         text = str(ts.path) if ts.path is not None else str(Path.cwd() / "animation.yaml")
+    elif purpose is EntryPurpose.MARKER_NAME:
+        marker = nearest(ts)
+        text = marker.name if marker is not None else ""
     else:
         stem = ts.path.stem if ts.path is not None else "animation"
         text = str(Path.cwd() / f"{stem}_frames")
@@ -356,8 +364,10 @@ def commit_timeline_entry(state: EditorState, entry: Entry) -> EditorState:
     """The typed ``entry`` (one of :data:`TIMELINE_ENTRIES`) applied to the timeline."""
     state = replace(state, entry=None)
     text = entry.text.strip()
-    command: tc.SetHold | tf.OpenFile | tf.SaveAnimationAs | tf.RenderFrames
-    if entry.purpose is EntryPurpose.KEY_HOLD:
+    command: tc.SetHold | tf.OpenFile | tf.SaveAnimationAs | tf.RenderFrames | dk.RenameMarker
+    if entry.purpose is EntryPurpose.MARKER_NAME:
+        command = dk.RenameMarker(text)
+    elif entry.purpose is EntryPurpose.KEY_HOLD:
         try:
             command = tc.SetHold(float(text))
         except ValueError:

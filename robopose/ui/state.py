@@ -84,6 +84,7 @@ class EntryPurpose(Enum):
     ANIMATION_OPEN = "animation file to open"
     ANIMATION_SAVE_AS = "file to save the animation as"
     RENDER_FOLDER = "folder for the rendered PNG frames"
+    MARKER_NAME = "new name of the marker nearest the playhead"
 
 
 @dataclass(frozen=True)

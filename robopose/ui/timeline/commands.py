@@ -1,6 +1,7 @@
 """The timeline panel's commands: small frozen dataclasses, applied by
 :func:`robopose.ui.timeline.edit.apply_timeline`. Times are [s]; poses are full poses of the
-arm's tree."""
+arm's tree. The dope sheet's commands (:mod:`robopose.ui.timeline.dope_commands`) are part
+of the union."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ from typing import get_args
 
 from robopose.model import Pose
 from robopose.motion import Interpolation, PartialPose
+from robopose.ui.timeline.dope_commands import SheetCommand
 from robopose.ui.timeline.layout import StripLayout
 
 
@@ -133,5 +135,6 @@ TimelineCommand = (
     AddKey | AddLibraryKey | KeyFromInterpolated | DeleteKey | SelectKey | SetInterpolation
     | SetHold | MoveKey | Scrub | TogglePlay | ToggleLoop | ChangeSpeed | Advance | ToggleOnion
     | Retime | TimelineUndo | TimelineRedo | StripPress | StripMotion | StripRelease
+    | SheetCommand  # the dope sheet's, the curves view's and the transport's
 )
 TIMELINE_COMMANDS = get_args(TimelineCommand)

@@ -11,10 +11,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 from robopose.errors import ModelError, RoboposeError
 from robopose.model import Pose
 from robopose.motion import Interpolation, Loop, PartialPose, PoseLibrary, Timeline, retime
+from robopose.ui.timeline import dope_edit
 from robopose.ui.timeline.commands import (
     AddKey,
     AddLibraryKey,
@@ -38,6 +40,7 @@ from robopose.ui.timeline.commands import (
     ToggleOnion,
     TogglePlay,
 )
+from robopose.ui.timeline.dope_commands import SHEET_COMMANDS, SheetCommand
 from robopose.ui.timeline.files import FileCommand, apply_file_command
 from robopose.ui.timeline.layout import StripZone, key_at
 from robopose.ui.timeline.state import (
@@ -50,6 +53,10 @@ from robopose.ui.timeline.state import (
     snap,
     with_animation,
 )
+from robopose.ui.timeline.transport import advanced, start_time
+
+if TYPE_CHECKING:  # typing_extensions ships with mypy; nothing needs it at run time
+    from typing_extensions import TypeIs
 
 MIN_GAP = 0.01  # [s] a new key at the playhead this close to an existing key replaces its pose
 _CYCLE = (Interpolation.SMOOTH, Interpolation.EASE, Interpolation.LINEAR, Interpolation.STEP)
@@ -141,6 +148,8 @@ def select_key(state: TimelineState, offset: int) -> TimelineState:
 
 def set_interpolation(state: TimelineState, interpolation: Interpolation | None,
                       index: int | None) -> TimelineState:
+    if index is None and state.sheet.selection:
+        return dope_edit.set_selection_interpolation(state, interpolation)
     index = _index(state, index)
     if index is None:
         new = interpolation or _CYCLE[(_CYCLE.index(state.new_interpolation) + 1) % len(_CYCLE)]
@@ -154,6 +163,8 @@ def set_interpolation(state: TimelineState, interpolation: Interpolation | None,
 
 
 def set_hold(state: TimelineState, hold: float, index: int | None) -> TimelineState:
+    if index is None and state.sheet.selection:
+        return dope_edit.set_selection_hold(state, hold)
     index = _index(state, index)
     if index is None:
         return replace(state, message="select a key frame first")
@@ -210,8 +221,8 @@ def toggle_play(state: TimelineState) -> TimelineState:
         return replace(state, message="add two key frames to play a motion")
     playing = not state.playback.playing
     playhead = state.playhead
-    if playing and playhead >= state.duration - 1e-9:
-        playhead = 0.0  # play again from the start
+    if playing:  # from the playhead, or from the in point when outside the play range
+        playhead = start_time(state.transport, state.duration, playhead)
     return replace(state, playhead=playhead, playback=replace(state.playback, playing=playing),
                    message="playing" if playing else f"paused at {playhead:.2f} s")
 
@@ -231,36 +242,47 @@ def change_speed(state: TimelineState, steps: int) -> TimelineState:
 
 
 def advance(state: TimelineState, dt: float) -> TimelineState:
-    """The playhead moved on by ``dt`` [s] of wall time at the playback speed; at the end it
-    wraps when the animation loops, else playback stops there."""
+    """The playhead moved on by ``dt`` [s] of wall time at the playback speed; at the end of
+    the play range it wraps within the loop range when the animation loops, else playback
+    stops there."""
     if not state.playback.playing or not math.isfinite(dt) or dt <= 0:
         return state
-    d = state.duration
-    t = state.playhead + dt * state.playback.speed
-    if t < d:
+    t, playing = advanced(state.transport, state.duration, state.repeats, state.playhead,
+                          dt * state.playback.speed)
+    if playing:
         return replace(state, playhead=t)
-    if state.repeats and d > 0:
-        return replace(state, playhead=math.fmod(t, d))
-    return replace(state, playhead=d, playback=replace(state.playback, playing=False),
-                   message="end of the animation")
+    return replace(state, playhead=t, playback=replace(state.playback, playing=False),
+                   message="end of the animation" if t >= state.duration - 1e-9
+                   else f"end of the play range at {t:.2f} s")
 
 
 # -- history ---------------------------------------------------------------------------------
 
 
+def _markers_at(stack: tuple, steps: int, now: tuple) -> tuple:
+    """The markers kept with the last of ``steps`` history steps (aligned from the end)."""
+    return stack[-1] if len(stack) >= steps and stack else now
+
+
 def undo(state: TimelineState) -> TimelineState:
     if not state.undo:
         return replace(state, message="nothing to undo in the timeline")
+    markers = _markers_at(state.marker_undo, len(state.undo), state.markers)
     return with_animation(state, state.undo[-1], undo=state.undo[:-1],
                           redo=(*state.redo, state.animation), drag=None,
+                          markers=markers, marker_undo=state.marker_undo[:-1],
+                          marker_redo=(*state.marker_redo, state.markers),
                           message="timeline edit undone")
 
 
 def redo(state: TimelineState) -> TimelineState:
     if not state.redo:
         return replace(state, message="nothing to redo in the timeline")
+    markers = _markers_at(state.marker_redo, len(state.redo), state.markers)
     return with_animation(state, state.redo[-1], redo=state.redo[:-1],
                           undo=(*state.undo, state.animation), drag=None,
+                          markers=markers, marker_redo=state.marker_redo[:-1],
+                          marker_undo=(*state.marker_undo, state.markers),
                           message="timeline edit redone")
 
 
@@ -312,6 +334,10 @@ def release(state: TimelineState) -> TimelineState:
     return state
 
 
+def _for_the_sheet(command: TimelineCommand | FileCommand) -> TypeIs[SheetCommand]:
+    return isinstance(command, SHEET_COMMANDS)
+
+
 def _apply(state: TimelineState, command: TimelineCommand | FileCommand) -> TimelineState:
     match command:
         case AddKey(pose):
@@ -356,6 +382,8 @@ def _apply(state: TimelineState, command: TimelineCommand | FileCommand) -> Time
         case StripRelease():
             return release(state)
         case _:
+            if _for_the_sheet(command):
+                return dope_edit.apply_sheet(state, command)
             return apply_file_command(state, command)
 
 

@@ -13,7 +13,7 @@ import os
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Protocol, get_args
+from typing import Any, Protocol, get_args
 
 from robopose.config.files import read_text
 from robopose.errors import RoboposeError
@@ -21,6 +21,7 @@ from robopose.model import Arm
 from robopose.motion import Animation, Timeline
 from robopose.ui import effects as fx
 from robopose.ui.editor.recovery import write_atomic
+from robopose.ui.timeline.dope_state import TimeView
 from robopose.ui.timeline.state import (
     TimelineQuestion,
     TimelineState,
@@ -28,6 +29,7 @@ from robopose.ui.timeline.state import (
     new_animation,
     with_animation,
 )
+from robopose.ui.timeline.transport import Transport
 
 RECENT_LIMIT = 8
 RECENT_NAME = "recent_animations.txt"
@@ -180,7 +182,16 @@ def _fresh(state: TimelineState) -> TimelineState:
     arm_path = state.arm_file.name if state.arm_file is not None else state.animation.arm_path
     animation = new_animation(state.arm, arm_path)
     return with_animation(state, animation, saved=animation, path=None, undo=(), redo=(),
-                          selected=None, playhead=0.0, message="new animation")
+                          selected=None, playhead=0.0, message="new animation",
+                          **another_animation(state))
+
+
+def another_animation(state: TimelineState) -> dict[str, Any]:
+    """What goes with the animation when another one comes: the markers, ranges, the
+    sheet's selection, drag and zoom (its clipboard and what it shows stay)."""
+    sheet = replace(state.sheet, selection=frozenset(), drag=None, view=TimeView())
+    return {"markers": (), "marker_undo": (), "marker_redo": (), "transport": Transport(),
+            "sheet": sheet}
 
 
 def arm_path_for(state: TimelineState, path: Path) -> Path:
@@ -228,7 +239,7 @@ def answer(state: TimelineState, yes: bool) -> TimelineState:
 
 def opened(state: TimelineState, animation: Animation, path: Path) -> TimelineState:
     state = with_animation(state, animation, saved=animation, path=Path(path), undo=(), redo=(),
-                           selected=None, playhead=0.0, drag=None,
+                           selected=None, playhead=0.0, drag=None, **another_animation(state),
                            message=f"opened {path}: {len(animation.timeline)} key frames, "
                                    f"{animation.duration:.2f} s")
     return _remember(state, Path(path))

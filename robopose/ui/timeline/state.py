@@ -30,10 +30,12 @@ from robopose.motion import (
 from robopose.motion.collision_check import CollisionReport, check_collisions
 from robopose.ui.editor.collisions import checker_for
 from robopose.ui.effects import FileEffect
+from robopose.ui.timeline.dope_state import Marker, SheetState
+from robopose.ui.timeline.transport import Transport
 
 HISTORY_LIMIT = 200  # undo steps kept
 MIN_SPAN = 2.0  # [s] the shortest stretch of time the strip shows
-SPEEDS = (0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 4.0)  # playback speed factors offered
+SPEEDS = (0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0)  # playback speed factors offered
 MARK_RATE_HZ = 100.0  # [Hz] the pre-flight grid (the rate the driver streams at)
 
 
@@ -126,6 +128,12 @@ class TimelineState:
     effects: tuple[FileEffect, ...] = ()  # file work for the runner, gathered by the spine
     message: str = ""
     render_progress: tuple[int, int] | None = None  # (frames done, total) while rendering
+    sheet: SheetState = field(default_factory=SheetState)
+    transport: Transport = field(default_factory=Transport)
+    markers: tuple[Marker, ...] = ()  # in time order
+    # The markers at each undo (redo) step, aligned with ``undo`` (``redo``) from the end.
+    marker_undo: tuple[tuple[Marker, ...], ...] = ()
+    marker_redo: tuple[tuple[Marker, ...], ...] = ()
 
     @property
     def timeline(self) -> Timeline:
@@ -142,6 +150,12 @@ class TimelineState:
     @property
     def repeats(self) -> bool:
         return self.animation.loop.repeats
+
+    @property
+    def sheet_shown(self) -> bool:
+        """Whether the dope sheet is on screen (by default: while the animation has key
+        frames or a file)."""
+        return self.sheet.is_shown(len(self.timeline) > 0 or self.path is not None)
 
     def pose_at_playhead(self) -> Pose | None:
         """The interpolated pose under the playhead, or None without key frames."""
@@ -228,8 +242,15 @@ def with_animation(state: TimelineState, animation: Animation, **changes: Any) -
     selected = changes.pop("selected", state.selected)
     if selected is not None and not 0 <= selected < n:
         selected = n - 1 if n else None
+    sheet = changes.pop("sheet", state.sheet)
+    if sheet.selection:
+        timeline = animation.timeline
+        kept = frozenset((i, j) for i, j in sheet.selection
+                         if i < n and j in timeline.resolved(i))
+        if kept != sheet.selection:
+            sheet = replace(sheet, selection=kept)
     return replace(state, animation=animation, report=report, marks=marks, selected=selected,
-                   **changes)
+                   sheet=sheet, **changes)
 
 
 def edited(state: TimelineState, animation: Animation, message: str,
@@ -240,7 +261,9 @@ def edited(state: TimelineState, animation: Animation, message: str,
     if animation == before:
         return with_animation(state, animation, message=message, **changes)
     undo = (*state.undo, before)[-HISTORY_LIMIT:]
-    return with_animation(state, animation, undo=undo, redo=(), message=message, **changes)
+    markers = (*state.marker_undo, state.markers)[-HISTORY_LIMIT:]
+    return with_animation(state, animation, undo=undo, redo=(), marker_undo=markers,
+                          marker_redo=(), message=message, **changes)
 
 
 def initial_timeline(arm: Arm, animation: Animation | None = None, path: Path | None = None,
