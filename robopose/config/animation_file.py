@@ -127,7 +127,7 @@ def _tangents(tree: JointTree, pose: PartialPose, node: Node, version: int) -> T
             raise value.error(f"unknown joint {joint!r}; the arm's joints: {', '.join(tree.names)}")
         if joint not in pose:
             leader = tree.leader_of(joint)
-            why = (f"it follows {leader!r} (a mimic joint); its curve is {leader!r}'s" if leader
+            why = (f"it follows {leader!r} (a mimic joint), whose tangents shape it" if leader
                    else f"the key's pose sets {', '.join(pose) or 'none'}")
             raise value.error(f"joint {joint!r} has no key here to shape: {why}")
         tangents[joint] = _tangent(value)

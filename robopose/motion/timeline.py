@@ -258,8 +258,8 @@ class Timeline:
             raise ModelError(f"unknown joint {joint!r}; the arm's joints: {', '.join(self._tree.names)}")
         leader = self._tree.leader_of(joint)
         if leader is not None:
-            raise ModelError(f"joint {joint!r} follows {leader!r} (a mimic joint) and has no keys; "
-                             f"its curve is {leader!r}'s")
+            raise ModelError(f"joint {joint!r} follows {leader!r} (a mimic joint) and has no keys "
+                             f"(set tangents on {leader!r})")
         if joint not in self._resolved[index]:
             raise ModelError(f"key frame {index} at {self._keys[index].time:g} s does not set "
                              f"joint {joint!r}, so it has no tangent for it")
