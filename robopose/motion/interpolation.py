@@ -6,7 +6,8 @@ step whatever the interpolation:
 
 * ``STEP`` — a constant (the jump to the next value happens at the next knot);
 * ``LINEAR`` — a straight line;
-* ``SMOOTH`` — a cubic Hermite curve with monotone (Fritsch–Carlson / PCHIP) knot slopes;
+* ``SMOOTH`` — a cubic Hermite curve with monotone (Fritsch–Carlson / PCHIP) knot slopes,
+  unless a key's tangent sets another slope (:mod:`robopose.motion.tangents`);
 * ``EASE`` — a cubic Hermite curve with zero end slopes (smoothstep: ease in and out).
 """
 

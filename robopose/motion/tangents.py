@@ -39,6 +39,15 @@ class TangentMode(str, Enum):
     VECTOR = "vector"  # each side points at its neighbouring key (its secant)
 
 
+def as_mode(mode: TangentMode | str) -> TangentMode:
+    """``mode`` as a TangentMode; an unknown name is a ModelError listing the modes."""
+    try:
+        return TangentMode(mode)
+    except ValueError:
+        known = ", ".join(m.value for m in TangentMode)
+        raise ModelError(f"unknown tangent mode {mode!r}; modes: {known}") from None
+
+
 def _slope(value: object, what: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise ModelError(f"{what} must be a finite number [unit/s], got {value!r}")
@@ -58,11 +67,7 @@ class Tangent:
     out_slope: float | None = None
 
     def __post_init__(self) -> None:
-        try:
-            mode = TangentMode(self.mode)
-        except ValueError:
-            known = ", ".join(m.value for m in TangentMode)
-            raise ModelError(f"unknown tangent mode {self.mode!r}; modes: {known}") from None
+        mode = as_mode(self.mode)
         object.__setattr__(self, "mode", mode)
         given = [s for s in (self.in_slope, self.out_slope) if s is not None]
         if mode in (TangentMode.AUTO_CLAMPED, TangentMode.VECTOR):

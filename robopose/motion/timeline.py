@@ -22,7 +22,14 @@ from robopose.model import JointTree, Pose
 from robopose.motion.bounds import MAX_SAMPLES, MAX_TIME, require_time, sample_count
 from robopose.motion.interpolation import Interpolation
 from robopose.motion.poses import PartialPose, PoseLibrary, as_partial
-from robopose.motion.tangents import NO_TANGENTS, Tangent, TangentMap, TangentMode, stretch_factors
+from robopose.motion.tangents import (
+    NO_TANGENTS,
+    Tangent,
+    TangentMap,
+    TangentMode,
+    as_mode,
+    stretch_factors,
+)
 from robopose.motion.tracks import KeySpec, Tracks
 
 MIN_SEGMENT = 1e-6  # [s] the shortest motion between two key frames
@@ -217,6 +224,18 @@ class Timeline:
         slope_in, slope_out = track.slopes_at(index)
         return KeyTangent(self._keys[index].tangents.mode(joint), slope_in, slope_out)
 
+    def shaped_sides(self, index: int, joint: str) -> tuple[bool, bool]:
+        """Whether joint ``joint``'s tangent at key frame ``index`` shapes the segment arriving
+        at the key and the one leaving it: True where that segment is smooth (a graph view
+        draws editable handles there). Raises as :meth:`tangents` does."""
+        self._check_keyed(index, joint)
+        track = self.tracks.tracks[self._tree.index(joint)]
+        arrival, departure = track.key_knots[index]
+        smooth = Interpolation.SMOOTH
+        arriving = arrival > 0 and self._keys[int(track.first_key[arrival - 1])].interpolation is smooth
+        leaving = departure < len(track.shapes) and self._keys[index].interpolation is smooth
+        return arriving, leaving
+
     def with_tangent(self, index: int, joint: str, mode: TangentMode | str,
                      in_slope: float | None = None, out_slope: float | None = None) -> Timeline:
         """A timeline with joint ``joint``'s tangent at key frame ``index`` set.
@@ -233,11 +252,7 @@ class Timeline:
         segments next to the key; it is kept (and saved) when they are not smooth.
         """
         self._check_keyed(index, joint)
-        try:
-            mode = TangentMode(mode)
-        except ValueError:
-            raise ModelError(f"unknown tangent mode {mode!r}; modes: "
-                             f"{', '.join(m.value for m in TangentMode)}") from None
+        mode = as_mode(mode)
         if mode is TangentMode.FREE and (in_slope is None or out_slope is None):
             now = self.tangents(index, joint)
             in_slope = now.in_slope if in_slope is None else in_slope
@@ -247,7 +262,7 @@ class Timeline:
             track = self.tracks.tracks[self._tree.index(joint)]
             arrival, departure = track.key_knots[index]
             sides = [now.in_slope] if arrival > 0 else []
-            sides += [now.out_slope] if departure < track.knots - 1 else []
+            sides += [now.out_slope] if departure < len(track.shapes) else []
             in_slope = sum(sides) / len(sides) if sides else 0.0
         tangent = Tangent(mode, in_slope, out_slope)
         return self._replace(index, tangents=self._keys[index].tangents.with_tangent(joint, tangent))

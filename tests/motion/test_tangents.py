@@ -332,3 +332,17 @@ def test_arm_caps_for_the_graph_view_come_from_the_arm():
     v = column(timeline, np.linspace(0.0, 0.99, 10), derivative=1)
     assert np.all(v > cap["shoulder"])  # the excess the view shades, with the pre-flight's verdict
     assert not check(arm, timeline).ok
+
+
+def test_shaped_sides_say_where_a_tangent_acts():
+    timeline = Timeline(TREE, [
+        Keyframe(0.0, PartialPose(TREE, {"shoulder": 0.0})),
+        Keyframe(1.0, PartialPose(TREE, {"shoulder": 1.0}), Interpolation.LINEAR),
+        Keyframe(2.0, PartialPose(TREE, {"elbow": 1.0})),  # masked: shoulder passes through
+        Keyframe(3.0, PartialPose(TREE, {"shoulder": 0.0})),
+    ])
+    assert timeline.shaped_sides(0, "shoulder") == (False, True)  # nothing arrives at the first key
+    assert timeline.shaped_sides(1, "shoulder") == (True, False)  # it leaves along a line
+    assert timeline.shaped_sides(3, "shoulder") == (False, False)  # arrives along key 1's line
+    with pytest.raises(ModelError, match="does not set joint 'shoulder'"):
+        timeline.shaped_sides(2, "shoulder")
