@@ -21,12 +21,13 @@ from robopose.errors import (
     ServoTimeout,
 )
 from robopose.model import Arm, Effector, Joint, JointKind, JointTree, Mimic, Pose, forward
-from robopose.solver import IKResult, Ordering, SolveOptions, Target, solve, step
+from robopose.solver import BatchResult, IKResult, Ordering, SolveOptions, Target, solve, solve_many, step
 
 __version__ = "0.1.0"
 
 __all__ = [
     "Arm",
+    "BatchResult",
     "BusError",
     "ConfigError",
     "Effector",
@@ -48,5 +49,6 @@ __all__ = [
     "load_arm",
     "save_arm",
     "solve",
+    "solve_many",
     "step",
 ]

@@ -1,0 +1,325 @@
+"""Batch inverse kinematics: :func:`solve_many` solves N independent problems at once.
+
+Every problem runs the attempts of :func:`~robopose.solver.solve` (a polish-only warm start, CCD
+from the start in each order, then restarts), but each attempt runs on all the problems still
+unsolved together, vectorised with numpy (:mod:`~robopose.solver.batch_ccd`,
+:mod:`~robopose.solver.batch_polish`): the per-call overhead of numpy is paid once per batch
+instead of once per problem. Problems drop out as they converge, so the cost follows the hard
+ones; the last few stragglers go to the single :func:`~robopose.solver.solve`, which a numpy pass
+over a handful of problems would not beat. See docs/solver.md, "Batch IK".
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import NamedTuple
+
+import numpy as np
+
+from robopose.errors import ModelError, OptionError
+from robopose.model import JointTree, Pose
+from robopose.solver.batch_ccd import Layout, complete, sweep
+from robopose.solver.batch_frames import V3, Arr, frames, needed_joints, positions
+from robopose.solver.batch_polish import Finish, measure, polish
+from robopose.solver.batch_seeds import Seeds
+from robopose.solver.ik import REPEATS_TO_GIVE_UP, SAME_ERROR, solve
+from robopose.solver.kernel import kernel_for
+from robopose.solver.options import DEFAULT_OPTIONS, Ordering, SolveOptions
+from robopose.solver.polish import polish as single_polish
+from robopose.solver.problem import Problem
+
+_CODES = {Ordering.ROOT_FIRST: 1, Ordering.TIP_FIRST: 2}
+
+#: At most this many problems still unsolved after the batch attempts from the start (and after
+#: each restart round) are handed to the single solver, one by one.
+SINGLE_FALLBACK = 16
+
+
+class BatchResult(NamedTuple):
+    """The outcome of :func:`solve_many` for N problems.
+
+    ``poses`` (N, joints) [rad or m] in tree order, followers set, inside the limits;
+    ``errors`` (N, targets) the distance [m] of each target's effector from its target, columns
+    in the order of ``effectors``; ``converged`` (N,) every positively weighted target within
+    the tolerance; ``iterations`` (N,) CCD sweeps plus polish trials over all attempts;
+    ``names`` the joint names of the columns of ``poses``.
+    """
+
+    poses: np.ndarray
+    errors: np.ndarray
+    converged: np.ndarray
+    iterations: np.ndarray
+    effectors: tuple[str, ...]
+    names: tuple[str, ...]
+
+    def pose(self, i: int) -> Pose:
+        """Problem ``i``'s result as a :class:`~robopose.model.Pose`."""
+        return Pose(self.names, self.poses[i])
+
+
+def _goals(tree: JointTree, targets: Mapping[str, object]) -> tuple[int, dict[str, Arr]]:
+    """The number of problems and each target as a float (N, 3) array, checked."""
+    if not targets:
+        raise ModelError("solve_many needs at least one target (effector → (N, 3) points [m])")
+    out: dict[str, Arr] = {}
+    count = None
+    first = ""
+    for name, value in targets.items():
+        tree.effector_index(name)  # UnknownNameError listing the effectors
+        try:
+            points = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            raise ModelError(f"targets[{name!r}] must be an (N, 3) array of points [m], got {value!r}",
+                             name) from None
+        if points.ndim != 2 or points.shape[1] != 3:
+            raise ModelError(f"targets[{name!r}] must be an (N, 3) array of points [m], got shape "
+                             f"{points.shape}", name)
+        if count is None:
+            count, first = points.shape[0], name
+        elif points.shape[0] != count:
+            raise ModelError(f"targets[{name!r}] has {points.shape[0]} points, targets[{first!r}] has "
+                             f"{count}: every target needs one point per problem", name)
+        bad = ~np.isfinite(points).all(axis=1)
+        if bad.any():
+            row = int(np.flatnonzero(bad)[0])
+            raise ModelError(f"targets[{name!r}][{row}] must be finite, got {points[row].tolist()}", name)
+        out[name] = points
+    assert count is not None
+    return count, out
+
+
+def _starts(tree: JointTree, start: object, count: int) -> Arr:
+    """The start poses as a (joints, N) array, clipped into the limits and completed."""
+    if isinstance(start, Pose):
+        rows = np.broadcast_to(tree.check_pose(start), (count, len(tree)))
+    elif isinstance(start, np.ndarray) or (isinstance(start, Sequence) and start
+                                           and not isinstance(start[0], Pose)):
+        rows = np.asarray(start, dtype=float)
+        if rows.shape == (len(tree),):
+            rows = np.broadcast_to(rows, (count, len(tree)))
+        elif rows.shape != (count, len(tree)):
+            raise ModelError(f"start must be one pose ({len(tree)},) or {count} poses ({count}, "
+                             f"{len(tree)}) in tree order, got shape {rows.shape}")
+    else:
+        poses = list(start)  # type: ignore[call-overload]
+        if len(poses) != count:
+            raise ModelError(f"start has {len(poses)} poses for {count} problems")
+        rows = np.array([tree.check_pose(p) for p in poses], dtype=float).reshape(count, len(tree))
+    q = np.clip(rows, tree.lower, tree.upper).T.copy()
+    return tree.mimic_map.complete(q.T).T.copy() if tree.followers else q
+
+
+def _columns_of(points: Arr) -> V3:
+    """An (N, 3) array as three contiguous (N,) arrays."""
+    return (np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1]),
+            np.ascontiguousarray(points[:, 2]))
+
+
+def _pick(goals: list[V3], idx: Arr) -> list[V3]:
+    """The goals of the problems ``idx``."""
+    return [(x[idx], y[idx], z[idx]) for x, y, z in goals]
+
+
+class _Best:
+    """The best pose found so far per problem and what it costs."""
+
+    def __init__(self, q: Arr, cost: Arr, worst: Arr) -> None:
+        self.q, self.cost, self.worst = q, cost, worst
+        self.repeats = np.zeros(cost.size, dtype=int)
+        self.iterations = np.zeros(cost.size, dtype=int)
+
+    def offer(self, idx: Arr, q: Arr, cost: Arr, worst: Arr, tol: float, count_repeats: bool) -> None:
+        """Take the poses ``q`` (joints × len(idx)) of problems ``idx`` where they are better."""
+        old = self.cost[idx]
+        better = ((worst <= tol) & (self.worst[idx] > tol)) | (cost < old * (1.0 - SAME_ERROR))
+        better |= (cost < old) & (worst <= tol)
+        take = idx[better]
+        self.q[:, take] = q[:, better]
+        self.cost[take], self.worst[take] = cost[better], worst[better]
+        self.repeats[take] = 0
+        if count_repeats:
+            same = ~better & (cost <= old * (1.0 + SAME_ERROR))
+            self.repeats[idx[same]] += 1
+
+
+#: How an attempt starts its rows: polish only, or CCD sweeps root first or tip first before it.
+POLISH_ONLY, ROOT_FIRST, TIP_FIRST = 0, 1, 2
+#: Polish steps of one batch attempt: a problem that converges takes 1–5 (measured on the
+#: OpenMANIPULATOR-X); one still short after this many is stuck and better restarted.
+BATCH_POLISH_STEPS = 8
+#: Trials (steps taken or refused) of one batch attempt's polish, and steps in a row gaining
+#: under half the error after which it counts as stuck.
+BATCH_TRIALS = 8
+BATCH_SLOW_STEPS = 2
+#: Attempts run side by side per unsolved problem in one restart round.
+ROUND = 4
+
+
+def _attempt(kernel, layout: Layout, q: Arr, goals, tol: float, options: SolveOptions, codes: Arr,
+             finish: Finish) -> tuple[Arr, Arr, Arr]:
+    """One attempt on every column of ``q`` (in place): the CCD sweeps ``codes`` asks for per
+    column (:data:`POLISH_ONLY`, :data:`ROOT_FIRST`, :data:`TIP_FIRST`), then the polish of all
+    of them together. Returns ``(cost, worst, iterations)`` per column."""
+    n = q.shape[1]
+    budget = options.iterations_per_attempt
+    used = np.zeros(n, dtype=int)
+    steps = options.polish_budget
+    sweeps = budget if steps is None else min(options.ccd_sweeps, budget)
+    cost, worst = measure(layout, positions(layout.anchors, *frames(kernel, layout.needed, q)[:2]), goals)
+    for code in (ROOT_FIRST, TIP_FIRST):
+        idx = np.flatnonzero(codes == code)
+        for _ in range(sweeps):
+            todo = idx[worst[idx] > tol]
+            if todo.size == 0:
+                break
+            whole = todo.size == n
+            sub = q if whole else q[:, todo]
+            sub_goals = goals if whole else _pick(goals, todo)
+            e = sweep(kernel, layout, sub, sub_goals, code == ROOT_FIRST)
+            if not whole:
+                q[:, todo] = sub
+            used[todo] += 1
+            new_cost, new_worst = measure(layout, e, sub_goals)
+            if steps is None:  # CCD alone: sweep while a sweep gains anything
+                idx = todo[new_cost < cost[todo] * (1.0 - 1e-12)]
+            cost[todo], worst[todo] = new_cost, new_worst
+    if steps is not None:
+        todo = np.flatnonzero(worst > tol)
+        swept = np.where(codes == POLISH_ONLY, 0, sweeps).max(initial=0)
+        left = min(steps, BATCH_POLISH_STEPS, budget - swept)
+        if todo.size and left > 0:
+            sub = q[:, todo]
+            sub_goals = _pick(goals, todo)
+            c2, w2, trials = polish(kernel, layout, sub, sub_goals, tol, left,
+                                    lambda i, values, k: finish(int(todo[i]), values, k),
+                                    BATCH_TRIALS, BATCH_SLOW_STEPS)
+            q[:, todo] = sub
+            cost[todo], worst[todo] = c2, w2
+            used[todo] += trials
+    return cost, worst, used
+
+
+def solve_many(
+    tree: JointTree,
+    start: Pose | np.ndarray | Sequence[Pose],
+    targets: Mapping[str, object],
+    options: SolveOptions = DEFAULT_OPTIONS,
+    *,
+    weights: Mapping[str, float] | None = None,
+    fallback: int = SINGLE_FALLBACK,
+) -> BatchResult:
+    """Solve N independent problems: move each effector of ``targets`` (name → (N, 3) points [m])
+    to its i-th point in problem i, from ``start`` (one pose for all, or N: an (N, joints) array
+    in tree order or a sequence of Poses).
+
+    ``options`` as for :func:`~robopose.solver.solve` (tolerance, ordering, sweeps, polish,
+    restarts, warm-start radius, seed; ``avoid_collisions`` is not supported here); ``weights``
+    (effector → weight ≥ 0) are the same for every problem. The attempts are those of
+    :func:`~robopose.solver.solve`, each run on every problem still unsolved at once: a
+    polish-only warm start where the start is close, CCD from the start in the first order,
+    then rounds of :data:`ROUND` attempts side by side per problem (the other order from the
+    start, half-turned, near the best pose, random starts) until ``options.restarts`` are spent.
+    Once at most ``fallback`` problems are left they are solved one by one with
+    :func:`~robopose.solver.solve` instead. Deterministic for a given seed. An unreachable
+    target is a normal result: ``converged`` False and the closest pose found.
+    """
+    if options.avoid_collisions is not None:
+        raise OptionError("avoid_collisions", options.avoid_collisions, "None for solve_many (use solve)")
+    if isinstance(fallback, bool) or not isinstance(fallback, int) or fallback < 0:
+        raise OptionError("fallback", fallback, "an integer ≥ 0")
+    count, points = _goals(tree, targets)
+    kernel = kernel_for(tree)
+    problem = Problem(tree, kernel, {name: (0.0, 0.0, 0.0) for name in points}, weights)
+    names = problem.names
+    layout = Layout(problem.active, problem.reaches, problem.below, problem.members, problem.coupled,
+                    problem.anchors, problem.weights,
+                    needed_joints(kernel, [j for j, _ in problem.anchors] + list(problem.active) + [
+                        m for group in problem.members for m, _, _ in group]))
+    goals: list[V3] = [_columns_of(points[name]) for name in names]
+    tol = options.tolerance_for(tree.reach)
+    start_q = _starts(tree, start, count)
+    e = positions(layout.anchors, *frames(kernel, layout.needed, start_q)[:2])
+    cost, worst = measure(layout, e, goals)
+    best = _Best(start_q.copy(), cost.copy(), worst.copy())
+
+    def single(i: int) -> Problem:
+        return Problem(tree, kernel, {name: points[name][i] for name in names}, weights)
+
+    def run(todo: Arr, blocks: list[tuple[Arr, int, bool]]) -> None:
+        """Attempts of the problems ``todo``: one block (start poses, code, whether a repeat of
+        the best error counts towards giving up) per kind, all run in one batch."""
+        if todo.size == 0 or not blocks:
+            return
+        idx = np.concatenate([todo] * len(blocks))
+
+        def finish(i: int, values: list[float], steps: int) -> tuple[float, float, int]:
+            c, w, used, _ = single_polish(kernel, single(int(idx[i])), values, tol, steps)
+            return c, w, used
+
+        q = np.concatenate([b[0] for b in blocks], axis=1)
+        complete(kernel, q)
+        codes = np.concatenate([np.full(todo.size, b[1]) for b in blocks])
+        if not options.polish:
+            codes[codes == POLISH_ONLY] = first
+        sub_goals = _pick(goals, idx)
+        c2, w2, used = _attempt(kernel, layout, q, sub_goals, tol, options, codes, finish)
+        np.add.at(best.iterations, idx, used)
+        for b, block in enumerate(blocks):  # one kind at a time: a problem appears once in each
+            rows = slice(b * todo.size, (b + 1) * todo.size)
+            best.offer(todo, q[:, rows], c2[rows], w2[rows], tol, block[2])
+
+    def pending() -> Arr:
+        return np.flatnonzero((best.worst > tol) & (best.repeats < REPEATS_TO_GIVE_UP))
+
+    first, other = ((ROOT_FIRST, TIP_FIRST) if options.ordering is Ordering.ALTERNATE
+                    else (_CODES[options.ordering],) * 2)
+    if options.polish:
+        warm = np.flatnonzero((worst > tol) & (worst <= options.warm_start_radius * tree.reach))
+        run(warm, [(start_q[:, warm], POLISH_ONLY, False)])
+    todo = pending()
+    run(todo, [(start_q[:, todo], first, False)])
+    far = np.zeros(count, dtype=bool)
+    for k, (x, y, z) in enumerate(goals):
+        if problem.weights[k] > 0.0:
+            far |= np.sqrt(x * x + y * y + z * z) > kernel.chain_reach[problem.effectors[k]] * (1.0 + 1e-9)
+    seeds = Seeds(kernel, problem.active, options.seed)
+    if options.ordering is Ordering.ALTERNATE:  # the other order for those no restart can help
+        todo = pending()
+        todo = todo[far[todo]]
+        run(todo, [(start_q[:, todo], other, True)])
+    restarts = options.restarts
+    round_ = 0
+    while True:
+        todo = pending()
+        todo = todo[~far[todo]]  # beyond the chain's length: no restart can help
+        if todo.size == 0:
+            break
+        blocks: list[tuple[Arr, int, bool]] = []
+        if round_ == 0 and options.ordering is Ordering.ALTERNATE:
+            blocks.append((start_q[:, todo], other, True))
+        kinds = min(ROUND, restarts)
+        restarts -= kinds
+        best_q = best.q[:, todo]
+        blocks += [(seeds.turned(best_q), POLISH_ONLY, True), (seeds.near(best_q), POLISH_ONLY, False),
+                   (seeds.random(todo.size), first, True), (seeds.random(todo.size), other, True)][:kinds]
+        if not blocks:
+            break
+        run(todo, blocks)
+        round_ += 1
+    todo = pending()
+    for i in todo[~far[todo]][:fallback]:
+        result = solve(tree, Pose(tree.names, start_q[:, i]), {name: points[name][i] for name in names},
+                       options, weights=weights)
+        best.iterations[i] += result.iterations
+        worst_single = max((d for name, d in result.errors.items()
+                            if problem.weights[names.index(name)] > 0.0), default=0.0)
+        best.offer(np.array([i]), result.pose.q[:, None], np.array([result.total_error]),
+                   np.array([worst_single]), tol, False)
+    e = positions(layout.anchors, *frames(kernel, layout.needed, best.q)[:2])
+    errors = np.column_stack([np.sqrt((x - g[0]) ** 2 + (y - g[1]) ** 2 + (z - g[2]) ** 2)
+                              for (x, y, z), g in zip(e, goals)])
+    _, worst = measure(layout, e, goals)
+    return BatchResult(best.q.T.copy(), errors, worst <= tol, best.iterations, names, tree.names)
+
+
+__all__ = ["SINGLE_FALLBACK", "BatchResult", "solve_many"]

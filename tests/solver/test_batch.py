@@ -1,0 +1,188 @@
+"""solve_many: batch results agree with single solves, starts in every form, bad input refused."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from robopose import BatchResult, load_arm, solve_many
+from robopose.errors import ModelError, OptionError, UnknownNameError
+from robopose.model import JointTree, forward
+from robopose.solver import CollisionAvoidance, SolveOptions, solve
+
+from .conftest import figure, omx, random_q, skew
+
+CONFIG = Path(__file__).resolve().parents[2] / "configs" / "openmanipulator_x.yaml"
+
+
+@pytest.fixture(scope="module")
+def omx_config() -> JointTree:
+    """The bundled OpenMANIPULATOR-X: its second finger mimics the first."""
+    return load_arm(CONFIG).tree
+
+
+def reached_targets(tree: JointTree, effectors: tuple[str, ...], count: int, seed: int):
+    """Targets [m] of ``count`` random in-limit poses, (N, 3) per effector."""
+    points = [forward(tree, random_q(tree, seed * 1000 + i)) for i in range(count)]
+    return {e: np.array([p[e] for p in points]) for e in effectors}
+
+
+def assert_agrees_with_single(tree: JointTree, result: BatchResult, start, targets, options) -> None:
+    """Each problem: the same convergence as solve, errors within the tolerance, limits held,
+    and the reported errors are those of the returned pose."""
+    tol = options.tolerance_for(tree.reach)
+    assert result.poses.shape == (len(result.converged), len(tree))
+    assert np.all(result.poses >= tree.lower - 1e-12) and np.all(result.poses <= tree.upper + 1e-12)
+    assert np.allclose(result.poses, tree.mimic_map.complete(result.poses))  # followers follow
+    for i in range(len(result.converged)):
+        one = {name: points[i] for name, points in targets.items()}
+        single = solve(tree, start, one, options)
+        assert bool(result.converged[i]) == single.converged, i
+        at = forward(tree, result.poses[i])
+        for k, name in enumerate(result.effectors):
+            assert result.errors[i, k] == pytest.approx(np.linalg.norm(at[name] - one[name]), abs=1e-12)
+            if single.converged:
+                assert result.errors[i, k] <= tol
+
+
+@pytest.mark.parametrize(
+    ("build", "effectors"),
+    [
+        (omx, ("end_effector",)),
+        (omx, ("end_effector", "gripper")),
+        (figure, ("head", "l_hand", "r_hand")),  # a branching tree with a prismatic spine
+        (skew, ("tip",)),  # tilted frames, oblique axes, a continuous joint
+    ],
+)
+def test_batch_equals_single_solves(build, effectors) -> None:
+    tree = build()
+    targets = reached_targets(tree, effectors, 40, seed=len(effectors))
+    options = SolveOptions()
+    result = solve_many(tree, tree.zero_pose(), targets, options)
+    assert result.converged.all()
+    assert result.effectors == effectors and result.names == tree.names
+    assert_agrees_with_single(tree, result, tree.zero_pose(), targets, options)
+
+
+@pytest.mark.parametrize("effectors", [("end_effector",), ("end_effector", "gripper_sub")])
+def test_mimic_gripper_of_the_bundled_arm(omx_config, effectors) -> None:
+    # targeting the follower's fingertip moves the gripper leader through the mimic rule
+    options = SolveOptions(tolerance=1e-3 * omx_config.reach)
+    targets = reached_targets(omx_config, effectors, 40, seed=7)
+    result = solve_many(omx_config, omx_config.zero_pose(), targets, options)
+    assert result.converged.all()
+    assert_agrees_with_single(omx_config, result, omx_config.zero_pose(), targets, options)
+    g, sub = omx_config.index("gripper"), omx_config.index("gripper_sub")
+    assert np.allclose(result.poses[:, sub], result.poses[:, g])
+
+
+def test_one_problem_and_every_form_of_start(omx_config) -> None:
+    targets = reached_targets(omx_config, ("end_effector",), 12, seed=3)
+    home = omx_config.pose(joint2=-1.05, joint3=0.35, joint4=0.7)
+    one = solve_many(omx_config, home, targets)
+    as_rows = solve_many(omx_config, np.tile(home.q, (12, 1)), targets)
+    as_vector = solve_many(omx_config, home.q, targets)
+    as_poses = solve_many(omx_config, [home] * 12, targets)
+    for other in (as_rows, as_vector, as_poses):
+        assert np.array_equal(other.poses, one.poses)
+        assert np.array_equal(other.converged, one.converged)
+    first = solve_many(omx_config, home, {"end_effector": targets["end_effector"][:1]})
+    assert first.poses.shape == (1, len(omx_config)) and first.errors.shape == (1, 1)
+    assert first.converged[0] and first.pose(0)["joint1"] == first.poses[0, 0]
+
+
+def test_each_problem_starts_from_its_own_pose(omx_config) -> None:
+    # starts on the targets' own poses: nothing to do, nothing moves
+    rng = np.random.default_rng(5)
+    starts = omx_config.clip(rng.uniform(omx_config.lower, omx_config.upper, (8, len(omx_config))))
+    targets = {"end_effector": np.array([forward(omx_config, q)["end_effector"] for q in starts])}
+    result = solve_many(omx_config, starts, targets)
+    assert result.converged.all() and np.array_equal(result.poses, starts)
+    assert np.all(result.iterations == 0)
+
+
+def test_warm_starts_along_a_line_stay_close(omx_config) -> None:
+    # samples of a line, each started from the joint-space blend of the end poses
+    a, b = omx_config.pose(joint2=-0.6, joint3=0.3, joint4=0.6).q, omx_config.pose(
+        joint1=0.5, joint2=-0.3, joint3=0.1, joint4=0.9).q
+    s = np.linspace(0.0, 1.0, 50)[:, None]
+    pa, pb = forward(omx_config, a)["end_effector"], forward(omx_config, b)["end_effector"]
+    line = {"end_effector": pa + (pb - pa) * s}
+    starts = a + (b - a) * s
+    options = SolveOptions(tolerance=1e-4 * omx_config.reach)
+    result = solve_many(omx_config, starts, line, options)
+    assert result.converged.all()
+    assert np.abs(np.diff(result.poses, axis=0)).max() < 0.1  # no branch flips between samples
+
+
+def test_unreachable_targets_come_back_unconverged_and_closest(omx_config) -> None:
+    options = SolveOptions(tolerance=1e-3 * omx_config.reach)
+    far = np.array([[0.6, 0.1, 0.2], [-0.5, -0.5, 0.1], [0.0, 0.0, -0.4]])
+    reachable = reached_targets(omx_config, ("end_effector",), 3, seed=11)["end_effector"]
+    targets = {"end_effector": np.vstack([far, reachable])}
+    result = solve_many(omx_config, omx_config.zero_pose(), targets, options)
+    assert result.converged.tolist() == [False] * 3 + [True] * 3
+    for i, point in enumerate(far):
+        single = solve(omx_config, omx_config.zero_pose(), {"end_effector": point}, options)
+        assert result.errors[i, 0] == pytest.approx(single.errors["end_effector"], rel=1e-3)
+    assert np.all(result.poses >= omx_config.lower) and np.all(result.poses <= omx_config.upper)
+
+
+def test_weights_are_used(omx_config) -> None:
+    # two targets that cannot both be reached: the heavier one wins
+    targets = {"end_effector": np.array([[0.2, 0.0, 0.1]]), "gripper": np.array([[0.0, 0.2, 0.3]])}
+    heavy = solve_many(omx_config, omx_config.zero_pose(), targets, weights={"end_effector": 100.0})
+    light = solve_many(omx_config, omx_config.zero_pose(), targets, weights={"gripper": 100.0})
+    assert heavy.errors[0, 0] < light.errors[0, 0] and heavy.errors[0, 1] > light.errors[0, 1]
+
+
+def test_bad_input_is_refused_with_the_effector_and_the_shape(omx_config) -> None:
+    zero = omx_config.zero_pose()
+    with pytest.raises(ModelError, match=r"targets\['end_effector'\] must be an \(N, 3\).*shape \(4, 2\)"):
+        solve_many(omx_config, zero, {"end_effector": np.zeros((4, 2))})
+    with pytest.raises(ModelError, match=r"shape \(3,\)"):
+        solve_many(omx_config, zero, {"end_effector": [0.2, 0.0, 0.1]})
+    with pytest.raises(ModelError, match=r"targets\['gripper'\] has 2 points, targets\['end_effector'\] has"):
+        solve_many(omx_config, zero, {"end_effector": np.zeros((3, 3)), "gripper": np.zeros((2, 3))})
+    with pytest.raises(ModelError, match=r"targets\['end_effector'\]\[1\] must be finite"):
+        solve_many(omx_config, zero, {"end_effector": [[0.1, 0, 0], [math.nan, 0, 0]]})
+    with pytest.raises(UnknownNameError, match="hand"):
+        solve_many(omx_config, zero, {"hand": np.zeros((1, 3))})
+    with pytest.raises(ModelError, match=r"start must be one pose \(6,\) or 3 poses \(3, 6\).*\(2, 6\)"):
+        solve_many(omx_config, np.zeros((2, 6)), {"end_effector": np.zeros((3, 3))})
+    with pytest.raises(ModelError, match="start has 2 poses for 3 problems"):
+        solve_many(omx_config, [zero, zero], {"end_effector": np.zeros((3, 3))})
+    with pytest.raises(ModelError, match="at least one target"):
+        solve_many(omx_config, zero, {})
+    with pytest.raises(OptionError, match="fallback"):
+        solve_many(omx_config, zero, {"end_effector": np.zeros((1, 3))}, fallback=-1)
+
+
+def test_collision_avoidance_is_refused(omx_config) -> None:
+    from robopose.collision import CollisionChecker
+
+    arm = load_arm(CONFIG)
+    avoid = CollisionAvoidance(CollisionChecker(arm.tree, arm.collision), margin=0.005)
+    with pytest.raises(OptionError, match="avoid_collisions"):
+        solve_many(arm.tree, arm.tree.zero_pose(), {"end_effector": np.zeros((1, 3))},
+                   SolveOptions(avoid_collisions=avoid))
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), count=st.integers(1, 30))
+def test_targets_from_real_poses_are_reached(omx_config, seed, count) -> None:
+    # the fingertips too fix the whole pose, which rare targets make hard for solve as well
+    # (restarts find it or not): the property is asked of the end effector alone
+    rng = np.random.default_rng(seed)
+    poses = omx_config.clip(rng.uniform(omx_config.lower, omx_config.upper, (count, len(omx_config))))
+    targets = {"end_effector": np.array([forward(omx_config, q)["end_effector"] for q in poses])}
+    options = SolveOptions(tolerance=1e-4 * omx_config.reach)
+    result = solve_many(omx_config, omx_config.zero_pose(), targets, options)
+    assert result.converged.all()
+    assert np.all(result.errors <= 1e-4 * omx_config.reach)
+    assert np.all(result.poses >= omx_config.lower) and np.all(result.poses <= omx_config.upper)
