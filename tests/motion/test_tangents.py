@@ -346,3 +346,21 @@ def test_shaped_sides_say_where_a_tangent_acts():
     assert timeline.shaped_sides(3, "shoulder") == (False, False)  # arrives along key 1's line
     with pytest.raises(ModelError, match="does not set joint 'shoulder'"):
         timeline.shaped_sides(2, "shoulder")
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.lists(st.floats(-1e308, 1e308), min_size=2, max_size=5),
+       st.lists(st.sampled_from([1e-6, 0.01, 1.0, 1e6]), min_size=4, max_size=4),
+       st.lists(st.tuples(st.sampled_from(list(TangentMode)), st.floats(-1e308, 1e308),
+                          st.floats(-1e308, 1e308)), min_size=5, max_size=5))
+def test_samples_stay_finite_with_any_finite_values_and_slopes(values, gaps, tangents):
+    times = [0.0]
+    for gap in gaps[: len(values) - 1]:
+        times.append(times[-1] + gap)
+    timeline = line(values, times=times)
+    for i, (mode, a, b) in enumerate(tangents[: len(values)]):
+        slopes = {TangentMode.FREE: (a, b), TangentMode.ALIGNED: (a, None)}.get(mode, (None, None))
+        timeline = timeline.with_tangent(i, "shoulder", mode, *slopes)
+    q = column(timeline, np.linspace(0.0, times[-1], 201))
+    assert np.all(np.isfinite(q))
+    assert column(timeline, times) == pytest.approx(values, rel=1e-12, abs=1e-15)  # keys are hit
