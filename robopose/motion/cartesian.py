@@ -36,7 +36,7 @@ from robopose.motion.timeline import Timeline
 LINE_RATE_HZ = 100.0  # [Hz] the grid the joint values are solved on
 LINE_TOLERANCE = 1e-4  # the largest distance from the line, × the arm's reach
 SOLVE_TOLERANCE = 1e-5  # each solved sample's residual, × reach (room for the interpolation)
-MAX_STEP = 0.25  # [rad] per grid sample; a prismatic joint: this × reach [m]
+MAX_STEP = 0.15  # [rad] per grid sample (15 rad/s at 100 Hz); a prismatic joint: this × reach [m]
 MAX_REFINEMENTS = 8  # halvings of a grid interval where the interpolation strays
 
 
@@ -266,6 +266,11 @@ def _refined(line: _Line, chain: ChainJacobian, times: np.ndarray, q: np.ndarray
         order = np.argsort(np.concatenate([times, mids[stray]]), kind="stable")
         times = np.concatenate([times, mids[stray]])[order]
         q = np.concatenate([q, extra])[order]
-    raise line.error(PathFailure.UNREACHABLE, float(mids[stray[0]]),
-                     "cannot be interpolated within the tolerance (the arm turns too sharply there)",
-                     residual=float(off[stray[0]]))
+    i = int(stray[0])  # no curve between the samples stays on the line: the arm whips round
+    jump = np.abs(q[i + 1] - q[i])
+    j = int(np.argmax(jump))
+    step = float(q[i + 1, j] - q[i, j])
+    raise line.error(PathFailure.DISCONTINUOUS, float(mids[i]),
+                     f"{tree.names[j]} would flip, a step of {step:+.3g} within "
+                     f"{(times[i + 1] - times[i]) * 1000:.3g} ms that no curve follows on the line",
+                     joint=tree.names[j], step=step, residual=float(off[i]))

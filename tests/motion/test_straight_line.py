@@ -1,0 +1,187 @@
+"""Straight-line segments: the effector on the line at every sample, or a located failure."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from robopose.config import load_arm
+from robopose.model import Effector, Joint, JointKind, JointTree
+from robopose.model.kinematics import forward
+from robopose.motion import Animation, Interpolation, Keyframe, PartialPose, Timeline, cartesian, check
+from robopose.motion.cartesian import LINE_TOLERANCE, LinePath, PathError, PathFailure, StraightPaths
+from tests.helpers import CONFIGS
+
+OMX = load_arm(CONFIGS / "openmanipulator_x.yaml")
+ARM4 = ("joint1", "joint2", "joint3", "joint4")
+
+
+def six_dof() -> JointTree:
+    """A 6-DOF arm: base yaw, shoulder and elbow pitch, a roll-pitch-roll wrist, a tool point."""
+    y, x, z = (0, 1, 0), (1, 0, 0), (0, 0, 1)
+    joints = [
+        Joint("base", None, JointKind.REVOLUTE, z, (0, 0, 0.1), lower=-3.0, upper=3.0),
+        Joint("shoulder", "base", JointKind.REVOLUTE, y, (0, 0, 0.05), lower=-2.0, upper=2.0),
+        Joint("elbow", "shoulder", JointKind.REVOLUTE, y, (0.25, 0, 0), lower=-2.5, upper=2.5),
+        Joint("roll1", "elbow", JointKind.REVOLUTE, x, (0.1, 0, 0), lower=-3.0, upper=3.0),
+        Joint("pitch", "roll1", JointKind.REVOLUTE, y, (0.1, 0, 0), lower=-2.0, upper=2.0),
+        Joint("roll2", "pitch", JointKind.REVOLUTE, x, (0.05, 0, 0), lower=-3.0, upper=3.0),
+    ]
+    return JointTree(joints, [Effector("tool", "roll2", (0.06, 0.0, 0.02))])
+
+
+def animation(tree: JointTree, a: dict, b: dict, effector: str, duration: float = 2.0,
+              interpolation: Interpolation = Interpolation.EASE, extra: tuple = ()) -> Animation:
+    keys = [Keyframe(0.0, PartialPose(tree, a), interpolation),
+            Keyframe(duration, PartialPose(tree, b)), *extra]
+    return Animation("arm.yaml", Timeline(tree, keys), paths=StraightPaths.of({0: LinePath(effector)}))
+
+
+def line_distances(anim: Animation, effector: str, rate: float) -> tuple[np.ndarray, np.ndarray]:
+    """(distance from the line [m], fraction along it) of every sample at ``rate`` in segment 0."""
+    tree = anim.tree
+    t0, t1 = anim.timeline[0].departure, anim.timeline[1].time
+    a, b = (forward(tree, anim.timeline.sample(t))[effector] for t in (t0, t1))
+    times, q = anim.sample_uniform(rate)
+    inside = (times >= t0) & (times <= t1)
+    points = np.array([forward(tree, row)[effector] for row in q[inside]])
+    length2 = float(np.dot(b - a, b - a))
+    u = (points - a) @ (b - a) / length2 if length2 > 0 else np.zeros(len(points))
+    off = np.linalg.norm(points - (a + np.clip(u, 0, 1)[:, None] * (b - a)), axis=1)
+    return off, u
+
+
+OMX_A = {"joint1": 0.6, "joint2": -0.2, "joint3": 0.1, "joint4": 1.0}
+OMX_B = {"joint1": -0.6, "joint2": 0.2, "joint3": 0.2, "joint4": 0.95}
+
+
+@pytest.mark.parametrize("rate", [100.0, 250.0, 1000.0, 37.0])
+def test_omx_effector_stays_on_the_line_at_every_sample(rate):
+    anim = animation(OMX.tree, OMX_A, OMX_B, "end_effector")
+    off, u = line_distances(anim, "end_effector", rate)
+    assert off.max() <= LINE_TOLERANCE * OMX.tree.reach
+    assert np.all(np.diff(u) >= -1e-9)  # it moves one way along the line
+    assert u[0] == pytest.approx(0.0, abs=1e-9) and u[-1] == pytest.approx(1.0, abs=1e-9)
+    # the keys are reached exactly: no jump where the straight segment meets the rest
+    np.testing.assert_array_equal(anim.sample(0.0).q, anim.timeline.sample(0.0).q)
+    np.testing.assert_allclose(anim.sample(2.0).q, anim.timeline.sample(2.0).q, atol=1e-12)
+
+
+def test_six_dof_tool_stays_on_the_line_and_arrives_at_the_key_pose():
+    tree = six_dof()
+    a = {"base": 0.4, "shoulder": -0.6, "elbow": 1.2, "roll1": 0.3, "pitch": 0.8, "roll2": -0.5}
+    b = {"base": -0.5, "shoulder": -0.2, "elbow": 0.7, "roll1": -0.4, "pitch": 1.1, "roll2": 0.6}
+    anim = animation(tree, a, b, "tool", duration=1.5)
+    for rate in (100.0, 400.0):
+        off, _ = line_distances(anim, "tool", rate)
+        assert off.max() <= LINE_TOLERANCE * tree.reach
+    # the redundant wrist follows the timeline into the next key's pose, not another one
+    np.testing.assert_allclose(anim.sample(1.49).q, anim.timeline.sample(1.49).q, atol=0.05)
+
+
+def test_linear_key_moves_at_a_constant_rate_along_the_line():
+    anim = animation(OMX.tree, OMX_A, OMX_B, "end_effector", interpolation=Interpolation.LINEAR)
+    off, u = line_distances(anim, "end_effector", 100.0)
+    assert off.max() <= LINE_TOLERANCE * OMX.tree.reach
+    np.testing.assert_allclose(np.diff(u), 1 / 200, atol=1e-5)
+
+
+def test_joints_off_the_chain_follow_their_own_tracks():
+    extra = (Keyframe(3.0, PartialPose(OMX.tree, {"gripper": 0.015})),)
+    a = {**OMX_A, "gripper": 0.0}
+    anim = animation(OMX.tree, a, OMX_B, "end_effector", extra=extra)
+    times, q = anim.sample_uniform(100.0)
+    g = OMX.tree.index("gripper")
+    np.testing.assert_allclose(q[:, g], anim.timeline.sample_many(times)[:, g])
+    assert not np.allclose(q[:, :4], anim.timeline.sample_many(times)[:, :4])
+
+
+values = st.floats(-1.0, 1.0, allow_nan=False)
+
+
+@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.tuples(*[values] * 4), st.tuples(*[values] * 4))
+def test_any_line_is_followed_within_the_tolerance_or_refused(a, b):
+    """Lines between random in-limit poses: on the line at every sample, or a PathError."""
+    pa, pb = dict(zip(ARM4, a)), dict(zip(ARM4, b))
+    pb["joint1"] = pa["joint1"] + 0.3 * pb["joint1"]
+    anim = animation(OMX.tree, pa, pb, "end_effector", duration=1.0)
+    try:
+        off, _ = line_distances(anim, "end_effector", 130.0)
+    except PathError as exc:
+        assert 0.0 <= exc.time <= 1.0 and 0.0 <= exc.distance <= exc.length + 1e-12
+        return
+    assert off.max() <= LINE_TOLERANCE * OMX.tree.reach
+
+
+def test_a_line_out_of_reach_fails_with_its_time_and_distance():
+    a = dict(zip(ARM4, (0.663, 0.918, 0.328, -0.369)))
+    b = dict(zip(ARM4, (0.649, -1.421, -0.204, -0.335)))
+    anim = animation(OMX.tree, a, b, "end_effector")
+    with pytest.raises(PathError) as caught:
+        anim.sample_uniform(100.0)
+    exc = caught.value
+    assert exc.failure is PathFailure.UNREACHABLE
+    assert 0.5 < exc.time < 1.5 and 0.1 < exc.distance < exc.length
+    assert exc.residual > LINE_TOLERANCE * OMX.tree.reach
+    assert f"at {exc.time:.3f} s, {exc.distance:.4f} m along the" in str(exc)
+    assert "leaves the reachable space" in str(exc)
+
+
+def test_a_line_through_a_branch_flip_fails_by_the_continuity_rule():
+    # from the front to behind the base, passing 1 mm beside its axis: joint1 must spin round
+    a = {"joint1": 0.02, "joint2": -1.2, "joint3": 0.3, "joint4": 0.0}
+    b = {"joint1": 3.0, "joint2": -1.2, "joint3": 0.3, "joint4": 0.0}
+    anim = animation(OMX.tree, a, b, "end_effector")
+    with pytest.raises(PathError) as caught:
+        anim.sample(1.0)
+    exc = caught.value
+    assert exc.failure is PathFailure.DISCONTINUOUS and exc.joint == "joint1"
+    assert abs(exc.step) > cartesian.MAX_STEP
+    assert 0.0 < exc.distance < exc.length
+    assert "joint1 would flip" in str(exc) and f"at {exc.time:.3f} s" in str(exc)
+
+
+def test_sampling_again_interpolates_and_never_solves_again(monkeypatch):
+    calls = []
+    solve = cartesian.solve_sample
+
+    def counted(*args, **kwargs):
+        calls.append(1)
+        return solve(*args, **kwargs)
+
+    monkeypatch.setattr(cartesian, "solve_sample", counted)
+    anim = animation(OMX.tree, OMX_A, {**OMX_B, "joint4": 0.9}, "end_effector", duration=1.7)
+    anim.sample_uniform(100.0)
+    solved = len(calls)
+    assert solved >= 170  # once per grid sample
+    for rate in (30.0, 100.0, 1000.0):
+        anim.sample_uniform(rate)
+    for t in np.linspace(0, 1.7, 50):
+        anim.sample(float(t))
+    assert len(calls) == solved
+
+
+def test_the_pre_flight_checks_the_straight_samples():
+    anim = animation(OMX.tree, OMX_A, OMX_B, "end_effector")
+    report = check(OMX, anim, 100.0)
+    plain = check(OMX, anim.timeline, 100.0)
+    _, q = anim.sample_uniform(100.0)
+    summary = {s.joint: s for s in report.joints}
+    j2 = OMX.tree.index("joint2")
+    assert summary["joint2"].lowest == pytest.approx(q[:, j2].min())
+    assert summary["joint2"].lowest != pytest.approx({s.joint: s for s in plain.joints}["joint2"].lowest)
+
+
+def test_a_path_needs_its_segment_and_a_known_effector():
+    tl = Timeline(OMX.tree, [Keyframe(0.0, PartialPose(OMX.tree, OMX_A)),
+                             Keyframe(1.0, PartialPose(OMX.tree, OMX_B))])
+    with pytest.raises(Exception, match="needs key frames 1 and 2"):
+        Animation("a.yaml", tl, paths=StraightPaths.of({1: LinePath("end_effector")}))
+    with pytest.raises(Exception, match="unknown effector 'hand'; the arm's effectors: end_effector"):
+        Animation("a.yaml", tl, paths=StraightPaths.of({0: LinePath("hand")}))
+    anim = Animation("a.yaml", tl, paths=StraightPaths.of({0: LinePath("end_effector")}))
+    assert not anim.with_timeline(tl.delete(1)).paths
+    assert anim.with_timeline(tl.scaled(2.0)).paths == anim.paths
