@@ -20,6 +20,7 @@ from robopose.motion import Animation
 from robopose.ui.document import Document
 from robopose.ui.draw.camera import ViewPreset
 from robopose.ui.effects import CaptureTarget
+from robopose.ui.hardware.calibration_state import CalibrationCommand
 from robopose.ui.hardware.state import HardwareCommand, HardwareState
 from robopose.ui.state import EntryPurpose
 from robopose.ui.timeline.commands import TimelineCommand
@@ -357,6 +358,6 @@ EditorCommand = (
     | TorqueSelected | ToggleSidePage | HardwareReport | CapturedPose | CycleTargetEffector
     | CopyPose | PastePose | Copied | Pasted
 )
-Command = EditorCommand | TimelineCommand | FileCommand | HardwareCommand
+Command = EditorCommand | TimelineCommand | FileCommand | HardwareCommand | CalibrationCommand
 
 EDITOR_COMMANDS = get_args(EditorCommand)

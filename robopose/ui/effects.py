@@ -17,6 +17,7 @@ from pathlib import Path
 from robopose.model import Arm
 from robopose.motion import Animation
 from robopose.ui.document import Document
+from robopose.ui.hardware.calibration_state import CalibrationResult
 
 # -- files -----------------------------------------------------------------------------------
 
@@ -156,12 +157,40 @@ class Hold:
     carries it out before anything else queued in the same frame."""
 
 
+class CalibrationAction(Enum):
+    BEGIN = "begin"  # the guided steps: torque off, step 1
+    NEXT = "next"  # the step is done
+    CANCEL = "cancel"  # abort: torque as it was, nothing written
+    ADOPT = "adopt"  # the servos' own calibration registers into the config
+    CLEAR = "clear"  # zero those registers, their effect into the config
+
+
+@dataclass(frozen=True)
+class Calibrate:
+    """A calibration step on the bus (the panel's calibration; ``margin`` [rad of servo
+    rotation] pulls measured limits in); back in the panel state, a result as
+    ``CalibrationMeasured``."""
+
+    action: CalibrationAction
+    margin: float = 0.0
+
+
+@dataclass(frozen=True)
+class WriteCalibration:
+    """Write ``result`` into the arm's config ``path`` as targeted edits and load the arm again
+    (None: onto ``arm`` in the editor); back as ``CalibrationWritten`` or ``...NotWritten``."""
+
+    path: Path | None
+    arm: Arm
+    result: CalibrationResult
+
+
 FileEffect = (WriteArm | WriteRecovery | DeleteRecovery | ReadAnimation | WriteAnimation
-              | WriteRecent | RenderAnimation)
+              | WriteRecent | RenderAnimation | WriteCalibration)
 BusEffect = (ListPorts | Connect | Disconnect | Torque | Live | ReleaseServos | CaptureMeasured
-             | PlayOnServos | Hold)
+             | PlayOnServos | Hold | Calibrate)
 ClipboardEffect = CopyText | ReadClipboard
 Effect = FileEffect | BusEffect | ClipboardEffect
 
 BUS_EFFECTS = (ListPorts, Connect, Disconnect, Torque, Live, ReleaseServos, CaptureMeasured,
-               PlayOnServos, Hold)
+               PlayOnServos, Hold, Calibrate)

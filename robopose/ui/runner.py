@@ -28,6 +28,8 @@ from robopose.ui.clipboard import Clipboard, MemoryClipboard
 from robopose.ui.document import Document
 from robopose.ui.draw.render import RenderSettings
 from robopose.ui.editor import recovery
+from robopose.ui.hardware.calibration_files import write_calibration
+from robopose.ui.hardware.calibration_state import CalibrationMeasured
 from robopose.ui.hardware.session import HardwareSession
 from robopose.ui.spine import apply, on_timeline
 from robopose.ui.state import EditorState
@@ -42,7 +44,7 @@ MAX_FRAME_DT = 0.25  # [s] a longer pause (a file dialog, a stall) does not jump
 # What the status line calls each kind of file work when it fails.
 _WHAT = {fx.WriteArm: "save", fx.WriteRecovery: "autosave", fx.DeleteRecovery: "discard",
          fx.ReadAnimation: "open", fx.WriteAnimation: "save", fx.WriteRecent: "remember",
-         fx.RenderAnimation: "render"}
+         fx.RenderAnimation: "render", fx.WriteCalibration: "calibrate"}
 
 
 class Storage(Protocol):
@@ -153,6 +155,8 @@ class Runner:
             case fx.WriteRecent(path, recent):
                 write_recent(path, recent)
                 return state
+            case fx.WriteCalibration():
+                return apply(state, write_calibration(effect))
             case fx.RenderAnimation(animation, folder):
                 if self.render is None:
                     self.render = RenderJob(animation, folder, self.render_settings)
@@ -191,10 +195,13 @@ class Runner:
              now: float) -> EditorState:
         h = session.run(replace(state.hardware, effects=bus), state.doc.pose, now,
                         state.timeline.animation, state.doc.arm)
-        captured = h.captured
+        captured, measured = h.captured, h.calibration.result
+        h = replace(h, calibration=replace(h.calibration, result=None))
         state = apply(state, c.HardwareReport(replace(h, captured=None)))
         if captured is not None:
             state = apply(state, c.CapturedPose(captured.pose, captured.target))
+        if measured is not None:
+            state = apply(state, CalibrationMeasured(measured))
         return state
 
     # -- start and end ---------------------------------------------------------------------

@@ -29,6 +29,12 @@ from robopose.ui.editor import clipboard_edit, editing, library, posing, session
 from robopose.ui.editor.picking import target_at
 from robopose.ui.effects import CaptureTarget
 from robopose.ui.hardware import state as hs
+from robopose.ui.hardware.calibration_edit import apply_calibration
+from robopose.ui.hardware.calibration_state import (
+    CALIBRATION_COMMANDS,
+    CALIBRATION_OUTCOMES,
+    CalibrationCommand,
+)
 from robopose.ui.hardware.state import (
     HARDWARE_COMMANDS,
     HardwareCommand,
@@ -60,7 +66,7 @@ _ASKED_BY_TIMELINE = frozenset(TIMELINE_QUESTIONS.values())
 # commands, a stop, and what time and the runner bring.
 MODAL = (c.Answer, c.SaveAndQuit, c.Cancel, c.EntryInput, c.EntryBackspace, c.EntryCommit, c.Resize, c.Tick,
          c.Saved, c.Failed, c.Motion, c.HardwareReport, c.CapturedPose, c.Copied, hs.Stop, tc.Advance,
-         tf.Opened, tf.SavedAnimation, tf.FileFailed, tf.RenderProgress)
+         tf.Opened, tf.SavedAnimation, tf.FileFailed, tf.RenderProgress, *CALIBRATION_OUTCOMES)
 _UNDO_STEPS = (c.Undo, c.Redo, tc.TimelineUndo, tc.TimelineRedo)
 _PANEL_COMMANDS = TIMELINE_COMMANDS + FILE_COMMANDS
 
@@ -78,6 +84,8 @@ def apply(state: EditorState, command: Command) -> EditorState:
                       message="STOP: the arm holds where it is")
     elif _for_the_hardware(command):
         out = replace(state, hardware=hs.apply_hardware(state.hardware, command))
+    elif _for_calibration(command):
+        out = apply_calibration(state, command)
     else:
         out = _editor(state, command)
     return _settled(state, out, command)
@@ -89,6 +97,10 @@ def _for_the_timeline(command: Command) -> TypeIs[TimelineCommand | FileCommand]
 
 def _for_the_hardware(command: Command) -> TypeIs[HardwareCommand]:
     return isinstance(command, HARDWARE_COMMANDS)
+
+
+def _for_calibration(command: Command) -> TypeIs[CalibrationCommand]:
+    return isinstance(command, CALIBRATION_COMMANDS)
 
 
 def _settled(before: EditorState, after: EditorState, command: Command) -> EditorState:

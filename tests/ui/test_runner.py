@@ -6,7 +6,7 @@ from typing import get_args
 
 import pytest
 
-from robopose.config import dump_arm, parse_arm, save_arm
+from robopose.config import dump_arm, load_arm, parse_arm, save_arm
 from robopose.config.animation_file import (
     dump_animation,
     load_animation,
@@ -20,6 +20,7 @@ from robopose.ui.clipboard import MemoryClipboard
 from robopose.ui.draw.render import RenderSettings
 from robopose.ui.editor import recovery
 from robopose.ui.effects import CaptureTarget
+from robopose.ui.hardware.calibration_state import CalibrationResult, CalStep
 from robopose.ui.hardware.session import HardwareSession
 from robopose.ui.hardware.state import LinkStatus
 from robopose.ui.runner import Runner
@@ -153,6 +154,21 @@ def test_render_animation_writes_frames_over_the_frames(state, tmp_path):
     assert "rendered 11 frames" in state.message and state.timeline.render_progress is None
 
 
+@case(fx.WriteCalibration)
+def test_write_calibration_edits_the_config_and_loads_the_arm_again(tmp_path):
+    path = tmp_path / "omx.yaml"
+    path.write_text(OMX_FILE.read_text())
+    arm = load_arm(path)
+    s = initial_state(arm, path=path)
+    result = CalibrationResult(((("servos", "joint1", "offset"), 0.25),),
+                               ("joint1: offset 0 -> 0.25 rad",))
+    out = Runner().carry_out(queue(s, fx.WriteCalibration(path, arm, result)))
+    assert load_arm(path).servo("joint1").offset == 0.25 and out.doc.arm == load_arm(path)
+    assert [line for line in path.read_text().splitlines() if "#" in line] == [
+        line for line in OMX_FILE.read_text().splitlines() if "#" in line]
+    assert "written into" in out.message and not out.dirty
+
+
 def test_file_work_without_its_storage_says_so(state, tmp_path):
     out = Runner().carry_out(queue(state, fx.WriteArm(state.doc.arm, state.path)))
     assert out.message == "save failed: saving is not available here"
@@ -228,6 +244,10 @@ def test_every_bus_effect(bus):
     keys = len(state.timeline.timeline)
     state = bus.frame(fx.CaptureMeasured(CaptureTarget.KEY))
     BUS_CASES[fx.CaptureMeasured] = len(state.timeline.timeline) == keys + 1
+    state = bus.frame(fx.Calibrate(fx.CalibrationAction.BEGIN))
+    began = state.hardware.calibration.step is CalStep.ZERO and torque(bus, 11) == 0
+    state = bus.frame(fx.Calibrate(fx.CalibrationAction.CANCEL))
+    BUS_CASES[fx.Calibrate] = began and not state.hardware.calibration.active
     state = bus.frame(fx.Disconnect())
     BUS_CASES[fx.Disconnect] = state.hardware.status is LinkStatus.DISCONNECTED
     assert all(BUS_CASES.values()), BUS_CASES
@@ -251,4 +271,4 @@ def test_playing_on_the_bus_moves_the_playhead_with_the_driver(bus):
 def test_the_cases_cover_every_effect_kind():
     assert set(FILE_CASES) | {fx.ListPorts, fx.Connect, fx.Torque, fx.Live, fx.Hold,
                               fx.ReleaseServos, fx.CaptureMeasured, fx.Disconnect,
-                              fx.PlayOnServos} == set(get_args(fx.Effect))
+                              fx.PlayOnServos, fx.Calibrate} == set(get_args(fx.Effect))

@@ -20,6 +20,7 @@ from robopose.ui.timeline import files as tf
 from robopose.ui.timeline.panel import strip_layout
 from robopose.ui.timeline.state import Focus
 
+from .calibration_support import calibration_cases
 from .dope_support import dope_cases
 from .timeline_support import omx_arm
 
@@ -171,6 +172,7 @@ def _cases(s):
         (hs.Capture(CaptureTarget.LIBRARY), queued(fx.CaptureMeasured)),
         (hs.PlayOnBus(), queued(fx.PlayOnServos)),
         (hs.Stop(), lambda b, a: a.effects == (fx.Hold(),) and "STOP" in a.message),
+        *calibration_cases(s),
         *dope_cases(s),  # the dope sheet's, curves view's and transport's
     ]
 

@@ -9,6 +9,8 @@ from robopose.ui import commands as c
 from robopose.ui.commands import Command
 from robopose.ui.effects import CaptureTarget
 from robopose.ui.hardware import state as hs
+from robopose.ui.hardware.calibration_keys import HELP as CALIBRATION_HELP
+from robopose.ui.hardware.calibration_keys import calibration_keys
 from robopose.ui.panel import Help, Key
 from robopose.ui.state import EditorState
 
@@ -19,6 +21,7 @@ HELP: Help = (
     ("Ctrl+T, Ctrl+Shift+T", "torque of all servos on/off; of the selected joint"),
     ("Ctrl+U, Ctrl+Shift+U", "teach: release the selected joint / all; the rest hold"),
     ("Ctrl+G, Ctrl+Shift+G", "measured pose as a key frame / into the pose library"),
+    CALIBRATION_HELP,
 )
 
 _PLAIN: dict[int, tuple[Command, Command]] = {
@@ -46,6 +49,9 @@ def hardware_keys(key: Key, state: EditorState) -> list[Command] | None:
     a question or an entry is open)."""
     if state.question is not None or state.entry is not None:
         return None
+    calibrating = calibration_keys(key, state.hardware.calibration)
+    if calibrating is not None:
+        return calibrating
     if key.ctrl:
         if key.key == pygame.K_t:
             if key.shift:

@@ -38,6 +38,7 @@ from robopose.errors import BusError, PortLost, ServoMismatch
 from robopose.model import Arm, Pose
 from robopose.motion import Animation, check
 from robopose.ui import effects as fx
+from robopose.ui.hardware.calibration_session import Calibrator
 from robopose.ui.hardware.playback import BusRun
 from robopose.ui.hardware.ports import (
     Connection,
@@ -81,6 +82,7 @@ class HardwareSession:
         self.spawn = spawn
         self.connection: Connection | None = None
         self.bus_run: BusRun | None = None
+        self.calibrator = Calibrator(self)  # the panel's calibration (its effects, its sampling)
         self._collision_said: object = None  # the collision hold the message last told of
         self._last_poll = -1e9
         self._poll_index = 0
@@ -136,6 +138,7 @@ class HardwareSession:
             if not isinstance(effect, fx.Hold):
                 state = self._guarded(state, partial(self._do, effect=effect, pose=pose,
                                                      now=now, animation=animation))
+        state = self.calibrator.tick(state)
         if self.bus_run is not None:
             state, finished, fault = self.bus_run.poll(state)
             if finished:
@@ -206,6 +209,8 @@ class HardwareSession:
 
     def _do(self, state: HardwareState, effect: fx.BusEffect, pose: Pose, now: float,
             animation: Animation | None) -> HardwareState:
+        if isinstance(effect, fx.Calibrate):
+            return self.calibrator.do(state, effect)
         match effect:
             case fx.ListPorts():
                 ports = (SIM_PORT, *self.list_ports())
@@ -343,6 +348,7 @@ class HardwareSession:
 
     def close(self) -> None:
         """Stop everything, hold the arm, and close the port."""
+        self.calibrator.close()  # torque back as it was before a calibration
         if self.bus_run is not None:
             with contextlib.suppress(BusError):
                 self.bus_run.stop()

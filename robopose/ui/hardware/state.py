@@ -9,13 +9,14 @@ mode in the state at once, and the session holds the arm in the same frame.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from enum import Enum
 from typing import get_args
 
 from robopose.model import Pose
 from robopose.ui import effects as fx
 from robopose.ui.effects import BusEffect, CaptureTarget
+from robopose.ui.hardware.calibration_state import CalibrationPanel, CalStep, idle
 
 SIM_PORT = "sim://"  # the simulated bus the editor builds for the arm
 STOP_SIZE = (128, 38)  # [px] the STOP button
@@ -95,6 +96,7 @@ class HardwareState:
     effects: tuple[BusEffect, ...] = ()  # bus work for the runner, gathered by the spine
     captured: Captured | None = None
     message: str = ""
+    calibration: CalibrationPanel = field(default_factory=CalibrationPanel)
 
     @property
     def connected(self) -> bool:
@@ -222,12 +224,18 @@ def play_on_bus(state: HardwareState) -> HardwareState:
 
 
 def stop(state: HardwareState) -> HardwareState:
-    """Live off and playback halted in the state now; the session holds the arm this frame."""
+    """Live off and playback halted in the state now; the session holds the arm this frame.
+    A calibration going is cancelled (torque as it was, nothing written)."""
+    if state.calibration.active and state.calibration.step is not CalStep.WRITING:
+        state = _ask(replace(state, calibration=idle(state.calibration)),
+                     fx.Calibrate(fx.CalibrationAction.CANCEL))
     return _ask(replace(state, live=False), fx.Hold(), "STOP: the arm holds")
 
 
 def apply_hardware(state: HardwareState, command: HardwareCommand) -> HardwareState:
     """The hardware panel's state after ``command`` (its bus work queued as effects)."""
+    if state.calibration.active and not isinstance(command, (Stop, RefreshPorts, SelectPort)):
+        return replace(state, message="calibrating: finish or cancel it (Esc) first")
     match command:
         case SelectPort(offset):
             return select_port(state, offset)

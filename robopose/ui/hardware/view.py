@@ -15,6 +15,7 @@ from robopose.model import JointKind, JointTree, Pose
 from robopose.ui.draw import primitives as pr
 from robopose.ui.draw.camera import Camera
 from robopose.ui.draw.geometry import arm_geometry
+from robopose.ui.hardware.calibration_view import calibration_lines
 from robopose.ui.hardware.state import HardwareState, LinkStatus, in_rect, stop_button_rect
 
 __all__ = ["draw_hardware_panel", "draw_measured", "draw_stop_button", "in_rect",
@@ -145,6 +146,8 @@ def hardware_panel_layout(hs: HardwareState, tree: JointTree, rect: tuple[int, i
     b.lines(["F10 connect / disconnect, Shift+F10 next port, Ctrl+F10 list ports"],
             theme.text_dim)
     b.lines(hs.check, theme.label)
+    for text, colour in calibration_lines(hs.calibration, theme):
+        b.lines([text], colour)
     if hs.fault:
         top = b.y
         b.y += 4
@@ -164,7 +167,9 @@ def hardware_panel_layout(hs: HardwareState, tree: JointTree, rect: tuple[int, i
     b.lines(["Ctrl+L live, Ctrl+T torque all, Ctrl+Shift+T torque of the selected joint",
              "Ctrl+U teach the selected joint (Ctrl+Shift+U all)",
              "Ctrl+G measured pose as key, Ctrl+Shift+G into the library",
-             "Ctrl+B play the animation on the bus"], theme.text_dim)
+             "Ctrl+B play the animation on the bus",
+             "Ctrl+K calibrate; Ctrl+Shift+K adopt, Ctrl+Alt+K clear the servos' calibration"],
+            theme.text_dim)
     if hs.stats:
         b.y += 4
         b.lines(["last run on the bus"], theme.text_dim)

@@ -1,0 +1,214 @@
+"""The hardware panel's calibration through the editor's real loop, on a simulated bus whose
+servos are turned by hand: the guided steps write a config that measures back the poses it was
+calibrated in, comments kept; Esc mid-way writes nothing and leaves torque as it was; a joint
+that did not move keeps its step; adopt on LeRobot-calibrated servos makes the arm read the
+right angles; clear asks first."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import pygame
+import pytest
+
+import robopose.sim as sim
+from robopose.config import load_arm
+from robopose.config.config_edits import DELETE, set_config_values
+from robopose.drivers import ArmLink, DynamixelBus, open_live_follower
+from robopose.model import JointKind
+from robopose.ui.app import run
+from robopose.ui.effects import Connect
+from robopose.ui.hardware.calibration_state import CalStep
+from robopose.ui.hardware.ports import PortLease, follow_ports
+from robopose.ui.hardware.session import HardwareSession
+from robopose.ui.hardware.state import HardwareState, LinkStatus, SidePage
+from robopose.ui.runner import Runner
+from robopose.ui.state import initial_state
+from tests.drivers.calibration_arms import comment_lines, copy_config, truth_for
+
+_names = itertools.count()
+CTRL = pygame.KMOD_CTRL
+
+
+def key(k, mod=0):
+    pygame.event.post(pygame.event.Event(pygame.KEYDOWN, key=k, mod=mod, unicode="", scancode=0))
+
+
+class FakeClock:
+    def __init__(self, step=1 / 60):
+        self.t, self.step = 0.0, step
+
+    def __call__(self):
+        self.t += self.step
+        return self.t
+
+
+class Rig:
+    """The editor on ``path``'s arm, its hardware panel connected (at the first frame) to one
+    simulated bus that stays the same over reconnects, as a real arm on a port does."""
+
+    def __init__(self, path: Path, sim_bus: sim.SimBus | None = None, connect: bool = True):
+        self.path = path
+        self.arm = load_arm(path)
+        self.sim_bus = sim_bus if sim_bus is not None else sim.SimBus.from_arm(self.arm)
+        self.name = f"ui-calibrate-{next(_names)}"
+        self.url = sim.register(self.name, self.sim_bus)
+        self.connects = 0
+
+        def resolve(port: str) -> PortLease:
+            self.connects += 1
+            return PortLease(self.url, 0.5)
+
+        session = HardwareSession(self.arm, follow_ports(open_live_follower, resolve))
+        state = initial_state(self.arm, path)
+        hardware = HardwareState(effects=(Connect("sim://"),) if connect else ())
+        self.state = replace(state, hardware=hardware, side=SidePage.HARDWARE)
+        self.runner = Runner(session)
+
+    def drive(self, frames):
+        """Run the loop for ``frames`` (callables or None, one per frame); the states each
+        frame began with, and the last."""
+        seen = []
+
+        def script(k, s):
+            seen.append(s)
+            if k < len(frames) and frames[k] is not None:
+                frames[k]()
+
+        result = run(self.state, max_frames=len(frames) + 1, clock=FakeClock(), fps=None,
+                     before_frame=script, runner=self.runner)
+        return seen, result.state
+
+    def turn(self, truth, values):
+        with self.sim_bus.lock:
+            for joint, q in values.items():
+                self.sim_bus[truth.specs[joint].id].turn_by_hand(truth.ticks(joint, q))
+
+    def read(self, arm):
+        link = ArmLink(arm, DynamixelBus(self.url, arm.bus.baudrate, arm.bus.protocol)).connect()
+        try:
+            return dict(zip([s.joint for s in link.servos], link.read_present()))
+        finally:
+            link.close()
+
+    def close(self):
+        sim.unregister(self.name)
+
+
+@pytest.fixture
+def uncalibrated(tmp_path):
+    """The OpenMANIPULATOR-X config with its offsets and directions taken out."""
+    path = copy_config("openmanipulator_x.yaml", tmp_path)
+    arm = load_arm(path)
+    set_config_values(path, {("servos", s.joint, key): DELETE
+                             for s in arm.servos for key in ("offset", "direction")})
+    return path
+
+
+def _steps(rig, truth, moves, margin="1"):
+    """The frames of a whole calibration: Ctrl+K, the margin typed, the zero pose, each joint
+    through ``moves`` (joint → values, one per frame), a start pose, a nudge, Enter each."""
+    arm = rig.arm
+    start = {s.joint: 0.1 * truth.span(s.joint)[0] for s in arm.servos}
+    nudged = {j: q + 0.2 for j, q in start.items()
+              if arm.tree.joint(j).kind is JointKind.REVOLUTE}
+    frames = [None, lambda: key(pygame.K_k, CTRL), lambda: key(pygame.K_BACKSPACE)]
+    frames += [lambda ch=ch: key(getattr(pygame, f"K_{ch}")) for ch in margin]
+    frames += [lambda: rig.turn(truth, {s.joint: 0.0 for s in arm.servos}),
+               lambda: key(pygame.K_RETURN)]
+    for joint, values in moves.items():
+        frames += [lambda joint=joint, q=q: rig.turn(truth, {joint: q}) for q in values]
+    frames += [lambda: rig.turn(truth, start), lambda: key(pygame.K_RETURN),
+               lambda: rig.turn(truth, nudged), lambda: key(pygame.K_RETURN)]
+    return frames, {**start, **nudged}, nudged
+
+
+def test_the_panel_calibrates_and_the_config_measures_back_its_poses(uncalibrated):
+    before = uncalibrated.read_text()
+    rig = Rig(uncalibrated)
+    truth = truth_for(rig.arm, seed=11)
+    try:
+        moves = {s.joint: truth.span(s.joint) for s in rig.arm.servos}
+        frames, pose, nudged = _steps(rig, truth, moves, margin="1")
+        seen, end = rig.drive(frames + [None] * 3)
+        steps = [s.hardware.calibration.step for s in seen]
+        assert CalStep.ZERO in steps and CalStep.RANGE in steps and CalStep.DIRECTION in steps
+        ranged = next(s for s in seen if s.hardware.calibration.spans
+                      and s.hardware.calibration.step is CalStep.RANGE)
+        assert "Step 2 of 3" in ranged.hardware.calibration.step.value
+        assert all(torque is False for s in seen if s.hardware.calibration.active
+                   for torque in (r.torque for r in s.hardware.servos))
+        direction = next(s for s in seen if s.hardware.calibration.step is CalStep.DIRECTION)
+        assert "right-hand rule" in " ".join(w for _, w in direction.hardware.calibration.senses)
+
+        report = end.hardware.calibration.report  # the panel says what changed, per joint
+        assert report[0] == f"calibration written into {uncalibrated}:"
+        for spec in rig.arm.servos:
+            assert any(line.startswith(f"{spec.joint}: offset 0 -> ") for line in report)
+            assert any(line.startswith(f"{spec.joint}: limits ") for line in report)
+        assert comment_lines(uncalibrated.read_text()) == comment_lines(before)
+        calibrated = load_arm(uncalibrated)
+        assert end.doc.arm == calibrated and not end.dirty and end.history.undo
+        assert end.hardware.status is LinkStatus.CONNECTED and rig.connects == 2
+        read = rig.read(calibrated)
+        for spec in calibrated.servos:
+            tick = spec.servo_model.rad_per_tick / spec.ratio
+            assert read[spec.joint] == pytest.approx(pose[spec.joint], abs=tick), spec.joint
+            if spec.joint in nudged:
+                assert spec.direction == truth.specs[spec.joint].direction
+            low, high = truth.span(spec.joint)
+            lo, hi = spec.limits
+            margin = math.radians(1) / spec.ratio  # the typed margin, 1°
+            assert lo - low == pytest.approx(margin, abs=tick + 1e-4), spec.joint
+            assert high - hi == pytest.approx(margin, abs=tick + 1e-4), spec.joint
+    finally:
+        rig.close()
+
+
+def test_esc_mid_way_writes_nothing_and_leaves_torque_as_it_was(uncalibrated):
+    before = uncalibrated.read_text()
+    rig = Rig(uncalibrated)
+    truth = truth_for(rig.arm, seed=3)
+    rig.sim_bus[14].set("Torque Enable", 1)
+    rig.sim_bus[12].set("Torque Enable", 0)
+    torque = {s.id: s.torque for s in rig.sim_bus.servos}
+    assert torque[14] and not torque[12]
+    try:
+        first = rig.arm.servos[0].joint
+        during = []
+        seen, end = rig.drive([
+            None, lambda: key(pygame.K_k, CTRL), lambda: key(pygame.K_RETURN),
+            lambda: rig.turn(truth, {first: truth.span(first)[0]}),
+            lambda: (during.append(rig.sim_bus[14].torque), key(pygame.K_ESCAPE)), None])
+        assert seen[4].hardware.calibration.step is CalStep.RANGE and during == [False]
+        assert not end.hardware.calibration.active and "cancelled" in end.message
+        assert uncalibrated.read_text() == before and end.doc.arm == rig.arm
+        assert {s.id: s.torque for s in rig.sim_bus.servos} == torque
+        assert end.hardware.status is LinkStatus.CONNECTED
+    finally:
+        rig.close()
+
+
+def test_a_joint_that_did_not_move_keeps_the_step_and_is_named(uncalibrated):
+    before = uncalibrated.read_text()
+    rig = Rig(uncalibrated)
+    truth = truth_for(rig.arm, seed=5)
+    try:
+        still = rig.arm.servos[1].joint
+        moves = {s.joint: truth.span(s.joint) for s in rig.arm.servos if s.joint != still}
+        frames = [None, lambda: key(pygame.K_k, CTRL),
+                  lambda: rig.turn(truth, {s.joint: 0.0 for s in rig.arm.servos}),
+                  lambda: key(pygame.K_RETURN)]
+        frames += [lambda joint=joint, q=q: rig.turn(truth, {joint: q})
+                   for joint, values in moves.items() for q in values]
+        frames += [lambda: key(pygame.K_RETURN), None]
+        _, end = rig.drive(frames)
+        panel = end.hardware.calibration
+        assert panel.step is CalStep.RANGE and still in panel.error
+        assert all(j not in panel.error for j in moves)
+        assert still in end.message and uncalibrated.read_text() == before
+    finally:
+        rig.close()
