@@ -12,9 +12,12 @@ step is exact Gauss–Newton over the joints that are free; every trial pose is 
 its forward kinematics. A leader with followers never wraps by a whole turn (its followers
 would turn by the multiple of it).
 
-Orientation terms are entries like the positions: a term's residual is ``√w (d − v)`` and a
-revolute joint's column ``√w a × v`` (no lever arm), so the polish minimises the same cost as
-the sweeps.
+Orientation terms (:mod:`robopose.solver.orientation`) minimise the same cost as the sweeps. A
+direction's rows are its term's: residual ``√w (d − v)``, a revolute joint's column ``√w a × v``
+(no lever arm; a slide turns nothing). A whole orientation's three terms would take nine rows;
+since its vectors ``v_i`` are orthonormal, ``Σ_i (a × v_i)·(b × v_i) = 2 a·b`` and
+``Σ_i (a × v_i)·(d_i − v_i) = a·Σ_i v_i × d_i``, so three rows, residual ``√(w/2) Σ_i v_i × d_i`` and
+column ``√(2w) a``, give the same normal equations and so the same step.
 """
 
 from __future__ import annotations
@@ -30,6 +33,8 @@ from robopose.solver.problem import Problem
 #: A step whose linear model gains less than this fraction of the error ends the polish.
 STATIONARY = 1e-8
 TAU = 2.0 * math.pi
+SQRT2 = math.sqrt(2.0)
+SQRT_HALF = math.sqrt(0.5)
 #: Damping of the first step, relative to the mean squared Jacobian column.
 INITIAL_DAMPING = 1e-4
 
@@ -157,11 +162,12 @@ def _linear_gain(r: list[float], cols: list[list[float]], free: list[int], dq: l
     return sum(map(mul, r, r)) - sum(map(mul, left, left))
 
 
-def _group_column(members, revolute: bool, axes, pos, e, roots, ntargets: int, terms) -> list[float]:
+def _group_column(members, revolute: bool, axes, pos, e, roots, blocks: int, spins) -> list[float]:
     """The chain-rule column of a leader whose followers carry targets: each member's column
-    (the leader's own and its followers') times its multiplier, summed. ``ntargets`` counts the
-    entries, ``terms[k]`` are target ``k``'s orientation term entries."""
-    col = [0.0] * (3 * ntargets)
+    (the leader's own and its followers') times its multiplier, summed. ``blocks`` counts the
+    row blocks (targets, then frames), ``spins[k]`` lists ``(block, entry, full)`` for the frames of
+    target ``k``."""
+    col = [0.0] * (3 * blocks)
     for member, m, mine in members:
         ax, ay, az = axes[member]
         px, py, pz = pos[member]
@@ -173,17 +179,62 @@ def _group_column(members, revolute: bool, axes, pos, e, roots, ntargets: int, t
                 col[3 * k] += w * (ay * vz - az * vy)
                 col[3 * k + 1] += w * (az * vx - ax * vz)
                 col[3 * k + 2] += w * (ax * vy - ay * vx)
-                for i in terms[k]:
-                    wi = m * roots[i]
-                    vx, vy, vz = e[i]
-                    col[3 * i] += wi * (ay * vz - az * vy)
-                    col[3 * i + 1] += wi * (az * vx - ax * vz)
-                    col[3 * i + 2] += wi * (ax * vy - ay * vx)
+                for b, i, full in spins[k] if spins else ():
+                    if full:
+                        wi = m * roots[i] * SQRT2
+                        col[3 * b] += wi * ax
+                        col[3 * b + 1] += wi * ay
+                        col[3 * b + 2] += wi * az
+                    else:
+                        wi = m * roots[i]
+                        vx, vy, vz = e[i]
+                        col[3 * b] += wi * (ay * vz - az * vy)
+                        col[3 * b + 1] += wi * (az * vx - ax * vz)
+                        col[3 * b + 2] += wi * (ax * vy - ay * vx)
             else:
                 col[3 * k] += w * ax
                 col[3 * k + 1] += w * ay
                 col[3 * k + 2] += w * az
     return col
+
+
+def _frame_rows(problem: Problem, e) -> list[float]:
+    """The residual rows of the frames: ``√w (d − v)`` for a direction, ``√(w/2) Σ v_i × d_i`` for
+    an orientation (three rows with the same normal equations as its nine, see the module)."""
+    r: list[float] = []
+    points, roots = problem.points, problem.roots
+    for _, entries, _ in problem.frames:
+        if len(entries) == 1:
+            i = entries[0]
+            w = roots[i]
+            vx, vy, vz = e[i]
+            dx, dy, dz = points[i]
+            r += (w * (dx - vx), w * (dy - vy), w * (dz - vz))
+            continue
+        sx = sy = sz = 0.0
+        for i in entries:
+            vx, vy, vz = e[i]
+            dx, dy, dz = points[i]
+            sx += vy * dz - vz * dy
+            sy += vz * dx - vx * dz
+            sz += vx * dy - vy * dx
+        w = roots[entries[0]] * SQRT_HALF
+        r += (w * sx, w * sy, w * sz)
+    return r
+
+
+def _spins(problem: Problem):
+    """Per target, ``(block, entry, full)`` of its frames; per active joint, those it turns."""
+    count = problem.count
+    per_target: list[list[tuple[int, int, bool]]] = [[] for _ in range(count)]
+    of_entry = {}
+    for f, (k, entries, _) in enumerate(problem.frames):
+        spin = (count + f, entries[0], len(entries) > 1)
+        per_target[k].append(spin)
+        for i in entries:
+            of_entry[i] = spin
+    per_joint = [tuple(dict.fromkeys(of_entry[i] for i in turned)) for turned in problem.turns]
+    return per_target, per_joint
 
 
 def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_steps: int, frames=None,
@@ -199,11 +250,13 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
     the error stops falling (a local minimum, a limit or an unreachable target).
     """
     lower, upper, kind, wrap_kind = kernel.lower, kernel.upper, kernel.kind, kernel.wrap_kind
-    active, reaches, turns = problem.active, problem.reaches, problem.turns
+    active, reaches = problem.active, problem.reaches
     members, coupled = problem.members, problem.coupled
     has_followers = bool(kernel.mimic.followers)
     points, roots = problem.points, problem.roots
-    ntargets = len(points)
+    count = problem.count
+    blocks = count + len(problem.frames)
+    spins, spun = _spins(problem) if problem.frames else ((), ())
     rots, pos, axes = frames or kernel.frames(q)
     e = problem.positions(kernel, rots, pos)
     cost, worst = problem.measure(e)
@@ -217,21 +270,22 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
     while worst > tol and steps < max_steps:
         steps += 1
         r: list[float] = []
-        for k in range(ntargets):
+        for k in range(count):
             w = roots[k]
             ex, ey, ez = e[k]
             tx, ty, tz = points[k]
             r += (w * (tx - ex), w * (ty - ey), w * (tz - ez))
+        if spins:
+            r += _frame_rows(problem, e)
         cols = []
         scale = 0.0
         for n, j in enumerate(active):
             if coupled[n]:
-                col = _group_column(members[n], kind[j] == REVOLUTE, axes, pos, e, roots, ntargets,
-                                    problem.target_terms)
+                col = _group_column(members[n], kind[j] == REVOLUTE, axes, pos, e, roots, blocks, spins)
                 cols.append(col)
                 scale += sum(map(mul, col, col))
                 continue
-            col = [0.0] * (3 * ntargets)
+            col = [0.0] * (3 * blocks)
             ax, ay, az = axes[j]
             if kind[j] == REVOLUTE:
                 px, py, pz = pos[j]
@@ -242,12 +296,17 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                     col[3 * k] = w * (ay * vz - az * vy)
                     col[3 * k + 1] = w * (az * vx - ax * vz)
                     col[3 * k + 2] = w * (ax * vy - ay * vx)
-                for i in turns[n]:  # d(R v)/dδ = a × v for a term's world vector v
-                    w = roots[i]
-                    vx, vy, vz = e[i]
-                    col[3 * i] = w * (ay * vz - az * vy)
-                    col[3 * i + 1] = w * (az * vx - ax * vz)
-                    col[3 * i + 2] = w * (ax * vy - ay * vx)
+                if spins:
+                    for b, i, full in spun[n]:
+                        if full:  # the three axis terms' normal equations: rows √(2w) a
+                            w = roots[i] * SQRT2
+                            col[3 * b], col[3 * b + 1], col[3 * b + 2] = w * ax, w * ay, w * az
+                        else:  # d(R v)/dδ = a × v for the direction's world vector v
+                            w = roots[i]
+                            vx, vy, vz = e[i]
+                            col[3 * b] = w * (ay * vz - az * vy)
+                            col[3 * b + 1] = w * (az * vx - ax * vz)
+                            col[3 * b + 2] = w * (ax * vy - ay * vx)
             else:
                 for k in reaches[n]:
                     w = roots[k]
