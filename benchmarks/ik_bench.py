@@ -1,19 +1,28 @@
-"""Inverse-kinematics benchmark: robopose.solve against ikpy on the same targets, same run.
+"""Inverse-kinematics benchmark: robopose.solve and solve_many against roboticstoolbox-python's
+C++ Levenberg–Marquardt (``ETS.ik_LM``) and ikpy on the same targets, same run.
 
 For every case, random in-limit configurations (seeded) give reachable targets; each is solved
 from the zero pose at tolerances 1e-3 and 1e-6 × the arm's reach. Success is checked with the
 model's own forward kinematics, not the solver's word, and every result is checked against the
 joint limits. The warm-start mode follows smooth paths (joint-space blends between random
 configurations), each solve starting from the previous solution, as when dragging in the editor.
+The batch section solves 1,000 OpenMANIPULATOR-X targets (configs/openmanipulator_x.yaml) in one
+``solve_many`` call from the zero pose, and 1,000 samples of a straight line, each started from
+the joint-space blend of the line's end poses, against rtb solving the same targets one by one.
 
-    python benchmarks/ik_bench.py              # 500 targets per case
+    python benchmarks/ik_bench.py              # 500 targets per case, then the batch section
     python benchmarks/ik_bench.py --quick      # 60 targets, fewer paths
-    python benchmarks/ik_bench.py --cases omx,tree --no-ikpy
+    python benchmarks/ik_bench.py --cases omx,tree --no-ikpy --no-rtb
+    python benchmarks/ik_bench.py --batch-only # the batch section alone
     python benchmarks/ik_bench.py --clock cpu  # this thread's CPU time: steadier on a busy machine
 
 Times are per solve call, wall clock by default. ``--clock cpu`` counts only the CPU time of the
 calling thread, which leaves out time the process waits for a core others are using (it would
-also leave out any helper threads ikpy's numpy started, in ikpy's favour).
+also leave out any helper threads ikpy's numpy started, in ikpy's favour). rtb's ETS is built
+from the same joint tree (``ik_cases.rtb_ets``) and its forward kinematics must match robopose's
+to 1e-9 m before it is timed; its tolerance is set so that its error measure ``½ |e|²`` below it
+means a position error below the case's tolerance. Without rtb or ikpy installed their rows are
+skipped with a note (``pip install '.[bench]'`` installs both).
 """
 
 from __future__ import annotations
@@ -31,10 +40,11 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from ik_cases import CASES, Case, ikpy_chain
+from ik_cases import CASES, CONFIGS, Case, check_rtb, ikpy_chain, rtb_ets
 
-from robopose.model import forward
-from robopose.solver import Ordering, SolveOptions, solve
+from robopose import load_arm
+from robopose.model import JointTree, forward
+from robopose.solver import Ordering, SolveOptions, solve, solve_many
 
 TOLERANCES = (1e-3, 1e-6)
 CLOCKS = {"wall": time.perf_counter, "cpu": time.thread_time}
@@ -86,15 +96,20 @@ class Tally:
         self.ok += error <= tol
         self.in_limits += inside
 
-    def row(self, label: str, ratio_to: Tally | None = None) -> str:
+    def row(self, label: str, peers: dict[str, Tally | None] | None = None) -> str:
         n = len(self.times)
         ms = np.array(self.times) * 1e3
         text = (
             f"  {label:<22} success {100.0 * self.ok / n:6.2f}%  median {np.median(ms):8.3f} ms"
             f"  p95 {np.percentile(ms, 95):8.3f} ms  in limits {self.in_limits}/{n}"
         )
-        if ratio_to is not None:
-            text += f"  ikpy/robopose median {np.median(ratio_to.times) / np.median(self.times):6.1f}×"
+        for name, peer in (peers or {}).items():
+            if peer is None:
+                continue
+            if name == "ikpy":  # robopose is the faster: the ratio reads as a speed-up
+                text += f"  ikpy/robopose median {peer.median / self.median:6.1f}×"
+            else:
+                text += f"  robopose/{name} median {self.median / peer.median:6.2f}×"
         return text
 
     @property
@@ -129,6 +144,57 @@ def ikpy_solver(case: Case) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
         return np.asarray(full[1:-1], dtype=float)
 
     return run
+
+
+def rtb_available() -> bool:
+    try:
+        import roboticstoolbox  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def rtb_solver(tree: JointTree, effector: str, tol: float) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+    """A function (target, start q) -> q using rtb's C++ ``ETS.ik_LM`` on the same chain, position
+    only (mask 1,1,1,0,0,0), limits on, its default iteration and search limits."""
+    ets, columns = rtb_ets(tree, effector)
+    gap = check_rtb(tree, effector, ets, columns)
+    if gap > 1e-9:
+        raise SystemExit(f"rtb's ETS of {effector} differs from robopose's FK by {gap:.3g} m: not timed")
+    cols = list(columns)
+    goal = np.eye(4)
+    mask = np.array([1.0, 1.0, 1.0, 0.0, 0.0, 0.0])
+
+    def run(target: np.ndarray, q0: np.ndarray) -> np.ndarray:
+        goal[:3, 3] = target
+        solution = ets.ik_LM(goal, q0=q0[cols], mask=mask, tol=0.5 * tol * tol)
+        q = q0.copy()
+        q[cols] = solution.q if hasattr(solution, "q") else solution[0]  # a tuple before rtb 1.5
+        return q
+
+    return run
+
+
+def run_rtb(case: Case, targets, tol: float) -> Tally:
+    run, zero, tally = rtb_solver(case.tree, case.effectors[0], tol), case.tree.zero_pose().q, Tally()
+    for t in targets:
+        start = clock()
+        q = run(t[case.effectors[0]], zero)
+        elapsed = clock() - start
+        tally.add(elapsed, worst_error(case, q, t), tol, inside(case, q))
+    return tally
+
+
+def warm_rtb(case: Case, paths, tol: float) -> Tally:
+    run, tally = rtb_solver(case.tree, case.effectors[0], tol), Tally()
+    for path in paths:
+        q = run(path[0][case.effectors[0]], case.tree.zero_pose().q)
+        for t in path[1:]:
+            start = clock()
+            q = run(t[case.effectors[0]], q)
+            elapsed = clock() - start
+            tally.add(elapsed, worst_error(case, q, t), tol, inside(case, q))
+    return tally
 
 
 def inside(case: Case, q: np.ndarray) -> bool:
@@ -178,12 +244,118 @@ def warm_ikpy(case: Case, paths, tol: float) -> Tally:
     return tally
 
 
+def ikpy_available() -> bool:
+    try:
+        import ikpy  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+#: The batch workload: OpenMANIPULATOR-X targets per call, and samples of the straight line.
+BATCH_TARGETS = 1000
+LINE_SAMPLES = 1000
+
+
+def batch_times(tree: JointTree, start, targets: dict[str, np.ndarray], options: SolveOptions, repeats: int):
+    """The result of ``solve_many`` and the median time [s] of ``repeats`` calls."""
+    times, result = [], None
+    for _ in range(repeats):
+        begin = clock()
+        result = solve_many(tree, start, targets, options)
+        times.append(clock() - begin)
+    assert result is not None
+    return result, float(np.median(times))
+
+
+def batch_check(tree: JointTree, result, targets: dict[str, np.ndarray], tol: float) -> tuple[float, int]:
+    """Success [%] by robopose's own forward kinematics, and the number of poses inside the limits."""
+    ok = inside = 0
+    for i, q in enumerate(result.poses):
+        points = forward(tree, q)
+        ok += max(float(np.linalg.norm(points[e] - t[i])) for e, t in targets.items()) <= tol
+        inside += bool(np.all(q >= tree.lower - 1e-9) and np.all(q <= tree.upper + 1e-9))
+    return 100.0 * ok / len(result.poses), inside
+
+
+def straight_line(tree: JointTree, samples: int, seed: int):
+    """A line between the effector points of two random poses half a radian apart per joint, its
+    ``samples`` points, and each sample's start: the joint-space blend of the two poses."""
+    rng = np.random.default_rng(seed)
+    a = tree.clip(rng.uniform(np.maximum(tree.lower, -2.0), np.minimum(tree.upper, 2.0)) * 0.5)
+    b = tree.clip(a + rng.uniform(-0.5, 0.5, len(tree)))
+    s = np.linspace(0.0, 1.0, samples)[:, None]
+    pa, pb = forward(tree, a)["end_effector"], forward(tree, b)["end_effector"]
+    return {"end_effector": pa + (pb - pa) * s}, tree.clip(a + (b - a) * s), float(np.linalg.norm(pb - pa))
+
+
+def batch_section(args) -> None:
+    """solve_many on the bundled OpenMANIPULATOR-X: random targets and a straight line."""
+    tree = load_arm(CONFIGS / "openmanipulator_x.yaml").tree
+    count = BATCH_TARGETS
+    rng = np.random.default_rng(args.seed + 500)
+    poses = tree.clip(rng.uniform(tree.lower, tree.upper, (count, len(tree))))
+    targets = {"end_effector": np.array([forward(tree, q)["end_effector"] for q in poses])}
+    zero = tree.zero_pose()
+    load = ", ".join(f"{v:.2f}" for v in os.getloadavg())
+    use_rtb = not args.no_rtb and rtb_available()
+    print(f"batch: configs/openmanipulator_x.yaml, {count} end_effector targets in one solve_many call from "
+          f"the zero pose ({args.clock} clock, median of {args.repeats} calls; load average {load})")
+    if not use_rtb:
+        why = "--no-rtb" if args.no_rtb else "roboticstoolbox-python not installed"
+        print(f"  (rtb rows skipped: {why})")
+    case = Case("omx-config", tree, ("end_effector",), True)
+    listed = [{"end_effector": p} for p in targets["end_effector"]]
+    for rel in TOLERANCES:
+        tol = rel * tree.reach
+        result, seconds = batch_times(tree, zero, targets, SolveOptions(tolerance=tol), args.repeats)
+        success, inside_count = batch_check(tree, result, targets, tol)
+        per = seconds / count
+        text = (f" tol {rel:g} × reach: solve_many {1e3 * seconds:7.2f} ms total, {1e3 * per:6.4f} ms"
+                f" per target, success {success:6.2f}%, in limits {inside_count}/{count}")
+        single = run_robopose(case, listed, tol, SolveOptions(tolerance=tol))
+        text += (f"; solve one by one median {1e3 * single.median:6.4f} ms"
+                 f" ({single.median / per:5.1f}× per target)")
+        print(text)
+        if use_rtb:
+            peer = run_rtb(case, listed, tol)
+            print(f"   rtb ik_LM one by one: median {1e3 * peer.median:6.4f} ms,"
+                  f" total {1e3 * sum(peer.times):7.2f} ms, success {100.0 * peer.ok / count:6.2f}%,"
+                  f" in limits {peer.in_limits}/{count};"
+                  f" solve_many per target / rtb median {per / peer.median:5.2f}×")
+    line, starts, length = straight_line(tree, LINE_SAMPLES, args.seed + 600)
+    print(f"batch: a straight line of {LINE_SAMPLES} samples ({1e3 * length:.0f} mm), each started from the "
+          "joint-space blend of its end poses")
+    for rel in TOLERANCES:
+        tol = rel * tree.reach
+        result, seconds = batch_times(tree, starts, line, SolveOptions(tolerance=tol), args.repeats)
+        success, inside_count = batch_check(tree, result, line, tol)
+        step = float(np.abs(np.diff(result.poses, axis=0)).max())
+        text = (f" tol {rel:g} × reach: solve_many {1e3 * seconds:7.2f} ms total, success {success:6.2f}%,"
+                f" in limits {inside_count}/{LINE_SAMPLES}, largest joint step between samples {step:.4f}")
+        print(text)
+        if use_rtb:
+            run = rtb_solver(tree, "end_effector", tol)
+            q = starts[0]
+            begin = clock()
+            for point in line["end_effector"]:
+                q = run(point, q)
+            total = clock() - begin
+            print(f"   rtb ik_LM along the line, each from the previous solution: {1e3 * total:7.2f} ms"
+                  f" total; solve_many / rtb {seconds / total:5.2f}×")
+    sys.stdout.flush()
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="60 targets and 3 short paths per case")
     parser.add_argument("--cases", default=",".join(CASES), help=f"comma-separated of {', '.join(CASES)}")
     parser.add_argument("--targets", type=int, help="targets per case (default 500, 60 with --quick)")
     parser.add_argument("--no-ikpy", action="store_true", help="skip the ikpy comparison")
+    parser.add_argument("--no-rtb", action="store_true", help="skip the roboticstoolbox-python comparison")
+    parser.add_argument("--no-batch", action="store_true", help="skip the solve_many section")
+    parser.add_argument("--batch-only", action="store_true", help="only the solve_many section")
+    parser.add_argument("--repeats", type=int, default=7, help="solve_many calls per batch row (median)")
     parser.add_argument(
         "--orderings", action="store_true",
         help="also time root-first and tip-first alone, and plain CCD (500 tip-first sweeps)",
@@ -193,7 +365,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     global clock
     clock = CLOCKS[args.clock]
-    names = [n.strip() for n in args.cases.split(",") if n.strip()]
+    names = [] if args.batch_only else [n.strip() for n in args.cases.split(",") if n.strip()]
     unknown = [n for n in names if n not in CASES]
     if unknown:
         parser.error(f"unknown case(s) {', '.join(unknown)}; cases: {', '.join(CASES)}")
@@ -204,6 +376,11 @@ def main(argv: list[str] | None = None) -> int:
         variants["robopose root-first"] = SolveOptions(ordering=Ordering.ROOT_FIRST)
         variants["robopose tip-first"] = SolveOptions(ordering=Ordering.TIP_FIRST)
         variants["plain CCD"] = PLAIN
+    have_ikpy, have_rtb = ikpy_available(), rtb_available()
+    if names and not args.no_ikpy and not have_ikpy:
+        print("(ikpy rows skipped: ikpy is not installed; pip install '.[bench]')")
+    if names and not args.no_rtb and not have_rtb:
+        print("(rtb rows skipped: roboticstoolbox-python is not installed; pip install '.[bench]')")
     for name in names:
         index = list(CASES).index(name)  # a case's targets do not depend on --cases
         case = CASES[name]
@@ -214,25 +391,36 @@ def main(argv: list[str] | None = None) -> int:
             f"{name}: {len(tree)} joints, reach {tree.reach:.3f} m, {count} targets from the zero pose"
             f" ({args.clock} clock; load average {load} on {os.cpu_count()} CPUs)"
         )
-        use_ikpy = case.serial and not args.no_ikpy
+        use_ikpy = case.serial and not args.no_ikpy and have_ikpy
+        use_rtb = case.serial and not args.no_rtb and have_rtb
         ikpy_runs = run_ikpy(case, targets) if use_ikpy else None
         for rel in TOLERANCES:
             tol = rel * tree.reach
             print(f" tol {rel:g} × reach = {tol:.3g} m")
-            peer = ikpy_tally(case, ikpy_runs, targets, tol) if ikpy_runs is not None else None
+            peers = {
+                "rtb": run_rtb(case, targets, tol) if use_rtb else None,
+                "ikpy": ikpy_tally(case, ikpy_runs, targets, tol) if ikpy_runs is not None else None,
+            }
             for label, options in variants.items():
-                print(run_robopose(case, targets, tol, options).row(label, peer))
-            if peer is not None:
-                print(peer.row("ikpy (defaults)"))
+                print(run_robopose(case, targets, tol, options).row(label, peers))
+            if peers["rtb"] is not None:
+                print(peers["rtb"].row("rtb ik_LM (C++)"))
+            if peers["ikpy"] is not None:
+                print(peers["ikpy"].row("ikpy (defaults)"))
         walk = smooth_paths(case, paths, steps, args.seed + 100 + index)
         for rel in TOLERANCES:
             tol = rel * tree.reach
             print(f" warm start, {paths} paths × {steps} steps, tol {rel:g} × reach")
-            peer = warm_ikpy(case, walk, tol) if use_ikpy else None
-            print(warm_robopose(case, walk, tol).row("robopose warm", peer))
-            if peer is not None:
-                print(peer.row("ikpy warm"))
+            peers = {"rtb": warm_rtb(case, walk, tol) if use_rtb else None,
+                     "ikpy": warm_ikpy(case, walk, tol) if use_ikpy else None}
+            print(warm_robopose(case, walk, tol).row("robopose warm", peers))
+            if peers["rtb"] is not None:
+                print(peers["rtb"].row("rtb ik_LM warm"))
+            if peers["ikpy"] is not None:
+                print(peers["ikpy"].row("ikpy warm"))
         sys.stdout.flush()
+    if not args.no_batch:
+        batch_section(args)
     return 0
 
 

@@ -2,7 +2,8 @@
 ``omx2``, which is the bundled OpenMANIPULATOR-X config exactly as the editor loads it.
 
 Each case is a :class:`~robopose.model.JointTree` plus, for serial chains, the same kinematics as
-an ikpy chain (URDF-style links) so both solvers see identical arms.
+an ikpy chain (URDF-style links) and as a roboticstoolbox ETS (:func:`rtb_ets`, checked against
+robopose's forward kinematics by :func:`check_rtb`) so every solver sees identical arms.
 """
 
 from __future__ import annotations
@@ -129,3 +130,64 @@ def ikpy_chain(tree: JointTree, effector: str):
     )
     mask = [False] + [True] * len(tree) + [False]
     return Chain(links, active_links_mask=mask, name=effector)
+
+
+def rtb_ets(tree: JointTree, effector: str):
+    """roboticstoolbox's ETS of the chain from the base of a serial ``tree`` to ``effector``:
+    per joint its origin (xyz, rpy) as a constant transform, then its motion (a rotation or a
+    slide along the joint's axis, turned onto z when it is not a coordinate axis), with the limits
+    in force; the effector's point last. :func:`check_rtb` compares its FK with robopose's."""
+    from roboticstoolbox import ET, ETS
+
+    eff = tree.effector(effector)
+    chain = tree.chain(eff.joint)
+    parts = []
+    for name in chain:
+        i = tree.index(name)
+        joint = tree.joints[i]
+        origin = np.array(tree.origins[i])
+        if not np.allclose(origin, np.eye(4)):
+            parts.append(ET.SE3(origin))
+        if joint.kind is JointKind.FIXED:
+            continue
+        axis = np.array(joint.axis, dtype=float)
+        qlim = [float(tree.lower[i]), float(tree.upper[i])]
+        revolute = joint.kind is JointKind.REVOLUTE
+        along = [k for k in range(3) if abs(axis[k]) == 1.0]
+        if along and (qlim[0] > -1e9 or not revolute):
+            k = along[0]
+            make = (ET.Rx, ET.Ry, ET.Rz)[k] if revolute else (ET.tx, ET.ty, ET.tz)[k]
+            parts.append(make(qlim=qlim, flip=bool(axis[k] < 0.0)))
+            continue
+        # a general axis: turn it onto z, move about z, turn back
+        z = np.array([0.0, 0.0, 1.0])
+        v = np.cross(z, axis)
+        s, c = np.linalg.norm(v), float(np.dot(z, axis))
+        if s < 1e-12:
+            turn = np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
+        else:
+            k_ = v / s
+            kx = np.array([[0, -k_[2], k_[1]], [k_[2], 0, -k_[0]], [-k_[1], k_[0], 0]])
+            turn = np.eye(3) + s * kx + (1 - c) * kx @ kx
+        onto, back = np.eye(4), np.eye(4)
+        onto[:3, :3], back[:3, :3] = turn, turn.T
+        parts += [ET.SE3(onto), (ET.Rz if revolute else ET.tz)(qlim=qlim), ET.SE3(back)]
+    point = np.array(eff.point, dtype=float)
+    if np.any(point):
+        parts.append(ET.SE3(np.block([[np.eye(3), point[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]])))
+    return ETS(parts), tuple(tree.index(n) for n in chain if tree.joint(n).kind is not JointKind.FIXED)
+
+
+def check_rtb(tree: JointTree, effector: str, ets, columns, samples: int = 200, seed: int = 0) -> float:
+    """The largest distance [m] between robopose's and the ETS's effector position over random
+    in-limit poses (the benchmark refuses to time a peer that disagrees by more than 1e-9 m)."""
+    from robopose.model import forward
+
+    rng = np.random.default_rng(seed)
+    lo, hi = np.maximum(tree.lower, -math.pi), np.minimum(tree.upper, math.pi)
+    worst = 0.0
+    for _ in range(samples):
+        q = tree.clip(rng.uniform(lo, hi))
+        theirs = np.asarray(ets.eval(q[list(columns)]))[:3, 3]
+        worst = max(worst, float(np.linalg.norm(theirs - forward(tree, q)[effector])))
+    return worst
