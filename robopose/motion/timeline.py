@@ -1,4 +1,4 @@
-"""Key frames and the immutable timeline that holds them.
+"""The immutable timeline that holds key frames (:mod:`robopose.motion.keyframe`).
 
 A key frame sits at ``time`` [s] and names a pose: a (possibly masked) :class:`PartialPose`
 or the name of a pose in the timeline's :class:`PoseLibrary`. It holds that pose for
@@ -12,69 +12,20 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, field, replace
-from typing import NamedTuple
+from dataclasses import replace
 
 import numpy as np
 
 from robopose.errors import ModelError
 from robopose.model import JointTree, Pose
-from robopose.motion.bounds import MAX_SAMPLES, MAX_TIME, require_time, sample_count
+from robopose.motion.bounds import MAX_SAMPLES, MAX_TIME, sample_count
 from robopose.motion.interpolation import Interpolation
+from robopose.motion.keyframe import MIN_SEGMENT, Keyframe, KeyTangent, reshaped
 from robopose.motion.poses import PartialPose, PoseLibrary, as_partial
-from robopose.motion.tangents import (
-    NO_TANGENTS,
-    Tangent,
-    TangentMap,
-    TangentMode,
-    as_mode,
-    stretch_factors,
-)
+from robopose.motion.tangents import Tangent, TangentMap, TangentMode, as_mode
 from robopose.motion.tracks import KeySpec, Tracks
 
-MIN_SEGMENT = 1e-6  # [s] the shortest motion between two key frames
-
-
-@dataclass(frozen=True)
-class Keyframe:
-    """A key frame: at ``time`` [s] the arm is at ``pose`` (a partial pose, or a library
-    pose name), stays there for ``hold`` [s], then follows ``interpolation`` to the next key.
-
-    ``tangents`` holds the joints whose tangent at this key is not auto-clamped (a mapping of
-    joint name to :class:`~robopose.motion.tangents.Tangent`, made a ``TangentMap``). A
-    timeline drops the entries of joints the key does not set."""
-
-    time: float
-    pose: PartialPose | str
-    interpolation: Interpolation = Interpolation.SMOOTH
-    hold: float = 0.0
-    tangents: TangentMap = field(default=NO_TANGENTS)
-
-    def __post_init__(self) -> None:
-        time = require_time(self.time, "key frame time")
-        hold = require_time(self.hold, f"the hold of the key frame at {time:g} s")
-        object.__setattr__(self, "time", time)
-        object.__setattr__(self, "hold", hold)
-        object.__setattr__(self, "interpolation", Interpolation(self.interpolation))
-        if not isinstance(self.tangents, TangentMap):
-            object.__setattr__(self, "tangents", TangentMap(self.tangents))
-        if not isinstance(self.pose, (PartialPose, str)) or self.pose == "":
-            raise ModelError("a key frame's pose is a PartialPose or a pose name")
-
-    @property
-    def departure(self) -> float:
-        """When the motion to the next key starts: ``time + hold`` [s]."""
-        return self.time + self.hold
-
-
-class KeyTangent(NamedTuple):
-    """A joint's tangent at a key as the curve has it: the stored ``mode`` and the slopes
-    [unit/s] the curve arrives with (``in_slope``) and leaves with (``out_slope``)."""
-
-    mode: TangentMode
-    in_slope: float
-    out_slope: float
-
+__all__ = ["MIN_SEGMENT", "KeyTangent", "Keyframe", "Timeline", "uniform_times"]
 
 class Timeline:
     """An immutable, time-ordered sequence of key frames over one joint tree.
@@ -362,26 +313,7 @@ class Timeline:
             if not (math.isfinite(d) and d >= MIN_SEGMENT):
                 raise ModelError(f"a segment lasts at least {MIN_SEGMENT:g} s, got {d!r}")
             keys.append(replace(key, time=keys[-1].departure + float(d)))
-        return self._with(self._reshaped(keys) if keep_shapes else keys)
-
-    def _reshaped(self, keys: Sequence[Keyframe]) -> list[Keyframe]:
-        """``keys`` (these key frames retimed) with every tangent scaled to keep its shape."""
-        old_times = [k.time for k in self._keys]
-        old_departures = [k.departure for k in self._keys]
-        new_times = [k.time for k in keys]
-        new_departures = [k.departure for k in keys]
-        out = list(keys)
-        for i, key in enumerate(keys):
-            if not key.tangents:
-                continue
-            scaled = {}
-            for joint, tangent in key.tangents.items():
-                sets = [joint in p for p in self._resolved]
-                f_in, f_out = stretch_factors(old_times, old_departures, sets, new_times,
-                                              new_departures, i)
-                scaled[joint] = tangent.scaled(f_in, f_out)
-            out[i] = replace(key, tangents=TangentMap(scaled))
-        return out
+        return self._with(reshaped(self._keys, self._resolved, keys) if keep_shapes else keys)
 
     def scaled(self, factor: float) -> Timeline:
         """Every time and hold multiplied by ``factor`` (> 1 plays slower), and every tangent
