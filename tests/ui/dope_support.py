@@ -108,3 +108,77 @@ def dope_cases(s):
 def with_selection(state, cells):
     ts = state.timeline
     return replace(state, timeline=replace(ts, sheet=replace(ts.sheet, selection=frozenset(cells))))
+
+
+def four_keys():
+    """The OpenMANIPULATOR-X with key frames at 0, 1, 2 and 3 s; the one at 1 s sets joint1
+    only (a partial key); the sheet is on screen and the playhead at 0 s."""
+    from robopose.motion import Keyframe, PartialPose, Timeline
+    from robopose.ui.state import initial_state
+    from robopose.ui.timeline.state import initial_timeline
+
+    from .timeline_support import omx_arm
+
+    arm = omx_arm()
+    tree = arm.tree
+    full = [n for n in tree.independent]
+    keys = [Keyframe(0.0, PartialPose(tree, {n: 0.0 for n in full})),
+            Keyframe(1.0, PartialPose(tree, {"joint1": 0.5})),
+            Keyframe(2.0, PartialPose(tree, {n: 0.2 for n in full})),
+            Keyframe(3.0, PartialPose(tree, {n: -0.2 for n in full}))]
+    timeline = initial_timeline(arm)
+    animation = timeline.animation.with_timeline(Timeline(tree, keys))
+    state = initial_state(arm)
+    state = replace(state, timeline=initial_timeline(arm, animation))
+    return settled(state)
+
+
+def key(k, mod=0, text=""):
+    pygame.event.post(pygame.event.Event(pygame.KEYDOWN, key=k, mod=mod, unicode=text))
+    if text:
+        pygame.event.post(pygame.event.Event(pygame.TEXTINPUT, text=text))
+
+
+def wheel(x, y, steps):
+    move(x, y)
+    pygame.event.post(pygame.event.Event(pygame.MOUSEWHEEL, x=0, y=steps, precise_y=steps,
+                                         flipped=False))
+
+
+def hold(mods):
+    """Hold ``mods`` (pygame.KMOD_*) for the pointer from now on (0 lets go)."""
+    pygame.key.set_mods(mods)
+
+
+def cells(state):
+    """Every (time, joint) set by a key, for comparing timelines."""
+    t = state.timeline.timeline
+    return sorted((round(t[i].time, 6), n) for i in range(len(t)) for n in t.resolved(i).names)
+
+
+class FakeClock:
+    def __init__(self, step=1 / 60):
+        self.t, self.step = 0.0, step
+
+    def __call__(self):
+        self.t += self.step
+        return self.t
+
+
+def drive(state, frames, **kwargs):
+    """Run the editor's real loop for ``frames`` (callables posting events, one per frame) and
+    return the states each frame began with, and the result. No modifier is held at first."""
+    from robopose.ui.app import run
+
+    seen = []
+
+    def script(frame, s):
+        seen.append(s)
+        if frame == 0:
+            pygame.key.set_mods(0)  # SDL keeps the modifiers of an earlier window
+        if frame < len(frames) and frames[frame] is not None:
+            frames[frame]()
+
+    result = run(state, max_frames=len(frames) + 1, clock=FakeClock(), fps=None,
+                 before_frame=script, **kwargs)
+    return seen, result

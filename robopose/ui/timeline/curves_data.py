@@ -16,6 +16,7 @@ import numpy as np
 from robopose.model import Arm
 from robopose.motion import Timeline
 from robopose.motion.mimic_limits import caps
+from robopose.ui.timeline.dope_cells import key_table
 
 SAMPLES = 240  # samples across the shown time
 
@@ -56,12 +57,13 @@ def value_range(arm: Arm, joints: tuple[str, ...], timeline: Timeline | None = N
         if math.isfinite(lo) and math.isfinite(hi):
             lows.append(lo)
             highs.append(hi)
-        if timeline is not None:
-            keyed = [timeline.resolved(i)[name] for i in range(len(timeline))
-                     if name in timeline.resolved(i)]
-            if keyed:
-                lows.append(min(keyed))
-                highs.append(max(keyed))
+        if timeline is not None and len(timeline):
+            table = key_table(timeline)
+            col = timeline.tree.names.index(name)
+            keyed = table.values[table.mask[:, col], col]
+            if keyed.size:
+                lows.append(float(keyed.min()))
+                highs.append(float(keyed.max()))
     if not lows:
         return (-math.pi, math.pi)
     lo, hi = min(lows), max(highs)

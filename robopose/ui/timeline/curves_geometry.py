@@ -4,9 +4,12 @@
 
 from __future__ import annotations
 
-from robopose.ui.timeline.curves_data import to_y, units_per_px, value_range
+import numpy as np
+
+from robopose.ui.timeline.curves_data import units_per_px, value_range
+from robopose.ui.timeline.dope_cells import key_table
 from robopose.ui.timeline.dope_layout import SheetLayout, curves_layout
-from robopose.ui.timeline.dope_state import Cell
+from robopose.ui.timeline.dope_state import Cell, SheetDragKind
 from robopose.ui.timeline.state import TimelineState
 
 MAX_CURVES = 6  # joints drawn at once
@@ -35,16 +38,22 @@ def key_points(ts: TimelineState, lay: SheetLayout, joints: tuple[str, ...], sta
     top, height = cl.graphs()[0]
     lo, hi = value_range(ts.arm, joints, ts.timeline)
     per_px = units_per_px(lo, hi, height)
+    table = key_table(ts.timeline)
+    names = ts.arm.tree.names
+    drag = ts.sheet.drag
+    moving = drag.selection if drag is not None and drag.kind is SheetDragKind.MOVE else ()
+    offset = drag.offset if moving and drag is not None else 0.0
     out = []
-    timeline = ts.timeline
-    for i, key in enumerate(timeline.keys):
-        if not start - 1e-9 <= key.time <= start + span + 1e-9:
-            continue
-        pose = timeline.resolved(i)
-        x = cl.time_to_x(key.time, start, span)
-        for name in joints:
-            if name in pose:
-                value = pose[name]
-                out.append(((i, name), x, float(to_y(value, lo, hi, top, height)), value,
-                            per_px, key.time))
+    visible = (table.times >= start - 1e-9) & (table.times <= start + span + 1e-9)
+    scale = cl.axis_width / max(span, 1e-9)
+    for name in joints:
+        col = names.index(name)
+        keys = np.nonzero(visible & table.mask[:, col])[0]
+        times = table.times[keys] + np.array([offset if (int(i), name) in moving else 0.0
+                                              for i in keys])
+        values = table.values[keys, col]
+        xs = cl.axis_x0 + (times - start) * scale
+        ys = top + height - (values - lo) / (hi - lo) * height
+        out += [((i, name), x, y, v, per_px, t) for i, x, y, v, t in
+                zip(keys.tolist(), xs.tolist(), ys.tolist(), values.tolist(), times.tolist())]
     return out

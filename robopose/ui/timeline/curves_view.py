@@ -7,6 +7,7 @@ degrees. Reads the state, never changes it.
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 import pygame
@@ -86,13 +87,24 @@ def _values(surface: pygame.Surface, ts: TimelineState, cl: CurvesLayout, curves
                 colours[k % len(colours)])
     selection = ts.sheet.selection
     order = {n: k for k, n in enumerate(curves.joints)}
+    marks = [point(c, theme.link_edge, 4) for c in colours]
+    picked = point(theme.selected, theme.link_edge, 5)
+    blits = []
     for cell, x, y, _, _, _ in key_points(ts, lay, curves.joints, start, span):
-        chosen = cell in selection
-        colour = theme.selected if chosen else colours[order[cell[1]] % len(colours)]
-        r = 5 if chosen else 4
-        pygame.draw.rect(surface, theme.link_edge, (round(x) - r - 1, round(y) - r - 1,
-                                                    2 * r + 3, 2 * r + 3))
-        pygame.draw.rect(surface, colour, (round(x) - r, round(y) - r, 2 * r + 1, 2 * r + 1))
+        if cell in selection:
+            blits.append((picked, (int(x) - 6, int(y) - 6)))
+        else:
+            blits.append((marks[order[cell[1]] % len(marks)], (int(x) - 5, int(y) - 5)))
+    surface.blits(blits, doreturn=False)
+
+
+@lru_cache(maxsize=16)
+def point(colour: Colour, edge: Colour, r: int) -> pygame.Surface:
+    """A key point: a square of half-width ``r`` [px] with a dark rim, drawn once."""
+    out = pygame.Surface((2 * r + 3, 2 * r + 3))
+    out.fill(edge)
+    pygame.draw.rect(out, colour, (1, 1, 2 * r + 1, 2 * r + 1))
+    return out
 
 
 def _derivative(surface: pygame.Surface, ts: TimelineState, cl: CurvesLayout, curves: Curves,

@@ -13,6 +13,9 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, replace
+from typing import NamedTuple
+
+import numpy as np
 
 from robopose.motion import Interpolation, Keyframe, PartialPose, Timeline
 from robopose.ui.timeline.dope_state import Cell, CopiedKey
@@ -30,6 +33,40 @@ class _Piece:
     interpolation: Interpolation = Interpolation.SMOOTH
     hold: float = 0.0
     moved: bool = True
+
+
+class KeyTable(NamedTuple):
+    """A timeline's keys as arrays, for drawing and hit tests: ``times`` (K,) [s], ``mask``
+    (K, N) whether key k sets joint n (tree order), ``values`` (K, N) [rad or m] (0 where
+    unset)."""
+
+    times: np.ndarray
+    mask: np.ndarray
+    values: np.ndarray
+
+
+_tables: list[tuple[Timeline, KeyTable]] = []  # the last few timelines seen (they are immutable)
+
+
+def key_table(timeline: Timeline) -> KeyTable:
+    """``timeline``'s :class:`KeyTable`, built once per timeline (a redraw reuses it)."""
+    for seen, table in _tables:
+        if seen is timeline:
+            return table
+    names = timeline.tree.names
+    column = {n: k for k, n in enumerate(names)}
+    count = len(timeline)
+    mask = np.zeros((count, len(names)), dtype=bool)
+    values = np.zeros((count, len(names)))
+    for i in range(count):
+        pose = timeline.resolved(i)
+        for n, v in zip(pose.names, pose.as_dict().values()):
+            mask[i, column[n]] = True
+            values[i, column[n]] = v
+    times = np.array([k.time for k in timeline.keys], dtype=float)
+    table = KeyTable(times, mask, values)
+    _tables[:] = [(timeline, table), *_tables[:3]]
+    return table
 
 
 def cells_of(timeline: Timeline) -> list[Cell]:
@@ -61,8 +98,9 @@ def _assemble(timeline: Timeline, pieces: Iterable[_Piece]) -> tuple[Timeline, f
         moved = {n for p in group if p.moved for n in p.values}
         whole = [p for p in group if p.key is not None]
         if len(group) == 1 and whole:
-            key = replace(whole[0].key, time=t) if whole[0].key is not None else None
+            key = whole[0].key
             assert key is not None
+            key = key if key.time == t else replace(key, time=t)
         else:
             values: dict[str, float] = {}
             for p in group:  # stationary first (sorted), so moved values win
@@ -86,6 +124,10 @@ def _pieces(timeline: Timeline, cells: frozenset[Cell], dt: float,
         new = {n: (values or {}).get((i, n), pose[n]) for n in mine}
         if mine and len(mine) == len(pose) and new == {n: pose[n] for n in mine}:
             out.append(_Piece(max(0.0, key.time + dt), new, key, key.interpolation, key.hold))
+            continue
+        if not mine:  # untouched: the key frame as it is
+            out.append(_Piece(key.time, pose.as_dict(), key, key.interpolation, key.hold,
+                              moved=False))
             continue
         stay = {n: pose[n] for n in pose.names if n not in mine}
         if stay:

@@ -10,11 +10,14 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import numpy as np
+
 from robopose.errors import ModelError
 from robopose.motion import Interpolation, Timeline
 from robopose.ui.timeline import dope_cells as dc
 from robopose.ui.timeline import dope_commands as dk
 from robopose.ui.timeline.curves_geometry import key_points
+from robopose.ui.timeline.dope_cells import key_table
 from robopose.ui.timeline.dope_layout import KEY_HIT_PX, Row, SheetLayout, curves_layout, rows_of
 from robopose.ui.timeline.dope_state import (
     FRAME_S,
@@ -63,19 +66,18 @@ def cells_at(ts: TimelineState, lay: SheetLayout, x: float, y: float) -> frozens
     """The cells of the key nearest (x, y) on its row, within :data:`KEY_HIT_PX`."""
     shown = rows(ts)
     k = lay.row_at(y, len(shown))
-    if k is None:
+    if k is None or not len(ts.timeline):
         return frozenset()
-    row, timeline = shown[k], ts.timeline
+    row, table = shown[k], key_table(ts.timeline)
+    names = ts.arm.tree.names
+    cols = [names.index(n) for n in row.covers]
     start, span = window(ts)
-    best, best_d = None, float(KEY_HIT_PX)
-    for i, key in enumerate(timeline.keys):
-        d = abs(lay.time_to_x(key.time, start, span) - x)
-        if d <= best_d and any(n in timeline.resolved(i) for n in row.covers):
-            best, best_d = i, d
-    if best is None:
+    distance = np.abs(lay.axis_x0 + (table.times - start) / span * lay.axis_width - x)
+    distance[~table.mask[:, cols].any(axis=1)] = np.inf
+    best = int(np.argmin(distance))
+    if distance[best] > KEY_HIT_PX:
         return frozenset()
-    pose = timeline.resolved(best)
-    return frozenset((best, n) for n in row.covers if n in pose)
+    return frozenset((best, n) for n, col in zip(row.covers, cols) if table.mask[best, col])
 
 
 def cells_in_box(ts: TimelineState, lay: SheetLayout, x0: float, y0: float, x1: float,
@@ -87,12 +89,13 @@ def cells_in_box(ts: TimelineState, lay: SheetLayout, x0: float, y0: float, x1: 
     lo, hi = sorted((y0, y1))
     picked = [row for k, row in enumerate(shown)
               if lo <= lay.row_y(k) + 9 <= hi or lay.row_at(lo, len(shown)) == k]
-    out: set[Cell] = set()
-    for i, key in enumerate(ts.timeline.keys):
-        if t_lo <= key.time <= t_hi:
-            pose = ts.timeline.resolved(i)
-            out.update((i, n) for row in picked for n in row.covers if n in pose)
-    return frozenset(out)
+    if not picked or not len(ts.timeline):
+        return frozenset()
+    table = key_table(ts.timeline)
+    names = ts.arm.tree.names
+    inside = np.nonzero((table.times >= t_lo) & (table.times <= t_hi))[0]
+    return frozenset((int(i), n) for row in picked for n in row.covers for i in inside
+                     if table.mask[i, names.index(n)])
 
 
 def marker_at(ts: TimelineState, lay: SheetLayout, x: float) -> int | None:
@@ -193,11 +196,15 @@ def motion(ts: TimelineState, c: dk.SheetMotion) -> TimelineState:
     wanted = drag.anchor + (t - drag.t0)
     moving = frozenset(i for i, _ in drag.selection)
     wanted = max(0.0, wanted) if c.alt else _snapped(ts, lay, drag.anchor, wanted, moving)
-    values = None
-    if drag.kind is SheetDragKind.CURVE:
-        cell = next(iter(drag.selection))
-        lo, hi = ts.arm.tree.limits(drag.joint)
-        values = {cell: min(max(drag.value0 - (c.y - drag.y0) * drag.units_per_px, lo), hi)}
+    if drag.kind is SheetDragKind.MOVE:
+        # Drawn where they go; moved on release (rebuilding 200 keys' curves every frame
+        # would cost more than a frame).
+        return replace(_sheet(ts, drag=replace(drag, offset=wanted - drag.anchor),
+                              snapping=not c.alt),
+                       message=f"keys {wanted - drag.anchor:+.3f} s (release to move them)")
+    cell = next(iter(drag.selection))
+    lo, hi = ts.arm.tree.limits(drag.joint)
+    values = {cell: min(max(drag.value0 - (c.y - drag.y0) * drag.units_per_px, lo), hi)}
     try:
         timeline, moved = dc.move_cells(drag.before.timeline, drag.selection,
                                         wanted - drag.anchor, values)
@@ -205,8 +212,7 @@ def motion(ts: TimelineState, c: dk.SheetMotion) -> TimelineState:
         return _sheet(ts, drag=drag, snapping=not c.alt)  # would overlap a hold: stays put
     # No pre-flight while dragging: the marks come back on release.
     ts = replace(ts, animation=drag.before.with_timeline(timeline),
-                 message=f"keys at {wanted:+.2f} s" if values is None else
-                 f"{drag.joint} = {next(iter(values.values())):.3f} at {wanted:.2f} s")
+                 message=f"{drag.joint} = {values[cell]:.3f} at {wanted:.2f} s")
     return _selected(ts, moved, drag=drag, snapping=not c.alt)
 
 
@@ -215,7 +221,18 @@ def release(ts: TimelineState) -> TimelineState:
     if drag is None:
         return ts
     ts = _sheet(ts, drag=None)
-    if drag.kind in (SheetDragKind.MOVE, SheetDragKind.CURVE):
+    if drag.kind is SheetDragKind.MOVE:
+        if drag.offset == 0.0:
+            return ts
+        try:
+            timeline, moved = dc.move_cells(ts.timeline, drag.selection, drag.offset)
+        except ModelError:
+            return replace(ts, message=f"cannot move the keys {drag.offset:+.2f} s: a key "
+                                       "would overlap a neighbour's hold")
+        count = len(drag.selection)
+        return edited(_selected(ts, moved), ts.animation.with_timeline(timeline),
+                      f"moved {count} key(s) {drag.offset:+.3f} s")
+    if drag.kind is SheetDragKind.CURVE:
         return edited(ts, ts.animation, ts.message, before=drag.before)
     return ts
 

@@ -40,7 +40,7 @@ class CopiedKey:
 
 
 class SheetDragKind(Enum):
-    MOVE = "move"  # selected keys follow the pointer
+    MOVE = "move"  # selected keys follow the pointer (drawn there; moved on release)
     BOX = "box"  # a selection rectangle
     PAN = "pan"  # the time axis follows the pointer (middle button)
     PLAYHEAD = "playhead"  # scrubbing on the sheet's ruler
@@ -66,6 +66,7 @@ class SheetDrag:
     joint: str = ""  # the curve key's joint
     units_per_px: float = 0.0  # [rad or m / px] the curves view's vertical scale
     additive: bool = False  # a box drag with Shift adds to the selection
+    offset: float = 0.0  # [s] how far the moved keys go (applied on release)
 
 
 @dataclass(frozen=True)

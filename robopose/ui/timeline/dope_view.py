@@ -10,11 +10,13 @@ from __future__ import annotations
 
 from functools import lru_cache
 
+import numpy as np
 import pygame
 
 from robopose.ui.draw import primitives as pr
 from robopose.ui.draw.backdrop import nice_step
 from robopose.ui.draw.style import Colour, Theme, mix
+from robopose.ui.timeline.dope_cells import key_table
 from robopose.ui.timeline.dope_edit import rows, window
 from robopose.ui.timeline.dope_layout import MARKER_H, NAMES_W, ROW_H, RULER_H, SheetLayout
 from robopose.ui.timeline.dope_state import SheetDragKind
@@ -90,38 +92,42 @@ def _names(surface: pygame.Surface, ts: TimelineState, lay: SheetLayout, theme: 
 
 def _keys(surface: pygame.Surface, ts: TimelineState, lay: SheetLayout, theme: Theme,
           start: float, span: float) -> None:
-    timeline, selection = ts.timeline, ts.sheet.selection
-    shown = rows(ts)
+    table = key_table(ts.timeline)
+    column = {n: k for k, n in enumerate(ts.arm.tree.names)}
+    chosen = np.zeros_like(table.mask)
+    for i, n in ts.sheet.selection:
+        chosen[i, column[n]] = True
+    drag = ts.sheet.drag
+    offset = drag.offset if drag is not None and drag.kind is SheetDragKind.MOVE else 0.0
+    xs = lay.axis_x0 + (table.times - start) / max(span, 1e-9) * lay.axis_width
+    moved_xs = xs + offset / max(span, 1e-9) * lay.axis_width
+    xs_int, moved_int = xs.astype(int), moved_xs.astype(int)
+    x_lo, x_hi = lay.axis_x0 - 6, lay.axis_x0 + lay.axis_width + 6
     plain = diamond(theme.link, 5, theme.link_edge)
     picked = diamond(theme.selected, 6, theme.link_edge)
     partial = diamond(mix(theme.panel, theme.link, 0.45), 4, theme.link_edge)
+    ghost = diamond(mix(theme.panel, theme.selected, 0.35), 4, theme.panel_edge)
     bottom = lay.y + lay.height
-    x_lo, x_hi = lay.axis_x0 - 6, lay.axis_x0 + lay.axis_width + 6
-    visible = []
-    for i, key in enumerate(timeline.keys):
-        x = lay.time_to_x(key.time, start, span)
-        if x_lo <= x <= x_hi:
-            visible.append((i, round(x), timeline.resolved(i)))
     blits: list[tuple[pygame.Surface, tuple[int, int]]] = []
-    for k, row in enumerate(shown):
+    for k, row in enumerate(rows(ts)):
         mid = lay.row_y(k) + ROW_H // 2
         if mid + 6 > bottom:
             break
-        covers = row.covers
-        single = covers[0] if len(covers) == 1 and row.joint is not None else None
-        for i, x, pose in visible:
-            if single is not None:
-                if single not in pose:
-                    continue
-                image = picked if (i, single) in selection else plain
-            else:
-                mine = [n for n in covers if n in pose]
-                if not mine:
-                    continue
-                chosen = any((i, n) in selection for n in mine)
-                image = picked if chosen else (plain if len(mine) == len(covers) else partial)
+        cols = [column[n] for n in row.covers]
+        sets = table.mask[:, cols]
+        some, every = sets.any(axis=1), sets.all(axis=1)
+        picked_rows = chosen[:, cols].any(axis=1)
+        shown = some & (xs >= x_lo) & (xs <= x_hi)
+        still = shown & ~picked_rows if offset else shown
+        for image, which in ((plain, still & every & ~picked_rows),
+                             (partial, still & ~every & ~picked_rows),
+                             (picked, still & picked_rows)):
             r = image.get_width() // 2
-            blits.append((image, (x - r, mid - r)))
+            blits += [(image, (x - r, mid - r)) for x in xs_int[which].tolist()]
+        if offset:  # the moved keys where they will go, their old places faint
+            blits += [(ghost, (x - 4, mid - 4)) for x in xs_int[picked_rows & shown].tolist()]
+            going = picked_rows & (moved_xs >= x_lo) & (moved_xs <= x_hi)
+            blits += [(picked, (x - 6, mid - 6)) for x in moved_int[going].tolist()]
     surface.blits(blits, doreturn=False)
 
 

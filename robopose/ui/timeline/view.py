@@ -7,6 +7,8 @@ vertical line. Reads the state, never changes it.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import pygame
 
 from robopose.motion import Interpolation
@@ -89,30 +91,48 @@ def _lane(surface: pygame.Surface, ts: TimelineState, lay: StripLayout, span: fl
         x0, x1 = lay.time_to_x(m.start, span), lay.time_to_x(m.end, span)
         rect = pygame.Rect(round(x0), lay.lane_y + 3, max(3, round(x1 - x0)), lay.LANE - 6)
         pygame.draw.rect(surface, mix(theme.panel, theme.at_limit, 0.35), rect, border_radius=3)
-    for i, key in enumerate(timeline.keys):
-        x = lay.time_to_x(key.time, span)
-        xd = lay.time_to_x(key.departure, span)
+    x_lo, x_hi = lay.axis_x0 - 10, lay.axis_x0 + lay.axis_width + 10
+    scale = lay.axis_width / max(span, 1e-9)
+    xs = [lay.axis_x0 + k.time * scale for k in timeline.keys]
+    for i, key in enumerate(timeline.keys):  # horizontal: no antialiasing needed
+        x, xd = xs[i], lay.axis_x0 + key.departure * scale
+        xn = xs[i + 1] if i + 1 < len(timeline) else xd
+        if xn < x_lo or x > x_hi:
+            continue
         colour = interpolation_colour(theme, key.interpolation)
         if key.hold > 0:
-            pr.line(surface, theme.label, (x, mid), (xd, mid), 7.0, True)
+            pygame.draw.line(surface, theme.label, (round(x), mid), (round(xd), mid), 7)
         if i + 1 < len(timeline):
-            xn = lay.time_to_x(timeline[i + 1].time, span)
-            pr.line(surface, colour, (xd, mid), (xn, mid), 3.0, True, caps=False)
+            pygame.draw.line(surface, colour, (round(xd), mid), (round(xn), mid), 3)
             if xn - xd > 60:
                 pr.text(surface, key.interpolation.value, ((xd + xn) / 2, mid - 5), TEXT - 4,
                         colour, anchor="midbottom")
     label_end = -1e9  # [px] where the last key label ended: labels never overlap
+    plain = key_mark(theme.link, theme.link_edge, 6)
+    chosen = key_mark(theme.selected, theme.link_edge, 8)
+    blits = []
     for i, key in enumerate(timeline.keys):
-        x = lay.time_to_x(key.time, span)
+        x = xs[i]
+        if not x_lo <= x <= x_hi:
+            continue
         selected = i == ts.selected
         r = 8 if selected else 6
-        diamond = [(x, mid - r), (x + r, mid), (x, mid + r), (x - r, mid)]
-        pr.polygon(surface, theme.selected if selected else theme.link, diamond, True)
-        pr.polygon(surface, theme.link_edge, [(x, mid - 2), (x + 2, mid), (x, mid + 2),
-                                              (x - 2, mid)], True)
+        blits.append((chosen if selected else plain, (round(x) - r - 1, mid - r - 1)))
         if isinstance(key.pose, str) and x - 4 * len(key.pose) > label_end + 4:
             label_end = pr.text(surface, key.pose, (x, mid + r + 1), TEXT - 4, theme.text_dim,
                                 anchor="midtop").right
+    surface.blits(blits, doreturn=False)
+
+
+@lru_cache(maxsize=8)
+def key_mark(colour: Colour, edge: Colour, r: int) -> pygame.Surface:
+    """The strip's key diamond of radius ``r`` [px] with its dark centre, drawn once."""
+    size = 2 * r + 3
+    out = pygame.Surface((size, size), pygame.SRCALPHA)
+    c = r + 1
+    pr.polygon(out, colour, [(c, c - r), (c + r, c), (c, c + r), (c - r, c)], True)
+    pr.polygon(out, edge, [(c, c - 2), (c + 2, c), (c, c + 2), (c - 2, c)], True)
+    return out
 
 
 def _marks(surface: pygame.Surface, ts: TimelineState, lay: StripLayout, span: float,
