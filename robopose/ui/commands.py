@@ -17,6 +17,7 @@ from typing import get_args
 
 from robopose.model import Pose
 from robopose.motion import Animation
+from robopose.ui.chrome.commands import ChromeCommand
 from robopose.ui.document import Document
 from robopose.ui.draw.camera import ViewPreset
 from robopose.ui.effects import CaptureTarget
@@ -358,6 +359,6 @@ EditorCommand = (
     | TorqueSelected | ToggleSidePage | HardwareReport | CapturedPose | CycleTargetEffector
     | CopyPose | PastePose | Copied | Pasted
 )
-Command = EditorCommand | TimelineCommand | FileCommand | HardwareCommand | CalibrationCommand
+Command = EditorCommand | TimelineCommand | FileCommand | HardwareCommand | CalibrationCommand | ChromeCommand
 
 EDITOR_COMMANDS = get_args(EditorCommand)

@@ -3,6 +3,7 @@ the topmost panel answers first), and the help overlay that lists all their keys
 
 from __future__ import annotations
 
+from robopose.ui.chrome.panel import MenuBar, Toolbar
 from robopose.ui.dialogs import Dialogs
 from robopose.ui.editor.panel import PosePage, StatusBar, Viewport
 from robopose.ui.hardware.panel import HardwarePage, StopOverlay
@@ -14,5 +15,8 @@ _PARTS: tuple[Panel, ...] = (Viewport(), PosePage(), HardwarePage(), TimelineStr
                              DopeSheet(), StatusBar())
 HELP: Help = tuple(entry for panel in (*_PARTS, Dialogs()) for entry in panel.help)
 
+# The menus and the toolbar run their keys through the panels that own them.
+_KEYED: tuple[Panel, ...] = (*_PARTS, StopOverlay())
 # The STOP button last: drawn over everything, first to see every key and click.
-PANELS: tuple[Panel, ...] = (*_PARTS, Dialogs(HELP), StopOverlay())
+PANELS: tuple[Panel, ...] = (*_PARTS, Toolbar(_KEYED), MenuBar(_KEYED), Dialogs(HELP),
+                             StopOverlay())

@@ -24,6 +24,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from robopose.ui import commands as c
+from robopose.ui.chrome import apply as chrome
+from robopose.ui.chrome.commands import CHROME_COMMANDS, ChromeCommand
 from robopose.ui.commands import Command, EditorCommand
 from robopose.ui.editor import clipboard_edit, editing, library, posing, session
 from robopose.ui.editor.picking import target_at
@@ -75,6 +77,8 @@ def apply(state: EditorState, command: Command) -> EditorState:
     """The state after ``command``. Never raises for user mistakes: they become a message."""
     if (state.question is not None or state.entry is not None) and not isinstance(command, MODAL):
         return state
+    if isinstance(command, (c.Cancel, hs.Stop)):  # Esc closes an open menu as it stops
+        state = chrome.close_popups(state)
     if _for_the_timeline(command):
         out = on_timeline(state, te.apply_timeline(state.timeline, command))
     elif isinstance(command, hs.Stop):
@@ -86,6 +90,8 @@ def apply(state: EditorState, command: Command) -> EditorState:
         out = replace(state, hardware=hs.apply_hardware(state.hardware, command))
     elif _for_calibration(command):
         out = apply_calibration(state, command)
+    elif _for_the_chrome(command):
+        out = chrome.apply_chrome(state, command)
     else:
         out = _editor(state, command)
     return _settled(state, out, command)
@@ -97,6 +103,10 @@ def _for_the_timeline(command: Command) -> TypeIs[TimelineCommand | FileCommand]
 
 def _for_the_hardware(command: Command) -> TypeIs[HardwareCommand]:
     return isinstance(command, HARDWARE_COMMANDS)
+
+
+def _for_the_chrome(command: Command) -> TypeIs[ChromeCommand]:
+    return isinstance(command, CHROME_COMMANDS)
 
 
 def _for_calibration(command: Command) -> TypeIs[CalibrationCommand]:
@@ -175,7 +185,7 @@ def _editor(s: EditorState, command: EditorCommand) -> EditorState:
                 return s
             return posing.press(s, x, y, button is not c.Button.LEFT or shift)
         case c.Motion(x, y):
-            return posing.motion(s, x, y)
+            return chrome.pointed(posing.motion(s, x, y), x, y)
         case c.Release():
             return posing.release(s)
         case c.DoubleClick(x, y, button):
@@ -239,7 +249,7 @@ def _editor(s: EditorState, command: EditorCommand) -> EditorState:
         case c.Failed(message):
             return session.failed(s, message)
         case c.Tick(now):
-            return session.tick(s, now)
+            return chrome.ticked(session.tick(s, now), now)
         case c.OfferRestore(doc, animation):
             return session.offer_restore(s, doc, animation)
         case c.LibrarySelect(offset):

@@ -17,6 +17,7 @@ import numpy as np
 
 from robopose.model import Arm, JointTree, Pose
 from robopose.motion import Animation
+from robopose.ui.chrome.state import ChromeState
 from robopose.ui.document import Document, History
 from robopose.ui.draw.camera import Camera, ViewPreset
 from robopose.ui.draw.geometry import default_camera, reach_points
@@ -170,6 +171,7 @@ class EditorState:
     side: SidePage = SidePage.POSE
     focus: Focus = Focus.EDITOR
     avoid: bool = True  # targets are solved keeping clear of collisions (C toggles)
+    chrome: ChromeState = field(default_factory=ChromeState)  # menus, tooltips, library drag
 
     @property
     def tree(self) -> JointTree:

@@ -9,6 +9,8 @@ import pytest
 
 from robopose.ui import commands as c
 from robopose.ui import effects as fx
+from robopose.ui.chrome import commands as cc
+from robopose.ui.chrome.state import ContextMenu
 from robopose.ui.draw.camera import ViewPreset
 from robopose.ui.effects import CaptureTarget
 from robopose.ui.hardware import state as hs
@@ -73,7 +75,7 @@ def _cases(s):
     return [
         (c.Press(x, y), lambda b, a: a.drag is not None),
         (c.Motion(x + 30, y), lambda b, a: a.camera != b.camera or a.hovered != b.hovered
-         or a.doc != b.doc or a == b),  # hover over nothing: nothing to change
+         or a.doc != b.doc or a.chrome.pointer == (x + 30, y)),  # over nothing: noted (tooltips)
         (c.Release(x, y), lambda b, a: a.drag is None),
         (c.DoubleClick(x, y), lambda b, a: len(a.doc.targets) == 1),
         (c.Wheel(x, y, 2.0), lambda b, a: a.camera.scale > b.camera.scale),
@@ -172,6 +174,14 @@ def _cases(s):
         (hs.Capture(CaptureTarget.LIBRARY), queued(fx.CaptureMeasured)),
         (hs.PlayOnBus(), queued(fx.PlayOnServos)),
         (hs.Stop(), lambda b, a: a.effects == (fx.Hold(),) and "STOP" in a.message),
+        (cc.OpenMenu(2), lambda b, a: a.chrome.open_menu == 2),
+        (cc.ClosePopups(), lambda b, a: not a.chrome.popup),
+        (cc.LibraryChoose(1), lambda b, a: a.library_index == 1),
+        (cc.OpenPoseMenu(1, 900, 600), lambda b, a: a.chrome.context == ContextMenu(1, 900, 600)),
+        (cc.ApplyMirrored(), message("no mirror map")),
+        (cc.LibraryDragStart(0, 990, 700), lambda b, a: a.chrome.library_drag is not None),
+        (cc.LibraryDragMove(990, 650), lambda b, a: a.chrome.library_drag is None),  # none began
+        (cc.LibraryDragEnd(), lambda b, a: a.chrome.library_drag is None),
         *calibration_cases(s),
         *dope_cases(s),  # the dope sheet's, curves view's and transport's
     ]

@@ -1,5 +1,5 @@
 """The editor's panels: the 3D viewport (posing, targets, camera), the side panel's pose page
-(joints, targets, library) and the status bar."""
+(joints, targets, the clickable pose library) and the status bar."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import pygame
 
 from robopose.model import JointKind
 from robopose.ui import commands as c
+from robopose.ui.chrome import commands as cc
 from robopose.ui.commands import Command
 from robopose.ui.draw import primitives as pr
 from robopose.ui.draw.geometry import Scene
@@ -15,10 +16,12 @@ from robopose.ui.draw.style import DrawOptions, Theme
 from robopose.ui.editor.collisions import look
 from robopose.ui.editor.editing import display_value
 from robopose.ui.editor.keys import HELP, editor_keys
-from robopose.ui.editor.view import draw_panel, draw_status
+from robopose.ui.editor.view import apply_button, draw_panel, draw_status, library_row_at
 from robopose.ui.hardware.state import SidePage
-from robopose.ui.panel import Help, Key, Pointer, PointerKind, Rect
+from robopose.ui.panel import Help, Key, Pointer, PointerKind, Rect, in_rect
 from robopose.ui.state import PANEL_WIDTH, STATUS_HEIGHT, DragKind, EditorState
+from robopose.ui.timeline import commands as tc
+from robopose.ui.timeline.layout import StripLayout
 
 VIEW_OPTIONS = DrawOptions(unit=1.0)  # the window keeps one size of lines and text
 
@@ -111,10 +114,12 @@ class Viewport:
 
 
 class PosePage:
-    """The side panel's pose page: joints, targets, the pose library (drawn only)."""
+    """The side panel's pose page: joints, targets, and the pose library as a list the mouse
+    works: click selects, double-click (or Apply) applies, a drag onto the timeline strip keys
+    the pose at the drop time, right-click opens its menu (rename, mirror, delete)."""
 
     help: Help = ()
-    interactive = False
+    interactive = True
 
     def rect(self, state: EditorState) -> Rect | None:
         if state.side is not SidePage.POSE:
@@ -126,10 +131,46 @@ class PosePage:
         return None
 
     def pointer(self, pointer: Pointer, state: EditorState) -> list[Command] | None:
+        x, y = pointer.x, pointer.y
+        drag = state.chrome.library_drag
+        if drag is not None:
+            if pointer.kind is PointerKind.MOTION:
+                return [cc.LibraryDragMove(x, y)]
+            if pointer.kind is PointerKind.RELEASE:
+                return [cc.LibraryDragEnd(), *drop(state, x, y)]
+            return []
+        if self.rect(state) is None or not in_rect(self.rect(state), x, y):
+            return None
+        row = library_row_at(state, x, y)
+        left = pointer.button is c.Button.LEFT
+        match pointer.kind:
+            case PointerKind.PRESS if row is not None:
+                return [cc.LibraryDragStart(row, x, y)] if left else [cc.OpenPoseMenu(row, x, y)]
+            case PointerKind.DOUBLE if row is not None:
+                return [cc.LibraryChoose(row), c.LibraryApply()] if left else \
+                    [cc.OpenPoseMenu(row, x, y)]
+            case PointerKind.PRESS | PointerKind.DOUBLE if in_rect(apply_button(state), x, y):
+                return [c.LibraryApply()]
+            case PointerKind.WHEEL if row is not None:
+                return [c.LibrarySelect(-1 if pointer.steps > 0 else 1)]
         return None
 
     def draw(self, surface: pygame.Surface, state: EditorState, theme: Theme) -> None:
         draw_panel(surface, state, theme)
+
+
+def drop(state: EditorState, x: float, y: float) -> list[Command]:
+    """What letting a dragged library pose go at (x, y) [px] does: on the timeline strip, a key
+    frame of it at the time under the pointer (the playhead goes there, as it would for the
+    key); anywhere else, nothing."""
+    drag = state.chrome.library_drag
+    if drag is None or not drag.moved or state.layout.timeline_height <= 0:
+        return []
+    strip = StripLayout(*state.layout.strip)
+    if not strip.contains(x, y):
+        return []
+    t = strip.x_to_time(min(x, strip.axis_x0 + strip.axis_width), state.timeline.span())
+    return [tc.Scrub(t), c.KeyFromLibrary()]
 
 
 class StatusBar:

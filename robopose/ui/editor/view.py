@@ -46,6 +46,45 @@ def _bar(surface: pygame.Surface, x: int, y: int, w: int, fraction: float, colou
         pygame.draw.rect(surface, colour, (x + int(fraction * (w - 4)), y - 2, 4, 7))
 
 
+LIBRARY_ROWS = 6  # library poses shown at once (the list scrolls with the selection)
+BUTTON_HEIGHT = 24  # [px] the Apply button under the library list
+
+
+def _library_top(height: int) -> int:
+    """y [px] of the library section's heading: the section sits at the panel's bottom."""
+    return height - STATUS_HEIGHT - PAD - BUTTON_HEIGHT - 8 - ROW * LIBRARY_ROWS - (ROW + 4)
+
+
+def library_first(state: EditorState, count: int) -> int:
+    """The first library pose shown: the list scrolls so the selected one is in view."""
+    return max(0, min(state.library_index - LIBRARY_ROWS + 1, count - LIBRARY_ROWS))
+
+
+def library_rows(state: EditorState) -> list[tuple[int, tuple[int, int, int, int]]]:
+    """The library poses shown in the side panel: (index into the library, row rect [px])."""
+    width, height = state.layout.width, state.layout.height
+    x0, y = width - PANEL_WIDTH, _library_top(height) + ROW + 4
+    count = len(entries(state))
+    first = library_first(state, count)
+    return [(k, (x0 + 4, y + (k - first) * ROW, PANEL_WIDTH - 8, ROW))
+            for k in range(first, min(count, first + LIBRARY_ROWS))]
+
+
+def apply_button(state: EditorState) -> tuple[int, int, int, int]:
+    """The Apply button under the library list [px]."""
+    width, height = state.layout.width, state.layout.height
+    y = _library_top(height) + ROW + 4 + ROW * LIBRARY_ROWS + 4
+    return (width - PANEL_WIDTH + PAD, y, 90, BUTTON_HEIGHT)
+
+
+def library_row_at(state: EditorState, x: float, y: float) -> int | None:
+    """The index of the library pose whose row is at (x, y) [px], if any."""
+    for index, (rx, ry, rw, rh) in library_rows(state):
+        if rx <= x < rx + rw and ry <= y < ry + rh:
+            return index
+    return None
+
+
 def draw_panel(surface: pygame.Surface, state: EditorState, theme: Theme) -> None:
     width, height = surface.get_size()
     x0 = width - PANEL_WIDTH
@@ -59,9 +98,8 @@ def draw_panel(surface: pygame.Surface, state: EditorState, theme: Theme) -> Non
     y = _heading(surface, "JOINTS", x, y, theme)
     geo = arm_geometry(tree, pose)
     movable = [i for i, j in enumerate(tree.joints) if j.movable]
-    bottom = height - STATUS_HEIGHT - PAD
-    poses = entries(state)
-    reserve = ROW * (5 + len(state.doc.targets) + min(len(poses), 6))
+    bottom = _library_top(height) - 6
+    reserve = ROW * (4 + max(len(state.doc.targets), 1)) + 8
     rows = max(3, (bottom - reserve - y) // (ROW + 6))
     name = state.selected
     selected = tree.index(name) if name is not None and name in tree else None
@@ -91,10 +129,15 @@ def draw_panel(surface: pygame.Surface, state: EditorState, theme: Theme) -> Non
                 theme.text_dim)
         y += ROW
     y += 6
-    y = _heading(surface, "TARGETS", x, y, theme)
+    _draw_targets(surface, state, theme, x0, _heading(surface, "TARGETS", x, y, theme))
+    _draw_library(surface, state, theme, x0)
+
+
+def _draw_targets(surface: pygame.Surface, state: EditorState, theme: Theme, x0: int,
+                  y: int) -> None:
+    x = x0 + PAD
     if not state.doc.targets:
         pr.text(surface, "double-click to place one", (x, y), TEXT - 2, theme.text_dim)
-        y += ROW
     errors = dict(state.solver.errors)
     for t in state.doc.targets:
         reached = t.effector not in state.unreachable
@@ -111,18 +154,41 @@ def draw_panel(surface: pygame.Surface, state: EditorState, theme: Theme) -> Non
         pr.text(surface, f"w {t.weight:g}", (x0 + PANEL_WIDTH - PAD, y), TEXT - 3,
                 theme.text_dim, anchor="topright")
         y += ROW + 2
-    y += 8
-    y = _heading(surface, "POSES (P save, L next, A apply, I key)", x, y, theme)
+
+
+def _draw_library(surface: pygame.Surface, state: EditorState, theme: Theme, x0: int) -> None:
+    """The pose library as a list: click selects, double-click applies, drag keys, right-click
+    opens its menu; each pose says where it lives (config or animation)."""
+    x = x0 + PAD
+    _heading(surface, "POSES (click, drag to the timeline)", x, _library_top(surface.get_height()),
+             theme)
+    poses = entries(state)
+    rows = library_rows(state)
     if not poses:
-        pr.text(surface, "none yet", (x, y), TEXT - 2, theme.text_dim)
-    first = max(0, state.library_index - 5)
-    for k, entry in enumerate(poses[first:first + 6], start=first):
+        ry = _library_top(surface.get_height()) + ROW + 4
+        pr.text(surface, "none yet: P saves the pose on screen", (x, ry), TEXT - 2, theme.text_dim)
+    for k, (rx, ry, rw, rh) in rows:
+        entry = poses[k]
         mark = k == state.library_index
-        pr.text(surface, ("> " if mark else "  ") + entry.name, (x, y), TEXT,
-                theme.selected if mark else theme.label)
-        pr.text(surface, entry.home.value, (x0 + PANEL_WIDTH - PAD, y), TEXT - 3,
+        if mark:
+            pygame.draw.rect(surface, mix(theme.panel, theme.selected, 0.18), (rx, ry, rw, rh),
+                             border_radius=4)
+        pr.text(surface, entry.name, (x, ry + 1), TEXT, theme.selected if mark else theme.label)
+        pr.text(surface, entry.home.value, (x0 + PANEL_WIDTH - PAD, ry + 2), TEXT - 3,
                 theme.text_dim, anchor="topright")  # where it lives: config or animation
-        y += ROW
+    if len(poses) > LIBRARY_ROWS:
+        first = library_first(state, len(poses))
+        pr.text(surface, f"{first + 1}-{first + len(rows)} of {len(poses)}",
+                (x0 + PANEL_WIDTH - PAD, _library_top(surface.get_height())), TEXT - 3,
+                theme.text_dim, anchor="topright")
+    bx, by, bw, bh = apply_button(state)
+    live = bool(poses)
+    pygame.draw.rect(surface, mix(theme.panel, theme.selected, 0.25 if live else 0.06),
+                     (bx, by, bw, bh), border_radius=5)
+    pr.text(surface, "Apply", (bx + bw // 2, by + bh // 2), TEXT,
+            theme.label if live else theme.text_dim, anchor="center")
+    pr.text(surface, "right-click a pose: rename, mirror, delete", (bx + bw + 10, by + bh // 2),
+            TEXT - 5, theme.text_dim, anchor="midleft")
 
 
 def status_parts(state: EditorState) -> list[tuple[str, bool]]:

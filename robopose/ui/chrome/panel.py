@@ -1,0 +1,129 @@
+"""The chrome as panels: the toolbar, and the menu bar with what opens over everything else
+(an open menu, the library pose's context menu, tooltips, a pose dragged out of the library).
+
+A menu entry or a toolbar button runs its key chord through the panels it is given (the
+window's, see :mod:`robopose.ui.panels`), so it does exactly what its key does. While a menu or
+a context menu is open it takes every click: on an entry it runs it, anywhere else it closes
+(Esc closes it too, and still stops the arm).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import pygame
+
+from robopose.ui import commands as c
+from robopose.ui.chrome import commands as cc
+from robopose.ui.chrome import draw as cd
+from robopose.ui.chrome import layout as cl
+from robopose.ui.chrome.menus import MENUS, TOOLBAR
+from robopose.ui.chrome.state import ItemKind
+from robopose.ui.commands import Command
+from robopose.ui.draw.style import Theme
+from robopose.ui.editor.view import library_row_at
+from robopose.ui.panel import Help, Key, Panel, Pointer, PointerKind, Rect
+from robopose.ui.state import EditorState, EntryPurpose
+
+_CLICKS = (PointerKind.PRESS, PointerKind.DOUBLE)
+LIBRARY_TIP = "click: select   double-click: apply   drag onto the timeline: key   right-click: more"
+
+
+def context_commands(index: int) -> list[Command]:
+    """What the library pose's context menu entry ``index`` does (to the selected pose)."""
+    table: tuple[Command, ...] = (c.LibraryApply(), cc.ApplyMirrored(), c.KeyFromLibrary(),
+                                  c.BeginEntry(EntryPurpose.POSE_RENAME), c.LibraryDelete())
+    return [table[index]]
+
+
+class Toolbar:
+    """The frequent actions as buttons along the viewport's top, right of STOP."""
+
+    help: Help = ()  # its actions are the menus' and the keys'
+    interactive = True
+
+    def __init__(self, panels: Sequence[Panel] = ()) -> None:
+        self.panels = tuple(panels)
+
+    def rect(self, state: EditorState) -> Rect | None:
+        rects = cl.tool_rects(state)
+        x0, y = rects[0][0], rects[0][1]
+        return (x0, y, rects[-1][0] + rects[-1][2] - x0, cl.TOOL_HEIGHT)
+
+    def key(self, key: Key, state: EditorState) -> list[Command] | None:
+        return None
+
+    def pointer(self, pointer: Pointer, state: EditorState) -> list[Command] | None:
+        if pointer.kind not in _CLICKS or pointer.button is not c.Button.LEFT:
+            return None
+        item = cl.item_at(state, state.chrome, pointer.x, pointer.y)
+        if item is None or item.kind is not ItemKind.TOOL:
+            return None
+        return TOOLBAR[item.index][1].commands(state, self.panels)
+
+    def draw(self, surface: pygame.Surface, state: EditorState, theme: Theme) -> None:
+        cd.draw_toolbar(surface, state, theme)
+
+
+class MenuBar:
+    """The menu bar; an open menu or context menu; tooltips; the library drag's ghost."""
+
+    help: Help = ()
+    interactive = True
+
+    def __init__(self, panels: Sequence[Panel] = ()) -> None:
+        self.panels = tuple(panels)
+
+    def rect(self, state: EditorState) -> Rect | None:
+        return cl.bar_rect(state)
+
+    def key(self, key: Key, state: EditorState) -> list[Command] | None:
+        return None
+
+    def pointer(self, pointer: Pointer, state: EditorState) -> list[Command] | None:
+        ch = state.chrome
+        x, y = pointer.x, pointer.y
+        item = cl.item_at(state, ch, x, y)
+        if not ch.popup:
+            if pointer.kind in _CLICKS and item is not None and item.kind is ItemKind.MENU_TITLE:
+                return [cc.OpenMenu(item.index)]
+            return None
+        if pointer.kind is PointerKind.MOTION:  # a menu follows the pointer along the bar
+            follow: list[Command] = [c.Motion(x, y)]
+            if (item is not None and item.kind is ItemKind.MENU_TITLE
+                    and item.index != ch.open_menu and ch.open_menu is not None):
+                follow.append(cc.OpenMenu(item.index))
+            return follow
+        if pointer.kind not in _CLICKS:
+            return []  # releases and the wheel stop here while a popup is open
+        if item is None:
+            return [cc.ClosePopups()]  # a click outside closes, and does nothing else
+        if item.kind is ItemKind.CONTEXT_ENTRY:
+            if item.index == 1 and not state.doc.arm.mirror:
+                return []
+            return [cc.ClosePopups(), *context_commands(item.index)]
+        if item.kind is ItemKind.MENU_TITLE:
+            return [cc.ClosePopups()] if item.index == ch.open_menu else [cc.OpenMenu(item.index)]
+        if item.kind is ItemKind.MENU_ENTRY and ch.open_menu is not None:
+            entry = MENUS[ch.open_menu].entries[item.index]
+            if entry is None or not entry.enabled(state):
+                return []  # a disabled entry: the menu stays open
+            return [cc.ClosePopups(), *entry.commands(state, self.panels)]
+        return [cc.ClosePopups()]
+
+    def draw(self, surface: pygame.Surface, state: EditorState, theme: Theme) -> None:
+        cd.draw_bar(surface, state, theme)
+        cd.draw_open_menu(surface, state, theme)
+        cd.draw_context(surface, state, theme)
+        cd.draw_library_drag(surface, state, theme)
+        if state.chrome.rested and state.drag is None and state.chrome.pointer is not None:
+            self._tooltip(surface, state, theme, state.chrome.pointer)
+
+    def _tooltip(self, surface: pygame.Surface, state: EditorState, theme: Theme,
+                 pointer: tuple[float, float]) -> None:
+        found = cd.tool_tip(state, cl.tool_rects(state))
+        if found is not None:
+            text, (x, y, _, h) = found
+            cd.draw_tooltip(surface, state, theme, text, (x, y + h - 14))
+        elif library_row_at(state, *pointer) is not None:
+            cd.draw_tooltip(surface, state, theme, LIBRARY_TIP, (pointer[0] - 420, pointer[1]))
