@@ -175,6 +175,13 @@ class Timeline:
         slope_in, slope_out = track.slopes_at(index)
         return KeyTangent(self._keys[index].tangents.mode(joint), slope_in, slope_out)
 
+    def joint_keys(self, joint: str) -> tuple[int, ...]:
+        """The indices of the key frames that set ``joint`` (its track's keys, in time order;
+        none for a follower or a joint no key sets)."""
+        if joint not in self._tree:
+            raise ModelError(f"unknown joint {joint!r}; the arm's joints: {', '.join(self._tree.names)}")
+        return tuple(i for i, pose in enumerate(self._resolved) if joint in pose)
+
     def shaped_sides(self, index: int, joint: str) -> tuple[bool, bool]:
         """Whether joint ``joint``'s tangent at key frame ``index`` shapes the segment arriving
         at the key and the one leaving it: True where that segment is smooth (a graph view

@@ -364,3 +364,15 @@ def test_samples_stay_finite_with_any_finite_values_and_slopes(values, gaps, tan
     q = column(timeline, np.linspace(0.0, times[-1], 201))
     assert np.all(np.isfinite(q))
     assert column(timeline, times) == pytest.approx(values, rel=1e-12, abs=1e-15)  # keys are hit
+
+
+def test_joint_keys_are_the_keys_of_a_joints_curve():
+    timeline = Timeline(TREE, [Keyframe(0.0, PartialPose(TREE, {"shoulder": 0.0, "lift": 0.1})),
+                               Keyframe(1.0, PartialPose(TREE, {"lift": 0.2})),
+                               Keyframe(2.0, PartialPose(TREE, {"shoulder": 1.0}))])
+    assert timeline.joint_keys("shoulder") == (0, 2) and timeline.joint_keys("lift") == (0, 1)
+    assert timeline.joint_keys("wrist") == ()
+    assert [timeline.tangents(i, "shoulder").mode for i in timeline.joint_keys("shoulder")] == \
+        [TangentMode.AUTO_CLAMPED] * 2
+    with pytest.raises(ModelError, match="unknown joint 'knee'"):
+        timeline.joint_keys("knee")
