@@ -37,6 +37,10 @@ def key(k, mod=0):
     pygame.event.post(pygame.event.Event(pygame.KEYDOWN, key=k, mod=mod, unicode="", scancode=0))
 
 
+def typed(text):
+    pygame.event.post(pygame.event.Event(pygame.TEXTINPUT, text=text))
+
+
 class FakeClock:
     def __init__(self, step=1 / 60):
         self.t, self.step = 0.0, step
@@ -50,7 +54,8 @@ class Rig:
     """The editor on ``path``'s arm, its hardware panel connected (at the first frame) to one
     simulated bus that stays the same over reconnects, as a real arm on a port does."""
 
-    def __init__(self, path: Path, sim_bus: sim.SimBus | None = None, connect: bool = True):
+    def __init__(self, path: Path, sim_bus: sim.SimBus | None = None, connect: bool = True,
+                 save_to: Path | None = None):
         self.path = path
         self.arm = load_arm(path)
         self.sim_bus = sim_bus if sim_bus is not None else sim.SimBus.from_arm(self.arm)
@@ -63,7 +68,7 @@ class Rig:
             return PortLease(self.url, 0.5)
 
         session = HardwareSession(self.arm, follow_ports(open_live_follower, resolve))
-        state = initial_state(self.arm, path)
+        state = initial_state(self.arm, save_to or path)
         hardware = HardwareState(effects=(Connect("sim://"),) if connect else ())
         self.state = replace(state, hardware=hardware, side=SidePage.HARDWARE)
         self.runner = Runner(session)
@@ -210,5 +215,153 @@ def test_a_joint_that_did_not_move_keeps_the_step_and_is_named(uncalibrated):
         assert panel.step is CalStep.RANGE and still in panel.error
         assert all(j not in panel.error for j in moves)
         assert still in end.message and uncalibrated.read_text() == before
+    finally:
+        rig.close()
+
+
+# -- servos calibrated elsewhere -------------------------------------------------------------
+
+KOCH_MIDDLE = {"shoulder_pan": 0.1, "shoulder_lift": -0.6, "elbow_flex": 0.6, "wrist_flex": 0.2,
+               "wrist_roll": 0.0, "gripper": 0.5}  # the pose held at LeRobot's homing [rad]
+KOCH_POSE = {"shoulder_pan": 0.8, "shoulder_lift": 0.3, "elbow_flex": -0.2, "wrist_flex": 0.4,
+             "wrist_roll": 0.5, "gripper": 0.0}
+REVERSED = ("elbow_flex",)
+
+
+def _shaft(spec, q):
+    """The servo's shaft position [ticks] at joint value q through the config as written."""
+    m = spec.servo_model
+    return round(m.zero_tick + (spec.direction * spec.ratio * q + spec.offset) / m.rad_per_tick)
+
+
+def _pose_by_hand(sim_bus, arm, values):
+    """Turn the shafts to ``values``, whatever the servos' registers make them read (Present
+    Position = shaft + Homing Offset, mirrored as 4096 - shaft + Homing Offset when reversed)."""
+    for spec in arm.servos:
+        servo = sim_bus[spec.id]
+        shaft, homing = _shaft(spec, values[spec.joint]), servo.get("Homing Offset")
+        servo.turn_by_hand(4096 - shaft + homing if servo.get("Drive Mode") & 1 else shaft + homing)
+
+
+def _lerobot(sim_bus, arm):
+    """The servos as lerobot-calibrate leaves a Koch follower: extended position mode
+    (current-based position for the gripper), the middle pose reading 2047, the elbow reversed."""
+    for spec in arm.servos:
+        servo = sim_bus[spec.id]
+        servo.set("Operating Mode", 5 if spec.joint == "gripper" else 4)
+        shaft = _shaft(spec, KOCH_MIDDLE[spec.joint])
+        if spec.joint in REVERSED:
+            servo.set("Drive Mode", 1)
+            servo.set("Homing Offset", 2047 - (4096 - shaft))
+        else:
+            servo.set("Homing Offset", 2047 - shaft)
+    _pose_by_hand(sim_bus, arm, KOCH_MIDDLE)
+
+
+@pytest.fixture
+def koch(tmp_path):
+    path = copy_config("koch_v1_1.yaml", tmp_path)
+    arm = load_arm(path)
+    sim_bus = sim.SimBus.from_arm(arm)
+    _lerobot(sim_bus, arm)
+    return path, arm, sim_bus
+
+
+def test_adopt_takes_lerobot_servo_calibration_and_the_arm_reads_the_right_angles(koch):
+    path, arm, sim_bus = koch
+    before = path.read_text()
+    homing = {s.id: s.get("Homing Offset") for s in sim_bus.servos}
+    rig = Rig(path, sim_bus)
+    try:
+        # the person then poses the limp arm; the panel polls what it reads
+        seen, end = rig.drive([None, lambda: key(pygame.K_k, CTRL | pygame.KMOD_SHIFT), None,
+                               None, lambda: _pose_by_hand(sim_bus, arm, KOCH_POSE)]
+                              + [None] * 12)
+        assert seen[1].hardware.status is LinkStatus.DISCONNECTED  # the connect check refused
+        assert any("Homing Offset" in line for line in seen[1].hardware.check)
+        assert end.hardware.status is LinkStatus.CONNECTED
+        assert end.hardware.calibration.report[0] == f"adopted servo calibration written into {path}:"
+        assert comment_lines(path.read_text()) == comment_lines(before)
+        adopted = load_arm(path)
+        assert end.doc.arm == adopted
+        assert {s.id: s.get("Homing Offset") for s in sim_bus.servos} == homing  # kept
+        assert adopted.servo("elbow_flex").registers.reverse
+        assert adopted.servo("shoulder_pan").registers.homing_offset == homing[1]
+        assert seen[4].hardware.status is LinkStatus.CONNECTED
+        read = rig.read(adopted)
+        for spec in arm.servos:
+            tick = spec.servo_model.rad_per_tick / spec.ratio
+            assert read[spec.joint] == pytest.approx(KOCH_POSE[spec.joint], abs=tick)
+            assert end.hardware.measured[spec.joint] == pytest.approx(KOCH_POSE[spec.joint],
+                                                                      abs=tick)
+    finally:
+        rig.close()
+
+
+def test_clear_asks_first_then_zeroes_the_registers_into_the_config(koch):
+    """Each joint reads after the clear what it read through the servo's own calibration."""
+    path, arm, sim_bus = koch
+    before = path.read_text()
+    _pose_by_hand(sim_bus, arm, KOCH_POSE)
+    through_servo = {}
+    for spec in arm.servos:
+        m = spec.servo_model
+        present = sim_bus[spec.id].present_position
+        through_servo[spec.joint] = (present - m.zero_tick) * m.rad_per_tick / spec.ratio
+    homing = {s.id: s.get("Homing Offset") for s in sim_bus.servos}
+    rig = Rig(path, sim_bus)
+    kept = []
+    try:
+        alt = CTRL | pygame.KMOD_ALT
+        seen, end = rig.drive([
+            None, lambda: key(pygame.K_k, alt), lambda: key(pygame.K_ESCAPE),
+            lambda: kept.append({s.id: s.get("Homing Offset") for s in sim_bus.servos}),
+            lambda: key(pygame.K_k, alt), lambda: key(pygame.K_RETURN), None, None])
+        assert seen[2].hardware.calibration.step is CalStep.CONFIRM_CLEAR
+        assert not seen[3].hardware.calibration.active and kept == [homing]  # Esc kept them
+        assert seen[5].hardware.calibration.step is CalStep.CONFIRM_CLEAR
+        assert all(s.get("Homing Offset") == 0 and not s.get("Drive Mode") & 1
+                   for s in sim_bus.servos)
+        assert comment_lines(path.read_text()) == comment_lines(before)
+        cleared = load_arm(path)
+        assert end.hardware.status is LinkStatus.CONNECTED and end.doc.arm == cleared
+        assert cleared.servo("elbow_flex").direction == -1
+        assert end.hardware.calibration.report[0] == f"cleared servo calibration written into {path}:"
+        read = rig.read(cleared)
+        for spec in arm.servos:
+            tick = spec.servo_model.rad_per_tick / spec.ratio
+            assert read[spec.joint] == pytest.approx(through_servo[spec.joint], abs=tick)
+    finally:
+        rig.close()
+
+
+def test_an_arm_without_its_own_file_gets_the_calibration_for_the_next_save(koch, tmp_path):
+    """A bundled arm or a URDF is saved as a new file: the calibration goes onto the arm in
+    the editor, unsaved, and the config it was loaded from is left alone."""
+    path, _, sim_bus = koch
+    before = path.read_text()
+    target = tmp_path / "my_koch.yaml"
+    rig = Rig(path, sim_bus, save_to=target)
+    try:
+        _, end = rig.drive([None, lambda: key(pygame.K_k, CTRL | pygame.KMOD_SHIFT), None, None])
+        assert path.read_text() == before and not target.exists()
+        assert end.dirty and "Ctrl+S saves it to" in end.hardware.calibration.report[0]
+        for spec in end.doc.arm.servos:
+            assert spec.registers.homing_offset == sim_bus[spec.id].get("Homing Offset")
+        assert end.doc.arm.servo("elbow_flex").registers.reverse
+        assert end.hardware.status is LinkStatus.CONNECTED  # the new calibration drives it
+    finally:
+        rig.close()
+
+
+def test_unsaved_changes_are_saved_first(uncalibrated):
+    before = uncalibrated.read_text()
+    rig = Rig(uncalibrated)
+    try:
+        _, end = rig.drive([None, lambda: key(pygame.K_p), lambda: typed("reach"),
+                            lambda: key(pygame.K_RETURN), lambda: key(pygame.K_k, CTRL), None])
+        assert "reach" in [name for name, _ in end.library]  # P saved a pose: unsaved
+        assert end.dirty and "save them first (Ctrl+S)" in end.message
+        assert not end.hardware.calibration.active and uncalibrated.read_text() == before
     finally:
         rig.close()

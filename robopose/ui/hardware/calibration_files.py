@@ -3,18 +3,22 @@ as targeted edits (:func:`robopose.config.config_edits.set_config_values`, as ``
 calibrate`` writes them: comments, order and every other number kept, the result checked to
 load before the atomic write), then the arm loaded again from the file.
 
-An arm with no file of its own gets the same edits on its config text as the editor would save
-it, in a scratch file, so the editor's arm carries the calibration to the next save.
+An arm with no file of its own gets the same values set in its config data as the editor
+would save it, so the editor's arm carries the calibration to the next save.
 """
 
 from __future__ import annotations
 
-import tempfile
 from dataclasses import replace
 from pathlib import Path
 
-from robopose.config import dump_arm, load_arm
+import yaml
+
+from robopose.config import dump_arm, load_arm, parse_arm
+from robopose.config.bounded_yaml import load_yaml
 from robopose.config.config_edits import set_config_values
+from robopose.config.roundtrip import set_values
+from robopose.config.source import Document
 from robopose.errors import RoboposeError
 from robopose.model import Arm
 from robopose.ui import effects as fx
@@ -27,11 +31,11 @@ def calibrated_arm(path: Path | None, arm: Arm, values: dict) -> Arm:
     if path is not None:
         set_config_values(path, values)
         return load_arm(path)
-    with tempfile.TemporaryDirectory(prefix="robopose-calibration-") as folder:
-        scratch = Path(folder) / f"{arm.name or 'arm'}.yaml"
-        scratch.write_text(dump_arm(arm), encoding="utf-8")
-        set_config_values(scratch, values)
-        return replace(load_arm(scratch), source=arm.source)
+    name = f"<{arm.name} in the editor>"
+    data = set_values(load_yaml(dump_arm(arm), name), values)
+    text = yaml.safe_dump(data, sort_keys=False, allow_unicode=True)
+    base = arm.source.parent if arm.source is not None else None
+    return replace(parse_arm(Document(text, name), base), source=arm.source)
 
 
 def write_calibration(effect: fx.WriteCalibration) -> CalibrationWritten | CalibrationNotWritten:
