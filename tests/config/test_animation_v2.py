@@ -25,6 +25,7 @@ from robopose.motion import Animation, Keyframe, Tangent, TangentMode, Timeline
 from tests.helpers import CONFIGS, ROOT
 
 EXAMPLES = sorted((ROOT / "examples").glob("*.yaml"))
+V1_EXAMPLES = [p for p in EXAMPLES if "\nversion: 1\n" in p.read_text()]
 OMX = load_arm(CONFIGS / "openmanipulator_x.yaml")
 
 
@@ -141,20 +142,28 @@ def test_version_0_is_refused():
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
-def test_every_bundled_example_loads_as_version_2_with_auto_tangents(path, tmp_path):
+def test_every_bundled_example_loads_and_saves_back_as_it_is(path, tmp_path):
     animation = load_animation(path)
-    assert path.read_text().count("version: 1") == 1
-    assert all(not key.tangents for key in animation.timeline.keys)
-    timeline = animation.timeline
-    for i in range(len(timeline)):
-        for joint in timeline.resolved(i):
-            assert timeline.tangents(i, joint).mode is TangentMode.AUTO_CLAMPED
     copy = copy_example(tmp_path, path.name)
-    save_animation(animation, copy)  # nothing changed: the file stays as it is, version 1
+    save_animation(animation, copy)  # nothing changed: the file stays as it is, its version too
     assert copy.read_text() == path.read_text()
 
 
-@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
+def test_the_version_1_examples_are_there():
+    assert {p.name for p in V1_EXAMPLES} >= {"omx_wave.yaml", "omx_pick_place.yaml",
+                                              "branching_dance.yaml"}
+
+
+@pytest.mark.parametrize("path", V1_EXAMPLES, ids=lambda p: p.name)
+def test_a_version_1_example_loads_with_every_tangent_auto_clamped(path):
+    timeline = load_animation(path).timeline
+    assert all(not key.tangents for key in timeline.keys)
+    for i in range(len(timeline)):
+        for joint in timeline.resolved(i):
+            assert timeline.tangents(i, joint).mode is TangentMode.AUTO_CLAMPED
+
+
+@pytest.mark.parametrize("path", V1_EXAMPLES, ids=lambda p: p.name)
 def test_a_version_1_file_becomes_version_2_when_a_tangent_is_saved_into_it(path, tmp_path):
     copy = copy_example(tmp_path, path.name)
     animation, arm = load_animation_and_arm(copy)
@@ -225,7 +234,7 @@ def tangent_edits(draw, timeline: Timeline) -> Timeline:
 
 
 @settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(st.sampled_from(EXAMPLES), st.data())
+@given(st.sampled_from(V1_EXAMPLES), st.data())
 def test_load_edit_save_load_keeps_every_key_and_tangent(tmp_path, example, data):
     copy = copy_example(tmp_path, example.name)
     animation, arm = load_animation_and_arm(copy)
