@@ -20,14 +20,17 @@ from robopose.config.config_edits import DELETE, set_config_values
 from robopose.drivers import ArmLink, DynamixelBus, open_live_follower
 from robopose.model import JointKind
 from robopose.ui.app import run
+from robopose.ui.draw.style import DEFAULT_THEME
 from robopose.ui.effects import Connect
-from robopose.ui.hardware.calibration_state import CalStep
+from robopose.ui.hardware.calibration_state import CalibrationPanel, CalStep, Span
 from robopose.ui.hardware.ports import PortLease, follow_ports
 from robopose.ui.hardware.session import HardwareSession
 from robopose.ui.hardware.state import HardwareState, LinkStatus, SidePage
+from robopose.ui.hardware.view import hardware_panel_layout
 from robopose.ui.runner import Runner
 from robopose.ui.state import initial_state
 from tests.drivers.calibration_arms import comment_lines, copy_config, truth_for
+from tests.ui.timeline_support import omx_arm
 
 _names = itertools.count()
 CTRL = pygame.KMOD_CTRL
@@ -365,3 +368,19 @@ def test_unsaved_changes_are_saved_first(uncalibrated):
         assert not end.hardware.calibration.active and uncalibrated.read_text() == before
     finally:
         rig.close()
+
+
+def test_the_range_step_shows_each_joint_s_range_as_numbers_and_a_bar():
+    pygame.init()
+    panel = CalibrationPanel(CalStep.RANGE, "2", 2, "OMX", spans=(
+        Span("joint1", -math.pi / 2, math.pi / 2, 1.0), Span("joint2", 0.0, 0.0, 0.0)))
+    state = HardwareState(status=LinkStatus.CONNECTED, calibration=panel)
+    layout = hardware_panel_layout(state, omx_arm().tree, (980, 0, 300, 772), DEFAULT_THEME)
+    text = [label.text for label in layout.labels]  # each a line of the panel
+    words = " ".join(text)
+    assert "Torque is off on 2 servo(s) of OMX: support the arm." in words
+    assert "Step 2 of 3: move each joint through its whole range, then Next (Enter)." in words
+    bar = next(t for t in text if t.startswith("joint1 -90..+90°")).split()[-1]
+    assert bar == "[----=====:=|==----]"  # the range over ±180°, the zero pose, where it is
+    assert all(label.rect[0] + label.rect[2] <= 1280 - 12 for label in layout.labels)
+    assert next(t for t in text if t.startswith("joint2 ")).endswith("[---------|--------]")

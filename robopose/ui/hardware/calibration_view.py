@@ -12,7 +12,7 @@ import math
 from robopose.ui.draw.style import Colour, Theme
 from robopose.ui.hardware.calibration_state import CalibrationPanel, CalStep, Span
 
-BAR_CELLS = 24  # the range bar spans ±180° of servo rotation in this many cells
+BAR_CELLS = 18  # the range bar spans ±180° of servo rotation in this many cells
 
 
 def range_bar(span: Span) -> str:
