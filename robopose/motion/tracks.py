@@ -44,6 +44,8 @@ from robopose.motion.interpolation import (
 from robopose.motion.poses import PartialPose
 from robopose.motion.tangents import NO_TANGENTS, Tangent, TangentMap, TangentMode
 
+_LARGEST = float(np.finfo(float).max)
+
 
 @dataclass(frozen=True)
 class KeySpec:
@@ -141,7 +143,8 @@ def _track(keys: Sequence[KeySpec], name: str, default: float) -> Track:
     for segment, end, tangent in sides:
         slope = tangent.out_slope if end == 0 else tangent.in_slope
         if slope is not None:  # free or aligned: the slope, not the values, may set the scale
-            peak = max(peak, abs(slope) * float(h[segment]))
+            # (a reach beyond the largest float is clipped there, so it counts as that)
+            peak = max(peak, min(abs(slope) * float(h[segment]), _LARGEST))
     scale = scale_for(peak)
     vs = v / scale  # exact: the scale is a power of two
     m0, m1 = _slopes(t, vs, shapes, kinds)
@@ -164,7 +167,7 @@ def _track(keys: Sequence[KeySpec], name: str, default: float) -> Track:
     if widened.any():
         with np.errstate(over="ignore"):
             extra = 4.0 / 27.0 * h * (np.abs(m0) + np.abs(m1)) * scale
-        reach = np.where(widened, np.minimum(extra, np.finfo(float).max), 0.0)
+        reach = np.where(widened, np.minimum(extra, _LARGEST), 0.0)
         _readonly(reach)
     arrays = (t, v, shapes, coeffs, np.array(first, dtype=int), np.array(last, dtype=int))
     _readonly(*arrays, end_slopes)
@@ -261,7 +264,7 @@ class Tracks:
             ends = np.append(track.values, track.values[-1])
             lower, upper = np.minimum(ends[:-1], ends[1:]), np.maximum(ends[:-1], ends[1:])
             if track.reach is not None:  # free or aligned slopes may carry a segment out
-                reach, big = np.append(track.reach, 0.0), np.finfo(float).max
+                reach, big = np.append(track.reach, 0.0), _LARGEST
                 with np.errstate(over="ignore"):
                     lower, upper = np.maximum(lower - reach, -big), np.minimum(upper + reach, big)
             knots.append(track.times + offset)

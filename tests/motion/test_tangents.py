@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from robopose.errors import ModelError
@@ -353,6 +353,8 @@ def test_shaped_sides_say_where_a_tangent_acts():
        st.lists(st.sampled_from([1e-6, 0.01, 1.0, 1e6]), min_size=4, max_size=4),
        st.lists(st.tuples(st.sampled_from(list(TangentMode)), st.floats(-1e308, 1e308),
                           st.floats(-1e308, 1e308)), min_size=5, max_size=5))
+@example([0.0, 1.0, 0.0], [1e6] * 4,  # a reach past the largest float
+         [(TangentMode.VECTOR, 0, 0), (TangentMode.FREE, 1e308, -1e308)] + [(TangentMode.VECTOR, 0, 0)] * 3)
 def test_samples_stay_finite_with_any_finite_values_and_slopes(values, gaps, tangents):
     times = [0.0]
     for gap in gaps[: len(values) - 1]:
