@@ -106,6 +106,7 @@ def _preflight(arm: Arm, args: argparse.Namespace) -> int:
     from robopose.config.animation_save import save_animation
     from robopose.motion import check, retime
     from robopose.motion.bounds import MAX_CHECK_SAMPLES
+    from robopose.motion.cartesian import PathError
 
     if args.retime:
         require_folder(args.retime, "--retime")
@@ -114,7 +115,11 @@ def _preflight(arm: Arm, args: argparse.Namespace) -> int:
     if arm.source is not None and named.resolve() != Path(arm.source).resolve():
         print(f"note: the animation names the arm {named}; checking it against {args.config}")
     options.count(animation.duration, args.rate, MAX_CHECK_SAMPLES, "--rate", "pre-flight samples")
-    report = check(arm, animation, args.rate)
+    try:
+        report = check(arm, animation, args.rate)
+    except PathError as exc:  # a straight line the arm cannot follow: found, not a bad file
+        print(f"pre-flight: {exc}")
+        return 1
     print(report.format())
     from robopose.cli.collision_report import print_motion_collisions
     if all(e.finite for e in report.excesses):

@@ -45,6 +45,7 @@ from robopose.config.limits import (
     MAX_LOOP_COUNT,
     MAX_VALUE,
 )
+from robopose.config.path_file import PATHS_VERSION, add_path_data, parse_paths
 from robopose.config.source import Document, Node
 from robopose.errors import ModelError, WrongFileKind
 from robopose.model import Arm, JointTree
@@ -65,7 +66,7 @@ from robopose.motion.timeline import MIN_SEGMENT
 FORMAT_VERSION = 2  # the newest version this robopose reads and writes
 TANGENTS_VERSION = 2  # the first version with key tangents
 _TOP = ("version", "arm", "loop", "poses", "keyframes")
-_KEY_FIELDS = ("time", "pose", "interpolation", "hold", "tangents")
+_KEY_FIELDS = ("time", "pose", "interpolation", "hold", "tangents", "path")
 _INTERPOLATIONS = tuple(i.value for i in Interpolation)
 _MODES = tuple(m.value for m in TangentMode)
 # [rad/s or m/s] a tangent slope: joint values within ±1e6 over segments of at least 1 µs
@@ -200,7 +201,8 @@ def parse_animation(doc: Document, arm: Arm | None = None) -> Animation:
         timeline = Timeline(tree, keys, library)
     except ModelError as exc:
         raise root["keyframes"].error(str(exc)) from None
-    return Animation(arm_path, timeline, _loop(root.get("loop")), source=Path(doc.file))
+    paths = parse_paths(tree, root.get("keyframes"), version)
+    return Animation(arm_path, timeline, _loop(root.get("loop")), source=Path(doc.file), paths=paths)
 
 
 def file_version(node: Node) -> int:
@@ -223,9 +225,11 @@ def _installed_version() -> str:
 
 
 def required_version(animation: Animation) -> int:
-    """The lowest file version that holds ``animation``: 2 when a key has a stored tangent."""
+    """The lowest file version that holds ``animation``: 2 when a key has a stored tangent or a path."""
     if any(key.tangents for key in animation.timeline.keys):
         return TANGENTS_VERSION
+    if animation.paths:
+        return PATHS_VERSION
     return 1
 
 
@@ -292,6 +296,7 @@ def animation_to_data(animation: Animation, version: int | None = None) -> dict:
             entry["tangents"] = {j: tangent_data(key.tangents[j]) for j in timeline.tree.names
                                  if j in key.tangents}
         keys.append(entry)
+    add_path_data(keys, animation.paths)
     data["keyframes"] = keys
     return data
 

@@ -146,8 +146,9 @@ class Animation:
                 + ", ".join(bad) + "; each repeat jumps")
 
     def with_timeline(self, timeline: Timeline) -> Animation:
-        """The animation over ``timeline``; straight segments past its last key are dropped."""
-        return replace(self, timeline=timeline, paths=self.paths.within(timeline))
+        """The animation over ``timeline`` (an edit of its own): straight segments carried
+        (:meth:`~robopose.motion.cartesian.StraightPaths.carried`)."""
+        return replace(self, timeline=timeline, paths=self.paths.carried(self.timeline, timeline))
 
     def with_loop(self, loop: Loop) -> Animation:
         return replace(self, loop=loop)

@@ -106,9 +106,15 @@ class StraightPaths(Mapping[int, LinePath]):
                 raise ModelError(f"segment {segment}: a straight line cannot follow a step key frame "
                                  "(it jumps); use linear, smooth or ease")
 
-    def within(self, timeline: Timeline) -> StraightPaths:
-        """The paths whose segments ``timeline`` still has (after keys were deleted)."""
-        return StraightPaths(tuple((s, p) for s, p in self.items_ if s < len(timeline) - 1))
+    def carried(self, old: Timeline, new: Timeline) -> StraightPaths:
+        """The paths of ``old`` on ``new``, an edit of it: by index while the number of keys
+        stays (a retime, a new pose), else on the key that started them where ``new`` still
+        has it unchanged (a key added or deleted elsewhere); a path whose key went, goes."""
+        if len(old) == len(new):
+            return self
+        index = {key: i for i, key in enumerate(new.keys)}
+        kept = ((index.get(old[s]), p) for s, p in self.items_)
+        return StraightPaths(tuple((s, p) for s, p in kept if s is not None and s < len(new) - 1))
 
     def overlay(self, timeline: Timeline, times: np.ndarray, q: np.ndarray) -> np.ndarray:
         """``q`` (T, N), the timeline's samples at ``times`` [s], with every straight segment's

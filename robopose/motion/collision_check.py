@@ -142,7 +142,7 @@ def check_collisions(arm: Arm, motion: Timeline | Animation, rate_hz: float = DE
     """
     if arm.collision is None:
         raise ModelError(f"arm {arm.name!r} has no collision geometry (no collision: section)")
-    timeline = motion.timeline if isinstance(motion, Animation) else motion
+    timeline = motion  # sampled through the animation: its straight-line segments included
     if not (math.isfinite(rate_hz) and rate_hz > 0):
         raise ModelError(f"check rate must be a positive number of Hz, got {rate_hz!r}")
     checker = checker or CollisionChecker(arm.tree, arm.collision)

@@ -1,0 +1,69 @@
+"""A key frame's ``path:`` in animation files: the segment after it as a straight line.
+
+::
+
+    keyframes:
+    - time: 1.0
+      pose: above_pick
+      interpolation: ease            # the time law along the line: linear, or smooth/ease
+      path: {line: end_effector}     # from here to the next key, this effector's point
+    - time: 2.5                      # moves on the straight line
+      pose: at_pick
+
+``path`` is optional and needs file version 2 (an older robopose then says the file is newer
+than it reads, instead of refusing an unknown key). Each entry is checked at its line: the
+effector exists, the key has a next key to run to, and its interpolation is not ``step``.
+Whether the arm can follow the line is not a load matter: the pre-flight says, with the time
+and the place (:class:`~robopose.motion.cartesian.PathError`).
+"""
+
+from __future__ import annotations
+
+from robopose.config.source import Node
+from robopose.model import JointTree
+from robopose.motion.cartesian import LinePath, StraightPaths
+
+PATHS_VERSION = 2  # the first file version with key paths
+_KINDS = ("line",)
+
+
+def parse_paths(tree: JointTree, keyframes: Node | None, version: int) -> StraightPaths:
+    """The ``path:`` entries of the ``keyframes:`` list, by segment (the index of their key)."""
+    items = keyframes.list() if keyframes is not None else []
+    paths = {}
+    for i, item in enumerate(items):
+        node = item.get("path")
+        if node is None:
+            continue
+        if version < PATHS_VERSION:
+            raise node.error(f"key paths need version {PATHS_VERSION}; this file says version "
+                             f"{version} (write version: {PATHS_VERSION})")
+        if not isinstance(node.value, dict):
+            raise node.error(f"expected a mapping such as {{line: {_example(tree)}}}, got {node.value!r}")
+        effector_node = node.mapping(required=_KINDS)["line"]
+        effector = effector_node.as_str()
+        if effector not in tree.effector_names:
+            raise effector_node.error(f"unknown effector {effector!r}; the arm's effectors: "
+                                      f"{', '.join(tree.effector_names) or '(none)'}")
+        if i == len(items) - 1:
+            raise node.error("the last key frame has no segment after it to run on a line")
+        if item.has("interpolation") and item["interpolation"].value == "step":
+            raise node.error("a straight line cannot follow a step key frame (it jumps); "
+                             "use linear, smooth or ease")
+        paths[i] = LinePath(effector)
+    return StraightPaths.of(paths)
+
+
+def _example(tree: JointTree) -> str:
+    return tree.effector_names[0] if tree.effector_names else "end_effector"
+
+
+def path_data(path: LinePath) -> dict:
+    """A path in the file layout: ``{line: EFFECTOR}``."""
+    return {"line": path.effector}
+
+
+def add_path_data(keys: list[dict], paths: StraightPaths) -> None:
+    """Put each path's entry on the key that starts its segment (``keys`` as written)."""
+    for segment, path in paths.items():
+        keys[segment]["path"] = path_data(path)
