@@ -16,12 +16,13 @@ from typing import NamedTuple
 
 import numpy as np
 
-from robopose.errors import ModelError, OptionError
+from robopose.errors import OptionError
 from robopose.model import JointTree, Pose
 from robopose.solver.batch_ccd import Layout, complete, sweep
-from robopose.solver.batch_frames import V3, Arr, frames, needed_joints, positions
-from robopose.solver.batch_polish import Finish, measure, polish
+from robopose.solver.batch_frames import Arr, frames
+from robopose.solver.batch_polish import Finish, angles, measure, polish
 from robopose.solver.batch_seeds import Seeds
+from robopose.solver.batch_targets import layout_of, pick, points_of, starts_of
 from robopose.solver.ik import REPEATS_TO_GIVE_UP, SAME_ERROR, solve
 from robopose.solver.kernel import kernel_for
 from robopose.solver.options import DEFAULT_OPTIONS, Ordering, SolveOptions
@@ -42,7 +43,9 @@ class BatchResult(NamedTuple):
     ``errors`` (N, targets) the distance [m] of each target's effector from its target, columns
     in the order of ``effectors``; ``converged`` (N,) every positively weighted target within
     the tolerance; ``iterations`` (N,) CCD sweeps plus polish trials over all attempts;
-    ``names`` the joint names of the columns of ``poses``.
+    ``names`` the joint names of the columns of ``poses``; ``angle_errors`` (N, targets) the
+    angle [rad] between each target's direction or orientation and the effector's (0 for a
+    target that asks for neither).
     """
 
     poses: np.ndarray
@@ -51,73 +54,11 @@ class BatchResult(NamedTuple):
     iterations: np.ndarray
     effectors: tuple[str, ...]
     names: tuple[str, ...]
+    angle_errors: np.ndarray
 
     def pose(self, i: int) -> Pose:
         """Problem ``i``'s result as a :class:`~robopose.model.Pose`."""
         return Pose(self.names, self.poses[i])
-
-
-def _goals(tree: JointTree, targets: Mapping[str, object]) -> tuple[int, dict[str, Arr]]:
-    """The number of problems and each target as a float (N, 3) array, checked."""
-    if not targets:
-        raise ModelError("solve_many needs at least one target (effector → (N, 3) points [m])")
-    out: dict[str, Arr] = {}
-    count = None
-    first = ""
-    for name, value in targets.items():
-        tree.effector_index(name)  # UnknownNameError listing the effectors
-        try:
-            points = np.asarray(value, dtype=float)
-        except (TypeError, ValueError):
-            raise ModelError(f"targets[{name!r}] must be an (N, 3) array of points [m], got {value!r}",
-                             name) from None
-        if points.ndim != 2 or points.shape[1] != 3:
-            raise ModelError(f"targets[{name!r}] must be an (N, 3) array of points [m], got shape "
-                             f"{points.shape}", name)
-        if count is None:
-            count, first = points.shape[0], name
-        elif points.shape[0] != count:
-            raise ModelError(f"targets[{name!r}] has {points.shape[0]} points, targets[{first!r}] has "
-                             f"{count}: every target needs one point per problem", name)
-        bad = ~np.isfinite(points).all(axis=1)
-        if bad.any():
-            row = int(np.flatnonzero(bad)[0])
-            raise ModelError(f"targets[{name!r}][{row}] must be finite, got {points[row].tolist()}", name)
-        out[name] = points
-    assert count is not None
-    return count, out
-
-
-def _starts(tree: JointTree, start: object, count: int) -> Arr:
-    """The start poses as a (joints, N) array, clipped into the limits and completed."""
-    if isinstance(start, Pose):
-        rows = np.broadcast_to(tree.check_pose(start), (count, len(tree)))
-    elif isinstance(start, np.ndarray) or (isinstance(start, Sequence) and start
-                                           and not isinstance(start[0], Pose)):
-        rows = np.asarray(start, dtype=float)
-        if rows.shape == (len(tree),):
-            rows = np.broadcast_to(rows, (count, len(tree)))
-        elif rows.shape != (count, len(tree)):
-            raise ModelError(f"start must be one pose ({len(tree)},) or {count} poses ({count}, "
-                             f"{len(tree)}) in tree order, got shape {rows.shape}")
-    else:
-        poses = list(start)  # type: ignore[call-overload]
-        if len(poses) != count:
-            raise ModelError(f"start has {len(poses)} poses for {count} problems")
-        rows = np.array([tree.check_pose(p) for p in poses], dtype=float).reshape(count, len(tree))
-    q = np.clip(rows, tree.lower, tree.upper).T.copy()
-    return tree.mimic_map.complete(q.T).T.copy() if tree.followers else q
-
-
-def _columns_of(points: Arr) -> V3:
-    """An (N, 3) array as three contiguous (N,) arrays."""
-    return (np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1]),
-            np.ascontiguousarray(points[:, 2]))
-
-
-def _pick(goals: list[V3], idx: Arr) -> list[V3]:
-    """The goals of the problems ``idx``."""
-    return [(x[idx], y[idx], z[idx]) for x, y, z in goals]
 
 
 class _Best:
@@ -165,7 +106,7 @@ def _attempt(kernel, layout: Layout, q: Arr, goals, tol: float, options: SolveOp
     used = np.zeros(n, dtype=int)
     steps = options.polish_budget
     sweeps = budget if steps is None else min(options.ccd_sweeps, budget)
-    cost, worst = measure(layout, positions(layout.anchors, *frames(kernel, layout.needed, q)[:2]), goals)
+    cost, worst = measure(layout, layout.entries(*frames(kernel, layout.needed, q)[:2]), goals)
     for code in (ROOT_FIRST, TIP_FIRST):
         idx = np.flatnonzero(codes == code)
         for _ in range(sweeps):
@@ -174,7 +115,7 @@ def _attempt(kernel, layout: Layout, q: Arr, goals, tol: float, options: SolveOp
                 break
             whole = todo.size == n
             sub = q if whole else q[:, todo]
-            sub_goals = goals if whole else _pick(goals, todo)
+            sub_goals = goals if whole else pick(goals, todo)
             e = sweep(kernel, layout, sub, sub_goals, code == ROOT_FIRST)
             if not whole:
                 q[:, todo] = sub
@@ -189,7 +130,7 @@ def _attempt(kernel, layout: Layout, q: Arr, goals, tol: float, options: SolveOp
         left = min(steps, BATCH_POLISH_STEPS, budget - swept)
         if todo.size and left > 0:
             sub = q[:, todo]
-            sub_goals = _pick(goals, todo)
+            sub_goals = pick(goals, todo)
             c2, w2, trials = polish(kernel, layout, sub, sub_goals, tol, left,
                                     lambda i, values, k: finish(int(todo[i]), values, k),
                                     BATCH_TRIALS, BATCH_SLOW_STEPS)
@@ -206,44 +147,48 @@ def solve_many(
     options: SolveOptions = DEFAULT_OPTIONS,
     *,
     weights: Mapping[str, float] | None = None,
+    directions: Mapping[str, object] | None = None,
+    orientations: Mapping[str, object] | None = None,
+    orientation_weights: Mapping[str, float] | None = None,
     fallback: int = SINGLE_FALLBACK,
 ) -> BatchResult:
     """Solve N independent problems: move each effector of ``targets`` (name → (N, 3) points [m])
     to its i-th point in problem i, from ``start`` (one pose for all, or N: an (N, joints) array
     in tree order or a sequence of Poses).
 
-    ``options`` as for :func:`~robopose.solver.solve` (tolerance, ordering, sweeps, polish,
-    restarts, warm-start radius, seed; ``avoid_collisions`` is not supported here); ``weights``
-    (effector → weight ≥ 0) are the same for every problem. The attempts are those of
-    :func:`~robopose.solver.solve`, each run on every problem still unsolved at once: a
-    polish-only warm start where the start is close, CCD from the start in the first order,
-    then rounds of :data:`ROUND` attempts side by side per problem (the other order from the
-    start, half-turned, near the best pose, random starts) until ``options.restarts`` are spent.
-    Once at most ``fallback`` problems are left they are solved one by one with
-    :func:`~robopose.solver.solve` instead. Deterministic for a given seed. An unreachable
+    ``directions`` (name → (N, 3)) ask for the effector's axis along a world direction,
+    ``orientations`` (name → (N, 3) roll-pitch-yaw [rad], (N, 4) quaternions x, y, z, w, or
+    (N, 3, 3) rotations) for the effector frame's whole orientation, as a
+    :class:`~robopose.solver.target.Target` does; an effector with either needs a position too.
+    ``weights`` and ``orientation_weights`` (effector → weight ≥ 0, default 1) are those of a
+    Target, the same for every problem. ``options`` as for :func:`~robopose.solver.solve`
+    (tolerances, ordering, sweeps, polish, restarts, warm-start radius, seed; ``avoid_collisions``
+    is not supported here). The attempts are those of :func:`~robopose.solver.solve`, each run on
+    every problem still unsolved at once: a polish-only warm start where the start is close, CCD
+    from the start in the first order, then rounds of :data:`ROUND` attempts side by side per
+    problem (the other order from the start, half-turned, near the best pose, random starts)
+    until ``options.restarts`` are spent. Up to ``fallback`` problems still unsolved then get one
+    more try with :func:`~robopose.solver.solve`. Deterministic for a given seed. An unreachable
     target is a normal result: ``converged`` False and the closest pose found.
     """
     if options.avoid_collisions is not None:
         raise OptionError("avoid_collisions", options.avoid_collisions, "None for solve_many (use solve)")
     if isinstance(fallback, bool) or not isinstance(fallback, int) or fallback < 0:
         raise OptionError("fallback", fallback, "an integer ≥ 0")
-    count, points = _goals(tree, targets)
+    count, points = points_of(tree, targets)
     kernel = kernel_for(tree)
-    problem = Problem(tree, kernel, {name: (0.0, 0.0, 0.0) for name in points}, weights)
-    names = problem.names
-    layout = Layout(problem.active, problem.reaches, problem.below, problem.members, problem.coupled,
-                    problem.anchors, problem.weights,
-                    needed_joints(kernel, [j for j, _ in problem.anchors] + list(problem.active) + [
-                        m for group in problem.members for m, _, _ in group]))
-    goals: list[V3] = [_columns_of(points[name]) for name in names]
     tol = options.tolerance_for(tree.reach)
-    start_q = _starts(tree, start, count)
-    e = positions(layout.anchors, *frames(kernel, layout.needed, start_q)[:2])
+    angle_tol = options.angle_tolerance
+    angle_length = tol / angle_tol if tol > 0.0 and angle_tol > 0.0 else 1.0
+    layout, goals, names, single_targets = layout_of(tree, kernel, points, count, directions, orientations,
+                                                     weights, orientation_weights, angle_length)
+    start_q = starts_of(tree, start, count)
+    e = layout.entries(*frames(kernel, layout.needed, start_q)[:2])
     cost, worst = measure(layout, e, goals)
     best = _Best(start_q.copy(), cost.copy(), worst.copy())
 
     def single(i: int) -> Problem:
-        return Problem(tree, kernel, {name: points[name][i] for name in names}, weights)
+        return Problem(tree, kernel, single_targets(i), None, angle_length)
 
     def run(todo: Arr, blocks: list[tuple[Arr, int, bool]]) -> None:
         """Attempts of the problems ``todo``: one block (start poses, code, whether a repeat of
@@ -261,7 +206,7 @@ def solve_many(
         codes = np.concatenate([np.full(todo.size, b[1]) for b in blocks])
         if not options.polish:
             codes[codes == POLISH_ONLY] = first
-        sub_goals = _pick(goals, idx)
+        sub_goals = pick(goals, idx)
         c2, w2, used = _attempt(kernel, layout, q, sub_goals, tol, options, codes, finish)
         np.add.at(best.iterations, idx, used)
         for b, block in enumerate(blocks):  # one kind at a time: a problem appears once in each
@@ -279,10 +224,10 @@ def solve_many(
     todo = pending()
     run(todo, [(start_q[:, todo], first, False)])
     far = np.zeros(count, dtype=bool)
-    for k, (x, y, z) in enumerate(goals):
-        if problem.weights[k] > 0.0:
-            far |= np.sqrt(x * x + y * y + z * z) > kernel.chain_reach[problem.effectors[k]] * (1.0 + 1e-9)
-    seeds = Seeds(kernel, problem.active, options.seed)
+    for k, (x, y, z) in enumerate(goals[: layout.count]):
+        if layout.weights[k] > 0.0:
+            far |= np.sqrt(x * x + y * y + z * z) > kernel.chain_reach[layout.effectors[k]] * (1.0 + 1e-9)
+    seeds = Seeds(kernel, layout.active, options.seed)
     if options.ordering is Ordering.ALTERNATE:  # the other order for those no restart can help
         todo = pending()
         todo = todo[far[todo]]
@@ -308,18 +253,23 @@ def solve_many(
         round_ += 1
     todo = pending()
     for i in todo[~far[todo]][:fallback]:
-        result = solve(tree, Pose(tree.names, start_q[:, i]), {name: points[name][i] for name in names},
-                       options, weights=weights)
+        result = solve(tree, Pose(tree.names, start_q[:, i]), single_targets(int(i)), options)
         best.iterations[i] += result.iterations
-        worst_single = max((d for name, d in result.errors.items()
-                            if problem.weights[names.index(name)] > 0.0), default=0.0)
-        best.offer(np.array([i]), result.pose.q[:, None], np.array([result.total_error]),
-                   np.array([worst_single]), tol, False)
-    e = positions(layout.anchors, *frames(kernel, layout.needed, best.q)[:2])
+        q = result.pose.q[:, None].copy()
+        one = layout.entries(*frames(kernel, layout.needed, q)[:2])
+        c, w = measure(layout, one, pick(goals, np.array([i])))
+        best.offer(np.array([i]), q, c, w, tol, False)
+    e = layout.entries(*frames(kernel, layout.needed, best.q)[:2])
     errors = np.column_stack([np.sqrt((x - g[0]) ** 2 + (y - g[1]) ** 2 + (z - g[2]) ** 2)
-                              for (x, y, z), g in zip(e, goals)])
+                              for (x, y, z), g in zip(e[: layout.count], goals)])
+    angle_errors = np.zeros_like(errors)
+    if layout.frames:
+        turned = angles(layout, e, goals)
+        for row, (k, _, _) in enumerate(layout.frames):
+            angle_errors[:, k] = turned[row]
     _, worst = measure(layout, e, goals)
-    return BatchResult(best.q.T.copy(), errors, worst <= tol, best.iterations, names, tree.names)
+    return BatchResult(best.q.T.copy(), errors, worst <= tol, best.iterations, names, tree.names,
+                       angle_errors)
 
 
 __all__ = ["SINGLE_FALLBACK", "BatchResult", "solve_many"]

@@ -19,30 +19,46 @@ import numpy as np
 
 from robopose.solver.batch_frames import V3, Arr, frames, positions
 from robopose.solver.kernel import PRISMATIC, REVOLUTE, Kernel
+from robopose.solver.problem import Problem
 
 TAU = 2.0 * math.pi
 
 
 class Layout:
-    """What a batch solve moves, from :class:`~robopose.solver.problem.Problem`'s layout.
+    """What a batch solve moves and measures, from a :class:`~robopose.solver.problem.Problem`.
 
-    ``active`` / ``reaches`` / ``below`` / ``members`` / ``coupled`` as there; ``anchors`` the
-    (joint, point) of each target's effector, ``weights`` per target, ``needed`` the joints whose
-    frames are computed.
+    The entries are as there: each target's effector position (``count`` of them, placed by
+    ``anchors``), then the world vectors of the orientation terms (placed by ``vectors``).
+    ``active`` / ``reaches`` / ``turns`` / ``below`` / ``members`` / ``coupled`` /
+    ``target_terms`` / ``frames`` / ``effectors`` as there; ``weights`` and ``roots`` per entry;
+    ``needed`` the joints whose frames are computed; ``angle_length`` [m/rad] turns an angle into the length
+    compared with the tolerance.
     """
 
-    __slots__ = ("active", "anchors", "below", "coupled", "members", "needed", "reaches", "roots", "weights")
+    __slots__ = ("active", "anchors", "angle_length", "below", "count", "coupled", "effectors", "frames",
+                 "members", "needed", "reaches", "roots", "target_terms", "turns", "vectors", "weights")
 
-    def __init__(self, active, reaches, below, members, coupled, anchors, weights, needed) -> None:
-        self.active: tuple[int, ...] = active
-        self.reaches: tuple[tuple[int, ...], ...] = reaches
-        self.below: tuple[tuple[int, ...], ...] = below
-        self.members = members
-        self.coupled: tuple[bool, ...] = coupled
-        self.anchors = anchors
-        self.weights: tuple[float, ...] = weights
-        self.roots = tuple(math.sqrt(w) for w in weights)
-        self.needed: tuple[int, ...] = needed
+    def __init__(self, problem: Problem, needed: tuple[int, ...]) -> None:
+        self.active: tuple[int, ...] = problem.active
+        self.reaches: tuple[tuple[int, ...], ...] = problem.reaches
+        self.turns: tuple[tuple[int, ...], ...] = problem.turns
+        self.below: tuple[tuple[int, ...], ...] = problem.below
+        self.members = problem.members
+        self.coupled: tuple[bool, ...] = problem.coupled
+        self.count: int = problem.count
+        self.effectors: tuple[int, ...] = problem.effectors
+        self.anchors = problem.anchors
+        self.vectors = problem.vectors
+        self.target_terms: tuple[tuple[int, ...], ...] = problem.target_terms
+        self.frames = problem.frames
+        self.weights: tuple[float, ...] = problem.weights
+        self.roots: tuple[float, ...] = problem.roots
+        self.angle_length: float = problem.angle_length
+        self.needed = needed
+
+    def entries(self, rots, pos) -> list[V3]:
+        """The entries [m, or unit vectors] from :func:`~robopose.solver.batch_frames.frames`."""
+        return positions(self.anchors, rots, pos, self.vectors)
 
 
 def best_angles(q: Arr, c: Arr, s: Arr, lower: float, upper: float) -> Arr:
@@ -100,7 +116,7 @@ def sweep(kernel: Kernel, layout: Layout, q: Arr, goals: list[V3], root_first: b
     with its effectors; tip first, a joint's frame depends only on ancestors not yet moved.
     """
     rots, pos, axes = frames(kernel, layout.needed, q)
-    e = positions(layout.anchors, rots, pos)
+    e = layout.entries(rots, pos)
     pos, axes = list(pos), list(axes)
     active = layout.active
     order = range(len(active)) if root_first else range(len(active) - 1, -1, -1)
@@ -112,7 +128,7 @@ def sweep(kernel: Kernel, layout: Layout, q: Arr, goals: list[V3], root_first: b
             if kernel.kind[j] == PRISMATIC:
                 _slide_group(kernel, layout, q, n, goals)
                 rots, pos, axes = frames(kernel, layout.needed, q)
-                e = positions(layout.anchors, rots, pos)
+                e = layout.entries(rots, pos)
                 pos, axes = list(pos), list(axes)
             continue
         p, a = pos[j], axes[j]
@@ -134,12 +150,22 @@ def sweep(kernel: Kernel, layout: Layout, q: Arr, goals: list[V3], root_first: b
                     cross, dot = w[k] * cross, w[k] * dot
                 ss = ss + cross
                 cc = cc + dot
+            for i in layout.turns[n]:  # a term's vector turns with the joint, no lever arm: r = v, s = d
+                rx, ry, rz = e[i]
+                sx, sy, sz = goals[i]
+                cross = ax * (ry * sz - rz * sy) + ay * (rz * sx - rx * sz) + az * (rx * sy - ry * sx)
+                along = (ax * rx + ay * ry + az * rz) * (ax * sx + ay * sy + az * sz)
+                dot = rx * sx + ry * sy + rz * sz - along
+                ss = ss + w[i] * cross
+                cc = cc + w[i] * dot
             new = best_angles(old, cc, ss, kernel.lower[j], kernel.upper[j])
             q[j] = new
             delta = new - old
             m = _rotation(a, np.cos(delta), np.sin(delta))
             for k in targets:
                 e[k] = _turn(m, p, e[k])
+            for i in layout.turns[n]:
+                e[i] = _turn(m, None, e[i])
             if root_first:
                 for i in layout.below[n]:
                     pos[i] = _turn(m, p, pos[i])
@@ -152,6 +178,8 @@ def sweep(kernel: Kernel, layout: Layout, q: Arr, goals: list[V3], root_first: b
             tx, ty, tz = goals[k]
             num = num + w[k] * (ax * (tx - ex) + ay * (ty - ey) + az * (tz - ez))
             den += w[k]
+        if den <= 0.0:  # its targets ask only for orientations, which a slide keeps
+            continue
         new = np.clip(old + num / den, kernel.lower[j], kernel.upper[j])
         q[j] = new
         d = new - old
@@ -172,7 +200,7 @@ def _slide_group(kernel: Kernel, layout: Layout, q: Arr, n: int, goals: list[V3]
     (mirrors the prismatic case of :func:`robopose.solver.coupled.coupled_update`)."""
     j = layout.active[n]
     rots, pos, axes = frames(kernel, layout.needed, q)
-    e = positions(layout.anchors, rots, pos)
+    e = layout.entries(rots, pos)
     gains: dict[int, list] = {}
     for member, mult, mine in layout.members[n]:
         ax, ay, az = axes[member]

@@ -105,11 +105,18 @@ def _full(v, n: int) -> V3:
     return (x, y, z)
 
 
-def positions(anchors: Sequence[tuple[int, tuple[float, float, float]]], rots, pos) -> list[V3]:
-    """World position [m] of each anchored point ``(joint, point in its frame)`` from :func:`frames`."""
+def positions(anchors: Sequence[tuple[int, tuple[float, float, float]]], rots, pos,
+              vectors: Sequence[tuple[int, tuple[float, float, float]]] = ()) -> list[V3]:
+    """World position [m] of each anchored point ``(joint, point in its frame)`` from :func:`frames`,
+    then the world vector of each ``(joint, unit vector in its frame)`` of ``vectors`` (as
+    :meth:`robopose.solver.problem.Problem.positions` lists its entries)."""
     out = []
     for j, (x, y, z) in anchors:
         r, t = rots[j], pos[j]
         out.append((t[0] + r[0] * x + r[1] * y + r[2] * z, t[1] + r[3] * x + r[4] * y + r[5] * z,
                     t[2] + r[6] * x + r[7] * y + r[8] * z))  # fmt: skip
+    for j, (x, y, z) in vectors:
+        r = rots[j]
+        out.append((r[0] * x + r[1] * y + r[2] * z, r[3] * x + r[4] * y + r[5] * z,
+                    r[6] * x + r[7] * y + r[8] * z))  # fmt: skip
     return out

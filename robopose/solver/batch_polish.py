@@ -19,7 +19,7 @@ from collections.abc import Callable
 import numpy as np
 
 from robopose.solver.batch_ccd import Layout, complete
-from robopose.solver.batch_frames import V3, Arr, frames, positions
+from robopose.solver.batch_frames import V3, Arr, frames
 from robopose.solver.kernel import REVOLUTE, Kernel
 
 TAU = 2.0 * math.pi
@@ -36,15 +36,33 @@ Finish = Callable[[int, list[float], int], tuple[float, float, int]]
 
 
 def measure(layout: Layout, e: list[V3], goals: list[V3]) -> tuple[Arr, Arr]:
-    """``(cost, worst)`` per problem: Σ w |t − e|² [m²] and the largest positively weighted |t − e| [m]."""
+    """``(cost, worst)`` per problem: Σ w |goal − entry|² [m²] over the entries, and the largest
+    positively weighted distance [m] or angle [rad] × ``angle_length``."""
     cost: Arr | float = 0.0
     worst: Arr | float = 0.0
-    for (x, y, z), (tx, ty, tz), w in zip(e, goals, layout.weights):
+    count = layout.count
+    for k, ((x, y, z), (tx, ty, tz), w) in enumerate(zip(e, goals, layout.weights)):
         d = (x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2
         cost = cost + w * d if w != 1.0 else cost + d
-        if w > 0.0:
+        if k < count and w > 0.0:
             worst = np.maximum(worst, d)
-    return np.asarray(cost), np.sqrt(worst)
+    worst = np.sqrt(worst)
+    if layout.frames:
+        worst = np.maximum(worst, layout.angle_length * angles(layout, e, goals).max(axis=0))
+    return np.asarray(cost), np.asarray(worst)
+
+
+def angles(layout: Layout, e: list[V3], goals: list[V3]) -> Arr:
+    """(targets with terms, n): each such target's angle error [rad] (mirrors
+    :meth:`robopose.solver.problem.Problem.angles`: the angle whose chord² is Σ f |v − d|²)."""
+    out = []
+    for _, entries, factors in layout.frames:
+        chord2: Arr | float = 0.0
+        for i, f in zip(entries, factors):
+            (x, y, z), (tx, ty, tz) = e[i], goals[i]
+            chord2 = chord2 + f * ((x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2)
+        out.append(2.0 * np.arcsin(np.minimum(1.0, np.sqrt(np.maximum(chord2, 0.0)) / 2.0)))
+    return np.array(out)
 
 
 def _cholesky_solve(m: list[list[Arr]], b: list[Arr]) -> tuple[list[Arr], Arr]:
@@ -118,7 +136,7 @@ def _damped_step(cols: list[list], r: list[Arr], lam: Arr) -> tuple[list[Arr], A
 def _columns(kernel: Kernel, layout: Layout, pos, axes, e: list[V3]) -> list[list]:
     """The weighted Jacobian, one column (3 rows per target, None where zero) per active joint."""
     roots = layout.roots
-    rows = 3 * len(layout.anchors)
+    rows = 3 * len(layout.weights)
     cols = []
     for n, j in enumerate(layout.active):
         col: list = [None] * rows
@@ -127,17 +145,22 @@ def _columns(kernel: Kernel, layout: Layout, pos, axes, e: list[V3]) -> list[lis
         for member, mult, mine in group:
             ax, ay, az = axes[member]
             px, py, pz = pos[member]
+            rows_of: list[tuple[int, tuple]] = []
             for k in mine:
-                w = mult * roots[k]
                 if revolute:
                     ex, ey, ez = e[k]
                     vx, vy, vz = ex - px, ey - py, ez - pz
-                    entry = (ay * vz - az * vy, az * vx - ax * vz, ax * vy - ay * vx)
-                else:
-                    entry = (ax, ay, az)
+                    rows_of.append((k, (ay * vz - az * vy, az * vx - ax * vz, ax * vy - ay * vx)))
+                    for i in layout.target_terms[k]:  # a term's vector: a × v, no lever arm
+                        vx, vy, vz = e[i]
+                        rows_of.append((i, (ay * vz - az * vy, az * vx - ax * vz, ax * vy - ay * vx)))
+                elif layout.weights[k] > 0.0:
+                    rows_of.append((k, (ax, ay, az)))
+            for i, entry in rows_of:
+                w = mult * roots[i]
                 for c in range(3):
                     v = entry[c] if w == 1.0 else w * entry[c]
-                    col[3 * k + c] = v if col[3 * k + c] is None else col[3 * k + c] + v
+                    col[3 * i + c] = v if col[3 * i + c] is None else col[3 * i + c] + v
         cols.append(col)
     return cols
 
@@ -193,7 +216,7 @@ def polish(kernel: Kernel, layout: Layout, q: Arr, goals: list[V3], tol: float, 
     """
     n = q.shape[1]
     rots, pos, axes = frames(kernel, layout.needed, q)
-    e = positions(layout.anchors, rots, pos)
+    e = layout.entries(rots, pos)
     cost, worst = measure(layout, e, goals)
     out_cost, out_worst, out_trials = cost.copy(), worst.copy(), np.zeros(n, dtype=int)
     if not layout.active or max_steps == 0:
@@ -275,7 +298,7 @@ def polish(kernel: Kernel, layout: Layout, q: Arr, goals: list[V3], tol: float, 
             trial[j] = v
         complete(kernel, trial)
         rots2, pos2, axes2 = frames(kernel, layout.needed, trial)
-        e2 = positions(layout.anchors, rots2, pos2)
+        e2 = layout.entries(rots2, pos2)
         cost2, worst2 = measure(layout, e2, s.goals)
         accept = (cost2 < s.cost) & live & ~bad
         check = s.rejected & (s.mu <= 1e-2) & ~accept

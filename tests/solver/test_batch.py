@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -12,8 +13,10 @@ from hypothesis import strategies as st
 
 from robopose import BatchResult, load_arm, solve_many
 from robopose.errors import ModelError, OptionError, UnknownNameError
-from robopose.model import JointTree, forward
-from robopose.solver import CollisionAvoidance, SolveOptions, solve
+from robopose.model import JointTree, Pose, forward, joint_frames
+from robopose.model.transforms import matrix_rpy
+from robopose.solver import Aim, CollisionAvoidance, SolveOptions, solve
+from robopose.solver.target import target_at
 
 from .conftest import figure, omx, random_q, skew
 
@@ -186,3 +189,72 @@ def test_targets_from_real_poses_are_reached(omx_config, seed, count) -> None:
     assert result.converged.all()
     assert np.all(result.errors <= 1e-4 * omx_config.reach)
     assert np.all(result.poses >= omx_config.lower) and np.all(result.poses <= omx_config.upper)
+
+
+def _with_axis(tree: JointTree, effector: str, axis) -> JointTree:
+    effectors = [replace(e, axis=axis) if e.name == effector else e for e in tree.effectors]
+    return JointTree(tree.joints, effectors)
+
+
+def _aimed(tree: JointTree, effector: str, aim: Aim, count: int, seed: int):
+    """Targets of random in-limit poses: positions (N, 3) and directions (N, 3) or rotations (N, 3, 3)."""
+    rng = np.random.default_rng(seed)
+    made = [target_at(tree, Pose(tree.names, tree.complete(rng.uniform(tree.lower, tree.upper)), tree=tree),
+                      effector, aim) for _ in range(count)]
+    positions = np.array([t.position for t in made])
+    if aim is Aim.DIRECTION:
+        return made, positions, np.array([t.direction for t in made])
+    return made, positions, np.array([np.reshape(t.rotation, (3, 3)) for t in made])
+
+
+def test_directions_are_reached_as_single_solves_reach_them(omx_config) -> None:
+    tree = _with_axis(omx_config, "end_effector", (1.0, 0.0, 0.0))  # the gripper's approach axis
+    made, positions, directions = _aimed(tree, "end_effector", Aim.DIRECTION, 30, seed=21)
+    options = SolveOptions(tolerance=1e-3 * tree.reach)
+    result = solve_many(tree, tree.zero_pose(), {"end_effector": positions}, options,
+                        directions={"end_effector": directions})
+    assert result.converged.all()
+    for i, target in enumerate(made):
+        single = solve(tree, tree.zero_pose(), {"end_effector": target}, options)
+        assert single.converged
+        reached = target_at(tree, result.pose(i), "end_effector", Aim.DIRECTION)
+        angle = math.acos(min(1.0, float(np.dot(reached.direction, target.direction))))
+        assert result.angle_errors[i, 0] == pytest.approx(angle, abs=1e-6)
+        assert angle <= options.angle_tolerance
+        assert np.linalg.norm(np.subtract(reached.position, target.position)) <= options.tolerance
+
+
+@pytest.mark.parametrize("form", ["matrix", "quaternion", "rpy"])
+def test_orientations_in_every_form(form) -> None:
+    tree = load_arm(CONFIG.parent / "koch_v1_1.yaml").tree
+    effector = tree.effector_names[0]
+    made, positions, rotations = _aimed(tree, effector, Aim.ORIENTATION, 20, seed=4)
+    given_as = {"matrix": rotations,
+                "quaternion": np.array([t.quaternion for t in made]),
+                "rpy": np.array([matrix_rpy(r) for r in rotations])}[form]
+    options = SolveOptions(tolerance=1e-3 * tree.reach)
+    result = solve_many(tree, tree.zero_pose(), {effector: positions}, options,
+                        orientations={effector: given_as})
+    singles = [solve(tree, tree.zero_pose(), {effector: t}, options) for t in made]
+    assert result.converged.sum() >= sum(s.converged for s in singles) - 1
+    for i in np.flatnonzero(result.converged):
+        m = joint_frames(tree, result.poses[i])[tree.index(tree.effector(effector).joint)][:3, :3]
+        m = m @ np.reshape(tree.effector(effector).rotation, (3, 3))
+        angle = math.acos(min(1.0, max(-1.0, (np.trace(m.T @ rotations[i]) - 1.0) / 2.0)))
+        assert angle <= options.angle_tolerance + 1e-9
+        assert result.angle_errors[i, 0] == pytest.approx(angle, abs=1e-6)
+    assert np.all(result.poses >= tree.lower - 1e-12) and np.all(result.poses <= tree.upper + 1e-12)
+
+
+def test_bad_orientation_parts_are_refused(omx_config) -> None:
+    zero = omx_config.zero_pose()
+    points = {"end_effector": np.zeros((2, 3))}
+    shaped = r"directions\['end_effector'\] must have shape \(2, 3\), got shape \(2, 4\)"
+    with pytest.raises(ModelError, match=shaped):
+        solve_many(omx_config, zero, points, directions={"end_effector": np.ones((2, 4))})
+    with pytest.raises(ModelError, match=r"orientations\['end_effector'\] must have shape \(2, 3\) or"):
+        solve_many(omx_config, zero, points, orientations={"end_effector": np.ones((2, 2))})
+    with pytest.raises(ModelError, match=r"directions\['gripper'\]: the effector needs a position"):
+        solve_many(omx_config, zero, points, directions={"gripper": np.ones((2, 3))})
+    with pytest.raises(ModelError, match=r"directions\['end_effector'\]\[1\] must not be zero"):
+        solve_many(omx_config, zero, points, directions={"end_effector": [[0, 0, 1], [0, 0, 0]]})
