@@ -4,6 +4,7 @@ from dataclasses import replace
 
 from robopose.ui import effects as fx
 from robopose.ui.hardware import calibration_state as cs
+from robopose.ui.hardware.state import SidePage
 
 
 def _queued(action):
@@ -18,7 +19,8 @@ def calibration_cases(s):
     spec = replace(s.doc.arm.servos[0], offset=0.25)
     arm = replace(s.doc.arm, servos=(spec, *s.doc.arm.servos[1:]))
     return [
-        (cs.StartCalibration(), _queued(fx.CalibrationAction.BEGIN)),
+        (cs.StartCalibration(), lambda b, a: _queued(fx.CalibrationAction.BEGIN)(b, a)
+         and a.side is SidePage.HARDWARE),  # the steps show on the hardware page
         (cs.CalibrationNext(), lambda b, a: a == b),  # no calibration going
         (cs.CancelCalibration(), lambda b, a: a == b),
         (cs.SetCalibrationMargin("3.5"), lambda b, a: a.hardware.calibration.margin_text == "3.5"),

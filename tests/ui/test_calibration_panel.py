@@ -106,14 +106,19 @@ class Rig:
         sim.unregister(self.name)
 
 
-@pytest.fixture
-def uncalibrated(tmp_path):
-    """The OpenMANIPULATOR-X config with its offsets and directions taken out."""
-    path = copy_config("openmanipulator_x.yaml", tmp_path)
+def _uncalibrated(name, folder):
+    """A bundled config with its offsets and directions taken out."""
+    path = copy_config(name, folder)
     arm = load_arm(path)
     set_config_values(path, {("servos", s.joint, key): DELETE
                              for s in arm.servos for key in ("offset", "direction")})
     return path
+
+
+@pytest.fixture
+def uncalibrated(tmp_path):
+    """The OpenMANIPULATOR-X (Protocol 2.0) uncalibrated."""
+    return _uncalibrated("openmanipulator_x.yaml", tmp_path)
 
 
 def _steps(rig, truth, moves, margin="1"):
@@ -134,7 +139,10 @@ def _steps(rig, truth, moves, margin="1"):
     return frames, {**start, **nudged}, nudged
 
 
-def test_the_panel_calibrates_and_the_config_measures_back_its_poses(uncalibrated):
+@pytest.mark.parametrize("config", ["openmanipulator_x.yaml", "phantomx_pincher.yaml"])
+def test_the_panel_calibrates_and_the_config_measures_back_its_poses(config, tmp_path):
+    """On both protocols: the PhantomX Pincher's AX-12A servos speak Protocol 1.0."""
+    uncalibrated = _uncalibrated(config, tmp_path)
     before = uncalibrated.read_text()
     rig = Rig(uncalibrated)
     truth = truth_for(rig.arm, seed=11)
@@ -157,6 +165,8 @@ def test_the_panel_calibrates_and_the_config_measures_back_its_poses(uncalibrate
         for spec in rig.arm.servos:
             assert any(line.startswith(f"{spec.joint}: offset 0 -> ") for line in report)
             assert any(line.startswith(f"{spec.joint}: limits ") for line in report)
+        kept = [s.joint for s in rig.arm.servos if s.joint not in nudged]  # slides not nudged
+        assert report[-1] == f"did not move, direction kept: {', '.join(kept)}"
         assert comment_lines(uncalibrated.read_text()) == comment_lines(before)
         calibrated = load_arm(uncalibrated)
         assert end.doc.arm == calibrated and not end.dirty and end.history.undo
@@ -170,8 +180,9 @@ def test_the_panel_calibrates_and_the_config_measures_back_its_poses(uncalibrate
             low, high = truth.span(spec.joint)
             lo, hi = spec.limits
             margin = math.radians(1) / spec.ratio  # the typed margin, 1°
-            assert lo - low == pytest.approx(margin, abs=tick + 1e-4), spec.joint
-            assert high - hi == pytest.approx(margin, abs=tick + 1e-4), spec.joint
+            # each end pulled in by the margin, the zero pose kept inside
+            assert lo == pytest.approx(min(low + margin, 0.0), abs=tick + 1e-4), spec.joint
+            assert hi == pytest.approx(max(high - margin, 0.0), abs=tick + 1e-4), spec.joint
     finally:
         rig.close()
 

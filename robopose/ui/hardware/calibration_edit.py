@@ -31,6 +31,7 @@ from robopose.ui.hardware.calibration_state import (
     StartCalibration,
     idle,
 )
+from robopose.ui.hardware.state import SidePage
 from robopose.ui.state import EditorState
 
 MARGIN_CHARS = 6  # the margin entry's length
@@ -75,6 +76,7 @@ def apply_calibration(s: EditorState, command: CalibrationCommand) -> EditorStat
             refused = _refusal(s, isinstance(command, StartCalibration))
             if refused is not None:
                 return replace(s, message=refused)
+            s = replace(s, side=SidePage.HARDWARE)  # the steps are shown there
             if isinstance(command, ClearServoCalibration):
                 return _panel(s, replace(idle(panel), step=CalStep.CONFIRM_CLEAR),
                               "clear the servos' calibration registers? Enter: clear, Esc: keep")

@@ -142,10 +142,11 @@ class Calibrator:
         changes = steps.result()
         unmoved = list(steps.unmoved)
         problems = self.close()
+        notes = [f"did not move, direction kept: {', '.join(unmoved)}"] if unmoved else []
         result = result_of(changes, what="calibration")
+        result = replace(result, lines=(*result.lines, *notes))
         state = replace(state, servos=self._restored(state))
         state = self._disconnected(state)
-        notes = [f"did not move, direction kept: {', '.join(unmoved)}"] if unmoved else []
         return replace(state, calibration=replace(idle(state.calibration), step=CalStep.WRITING,
                                                   result=result),
                        message="; ".join(["calibration measured", *notes, *problems]))
