@@ -72,7 +72,12 @@ class RecordBuffer:
     def __len__(self) -> int:
         return len(self._times)
 
-    def add(self, t: float, values: np.ndarray) -> bool:
+    @property
+    def duration(self) -> float:
+        """From the first sample to the last [s]."""
+        return self._times[-1] if self._times else 0.0
+
+    def add(self, t: float, values: Sequence[float] | np.ndarray) -> bool:
         """Append the values [rad or m] of the joints measured at ``t`` [s, any origin];
         a time not later than the last sample's is dropped (returns False)."""
         if self._start is None:

@@ -152,6 +152,14 @@ class PlayOnServos:
 
 
 @dataclass(frozen=True)
+class RecordMotion:
+    """Record the measured motion (``on``) or end the recording; the recording comes back in
+    the panel state (``recorded``)."""
+
+    on: bool
+
+
+@dataclass(frozen=True)
 class Hold:
     """Stop: every servo holds where it is, live mode and playback on the bus end. The runner
     carries it out before anything else queued in the same frame."""
@@ -188,9 +196,9 @@ class WriteCalibration:
 FileEffect = (WriteArm | WriteRecovery | DeleteRecovery | ReadAnimation | WriteAnimation
               | WriteRecent | RenderAnimation | WriteCalibration)
 BusEffect = (ListPorts | Connect | Disconnect | Torque | Live | ReleaseServos | CaptureMeasured
-             | PlayOnServos | Hold | Calibrate)
+             | PlayOnServos | RecordMotion | Hold | Calibrate)
 ClipboardEffect = CopyText | ReadClipboard
 Effect = FileEffect | BusEffect | ClipboardEffect
 
 BUS_EFFECTS = (ListPorts, Connect, Disconnect, Torque, Live, ReleaseServos, CaptureMeasured,
-               PlayOnServos, Hold, Calibrate)
+               PlayOnServos, RecordMotion, Hold, Calibrate)

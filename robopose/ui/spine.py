@@ -37,6 +37,7 @@ from robopose.ui.hardware.calibration_state import (
     CALIBRATION_OUTCOMES,
     CalibrationCommand,
 )
+from robopose.ui.hardware.recording import keyed_recording
 from robopose.ui.hardware.state import (
     HARDWARE_COMMANDS,
     HardwareCommand,
@@ -302,6 +303,10 @@ def _bridge(s: EditorState, command: EditorCommand) -> EditorState:
             out = replace(s, hardware=hardware)
             if hardware.message and hardware.message != s.hardware.message:
                 out = replace(out, message=hardware.message)
+            if hardware.recorded is not None:  # a recording ended: its keys onto the timeline
+                out = on_timeline(replace(out, hardware=replace(hardware, recorded=None)),
+                                  keyed_recording(out.timeline, hardware.recorded,
+                                                  hardware.record_tolerance))
             if hardware.play_time is not None and hardware.play_time != s.hardware.play_time:
                 out = on_timeline(out, follow_the_bus(out.timeline, hardware.play_time))
                 shown = out.timeline.pose_at_playhead()  # also at 0 s, where the playhead waited

@@ -244,6 +244,14 @@ def test_every_bus_effect(bus):
     keys = len(state.timeline.timeline)
     state = bus.frame(fx.CaptureMeasured(CaptureTarget.KEY))
     BUS_CASES[fx.CaptureMeasured] = len(state.timeline.timeline) == keys + 1
+    state = bus.frame(fx.RecordMotion(True))  # joint1 is limp: taught
+    recording = state.hardware.recording
+    for _ in range(5):
+        state = bus.frame()
+    state = bus.frame(fx.RecordMotion(False))
+    BUS_CASES[fx.RecordMotion] = (recording and not state.hardware.recording
+                                  and state.timeline.timeline.duration == pytest.approx(5 * FRAME, abs=1e-5)
+                                  and "joint keys" in state.message)
     state = bus.frame(fx.Calibrate(fx.CalibrationAction.BEGIN))
     began = state.hardware.calibration.step is CalStep.ZERO and torque(bus, 11) == 0
     state = bus.frame(fx.Calibrate(fx.CalibrationAction.CANCEL))
@@ -270,5 +278,5 @@ def test_playing_on_the_bus_moves_the_playhead_with_the_driver(bus):
 
 def test_the_cases_cover_every_effect_kind():
     assert set(FILE_CASES) | {fx.ListPorts, fx.Connect, fx.Torque, fx.Live, fx.Hold,
-                              fx.ReleaseServos, fx.CaptureMeasured, fx.Disconnect,
+                              fx.ReleaseServos, fx.CaptureMeasured, fx.Disconnect, fx.RecordMotion,
                               fx.PlayOnServos, fx.Calibrate} == set(get_args(fx.Effect))

@@ -173,6 +173,8 @@ def _cases(s):
         (hs.Teach(None), queued(fx.ReleaseServos)),
         (hs.Capture(CaptureTarget.LIBRARY), queued(fx.CaptureMeasured)),
         (hs.PlayOnBus(), queued(fx.PlayOnServos)),
+        (hs.ToggleRecord(), lambda b, a: "record in teach mode" in a.hardware.message),
+        (hs.CycleRecordTolerance(), lambda b, a: a.hardware.record_tolerance == 1.0),
         (hs.Stop(), lambda b, a: a.effects == (fx.Hold(),) and "STOP" in a.message),
         (cc.OpenMenu(2), lambda b, a: a.chrome.open_menu == 2),
         (cc.ClosePopups(), lambda b, a: not a.chrome.popup),

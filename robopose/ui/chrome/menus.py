@@ -151,6 +151,8 @@ HARDWARE = Menu("Hardware", (
     e("Teach: release all", K.K_u, ctrl=True, shift=True, enabled=_connected),
     e("Capture pose as key", K.K_g, ctrl=True, enabled=_connected),
     e("Capture pose into library", K.K_g, ctrl=True, shift=True, enabled=_connected),
+    e("Record the measured motion", K.K_F9, enabled=_connected, on=lambda s: s.hardware.recording),
+    e("Next recording tolerance", K.K_F9, shift=True),
     None,
     e("Calibrate...", K.K_k, ctrl=True),
     e("Adopt the servos' calibration", K.K_k, ctrl=True, shift=True),

@@ -21,12 +21,14 @@ HELP: Help = (
     ("Ctrl+T, Ctrl+Shift+T", "torque of all servos on/off; of the selected joint"),
     ("Ctrl+U, Ctrl+Shift+U", "teach: release the selected joint / all; the rest hold"),
     ("Ctrl+G, Ctrl+Shift+G", "measured pose as a key frame / into the pose library"),
+    ("F9, Shift+F9", "record the measured motion (teach or live) / the next tolerance"),
     CALIBRATION_HELP,
 )
 
 _PLAIN: dict[int, tuple[Command, Command]] = {
     pygame.K_F10: (hs.ToggleConnect(), hs.SelectPort(1)),
     pygame.K_F11: (c.ToggleSidePage(), c.ToggleSidePage()),
+    pygame.K_F9: (hs.ToggleRecord(), hs.CycleRecordTolerance()),
 }
 _CTRL: dict[int, tuple[Command, Command | None]] = {
     pygame.K_l: (hs.ToggleLive(), None),

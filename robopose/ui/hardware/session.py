@@ -34,6 +34,7 @@ from robopose.drivers import (
     capture_pose,
 )
 from robopose.drivers import release as release_joints
+from robopose.drivers.recorder import RecordBuffer, RecordingEnd, recorded_joints
 from robopose.errors import BusError, PortLost, ServoMismatch
 from robopose.model import Arm, Pose
 from robopose.motion import Animation, check
@@ -86,6 +87,7 @@ class HardwareSession:
         self._collision_said: object = None  # the collision hold the message last told of
         self._last_poll = -1e9
         self._poll_index = 0
+        self.recorder: RecordBuffer | None = None  # the measured motion, while recording
 
     @property
     def follower(self) -> LiveFollower | None:
@@ -133,7 +135,8 @@ class HardwareSession:
             self.arm = arm
         effects, state = state.effects, replace(state, effects=())
         if any(isinstance(e, fx.Hold) for e in effects):  # before anything else this frame
-            state = replace(self.hold(state), message="STOP: the arm holds where it is")
+            state = replace(self._end_recording(self.hold(state)),
+                            message="STOP: the arm holds where it is")
         for effect in effects:
             if not isinstance(effect, fx.Hold):
                 state = self._guarded(state, partial(self._do, effect=effect, pose=pose,
@@ -161,6 +164,8 @@ class HardwareSession:
             state = self._health(state, link) if due and state.live else state
         elif due:
             state = self._poll(state, link, pose)
+        if self.recorder is not None:
+            state = self._record(state, link, pose, now)
         # Polls take a silent servo in their stride; a lost port ends the connection.
         if self.link is not None and link.lost is not None:
             state = self._faulted(state, link.lost)
@@ -192,6 +197,8 @@ class HardwareSession:
     def _faulted(self, state: HardwareState, exc: BusError) -> HardwareState:
         """The driver stopped the arm (or could not talk to it): following ends, named. A lost
         port (whatever error a layer above the bus made of it) also ends the connection."""
+        lost = self.link.lost if self.link is not None else None
+        state = self._end_recording(state, lost)  # what was recorded is kept
         if self.follower is not None:
             self.follower.stop()  # held already when the driver raised; idempotent
         link = self.link
@@ -218,6 +225,7 @@ class HardwareSession:
             case fx.Connect(port):
                 return self._connect(state, port or state.port)
             case fx.Disconnect():
+                state = self._end_recording(state)
                 self.close()
                 return replace(state, status=LinkStatus.DISCONNECTED, live=False, settling=False,
                                servos=(), measured=None, commanded=None, taught=(),
@@ -247,6 +255,8 @@ class HardwareSession:
                 measured = capture_pose(link, base=pose, joints=state.taught or None)
                 return replace(state, captured=Captured(measured, target), measured=measured,
                                message="captured the measured pose")
+            case fx.RecordMotion(on):
+                return self._start_recording(state, link) if on else self._end_recording(state)
             case fx.PlayOnServos():
                 return self._play(state, follower, animation)
         return state
@@ -344,6 +354,44 @@ class HardwareSession:
             rows[k] = read_health(link, k, rows[k])
         return replace(state, servos=tuple(rows))
 
+    # -- recording -------------------------------------------------------------------------
+
+    def _start_recording(self, state: HardwareState, link: ArmLink) -> HardwareState:
+        if self.recorder is None:
+            self.recorder = RecordBuffer(recorded_joints(link))
+        return replace(state, recording=True, record_samples=0, record_seconds=0.0,
+                       recorded=None, message="recording: move the arm; F9 ends it")
+
+    def _record(self, state: HardwareState, link: ArmLink, pose: Pose,
+                now: float) -> HardwareState:
+        """One sample a frame of the measured pose: live mode reads it as it streams; else
+        the arm is read (a silent servo: no sample this frame)."""
+        recorder = self.recorder
+        measured = state.measured if state.live else None
+        if recorder is None:
+            return state
+        if measured is None:
+            try:
+                measured = link.read_pose(base=pose)
+            except BusError:
+                return state
+            state = replace(state, measured=measured, servos=_positions(state.servos, measured))
+        clipped = measured.clip(self.arm.tree)
+        recorder.add(now, [clipped[j] for j in recorder.joints])
+        return replace(state, record_samples=len(recorder), record_seconds=recorder.duration)
+
+    def _end_recording(self, state: HardwareState, lost: PortLost | None = None) -> HardwareState:
+        """The recording ends (kept in ``recorded`` for the timeline); nothing when none runs."""
+        recorder, self.recorder = self.recorder, None
+        if recorder is None:
+            return state
+        end = RecordingEnd.PORT_LOST if lost is not None else RecordingEnd.STOPPED
+        recording = recorder.recording(end, lost)
+        if recording.samples < 2:
+            return replace(state, recording=False, message="recording ended: too short to key")
+        return replace(state, recording=False, recorded=recording,
+                       message=f"recorded {recording.duration:.1f} s ({recording.samples} samples)")
+
     # -- closing ---------------------------------------------------------------------------
 
     def close(self) -> None:
@@ -354,6 +402,7 @@ class HardwareSession:
                 self.bus_run.stop()
             self.bus_run.done.wait(2.0)
             self.bus_run = None
+        self.recorder = None
         connection, self.connection = self.connection, None
         if connection is not None:
             connection.close()

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field, replace
 from enum import Enum
 from typing import get_args
 
+from robopose.drivers import Recording
 from robopose.model import Pose
 from robopose.ui import effects as fx
 from robopose.ui.effects import BusEffect, CaptureTarget
@@ -20,6 +21,7 @@ from robopose.ui.hardware.calibration_state import CalibrationPanel, CalStep, id
 
 SIM_PORT = "sim://"  # the simulated bus the editor builds for the arm
 STOP_SIZE = (128, 38)  # [px] the STOP button
+RECORD_TOLERANCES = (0.25, 0.5, 1.0, 2.0)  # [° for revolute joints, mm for prismatic ones]
 
 
 class SidePage(Enum):
@@ -96,6 +98,11 @@ class HardwareState:
     effects: tuple[BusEffect, ...] = ()  # bus work for the runner, gathered by the spine
     captured: Captured | None = None
     message: str = ""
+    recording: bool = False  # the measured motion is being recorded
+    record_samples: int = 0
+    record_seconds: float = 0.0  # [s] recorded so far
+    record_tolerance: float = 0.5  # [° revolute, mm prismatic] of the reduction to keys
+    recorded: Recording | None = None  # a recording that ended, for the timeline to take
     calibration: CalibrationPanel = field(default_factory=CalibrationPanel)
 
     @property
@@ -151,13 +158,24 @@ class PlayOnBus:
 
 
 @dataclass(frozen=True)
+class ToggleRecord:
+    """Record the measured motion (in teach or live mode), or end the recording: its keys go
+    onto the timeline."""
+
+
+@dataclass(frozen=True)
+class CycleRecordTolerance:
+    """The next tolerance of :data:`RECORD_TOLERANCES` for the reduction to keys."""
+
+
+@dataclass(frozen=True)
 class Stop:
     """Stop the arm now: live mode off, playback on the bus halted, the servos hold."""
 
 
 HardwareCommand = (
     SelectPort | RefreshPorts | ToggleConnect | SetTorque | ToggleLive | Teach | Capture
-    | PlayOnBus | Stop
+    | PlayOnBus | ToggleRecord | CycleRecordTolerance | Stop
 )
 HARDWARE_COMMANDS = get_args(HardwareCommand)
 
@@ -220,7 +238,31 @@ def play_on_bus(state: HardwareState) -> HardwareState:
         return blocked
     if state.playing:
         return replace(state, message="already playing on the bus")
+    if state.recording:
+        return replace(state, message="recording: end it first (F9)")
     return _ask(replace(state, live=False), fx.PlayOnServos())
+
+
+def toggle_record(state: HardwareState) -> HardwareState:
+    if state.recording:
+        return _ask(state, fx.RecordMotion(False))
+    blocked = _needs_link(state)
+    if blocked is not None:
+        return blocked
+    if state.playing:
+        return replace(state, message="the animation is playing on the bus; stop it first")
+    limp = any(not r.torque for r in state.servos)
+    if not (state.live or state.taught or limp):
+        return replace(state, message="record in teach mode (Ctrl+U, Ctrl+Shift+U) or live "
+                       "mode (Ctrl+L)")
+    return _ask(state, fx.RecordMotion(True))
+
+
+def cycle_record_tolerance(state: HardwareState) -> HardwareState:
+    later = [t for t in RECORD_TOLERANCES if t > state.record_tolerance]
+    tolerance = later[0] if later else RECORD_TOLERANCES[0]
+    return replace(state, record_tolerance=tolerance,
+                   message=f"recording tolerance {tolerance:g}° ({tolerance:g} mm prismatic)")
 
 
 def stop(state: HardwareState) -> HardwareState:
@@ -253,6 +295,10 @@ def apply_hardware(state: HardwareState, command: HardwareCommand) -> HardwareSt
             return capture(state, target)
         case PlayOnBus():
             return play_on_bus(state)
+        case ToggleRecord():
+            return toggle_record(state)
+        case CycleRecordTolerance():
+            return cycle_record_tolerance(state)
         case Stop():
             return stop(state)
     raise TypeError(f"not a hardware command: {command!r}")

@@ -163,6 +163,11 @@ def hardware_panel_layout(hs: HardwareState, tree: JointTree, rect: tuple[int, i
     b.lines([mode], theme.target if hs.live or hs.playing else theme.label)
     if hs.live or hs.clamps:
         b.lines([f"clamped commands so far: {hs.clamps}"], theme.text_dim)
+    tolerance = f"{hs.record_tolerance:g}° / {hs.record_tolerance:g} mm"
+    b.lines([f"REC {hs.record_seconds:.1f} s, {hs.record_samples} samples (F9 ends it; within "
+             f"{tolerance})" if hs.recording else
+             f"F9 record the measured motion (Shift+F9 tolerance: {tolerance})"],
+            theme.at_limit if hs.recording else theme.text_dim)
     b.y += 2
     b.lines(["Ctrl+L live, Ctrl+T torque all, Ctrl+Shift+T torque of the selected joint",
              "Ctrl+U teach the selected joint (Ctrl+Shift+U all)",
