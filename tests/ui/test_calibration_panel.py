@@ -395,3 +395,13 @@ def test_the_range_step_shows_each_joint_s_range_as_numbers_and_a_bar():
     assert bar == "[----=====:=|==----]"  # the range over ±180°, the zero pose, where it is
     assert all(label.rect[0] + label.rect[2] <= 1280 - 12 for label in layout.labels)
     assert next(t for t in text if t.startswith("joint2 ")).endswith("[---------|--------]")
+
+
+def test_adopt_on_a_port_that_does_not_open_says_so_and_changes_nothing(koch):
+    path, _, sim_bus = koch
+    before = path.read_text()
+    rig = Rig(path, sim_bus, connect=False)
+    rig.close()  # the port is gone
+    _, end = rig.drive([None, lambda: key(pygame.K_k, CTRL | pygame.KMOD_SHIFT), None])
+    assert "calibration stopped" in end.message and not end.hardware.calibration.active
+    assert path.read_text() == before and end.hardware.status is LinkStatus.DISCONNECTED

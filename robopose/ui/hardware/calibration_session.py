@@ -76,14 +76,11 @@ class Calibrator:
         self.steps: CalibrationSession | None = None
         self._torque: dict[str, bool] = {}  # the panel's torque dots before the steps
 
-    @property
-    def running(self) -> bool:
-        return self.steps is not None
-
     # -- effects ---------------------------------------------------------------------------
 
     def do(self, state: HardwareState, effect: fx.Calibrate) -> HardwareState:
-        """Carry out ``effect``; a bus error ends the steps (torque restored) and is shown."""
+        """Carry out ``effect``; a bus error ends the steps (torque restored) and is shown
+        (a joint that did not move is not an error: its step stays)."""
         try:
             match effect.action:
                 case fx.CalibrationAction.BEGIN:
@@ -94,7 +91,7 @@ class Calibrator:
                     return self._cancel(state)
                 case fx.CalibrationAction.ADOPT | fx.CalibrationAction.CLEAR:
                     return self._registers(state, effect.action)
-        except BusError as exc:
+        except (BusError, CalibrationError, OSError) as exc:  # OSError: a port that will not open
             problems = self.close()
             return replace(state, calibration=idle(state.calibration),
                            servos=self._restored(state), message="calibration stopped: "
@@ -196,7 +193,7 @@ class Calibrator:
             return state
         try:
             now = steps.sample()
-        except BusError as exc:
+        except (BusError, CalibrationError, OSError) as exc:  # OSError: a port that will not open
             problems = self.close()
             return replace(state, calibration=idle(panel), servos=self._restored(state),
                            message="; ".join([f"calibration stopped: {exc}", *problems]))
