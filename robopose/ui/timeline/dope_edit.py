@@ -188,6 +188,10 @@ def motion(ts: TimelineState, c: dk.SheetMotion) -> TimelineState:
         view = TimeView(max(0.0, drag.view_start - shift), span)
         return _sheet(ts, drag=drag, view=view)
     t = lay.x_to_time(c.x, start, span)
+    if drag.kind is SheetDragKind.CURVE or (drag.kind is SheetDragKind.PLAYHEAD
+                                            and lay.in_curves(drag.x0, drag.y0)):
+        cl = curves_layout(lay, ts.sheet.derivatives)
+        t = cl.x_to_time(c.x, start, span) if cl is not None else t
     if drag.kind is SheetDragKind.PLAYHEAD:
         return replace(_sheet(ts, drag=drag), playhead=clamp_playhead(ts, t))
     if drag.kind is SheetDragKind.BOX:
@@ -264,8 +268,10 @@ def press_curves(ts: TimelineState, c: dk.SheetPress) -> TimelineState:
         drag = SheetDrag(SheetDragKind.PLAYHEAD, c.x, c.y, t, ts.animation)
         return replace(_sheet(ts, drag=drag), playhead=clamp_playhead(ts, t))
     cell, t, value, per_px = hit
-    drag = SheetDrag(SheetDragKind.CURVE, c.x, c.y, t, ts.animation, frozenset({cell}), c.x,
-                     c.y, anchor=t, value0=value, joint=cell[1], units_per_px=per_px)
+    cl = curves_layout(c.layout, ts.sheet.derivatives)
+    under = cl.x_to_time(c.x, start, span) if cl is not None else t
+    drag = SheetDrag(SheetDragKind.CURVE, c.x, c.y, under, ts.animation, frozenset({cell}),
+                     c.x, c.y, anchor=t, value0=value, joint=cell[1], units_per_px=per_px)
     return replace(_selected(ts, frozenset({cell}), drag=drag),
                    playback=replace(ts.playback, playing=False))
 
