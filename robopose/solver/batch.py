@@ -92,8 +92,12 @@ BATCH_POLISH_STEPS = 8
 #: under half the error after which it counts as stuck.
 BATCH_TRIALS = 8
 BATCH_SLOW_STEPS = 2
-#: Attempts run side by side per unsolved problem in one restart round.
+#: Attempts run side by side per unsolved problem in one restart round (half-turned, near the
+#: best pose, random in each order), repeated up to MAX_REPEATS times while the round has fewer
+#: than WIDE problems.
 ROUND = 4
+MAX_REPEATS = 4
+WIDE = 64
 
 
 def _attempt(kernel, layout: Layout, q: Arr, goals, tol: float, options: SolveOptions, codes: Arr,
@@ -242,11 +246,18 @@ def solve_many(
         blocks: list[tuple[Arr, int, bool]] = []
         if round_ == 0 and options.ordering is Ordering.ALTERNATE:
             blocks.append((start_q[:, todo], other, True))
-        kinds = min(ROUND, restarts)
+        # a pass over few problems costs the same numpy calls as over many: few get more starts
+        kinds = min(ROUND * max(1, min(MAX_REPEATS, WIDE // todo.size)), restarts)
         restarts -= kinds
         best_q = best.q[:, todo]
-        blocks += [(seeds.turned(best_q), POLISH_ONLY, True), (seeds.near(best_q), POLISH_ONLY, False),
-                   (seeds.random(todo.size), first, True), (seeds.random(todo.size), other, True)][:kinds]
+        for n in range(kinds):
+            kind = n % ROUND
+            if kind == 0:
+                blocks.append((seeds.turned(best_q), POLISH_ONLY, True))
+            elif kind == 1:
+                blocks.append((seeds.near(best_q), POLISH_ONLY, False))
+            else:
+                blocks.append((seeds.random(todo.size), first if kind == 2 else other, True))
         if not blocks:
             break
         run(todo, blocks)
