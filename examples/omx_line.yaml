@@ -8,7 +8,8 @@ version: 2
 arm: ../configs/openmanipulator_x.yaml
 poses:
   home: {joint1: 0.0, joint2: -1.05, joint3: 0.35, joint4: 0.7, gripper: 0.0}
-  above_pick: {joint1: 0.6, joint2: -0.2, joint3: 0.1, joint4: 1.0, gripper: 0.018}
+  above_pick_open: {joint1: 0.6, joint2: -0.2, joint3: 0.1, joint4: 1.0, gripper: 0.018}
+  above_pick: {joint1: 0.6, joint2: -0.2, joint3: 0.1, joint4: 1.0}
   at_pick: {joint1: 0.6, joint2: 0.2, joint3: 0.2, joint4: 0.95}
   above_place: {joint1: -0.6, joint2: -0.2, joint3: 0.1, joint4: 1.0}
   at_place: {joint1: -0.6, joint2: 0.2, joint3: 0.2, joint4: 0.95}
@@ -18,7 +19,7 @@ keyframes:
 - time: 0.0
   pose: home
 - time: 2.0
-  pose: above_pick
+  pose: above_pick_open
   interpolation: ease
   path: {line: end_effector}    # straight down onto the object
 - time: 3.5
@@ -32,24 +33,25 @@ keyframes:
   interpolation: ease
   path: {line: end_effector}    # straight up with it
 - time: 5.9
+  pose: above_pick
+  interpolation: ease
+  path: {line: end_effector}    # across at the same height
+- time: 7.4
   pose: above_place
   interpolation: ease
-- time: 7.2
-  pose: above_place
-  interpolation: ease
-  path: {line: end_effector}
-- time: 8.2
+  path: {line: end_effector}    # and down
+- time: 8.4
   pose: at_place
   interpolation: ease
-- time: 8.7
+- time: 8.9
   pose: open
   interpolation: ease
-- time: 9.0
+- time: 9.2
   pose: at_place
   interpolation: ease
   path: {line: end_effector}
-- time: 10.2
+- time: 10.4
   pose: above_place
-- time: 11.7
+- time: 11.9
   pose: home
   hold: 0.5

@@ -77,7 +77,7 @@ def test_a_new_file_with_paths_is_version_2_and_reads_back(tmp_path):
     out = tmp_path / "copy.yaml"
     back = save_animation(anim, out)
     assert out.read_text().startswith("version: 2\n")
-    assert back == anim and len(back.paths) == 4
+    assert back == anim and len(back.paths) == 5
 
 
 @pytest.mark.parametrize(("change", "line", "message"), [
@@ -118,7 +118,7 @@ def test_robopose_check_runs_the_pre_flight_on_straight_segments(tmp_path, capsy
     assert main(["check", str(CONFIGS / "openmanipulator_x.yaml"), str(EXAMPLE)]) == 0
     out = capsys.readouterr().out
     assert "ok: every joint stays within its limits and caps" in out
-    assert "collisions: 12.200 s at 100 Hz" in out and "ok: no contact" in out
+    assert "collisions: 12.400 s at 100 Hz" in out and "ok: no contact" in out
 
 
 def test_robopose_check_reports_a_line_out_of_reach_with_time_and_distance(tmp_path, capsys):
@@ -136,7 +136,7 @@ def test_robopose_check_reports_a_line_out_of_reach_with_time_and_distance(tmp_p
 
 def test_the_example_loads_with_the_arm_it_names():
     anim = load_animation(EXAMPLE)
-    assert sorted(anim.paths) == [1, 4, 6, 9]
+    assert sorted(anim.paths) == [1, 4, 5, 6, 9]
 
 
 def test_a_path_stays_on_its_key_when_a_key_before_it_is_deleted(tmp_path):
@@ -144,8 +144,8 @@ def test_a_path_stays_on_its_key_when_a_key_before_it_is_deleted(tmp_path):
     path.write_text(EXAMPLE.read_text().replace("../configs/", f"{CONFIGS}/"))
     anim = load_animation(path)
     edited = anim.with_timeline(anim.timeline.delete(2))  # at_pick, the end of the first line
-    assert sorted(edited.paths) == [1, 3, 5, 8]  # the first line now runs to the grip key
-    assert sorted(anim.with_timeline(anim.timeline.delete(1)).paths) == [3, 5, 8]
+    assert sorted(edited.paths) == [1, 3, 4, 5, 8]  # the first line now runs to the grip key
+    assert sorted(anim.with_timeline(anim.timeline.delete(1)).paths) == [3, 4, 5, 8]
     back = save_animation(edited, path)
     assert back == edited and load_animation(path) == edited
     assert "path: {line: end_effector}    # straight up with it" in path.read_text()
