@@ -159,6 +159,8 @@ def test_ctrl_c_ends_the_recording_normally(served, tmp_path):
     assert code == 0, err + terminal.text
     assert "(interrupted)" in terminal.text and "Traceback" not in err
     assert load_animation(out).duration > 0.5
+    with sim_bus.lock:
+        assert all(s.torque for s in sim_bus.servos)  # held where they were left
 
 
 def test_a_cable_pulled_mid_recording_keeps_what_was_recorded_and_exits_1(served, tmp_path):

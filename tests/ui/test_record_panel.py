@@ -156,3 +156,23 @@ def test_a_cable_pulled_while_recording_keeps_the_recording_for_the_timeline():
     assert shown.hardware.recorded is None
     joint2 = shown.timeline.animation.sample(30 * FRAME)["joint2"]
     assert joint2 == pytest.approx(-1.2 + 0.02 * 29, abs=TOLERANCE + 0.002)
+
+
+def test_recording_while_live_keeps_what_the_arm_did_as_it_followed_the_screen():
+    rig = Rig()
+    ts = replace(rig.state.timeline, playback=replace(rig.state.timeline.playback, playing=True))
+    rig.state = replace(rig.state, timeline=ts,
+                        hardware=HardwareState(effects=(fx.Connect("sim://"), fx.Live(True))))
+    rig.events = {3: [lambda: key(pygame.K_F9)], 90: [lambda: key(pygame.K_F9)]}
+    seen = []
+    before = rig.before
+    rig.before = lambda k, s: (seen.append(s), before(k, s))
+    state = rig.run(92)
+    assert seen[10].hardware.live and seen[10].hardware.recording
+    assert state.hardware.live and not state.hardware.recording  # live mode goes on
+    recorded = state.timeline.animation
+    assert recorded.duration == pytest.approx(87 * FRAME, abs=2 * FRAME)
+    joint1 = recorded.timeline.sample_many([0.0, recorded.duration])[:, rig.arm.tree.index("joint1")]
+    assert joint1[0] < 0.1 and joint1[1] > 0.4  # the arm followed the wave's rise to 0.5 rad
+    measured = seen[90].hardware.measured["joint1"]  # the last sample, the frame before F9
+    assert joint1[1] == pytest.approx(measured, abs=TOLERANCE + 1e-9)
