@@ -18,7 +18,7 @@ from typing import get_args
 from robopose.model import Pose
 from robopose.motion import Animation
 from robopose.ui.chrome.commands import ChromeCommand
-from robopose.ui.document import Document
+from robopose.ui.document import AimPreset, Document
 from robopose.ui.draw.camera import ViewPreset
 from robopose.ui.effects import CaptureTarget
 from robopose.ui.hardware.calibration_state import CalibrationCommand
@@ -122,6 +122,13 @@ class CycleTargetEffector:
 @dataclass(frozen=True)
 class ScaleWeight:
     factor: float
+
+
+@dataclass(frozen=True)
+class AimTarget:
+    """The selected target asks for its effector's axis along a preset direction."""
+
+    preset: AimPreset
 
 
 # -- view ------------------------------------------------------------------------------------
@@ -357,7 +364,7 @@ EditorCommand = (
     | LibrarySelect | LibraryApply | LibraryDelete | MirrorPose | AddChildJoint
     | RemoveSelectedJoint | CycleKind | KeyFromPose | KeyFromLibrary | TeachSelected
     | TorqueSelected | ToggleSidePage | HardwareReport | CapturedPose | CycleTargetEffector
-    | CopyPose | PastePose | Copied | Pasted
+    | CopyPose | PastePose | Copied | Pasted | AimTarget
 )
 Command = EditorCommand | TimelineCommand | FileCommand | HardwareCommand | CalibrationCommand | ChromeCommand
 

@@ -27,7 +27,7 @@ from robopose.ui import commands as c
 from robopose.ui.chrome import apply as chrome
 from robopose.ui.chrome.commands import CHROME_COMMANDS, ChromeCommand
 from robopose.ui.commands import Command, EditorCommand
-from robopose.ui.editor import clipboard_edit, editing, library, posing, session
+from robopose.ui.editor import aiming, clipboard_edit, editing, library, posing, session
 from robopose.ui.editor.picking import target_at
 from robopose.ui.effects import CaptureTarget
 from robopose.ui.hardware import state as hs
@@ -211,6 +211,8 @@ def _editor(s: EditorState, command: EditorCommand) -> EditorState:
             return posing.cycle_target_effector(s, offset)
         case c.ScaleWeight(factor):
             return posing.scale_weight(s, factor)
+        case c.AimTarget(preset):
+            return aiming.aim_target(s, preset)
         case c.SetView(preset):
             return session.set_view(s, preset)
         case c.FitView():

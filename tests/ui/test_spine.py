@@ -11,6 +11,7 @@ from robopose.ui import commands as c
 from robopose.ui import effects as fx
 from robopose.ui.chrome import commands as cc
 from robopose.ui.chrome.state import ContextMenu
+from robopose.ui.document import AimPreset
 from robopose.ui.draw.camera import ViewPreset
 from robopose.ui.effects import CaptureTarget
 from robopose.ui.hardware import state as hs
@@ -102,6 +103,7 @@ def _cases(s):
         (c.ToggleHelp(), lambda b, a: a.help),
         (c.RequestQuit(), lambda b, a: a.question is Question.QUIT),
         (c.CycleTargetEffector(1), message("select a target first")),
+        (c.AimTarget(AimPreset.DOWN), message("select a target first")),
         (c.CopyPose(), queued(fx.CopyText)),
         (c.PastePose(), queued(fx.ReadClipboard)),
         (c.Copied("pose", False), message("own clipboard")),

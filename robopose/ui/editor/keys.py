@@ -6,6 +6,7 @@ import pygame
 
 from robopose.ui import commands as c
 from robopose.ui.commands import Command
+from robopose.ui.document import AimPreset
 from robopose.ui.draw.camera import ViewPreset
 from robopose.ui.panel import Help, Key
 from robopose.ui.state import EditorState, EntryPurpose
@@ -27,6 +28,8 @@ HELP: Help = (
     ("Space / Shift+Space", "one CCD sweep / solve to a fixed point"),
     ("C", "avoid collisions when solving targets: on / off"),
     ("W, Shift+W, Alt+W", "selected target's weight ×2, ÷2, typed"),
+    ("Q, Shift+Q, Alt+Q", "selected target points its effector down / forward / as now"),
+    ("left drag on an arrow's tip", "turn the target's direction"),
     ("Delete", "remove the selected target"),
     ("1 2 3 4 5, F", "front, side, top, iso, perspective view; fit the arm"),
     ("P, L / Shift+L, A", "save pose as...; next / previous library pose; apply it"),
@@ -88,6 +91,9 @@ def editor_keys(key: Key, state: EditorState) -> list[Command]:
         if key.alt:
             return [c.BeginEntry(EntryPurpose.TARGET_WEIGHT)]
         return [c.ScaleWeight(0.5 if shift else 2.0)]
+    if key.key == pygame.K_q:  # the selected target's direction: down, forward, as it points now
+        preset = AimPreset.CURRENT if key.alt else AimPreset.FORWARD if shift else AimPreset.DOWN
+        return [c.AimTarget(preset)]
     if key.key in _ENTRY_KEYS:
         return [c.BeginEntry(_ENTRY_KEYS[key.key])]
     simple: dict[int, Command] = {

@@ -13,6 +13,7 @@ from robopose.ui.draw import primitives as pr
 from robopose.ui.draw.geometry import Scene
 from robopose.ui.draw.scene import draw_scene
 from robopose.ui.draw.style import DrawOptions, Theme
+from robopose.ui.draw.target_arrows import draw_target_arrows
 from robopose.ui.editor.collisions import look
 from robopose.ui.editor.editing import display_value
 from robopose.ui.editor.keys import HELP, editor_keys
@@ -36,7 +37,7 @@ def scene_of(state: EditorState) -> Scene:
     return Scene(
         doc.arm.tree,
         doc.pose,
-        targets={} if following else doc.target_points,
+        targets={} if following else doc.target_positions,
         unreachable=state.unreachable,
         selected=state.selected,
         hovered=state.hovered,
@@ -107,7 +108,11 @@ class Viewport:
 
     def draw(self, surface: pygame.Surface, state: EditorState, theme: Theme) -> None:
         viewport = viewport_surface(surface, state)
-        draw_scene(viewport, state.camera, scene_of(state), theme, self.options)
+        scene = scene_of(state)
+        draw_scene(viewport, state.camera, scene, theme, self.options)
+        if scene.targets:  # each directed target's arrow, as long as the targets are shown
+            draw_target_arrows(viewport, state.camera, state.tree, state.doc.pose, state.doc.targets,
+                               state.selected_target, theme)
         pr.text(viewport, "H: help", (viewport.get_width() - 10, 8), 18, theme.text_dim,
                 anchor="topright")
         _drag_readout(viewport, state, theme)

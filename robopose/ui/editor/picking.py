@@ -1,10 +1,14 @@
-"""What is under the cursor: joints, effectors and targets in screen space; numpy only."""
+"""What is under the cursor: joints, effectors, targets and their arrows in screen space."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from robopose.model import JointTree
 from robopose.ui.document import Document
+from robopose.ui.draw.aim import arrow_length, arrow_tip
 from robopose.ui.draw.camera import Camera
 from robopose.ui.draw.geometry import ArmGeometry
 
@@ -70,3 +74,37 @@ def link_joint_at(
     dist = np.linalg.norm(a + t[:, None] * d - p, axis=1)
     k = int(np.argmin(dist))
     return geo.tree.joints[links[k].source].name if dist[k] <= radius else None
+
+
+def arrow_at(camera: Camera, doc: Document, x: float, y: float, radius: float = PICK_RADIUS) -> str | None:
+    """The effector whose target's direction arrow has its tip nearest (x, y) within ``radius``."""
+    aimed = [t for t in doc.targets if t.direction is not None]
+    if not aimed:
+        return None
+    tips = camera.project(np.array([arrow_tip(doc.tree, t.position, t.direction) for t in aimed
+                                    if t.direction is not None]))
+    i, d = _nearest(tips, x, y)
+    return aimed[i].effector if d <= radius else None
+
+
+def direction_on_sphere(camera: Camera, tree: JointTree, centre, x: float, y: float,
+                        front: bool) -> tuple[float, float, float]:
+    """The unit direction from ``centre`` [m] to the point of the arrow's sphere under (x, y).
+
+    The cursor's point in the view plane through ``centre`` is lifted onto the sphere of the
+    arrow's length, on the side towards the eye when ``front`` (else away from it); past the
+    sphere's outline the direction lies in the view plane.
+    """
+    radius = arrow_length(tree)
+    c = np.asarray(centre, dtype=float)
+    offset = camera.unproject(x, y, c) - c
+    back = camera.back
+    offset = offset - back * float(offset @ back)  # in the view plane
+    n = float(np.linalg.norm(offset))
+    if n >= radius:
+        d = offset / n
+    else:
+        lift = math.sqrt(radius * radius - n * n)
+        d = (offset + (lift if front else -lift) * back) / radius
+    d = d / float(np.linalg.norm(d))
+    return (float(d[0]), float(d[1]), float(d[2]))

@@ -16,7 +16,14 @@ from robopose.solver import IKResult, step
 from robopose.ui.document import Document, Target
 from robopose.ui.draw.camera import point3
 from robopose.ui.draw.geometry import arm_geometry
-from robopose.ui.editor.picking import joint_at, link_joint_at, nearest_effector, target_at
+from robopose.ui.editor.picking import (
+    arrow_at,
+    direction_on_sphere,
+    joint_at,
+    link_joint_at,
+    nearest_effector,
+    target_at,
+)
 from robopose.ui.editor.solving import solve_targets
 from robopose.ui.state import Drag, DragKind, EditorState, SolverStatus, angle_wrap
 
@@ -215,13 +222,14 @@ def set_weight(state: EditorState, weight: float) -> EditorState:
 
 
 def press(state: EditorState, x: float, y: float, pan: bool) -> EditorState:
-    """Start a drag: a target, a joint, or a link (which turns the joint it hangs from) under
-    the cursor; else orbit (or pan with ``pan``)."""
+    """Start a drag: a target's arrow tip (which turns its direction on a sphere around it), a
+    target, a joint, or a link (which turns the joint it hangs from) under the cursor; else
+    orbit (or pan with ``pan``)."""
     doc = state.doc
     if pan:
         return replace(state, drag=Drag(DragKind.PAN, (x, y), (x, y), doc))
-    name = target_at(state.camera, doc, x, y)
-    if name is not None:
+    name = arrow_at(state.camera, doc, x, y) or target_at(state.camera, doc, x, y)
+    if name is not None:  # a drag that starts on an arrow's tip turns the direction
         return replace(state, selected_target=name, drag=Drag(DragKind.TARGET, (x, y), (x, y), doc,
                                                               name))
     geo = arm_geometry(state.tree, doc.pose)
@@ -289,6 +297,14 @@ def motion(state: EditorState, x: float, y: float) -> EditorState:
     target = state.doc.target(drag.name)
     if target is None:
         return replace(state, drag=None)
+    if target.direction is not None and arrow_at(state.camera, drag.before, *drag.start) == drag.name:
+        start = drag.before.target(drag.name)
+        front = start is None or start.direction is None or \
+            float(np.asarray(start.direction) @ state.camera.back) >= 0.0
+        direction = direction_on_sphere(state.camera, state.tree, target.position, x, y, front)
+        turned = replace(state, doc=state.doc.with_target(replace(target, direction=direction)),
+                         drag=replace(drag, last=(x, y)))
+        return solve_live(turned)
     point = point3(state.camera.unproject(x, y, target.position))
     moved = replace(state, doc=state.doc.with_target(replace(target, position=point)),
                     drag=replace(drag, last=(x, y)))
