@@ -29,6 +29,9 @@ INITIAL_DAMPING = 1e-4
 STATIONARY = 1e-8
 #: Trials (taken or refused steps) a problem may spend per allowed step.
 TRIALS_PER_STEP = 3
+#: Passes of the active set per step (the single polish loops until no joint is pinned; a
+#: joint still pushed outwards after these is clamped).
+PIN_PASSES = 1
 #: Problems left below which ``finish`` takes over.
 TAIL = 8
 
@@ -258,7 +261,7 @@ def polish(kernel: Kernel, layout: Layout, q: Arr, goals: list[V3], tol: float, 
         lows = [s.q[j] <= lower[j] for j in active]
         highs = [s.q[j] >= upper[j] for j in active]
         free: list[Arr] | None = None
-        for _ in range(2):  # the active set: freeze joints pushed outwards on a bound
+        for _ in range(PIN_PASSES):  # the active set: freeze joints pushed outwards on a bound
             pinned: list[Arr | None] = []
             for f, j in enumerate(active):
                 out = (lows[f] & (dq[f] < 0.0)) | (highs[f] & (dq[f] > 0.0))
@@ -275,8 +278,16 @@ def polish(kernel: Kernel, layout: Layout, q: Arr, goals: list[V3], tol: float, 
             for f, p in enumerate(pinned):
                 if p is not None:
                     free[f][p] = 0.0
-            # only the problems with a new pin solve again, with the pinned columns zeroed
-            rows = np.flatnonzero(np.logical_or.reduce(hits))
+            # the problems with a new pin solve again, with the pinned columns zeroed: all of them
+            # when they are many (cheaper than gathering and scattering the rows)
+            pins = np.logical_or.reduce(hits)
+            if 4 * np.count_nonzero(pins) > pins.size:
+                masked = [[None if v is None else v * free[f] for v in c] for f, c in enumerate(cols)]
+                again, bad_again = _damped_step(masked, r, lam)
+                dq = [np.where(pins, a, d) for a, d in zip(again, dq)]
+                bad = np.where(pins, bad_again, bad)
+                continue
+            rows = np.flatnonzero(pins)
             masked = [[None if v is None else v[rows] * free[f][rows] for v in c] for f, c in enumerate(cols)]
             again, bad_again = _damped_step(masked, [x[rows] for x in r], lam[rows])
             for f in range(len(active)):
