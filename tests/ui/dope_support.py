@@ -9,7 +9,7 @@ import pygame
 from robopose.ui.spine import apply
 from robopose.ui.timeline import dope_commands as dk
 from robopose.ui.timeline.curves_geometry import key_points
-from robopose.ui.timeline.dope_edit import rows, window
+from robopose.ui.timeline.dope_base import rows, window
 from robopose.ui.timeline.dope_layout import ROW_H
 from robopose.ui.timeline.dope_panel import sheet_layout
 

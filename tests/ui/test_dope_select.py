@@ -69,7 +69,7 @@ def test_a_box_on_empty_space_selects_the_keys_inside():
 
 
 def test_a_name_selects_its_row_and_the_triangle_folds_the_branch():
-    from robopose.ui.timeline.dope_edit import rows
+    from robopose.ui.timeline.dope_base import rows
     from robopose.ui.timeline.dope_panel import sheet_layout
 
     s = four_keys()

@@ -5,7 +5,7 @@ sheet (the 3D view gives it room), markers are added, renamed, deleted and undon
 import pygame
 import pytest
 
-from robopose.ui.timeline.dope_edit import window
+from robopose.ui.timeline.dope_base import window
 
 from .dope_support import drive, four_keys, key, move, press, release, time_x, wheel
 

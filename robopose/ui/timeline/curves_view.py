@@ -25,7 +25,7 @@ from robopose.ui.timeline.curves_data import (
     value_range,
 )
 from robopose.ui.timeline.curves_geometry import key_points
-from robopose.ui.timeline.dope_edit import window
+from robopose.ui.timeline.dope_base import window
 from robopose.ui.timeline.dope_layout import CurvesLayout, SheetLayout, curves_layout
 from robopose.ui.timeline.state import TimelineState
 

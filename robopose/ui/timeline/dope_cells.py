@@ -17,7 +17,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from robopose.motion import Interpolation, Keyframe, PartialPose, Timeline
+from robopose.motion import Interpolation, Keyframe, PartialPose, TangentMap, Timeline
+from robopose.motion.tangents import NO_TANGENTS
 from robopose.ui.timeline.dope_state import Cell, CopiedKey
 
 SAME_TIME = 1e-6  # [s] keys closer than this are one key frame
@@ -33,6 +34,7 @@ class _Piece:
     interpolation: Interpolation = Interpolation.SMOOTH
     hold: float = 0.0
     moved: bool = True
+    tangents: TangentMap = NO_TANGENTS
 
 
 class KeyTable(NamedTuple):
@@ -103,10 +105,13 @@ def _assemble(timeline: Timeline, pieces: Iterable[_Piece]) -> tuple[Timeline, f
             key = key if key.time == t else replace(key, time=t)
         else:
             values: dict[str, float] = {}
+            tangents: dict = {}
             for p in group:  # stationary first (sorted), so moved values win
                 values.update(p.values)
+                tangents.update(p.tangents if p.key is None else p.key.tangents)
             lead = next((p for p in reversed(group) if p.moved), group[0])
-            key = Keyframe(t, PartialPose(timeline.tree, values), lead.interpolation, lead.hold)
+            key = Keyframe(t, PartialPose(timeline.tree, values), lead.interpolation, lead.hold,
+                           TangentMap(tangents).only(values))
         keys.append(key)
         if moved:
             moved_at.append((len(keys) - 1, moved))
@@ -131,10 +136,11 @@ def _pieces(timeline: Timeline, cells: frozenset[Cell], dt: float,
             continue
         stay = {n: pose[n] for n in pose.names if n not in mine}
         if stay:
-            out.append(_Piece(key.time, stay, None, key.interpolation, key.hold, moved=False))
+            out.append(_Piece(key.time, stay, None, key.interpolation, key.hold, moved=False,
+                              tangents=key.tangents.only(stay)))
         if mine:
             out.append(_Piece(max(0.0, key.time + dt), new, None, key.interpolation,
-                              key.hold if not stay else 0.0))
+                              key.hold if not stay else 0.0, tangents=key.tangents.only(mine)))
     return out
 
 
@@ -156,7 +162,8 @@ def delete_cells(timeline: Timeline, cells: frozenset[Cell]) -> Timeline:
         if len(keep) == len(pose):
             keys.append(key)
         elif keep:
-            keys.append(replace(key, pose=PartialPose(timeline.tree, keep)))
+            keys.append(replace(key, pose=PartialPose(timeline.tree, keep),
+                                tangents=key.tangents.only(keep)))
     return Timeline(timeline.tree, keys, timeline.library)
 
 

@@ -10,270 +10,23 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-import numpy as np
-
 from robopose.errors import ModelError
 from robopose.motion import Interpolation, Timeline
 from robopose.ui.timeline import dope_cells as dc
 from robopose.ui.timeline import dope_commands as dk
-from robopose.ui.timeline.curves_geometry import key_points
-from robopose.ui.timeline.dope_cells import key_table
-from robopose.ui.timeline.dope_layout import KEY_HIT_PX, Row, SheetLayout, curves_layout, rows_of
+from robopose.ui.timeline.dope_base import sheet_with, toggle_group, with_selection
+from robopose.ui.timeline.dope_pointer import motion, press, release, wheel
 from robopose.ui.timeline.dope_state import (
     FRAME_S,
-    MAX_VIEW_SPAN,
-    MIN_VIEW_SPAN,
     Cell,
     Marker,
-    SheetDrag,
-    SheetDragKind,
     TimeView,
 )
 from robopose.ui.timeline.state import HISTORY_LIMIT, TimelineState, clamp_playhead, edited
 from robopose.ui.timeline.transport import Transport, step_frames, with_point
 
-SNAP_PX = 8.0  # [px] a dragged key this close to another key's time lands on it
 DUPLICATE_GAP = 0.5  # [s] between the selection and its duplicate
 _CYCLE = (Interpolation.SMOOTH, Interpolation.EASE, Interpolation.LINEAR, Interpolation.STEP)
-
-
-def window(ts: TimelineState) -> tuple[float, float]:
-    """The shown stretch of time: (start, span) [s]."""
-    view = ts.sheet.view
-    if view.span is None:
-        return 0.0, ts.span()
-    return view.start, view.span
-
-
-def rows(ts: TimelineState) -> tuple[Row, ...]:
-    return rows_of(ts.arm.tree, ts.sheet.collapsed)
-
-
-def _sheet(ts: TimelineState, **changes: object) -> TimelineState:
-    return replace(ts, sheet=replace(ts.sheet, **changes))  # type: ignore[arg-type]
-
-
-def _selected(ts: TimelineState, selection: frozenset[Cell], **changes: object) -> TimelineState:
-    """``ts`` with the sheet's ``selection`` (the strip's selected key: its first key)."""
-    first = min((i for i, _ in selection), default=ts.selected)
-    return replace(_sheet(ts, selection=selection, **changes), selected=first)
-
-
-# -- what is under the pointer ---------------------------------------------------------------
-
-
-def cells_at(ts: TimelineState, lay: SheetLayout, x: float, y: float) -> frozenset[Cell]:
-    """The cells of the key nearest (x, y) on its row, within :data:`KEY_HIT_PX`."""
-    shown = rows(ts)
-    k = lay.row_at(y, len(shown))
-    if k is None or not len(ts.timeline):
-        return frozenset()
-    row, table = shown[k], key_table(ts.timeline)
-    names = ts.arm.tree.names
-    cols = [names.index(n) for n in row.covers]
-    start, span = window(ts)
-    distance = np.abs(lay.axis_x0 + (table.times - start) / span * lay.axis_width - x)
-    distance[~table.mask[:, cols].any(axis=1)] = np.inf
-    best = int(np.argmin(distance))
-    if distance[best] > KEY_HIT_PX:
-        return frozenset()
-    return frozenset((best, n) for n, col in zip(row.covers, cols) if table.mask[best, col])
-
-
-def cells_in_box(ts: TimelineState, lay: SheetLayout, x0: float, y0: float, x1: float,
-                 y1: float) -> frozenset[Cell]:
-    """The cells whose key marks lie in the box between the two corners [px]."""
-    shown = rows(ts)
-    start, span = window(ts)
-    t_lo, t_hi = sorted((lay.x_to_time(x0, start, span), lay.x_to_time(x1, start, span)))
-    lo, hi = sorted((y0, y1))
-    picked = [row for k, row in enumerate(shown)
-              if lo <= lay.row_y(k) + 9 <= hi or lay.row_at(lo, len(shown)) == k]
-    if not picked or not len(ts.timeline):
-        return frozenset()
-    table = key_table(ts.timeline)
-    names = ts.arm.tree.names
-    inside = np.nonzero((table.times >= t_lo) & (table.times <= t_hi))[0]
-    return frozenset((int(i), n) for row in picked for n in row.covers for i in inside
-                     if table.mask[i, names.index(n)])
-
-
-def marker_at(ts: TimelineState, lay: SheetLayout, x: float) -> int | None:
-    start, span = window(ts)
-    near = [(abs(lay.time_to_x(m.time, start, span) - x), k) for k, m in enumerate(ts.markers)]
-    best = min(near, default=None)
-    return best[1] if best is not None and best[0] <= KEY_HIT_PX else None
-
-
-# -- the pointer -----------------------------------------------------------------------------
-
-
-def press(ts: TimelineState, c: dk.SheetPress) -> TimelineState:
-    lay = c.layout
-    ts = _sheet(ts, focused=True)
-    start, span = window(ts)
-    t = lay.x_to_time(c.x, start, span)
-    if c.middle:
-        drag = SheetDrag(SheetDragKind.PAN, c.x, c.y, t, ts.animation, view_start=start)
-        return _sheet(ts, drag=drag, view=TimeView(start, span))
-    if lay.in_curves(c.x, c.y):
-        return press_curves(ts, c)
-    if c.y < lay.rows_y or c.x < lay.axis_x0:
-        return _press_margin(ts, lay, c, t)
-    cells = cells_at(ts, lay, c.x, c.y)
-    playing = replace(ts.playback, playing=False)
-    if not cells:
-        drag = SheetDrag(SheetDragKind.BOX, c.x, c.y, t, ts.animation, ts.sheet.selection,
-                         c.x, c.y, additive=c.shift)
-        return _selected(ts, ts.sheet.selection if c.shift else frozenset(), drag=drag)
-    selection = ts.sheet.selection
-    if c.shift:
-        selection = selection - cells if cells <= selection else selection | cells
-    elif not cells <= selection:
-        selection = cells
-    index = min(i for i, _ in cells)
-    anchor = ts.timeline[index].time
-    if not cells <= selection:  # shift-click took them out: nothing to drag
-        return _selected(ts, selection)
-    drag = SheetDrag(SheetDragKind.MOVE, c.x, c.y, t, ts.animation, selection, c.x, c.y,
-                     anchor=anchor)
-    return replace(_selected(ts, selection, drag=drag), playhead=clamp_playhead(ts, anchor),
-                   playback=playing)
-
-
-def _press_margin(ts: TimelineState, lay: SheetLayout, c: dk.SheetPress,
-                  t: float) -> TimelineState:
-    """A press on the ruler or marker lane (scrub; a marker: to it) or on the names."""
-    if c.x >= lay.axis_x0:
-        k = marker_at(ts, lay, c.x) if c.y >= lay.marker_y else None
-        if k is not None:
-            t = ts.markers[k].time
-        drag = SheetDrag(SheetDragKind.PLAYHEAD, c.x, c.y, t, ts.animation)
-        return replace(_sheet(ts, drag=drag), playhead=clamp_playhead(ts, t))
-    shown = rows(ts)
-    k = lay.row_at(c.y, len(shown))
-    if k is None:
-        return ts
-    row = shown[k]
-    if row.group and row.joint is not None and c.x < lay.x + 18 + 12 * row.depth:
-        return toggle_group(ts, row.joint)
-    cells = frozenset((i, n) for i in range(len(ts.timeline)) for n in row.covers
-                      if n in ts.timeline.resolved(i))
-    selection = ts.sheet.selection | cells if c.shift else cells
-    return _selected(ts, selection)
-
-
-def _snapped(ts: TimelineState, lay: SheetLayout, anchor: float, wanted: float,
-             moving: frozenset[int]) -> float:
-    """``wanted`` [s] on the frame grid, or on another key's time within :data:`SNAP_PX`."""
-    span = window(ts)[1]
-    tolerance = SNAP_PX / lay.axis_width * span
-    others = [k.time for i, k in enumerate(ts.sheet.drag.before.timeline.keys)  # type: ignore[union-attr]
-              if i not in moving]
-    near = min(others, key=lambda t: abs(t - wanted), default=None)
-    if near is not None and abs(near - wanted) <= tolerance:
-        return near
-    return max(0.0, round(wanted / FRAME_S) * FRAME_S)
-
-
-def motion(ts: TimelineState, c: dk.SheetMotion) -> TimelineState:
-    drag = ts.sheet.drag
-    if drag is None:
-        return ts
-    lay = c.layout
-    start, span = window(ts)
-    drag = replace(drag, x=c.x, y=c.y)
-    if drag.kind is SheetDragKind.PAN:
-        shift = (c.x - drag.x0) / lay.axis_width * span
-        view = TimeView(max(0.0, drag.view_start - shift), span)
-        return _sheet(ts, drag=drag, view=view)
-    t = lay.x_to_time(c.x, start, span)
-    if drag.kind is SheetDragKind.CURVE or (drag.kind is SheetDragKind.PLAYHEAD
-                                            and lay.in_curves(drag.x0, drag.y0)):
-        cl = curves_layout(lay, ts.sheet.derivatives)
-        t = cl.x_to_time(c.x, start, span) if cl is not None else t
-    if drag.kind is SheetDragKind.PLAYHEAD:
-        return replace(_sheet(ts, drag=drag), playhead=clamp_playhead(ts, t))
-    if drag.kind is SheetDragKind.BOX:
-        boxed = cells_in_box(ts, lay, drag.x0, drag.y0, c.x, c.y)
-        return _selected(ts, (drag.selection | boxed) if drag.additive else boxed, drag=drag)
-    wanted = drag.anchor + (t - drag.t0)
-    moving = frozenset(i for i, _ in drag.selection)
-    wanted = max(0.0, wanted) if c.alt else _snapped(ts, lay, drag.anchor, wanted, moving)
-    if drag.kind is SheetDragKind.MOVE:
-        # Drawn where they go; moved on release (rebuilding 200 keys' curves every frame
-        # would cost more than a frame).
-        return replace(_sheet(ts, drag=replace(drag, offset=wanted - drag.anchor),
-                              snapping=not c.alt),
-                       message=f"keys {wanted - drag.anchor:+.3f} s (release to move them)")
-    cell = next(iter(drag.selection))
-    lo, hi = ts.arm.tree.limits(drag.joint)
-    values = {cell: min(max(drag.value0 - (c.y - drag.y0) * drag.units_per_px, lo), hi)}
-    try:
-        timeline, moved = dc.move_cells(drag.before.timeline, drag.selection,
-                                        wanted - drag.anchor, values)
-    except ModelError:
-        return _sheet(ts, drag=drag, snapping=not c.alt)  # would overlap a hold: stays put
-    # No pre-flight while dragging: the marks come back on release.
-    ts = replace(ts, animation=drag.before.with_timeline(timeline),
-                 message=f"{drag.joint} = {values[cell]:.3f} at {wanted:.2f} s")
-    return _selected(ts, moved, drag=drag, snapping=not c.alt)
-
-
-def release(ts: TimelineState) -> TimelineState:
-    drag = ts.sheet.drag
-    if drag is None:
-        return ts
-    ts = _sheet(ts, drag=None)
-    if drag.kind is SheetDragKind.MOVE:
-        if drag.offset == 0.0:
-            return ts
-        try:
-            timeline, moved = dc.move_cells(ts.timeline, drag.selection, drag.offset)
-        except ModelError:
-            return replace(ts, message=f"cannot move the keys {drag.offset:+.2f} s: a key "
-                                       "would overlap a neighbour's hold")
-        count = len(drag.selection)
-        return edited(_selected(ts, moved), ts.animation.with_timeline(timeline),
-                      f"moved {count} key(s) {drag.offset:+.3f} s")
-    if drag.kind is SheetDragKind.CURVE:
-        return edited(ts, ts.animation, ts.message, before=drag.before)
-    return ts
-
-
-def wheel(ts: TimelineState, c: dk.SheetWheel) -> TimelineState:
-    start, span = window(ts)
-    lay = c.layout
-    if c.pan:
-        view = TimeView(max(0.0, start - 0.1 * c.steps * span), span)
-    else:
-        new_span = min(max(span * 0.8 ** c.steps, MIN_VIEW_SPAN), MAX_VIEW_SPAN)
-        at = lay.x_to_time(c.x, start, span)
-        fraction = (c.x - lay.axis_x0) / lay.axis_width
-        view = TimeView(max(0.0, at - fraction * new_span), new_span)
-    return _sheet(ts, view=view)
-
-
-def press_curves(ts: TimelineState, c: dk.SheetPress) -> TimelineState:
-    """A press in the curves view: on a key point drags its time and value, else scrubs."""
-    start, span = window(ts)
-    hit = None
-    for cell, px, py, value, per_px, t in key_points(ts, c.layout, c.joints, start, span):
-        if abs(px - c.x) <= KEY_HIT_PX and abs(py - c.y) <= KEY_HIT_PX:
-            hit = (cell, t, value, per_px)
-            break
-    if hit is None:
-        cl = curves_layout(c.layout, ts.sheet.derivatives)
-        t = cl.x_to_time(c.x, start, span) if cl is not None else ts.playhead
-        drag = SheetDrag(SheetDragKind.PLAYHEAD, c.x, c.y, t, ts.animation)
-        return replace(_sheet(ts, drag=drag), playhead=clamp_playhead(ts, t))
-    cell, t, value, per_px = hit
-    cl = curves_layout(c.layout, ts.sheet.derivatives)
-    under = cl.x_to_time(c.x, start, span) if cl is not None else t
-    drag = SheetDrag(SheetDragKind.CURVE, c.x, c.y, under, ts.animation, frozenset({cell}),
-                     c.x, c.y, anchor=t, value0=value, joint=cell[1], units_per_px=per_px)
-    return replace(_selected(ts, frozenset({cell}), drag=drag),
-                   playback=replace(ts.playback, playing=False))
 
 
 # -- keys ------------------------------------------------------------------------------------
@@ -281,7 +34,7 @@ def press_curves(ts: TimelineState, c: dk.SheetPress) -> TimelineState:
 
 def _commit(ts: TimelineState, timeline: Timeline, selection: frozenset[Cell],
             message: str) -> TimelineState:
-    return edited(_selected(ts, selection), ts.animation.with_timeline(timeline), message)
+    return edited(with_selection(ts, selection), ts.animation.with_timeline(timeline), message)
 
 
 def _need_selection(ts: TimelineState) -> TimelineState | None:
@@ -294,7 +47,7 @@ def copy_keys(ts: TimelineState) -> TimelineState:
     if (refused := _need_selection(ts)) is not None:
         return refused
     copied = dc.copy_cells(ts.timeline, ts.sheet.selection)
-    return replace(_sheet(ts, copied=copied), message=f"copied {len(copied)} key(s)")
+    return replace(sheet_with(ts, copied=copied), message=f"copied {len(copied)} key(s)")
 
 
 def delete_keys(ts: TimelineState, what: str = "deleted") -> TimelineState:
@@ -329,14 +82,14 @@ def duplicate_keys(ts: TimelineState) -> TimelineState:
     times = [ts.timeline[i].time for i in dc.key_indices(ts.sheet.selection)]
     at = min(times) + (max(times) - min(times)) + DUPLICATE_GAP
     copied = ts.sheet.copied
-    out = paste_keys(_sheet(copy_keys(ts), copied=dc.copy_cells(ts.timeline, ts.sheet.selection)),
+    out = paste_keys(sheet_with(copy_keys(ts), copied=dc.copy_cells(ts.timeline, ts.sheet.selection)),
                      at, "duplicated")
-    return _sheet(out, copied=copied)
+    return sheet_with(out, copied=copied)
 
 
 def select_all(ts: TimelineState) -> TimelineState:
     every = frozenset(dc.cells_of(ts.timeline))
-    return _selected(ts, frozenset() if ts.sheet.selection == every else every)
+    return with_selection(ts, frozenset() if ts.sheet.selection == every else every)
 
 
 def set_selection_interpolation(ts: TimelineState,
@@ -364,14 +117,6 @@ def set_selection_hold(ts: TimelineState, hold: float) -> TimelineState:
         return replace(ts, message=str(exc))
     return edited(ts, ts.animation.with_timeline(timeline),
                   f"{len(indices)} key frame(s) hold {float(hold):.2f} s (later keys shift)")
-
-
-def toggle_group(ts: TimelineState, joint: str) -> TimelineState:
-    collapsed = ts.sheet.collapsed
-    folded = joint not in collapsed
-    collapsed = collapsed | {joint} if folded else collapsed - {joint}
-    return replace(_sheet(ts, collapsed=collapsed),
-                   message=f"{joint}'s branch {'folded' if folded else 'unfolded'}")
 
 
 # -- markers ---------------------------------------------------------------------------------
@@ -447,19 +192,19 @@ def apply_sheet(ts: TimelineState, command: dk.SheetCommand) -> TimelineState:
     match command:
         case dk.ToggleSheet():
             shown = not ts.sheet_shown
-            return replace(_sheet(ts, shown=shown, focused=shown and ts.sheet.focused),
+            return replace(sheet_with(ts, shown=shown, focused=shown and ts.sheet.focused),
                            message="dope sheet " + ("shown" if shown else "hidden"))
         case dk.ToggleCurves():
-            return replace(_sheet(ts, curves=not ts.sheet.curves, shown=True),
+            return replace(sheet_with(ts, curves=not ts.sheet.curves, shown=True),
                            message="curves view " + ("off" if ts.sheet.curves else "on"))
         case dk.ToggleDerivatives():
-            return replace(_sheet(ts, derivatives=not ts.sheet.derivatives),
+            return replace(sheet_with(ts, derivatives=not ts.sheet.derivatives),
                            message="velocity and acceleration " +
                                    ("hidden" if ts.sheet.derivatives else "shown"))
         case dk.ToggleGroup(joint):
             return toggle_group(ts, joint)
         case dk.FocusSheet(focused):
-            return _sheet(ts, focused=focused)
+            return sheet_with(ts, focused=focused)
         case dk.SheetPress():
             return press(ts, command)
         case dk.SheetMotion():
@@ -469,7 +214,7 @@ def apply_sheet(ts: TimelineState, command: dk.SheetCommand) -> TimelineState:
         case dk.SheetWheel():
             return wheel(ts, command)
         case dk.FrameAll():
-            return _sheet(ts, view=TimeView())
+            return sheet_with(ts, view=TimeView())
         case dk.SelectAllKeys():
             return select_all(ts)
         case dk.CopyKeys():

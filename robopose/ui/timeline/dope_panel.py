@@ -17,7 +17,7 @@ from robopose.ui.state import EditorState, EntryPurpose
 from robopose.ui.timeline import dope_commands as dk
 from robopose.ui.timeline.curves_geometry import curve_joints
 from robopose.ui.timeline.curves_view import draw_curves
-from robopose.ui.timeline.dope_edit import marker_at
+from robopose.ui.timeline.dope_base import marker_at
 from robopose.ui.timeline.dope_keys import HELP, dope_keys
 from robopose.ui.timeline.dope_layout import SheetLayout
 from robopose.ui.timeline.dope_view import draw_dope_sheet

@@ -16,8 +16,8 @@ import pygame
 from robopose.ui.draw import primitives as pr
 from robopose.ui.draw.backdrop import nice_step
 from robopose.ui.draw.style import Colour, Theme, mix
+from robopose.ui.timeline.dope_base import rows, window
 from robopose.ui.timeline.dope_cells import key_table
-from robopose.ui.timeline.dope_edit import rows, window
 from robopose.ui.timeline.dope_layout import MARKER_H, NAMES_W, ROW_H, RULER_H, SheetLayout
 from robopose.ui.timeline.dope_state import SheetDragKind
 from robopose.ui.timeline.state import TimelineState
