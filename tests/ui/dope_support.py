@@ -96,6 +96,7 @@ def dope_cases(s):
         (dk.PasteKeys(), lambda b, a: "nothing copied" in a.message),
         (dk.DuplicateKeys(), lambda b, a: "select keys" in a.message),
         (dk.DeleteKeys(), lambda b, a: "select keys" in a.message),
+        (dk.CycleTangent(), lambda b, a: "select keys" in a.message),
         (dk.AddMarker(), lambda b, a: len(a.timeline.markers) == 1),
         (dk.RenameMarker("wave"), lambda b, a: "no marker" in a.message),
         (dk.DeleteMarker(), lambda b, a: "no marker" in a.message),

@@ -78,3 +78,34 @@ def test_shift_y_shades_the_velocity_over_the_servo_cap(tmp_path):
     found = sum(1 for x in range(x0, x0 + w, 2) for y in range(y0, y0 + h, 2)
                 if tuple(image.get_at((x, y)))[:3] == excess)
     assert found > 20
+
+
+def test_a_tangent_handle_dragged_sets_an_aligned_slope_that_a_save_keeps(tmp_path):
+    from robopose.config.animation_file import load_animation
+    from robopose.config.animation_save import save_animation
+    from robopose.motion import TangentMode
+    from robopose.ui.timeline.curves_geometry import handle_points
+    from robopose.ui.timeline.dope_base import window
+
+    s = four_keys()
+    x, y = key_xy(s, 2, "joint2")
+    seen, _ = drive(s, [lambda: (press(x, y), release(x, y)), None])
+    s = seen[1]
+    start, span = window(s.timeline)
+    handles = handle_points(s.timeline, sheet_layout(s), ("joint2",), start, span)
+    (*_, hx, hy), = [h for h in handles if h[1] == 1]
+    before = s.timeline.timeline.tangents(2, "joint2")
+    seen, result = drive(s, [lambda: press(hx, hy), lambda: move(hx, hy - 25),
+                             lambda: release(hx, hy - 25), lambda: key(pygame.K_v, 0, "v"),
+                             lambda: key(pygame.K_z, CTRL, "z"), None])
+    dragged = seen[3].timeline.timeline
+    tangent = dragged.tangents(2, "joint2")
+    assert dragged[2].tangents.mode("joint2") is TangentMode.ALIGNED
+    assert tangent.out_slope > before.out_slope + 0.1 and tangent.in_slope == tangent.out_slope
+    assert seen[4].timeline.timeline[2].tangents.mode("joint2") is TangentMode.FREE  # V
+    assert result.state.timeline.timeline == dragged  # V undone
+    path = tmp_path / "tangent.yaml"
+    arm = s.timeline.arm
+    save_animation(replace(seen[3].timeline.animation, arm_path=arm.source), path)
+    again = load_animation(path, arm).timeline
+    assert again[2].tangents == dragged[2].tangents

@@ -57,3 +57,35 @@ def key_points(ts: TimelineState, lay: SheetLayout, joints: tuple[str, ...], sta
         out += [((i, name), x, y, v, per_px, t) for i, x, y, v, t in
                 zip(keys.tolist(), xs.tolist(), ys.tolist(), values.tolist(), times.tolist())]
     return out
+
+
+HANDLE_PX = 30.0  # [px] a tangent handle's length on screen
+
+
+def handle_points(ts: TimelineState, lay: SheetLayout, joints: tuple[str, ...], start: float,
+                  span: float) -> list[tuple[Cell, int, float, float, float, float]]:
+    """The tangent handles of the selected keys of ``joints`` where a smooth segment makes
+    them act: (cell, side -1 in / +1 out, key x, key y, handle x, handle y) [px]."""
+    cl = curves_layout(lay, ts.sheet.derivatives)
+    drag = ts.sheet.drag
+    if cl is None or not joints or (drag is not None and drag.kind is SheetDragKind.MOVE):
+        return []
+    top, height = cl.graphs()[0]
+    lo, hi = value_range(ts.arm, joints, ts.timeline)
+    sx, sy = cl.axis_width / max(span, 1e-9), height / (hi - lo)
+    timeline, out = ts.timeline, []
+    for i, name in sorted(c for c in ts.sheet.selection if c[1] in joints):
+        t = timeline[i].time
+        if not start <= t <= start + span:
+            continue
+        arriving, leaving = timeline.shaped_sides(i, name)
+        tangent = timeline.tangents(i, name)
+        x = cl.time_to_x(t, start, span)
+        y = top + height - (timeline.resolved(i)[name] - lo) * sy
+        for side, shaped, slope in ((-1, arriving, tangent.in_slope),
+                                    (1, leaving, tangent.out_slope)):
+            if shaped:
+                dx, dy = sx, -slope * sy
+                norm = HANDLE_PX / max(float(np.hypot(dx, dy)), 1e-9)
+                out.append(((i, name), side, x, y, x + side * dx * norm, y + side * dy * norm))
+    return out

@@ -1,5 +1,6 @@
 """Draw the curves view: the chosen joints' values against time over their shaded limit bands,
-a point on every key (the selected ones highlighted) and, with the derivatives on, velocity and
+a point on every key (the selected ones highlighted, with their tangent handles where a smooth
+segment makes them act) and, with the derivatives on, velocity and
 acceleration under it against the servo caps, the excess shaded red. Revolute values read in
 degrees. Reads the state, never changes it.
 """
@@ -24,7 +25,7 @@ from robopose.ui.timeline.curves_data import (
     to_ys,
     value_range,
 )
-from robopose.ui.timeline.curves_geometry import key_points
+from robopose.ui.timeline.curves_geometry import handle_points, key_points
 from robopose.ui.timeline.dope_base import window
 from robopose.ui.timeline.dope_layout import CurvesLayout, SheetLayout, curves_layout
 from robopose.ui.timeline.state import TimelineState
@@ -96,6 +97,10 @@ def _values(surface: pygame.Surface, ts: TimelineState, cl: CurvesLayout, curves
         else:
             blits.append((marks[order[cell[1]] % len(marks)], (int(x) - 5, int(y) - 5)))
     surface.blits(blits, doreturn=False)
+    for _, _, kx, ky, hx, hy in handle_points(ts, lay, curves.joints, start, span):
+        pygame.draw.aaline(surface, theme.label, (kx, ky), (hx, hy))
+        pygame.draw.circle(surface, theme.label, (round(hx), round(hy)), 4)
+        pygame.draw.circle(surface, theme.link_edge, (round(hx), round(hy)), 4, 1)
 
 
 @lru_cache(maxsize=16)

@@ -125,6 +125,12 @@ class DeleteKeys:
     """Delete the selected keys (a key frame left with no joint set goes)."""
 
 
+@dataclass(frozen=True)
+class CycleTangent:
+    """The selected keys' tangents to the next mode: auto-clamped (the default: cannot
+    overshoot), aligned, free, vector."""
+
+
 # -- markers ---------------------------------------------------------------------------------
 
 
@@ -172,7 +178,7 @@ class ClearRanges:
 SheetCommand = (
     ToggleSheet | ToggleCurves | ToggleDerivatives | ToggleGroup | FocusSheet | SheetPress
     | SheetMotion | SheetRelease | SheetWheel | FrameAll | SelectAllKeys | CopyKeys | CutKeys
-    | PasteKeys | DuplicateKeys | DeleteKeys | AddMarker | RenameMarker | DeleteMarker
+    | PasteKeys | DuplicateKeys | DeleteKeys | CycleTangent | AddMarker | RenameMarker | DeleteMarker
     | StepFrame | SetRangePoint | ClearRanges
 )
 SHEET_COMMANDS = get_args(SheetCommand)

@@ -14,6 +14,7 @@ from robopose.errors import ModelError
 from robopose.motion import Interpolation, Timeline
 from robopose.ui.timeline import dope_cells as dc
 from robopose.ui.timeline import dope_commands as dk
+from robopose.ui.timeline.curves_edit import cycle_tangent
 from robopose.ui.timeline.dope_base import sheet_with, toggle_group, with_selection
 from robopose.ui.timeline.dope_pointer import motion, press, release, wheel
 from robopose.ui.timeline.dope_state import (
@@ -227,6 +228,8 @@ def apply_sheet(ts: TimelineState, command: dk.SheetCommand) -> TimelineState:
             return duplicate_keys(ts)
         case dk.DeleteKeys():
             return delete_keys(ts)
+        case dk.CycleTangent():
+            return cycle_tangent(ts)
         case dk.AddMarker():
             return add_marker(ts)
         case dk.RenameMarker(name):

@@ -25,6 +25,7 @@ HELP: Help = (
     ("wheel, Ctrl+wheel, middle drag", "dope sheet: zoom the time axis, pan it, pan it"),
     ("click a name's triangle", "fold / unfold a branch of the joint tree"),
     ("drag a key in the curves view", "change its value (up/down) and time (left/right)"),
+    ("drag a handle, V", "curves view: set a selected key's slope; tangent mode of the selection"),
     ("Ctrl+M, F8, Ctrl+Shift+M", "marker at the playhead; rename / delete the nearest"),
     ("Alt+Left, Alt+Right", "one frame (1/30 s) back / forward"),
     ("Alt+I, Alt+O, Alt+Shift+I/O, Alt+X",
@@ -36,6 +37,7 @@ _ALWAYS: dict[tuple[int, bool], Command] = {
     (pygame.K_y, False): dk.ToggleCurves(),
     (pygame.K_y, True): dk.ToggleDerivatives(),
     (pygame.K_F8, False): c.BeginEntry(EntryPurpose.MARKER_NAME),
+    (pygame.K_v, False): dk.CycleTangent(),
 }
 _ALT: dict[tuple[int, bool], Command] = {
     (pygame.K_LEFT, False): dk.StepFrame(-1),

@@ -9,6 +9,7 @@ from dataclasses import replace
 from robopose.errors import ModelError
 from robopose.ui.timeline import dope_cells as dc
 from robopose.ui.timeline import dope_commands as dk
+from robopose.ui.timeline.curves_edit import move_handle, press_handle
 from robopose.ui.timeline.curves_geometry import key_points
 from robopose.ui.timeline.dope_base import (
     cells_at,
@@ -46,7 +47,8 @@ def press(ts: TimelineState, c: dk.SheetPress) -> TimelineState:
         drag = SheetDrag(SheetDragKind.PAN, c.x, c.y, t, ts.animation, view_start=start)
         return sheet_with(ts, drag=drag, view=TimeView(start, span))
     if lay.in_curves(c.x, c.y):
-        return press_curves(ts, c)
+        handle = press_handle(ts, c)
+        return handle if handle is not None else press_curves(ts, c)
     if c.y < lay.rows_y or c.x < lay.axis_x0:
         return _press_margin(ts, lay, c, t)
     cells = cells_at(ts, lay, c.x, c.y)
@@ -111,6 +113,8 @@ def motion(ts: TimelineState, c: dk.SheetMotion) -> TimelineState:
         return ts
     lay = c.layout
     start, span = window(ts)
+    if drag.kind is SheetDragKind.HANDLE:
+        return move_handle(ts, drag, c.x, c.y)
     drag = replace(drag, x=c.x, y=c.y)
     if drag.kind is SheetDragKind.PAN:
         shift = (c.x - drag.x0) / lay.axis_width * span
@@ -165,7 +169,7 @@ def release(ts: TimelineState) -> TimelineState:
         count = len(drag.selection)
         return edited(with_selection(ts, moved), ts.animation.with_timeline(timeline),
                       f"moved {count} key(s) {drag.offset:+.3f} s")
-    if drag.kind is SheetDragKind.CURVE:
+    if drag.kind in (SheetDragKind.CURVE, SheetDragKind.HANDLE):
         return edited(ts, ts.animation, ts.message, before=drag.before)
     return ts
 

@@ -45,6 +45,7 @@ class SheetDragKind(Enum):
     PAN = "pan"  # the time axis follows the pointer (middle button)
     PLAYHEAD = "playhead"  # scrubbing on the sheet's ruler
     CURVE = "curve"  # a key point in the curves view: time and value
+    HANDLE = "handle"  # a tangent handle in the curves view: its slope
 
 
 @dataclass(frozen=True)
@@ -67,6 +68,8 @@ class SheetDrag:
     units_per_px: float = 0.0  # [rad or m / px] the curves view's vertical scale
     additive: bool = False  # a box drag with Shift adds to the selection
     offset: float = 0.0  # [s] how far the moved keys go (applied on release)
+    side: int = 0  # a handle: -1 the incoming side, +1 the outgoing one
+    px_per_s: float = 0.0  # the curves view's horizontal scale [px/s] (a handle drag)
 
 
 @dataclass(frozen=True)

@@ -27,6 +27,7 @@ TIMELINE_MENU: tuple[MenuEntry, ...] = (
     ("Interpolation: ease", "T cycles", lambda: tc.SetInterpolation(Interpolation.EASE)),
     ("Interpolation: linear", "T cycles", lambda: tc.SetInterpolation(Interpolation.LINEAR)),
     ("Interpolation: step", "T cycles", lambda: tc.SetInterpolation(Interpolation.STEP)),
+    ("Tangent mode (auto-clamped, aligned, free, vector)", "V", dk.CycleTangent),
     ("Add marker at the playhead", "Ctrl+M", dk.AddMarker),
     ("Delete the nearest marker", "Ctrl+Shift+M", dk.DeleteMarker),
     ("Previous frame", "Alt+Left", lambda: dk.StepFrame(-1)),
