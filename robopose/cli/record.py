@@ -42,16 +42,33 @@ def register(subparsers) -> argparse.ArgumentParser:
 
 
 def _stop_on_enter(stop: threading.Event) -> None:
-    """Set ``stop`` on a line (Enter) or the end of standard input, from a daemon thread."""
+    """Set ``stop`` on a line of standard input (Enter), from a daemon thread. The end of the
+    input stops nothing: then Ctrl+C or the duration does."""
 
     def wait() -> None:
         try:
-            sys.stdin.readline()
-        except (OSError, ValueError):  # no usable input: only Ctrl+C or the duration stop
+            line = sys.stdin.readline()
+        except (OSError, ValueError):  # no usable input
             return
-        stop.set()
+        if line:
+            stop.set()
 
     threading.Thread(target=wait, name="record-enter", daemon=True).start()
+
+
+class _Progress:
+    """``recording 3.5 s (351 samples)`` on a terminal's stderr, twice a second [s of recording]."""
+
+    def __init__(self) -> None:
+        self.samples = 0
+        self.next = 0.0
+
+    def __call__(self, t: float, values) -> None:
+        self.samples += 1
+        if t >= self.next:
+            self.next = t + 0.5
+            sys.stderr.write(f"\rrecording {t:.1f} s ({self.samples} samples) ")
+            sys.stderr.flush()
 
 
 def _summary(recording, reduction, tree, rate_hz: float) -> list[str]:
@@ -88,12 +105,14 @@ def run(args: argparse.Namespace) -> int:
             until = f"for {args.duration:g} s" if args.duration else "until Enter or Ctrl+C"
             print(f"released {', '.join(released)} on {session.where}; move them by hand; "
                   f"recording {until}", flush=True)
-            if args.duration is None or sys.stdin.isatty():
-                _stop_on_enter(stop)
+            _stop_on_enter(stop)
+            progress = _Progress() if sys.stderr.isatty() else None
             try:
                 recording = record(link, session.clock, rate_hz=args.rate,
-                                   duration=args.duration, stop=stop)
+                                   duration=args.duration, stop=stop, on_sample=progress)
             finally:
+                if progress is not None:
+                    sys.stderr.write("\n")
                 # Goal := Present first: holds where it was left. Not on a lost port: nothing
                 # more may be sent to it.
                 if EndAction(args.end) is EndAction.HOLD and link.lost is None:

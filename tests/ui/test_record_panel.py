@@ -16,9 +16,11 @@ from robopose.motion import Animation, Timeline
 from robopose.ui import commands as c
 from robopose.ui import effects as fx
 from robopose.ui.app import run
+from robopose.ui.draw.style import DEFAULT_THEME
 from robopose.ui.hardware import state as hs
 from robopose.ui.hardware.session import HardwareSession
 from robopose.ui.hardware.state import HardwareState
+from robopose.ui.hardware.view import hardware_panel_layout
 from robopose.ui.runner import Runner
 from robopose.ui.spine import apply
 from robopose.ui.state import Layout, initial_state
@@ -85,7 +87,14 @@ def test_teach_record_by_hand_and_the_motion_lands_on_the_timeline_as_one_undo_s
     rig.events = {5: [lambda: key(pygame.K_u, pygame.KMOD_CTRL | pygame.KMOD_SHIFT)],
                   8: [lambda: key(pygame.K_F9)],
                   140: [lambda: key(pygame.K_F9)]}
+    seen = []
+    before = rig.before
+    rig.before = lambda k, s: (seen.append(s), before(k, s))
     state = rig.run(150)
+    # the panel says it records, how long and how many samples so far
+    layout = hardware_panel_layout(seen[70].hardware, rig.arm.tree, (980, 0, 300, 772), DEFAULT_THEME)
+    words = " ".join(label.text for label in layout.labels)
+    assert f"REC {seen[70].hardware.record_seconds:.1f} s, 62 samples (F9 ends it" in words
     assert not state.hardware.recording and state.hardware.recorded is None
     animation = state.timeline.animation
     assert animation != rig.before_recording and state.timeline.dirty
