@@ -88,21 +88,23 @@ def _update(kernel: Kernel, problem: Problem, q: list[float], j: int, targets, t
     return False, new - old, 0.0
 
 
-def _carry(points: list[Vec3], which, p: Vec3, a: Vec3, revolute: bool, c: float, s: float) -> None:
-    """Move ``points[k]`` for ``k`` in ``which`` with the joint: turned about (p, a) or slid along a."""
-    if revolute:
-        r0, r1, r2, r3, r4, r5, r6, r7, r8 = _rotation(a, c, s)
-        px, py, pz = p
-        for k in which:
-            x, y, z = points[k]
-            x, y, z = x - px, y - py, z - pz
-            points[k] = (px + r0 * x + r1 * y + r2 * z, py + r3 * x + r4 * y + r5 * z,
-                         pz + r6 * x + r7 * y + r8 * z)  # fmt: skip
-    else:
-        dx, dy, dz = a[0] * c, a[1] * c, a[2] * c
-        for k in which:
-            x, y, z = points[k]
-            points[k] = (x + dx, y + dy, z + dz)
+def _turn(points: list[Vec3], which, p: Vec3, rot) -> None:
+    """Turn ``points[k]`` for ``k`` in ``which`` by the rotation ``rot`` (row-major) about pivot ``p``."""
+    r0, r1, r2, r3, r4, r5, r6, r7, r8 = rot
+    px, py, pz = p
+    for k in which:
+        x, y, z = points[k]
+        x, y, z = x - px, y - py, z - pz
+        points[k] = (px + r0 * x + r1 * y + r2 * z, py + r3 * x + r4 * y + r5 * z,
+                     pz + r6 * x + r7 * y + r8 * z)  # fmt: skip
+
+
+def _slide(points: list[Vec3], which, a: Vec3, d: float) -> None:
+    """Move ``points[k]`` for ``k`` in ``which`` by ``d`` [m] along ``a``."""
+    dx, dy, dz = a[0] * d, a[1] * d, a[2] * d
+    for k in which:
+        x, y, z = points[k]
+        points[k] = (x + dx, y + dy, z + dz)
 
 
 def sweep_tip_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[Vec3]:
@@ -124,10 +126,14 @@ def sweep_tip_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[Ve
         targets, turned = reaches[n], turns[n]
         p, a = pos[j], axes[j]
         revolute, c, s = _update(kernel, problem, q, j, targets, turned, e, p, a)
-        if c != 1.0 or s != 0.0 or not revolute:
-            _carry(e, targets, p, a, revolute, c, s)
+        if not revolute:
+            _slide(e, targets, a, c)
+            fresh = False
+        elif c != 1.0 or s != 0.0:
+            rot = _rotation(a, c, s)
+            _turn(e, targets, p, rot)
             if turned:
-                _carry(e, turned, _ORIGIN, a, True, c, s)
+                _turn(e, turned, _ORIGIN, rot)
             fresh = False
     kernel.complete(q)
     return e
@@ -159,16 +165,22 @@ def sweep_root_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[V
         targets, turned = reaches[n], turns[n]
         p, a = pos[j], axes[j]
         revolute, c, s = _update(kernel, problem, q, j, targets, turned, e, p, a)
-        if revolute and c == 1.0 and s == 0.0:
+        below = below_of[n]
+        if not revolute:
+            fresh = False
+            _slide(e, targets, a, c)
+            if below:
+                _slide(pos, below, a, c)
+            continue
+        if c == 1.0 and s == 0.0:
             continue
         fresh = False
-        _carry(e, targets, p, a, revolute, c, s)
+        rot = _rotation(a, c, s)  # one matrix carries the effectors, terms, pivots and axes below
+        _turn(e, targets, p, rot)
         if turned:
-            _carry(e, turned, _ORIGIN, a, True, c, s)
-        below = below_of[n]
+            _turn(e, turned, _ORIGIN, rot)
         if below:
-            _carry(pos, below, p, a, revolute, c, s)
-            if revolute:
-                _carry(axes, below, _ORIGIN, a, True, c, s)
+            _turn(pos, below, p, rot)
+            _turn(axes, below, _ORIGIN, rot)
     kernel.complete(q)
     return e

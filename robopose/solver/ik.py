@@ -195,7 +195,7 @@ def solve(
     tol = options.tolerance_for(tree.reach)
     angle_tol = options.angle_tolerance
     kernel, problem, start = _prepare(tree, start_pose, targets, weights, tol, angle_tol)
-    frames = kernel.frames(start)
+    frames = kernel.frames_of(start)
     e = problem.positions(kernel, frames[0], frames[1])
     _, worst = problem.measure(e)
     avoid = options.avoid_collisions

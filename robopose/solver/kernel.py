@@ -19,6 +19,9 @@ _KIND_CODE = {JointKind.FIXED: FIXED, JointKind.REVOLUTE: REVOLUTE, JointKind.PR
 
 
 
+#: Poses whose frames a kernel keeps for :meth:`Kernel.frames_of`.
+RECENT_POSES = 4
+
 _IDENTITY = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
 
 
@@ -49,7 +52,7 @@ class Kernel:
     __slots__ = (
         "axial", "chain_reach", "consts", "effector_axis", "effector_joint", "effector_point",
         "effector_rotation", "followers", "independent", "kind", "layouts", "lower", "mimic", "n",
-        "parent", "reach", "subtree_end", "upper", "wrap_kind",
+        "parent", "reach", "recent", "shapes", "subtree_end", "upper", "wrap_kind",
     )  # fmt: skip
 
     def __init__(self, tree: JointTree) -> None:
@@ -102,6 +105,10 @@ class Kernel:
         self.chain_reach = tuple(self._chain_reach(e) for e in range(len(self.effector_joint)))
         # see problem.py: (effectors, live positions, terms per target) → layout
         self.layouts: dict[tuple[tuple[int, ...], tuple[bool, ...], tuple[int, ...]], tuple] = {}
+        # see problem.py: target names → everything a problem of plain points holds but the points
+        self.shapes: dict[tuple[str, ...], tuple] = {}
+        # the frames of the last few poses solved from or to (a drag starts where the last ended)
+        self.recent: dict[tuple[float, ...], tuple[list[Mat3], list[Vec3], list[Vec3]]] = {}
 
     def complete(self, q: list[float]) -> list[float]:
         """``q`` with every follower set from its leader, in place [rad or m]; returns ``q``."""
@@ -186,6 +193,23 @@ class Kernel:
             x, y, z = u
             axes[i] = (a0 * x + a1 * y + a2 * z, a3 * x + a4 * y + a5 * z, a6 * x + a7 * y + a8 * z)
         return rots, pos, axes
+
+    def frames_of(self, q: list[float]) -> tuple[list[Mat3], list[Vec3], list[Vec3]]:
+        """:meth:`frames` of ``q``, reused when ``q`` is one of the last few poses asked for or
+        :meth:`remember`-ed. The lists are shared: callers must not change them."""
+        key = tuple(q)
+        hit = self.recent.get(key)
+        if hit is None:
+            hit = self.frames(q)
+            self.remember(key, hit)
+        return hit
+
+    def remember(self, key: tuple[float, ...], frames: tuple[list[Mat3], list[Vec3], list[Vec3]]) -> None:
+        """Keep ``frames`` as those of the pose ``key`` (see :meth:`frames_of`)."""
+        recent = self.recent
+        if len(recent) >= RECENT_POSES:
+            del recent[next(iter(recent))]
+        recent[key] = frames
 
     def effector(self, rots: list[Mat3], pos: list[Vec3], effector: int) -> Vec3:
         """World position [m] of effector number ``effector`` from :meth:`frames`."""

@@ -263,6 +263,7 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
     if not active:
         return cost, worst, 0, e
     mu = INITIAL_DAMPING
+    moved = None
     steps = 0
     slow = 0
     if feasible is not None and not feasible(q):
@@ -363,6 +364,7 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                 slow = slow + 1 if cost2 > 0.5 * cost else 0
                 q[:] = trial
                 pos, axes, e, cost, worst = pos2, axes2, e2, cost2, worst2
+                moved = (rots, pos2, axes2)
                 mu = max(mu * 0.1, 1e-9)
                 accepted = True
                 break
@@ -370,4 +372,6 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
             mu *= 10.0
         if not accepted or slow >= 4:
             break
+    if moved is not None:  # the next solve often starts here (a drag, a path)
+        kernel.remember(tuple(q), moved)
     return cost, worst, steps, e

@@ -12,6 +12,9 @@ from robopose.solver.kernel import FIXED, PRISMATIC, Kernel, Vec3
 from robopose.solver.orientation import chord_angle, direction_terms, orientation_terms
 from robopose.solver.target import Target
 
+#: Target name tuples a kernel remembers the problem shape of (plain points, no weights given).
+SHAPES = 64
+
 
 class Problem:
     """Targets of one solve, flattened for the inner loops.
@@ -49,6 +52,21 @@ class Problem:
         weights: Mapping[str, float] | None = None,
         angle_length: float = 1.0,
     ) -> None:
+        self.angle_length = float(angle_length)
+        if not weights:
+            shape = kernel.shapes.get(tuple(targets))
+            if shape is not None:  # plain points on effectors seen before: only the points are new
+                plain: list[Vec3] = []
+                for name, target in targets.items():
+                    if isinstance(target, Target):
+                        break
+                    plain.append(_point(name, target))
+                else:
+                    self.points = tuple(plain)
+                    (self.names, self.effectors, self.count, self.anchors, self.vectors, self.frames,
+                     self.target_terms, self.weights, self.roots, self.active, self.reaches, self.turns,
+                     self.below, self.members, self.coupled) = shape
+                    return
         weights = weights or {}
         for name in weights:
             if name not in targets:
@@ -79,7 +97,6 @@ class Problem:
         self.effectors = tuple(effs)
         self.count = len(names)
         self.anchors = tuple((kernel.effector_joint[e], kernel.effector_point[e]) for e in effs)
-        self.angle_length = float(angle_length)
         terms: list[list[int]] = [[] for _ in names]
         vectors, frames = [], []
         scale = kernel.reach**2
@@ -104,6 +121,11 @@ class Problem:
         if layout is None:
             layout = kernel.layouts[key] = _layout(kernel, self.effectors, live, self.target_terms)
         self.active, self.reaches, self.turns, self.below, self.members, self.coupled = layout
+        plain_points = not any(isinstance(t, Target) for t in targets.values())
+        if not weights and plain_points and len(kernel.shapes) < SHAPES:
+            kernel.shapes[self.names] = (
+                self.names, self.effectors, self.count, self.anchors, self.vectors, self.frames,
+                self.target_terms, self.weights, self.roots, *layout)
 
     def positions(self, kernel: Kernel, rots, pos) -> list[Vec3]:
         """The entries: each target's effector position [m], then each term's world vector."""
@@ -212,10 +234,10 @@ def _terms(kernel: Kernel, effector: int, target: Target) -> tuple[tuple[Vec3, V
 
 
 def _point(name: str, value: object) -> Vec3:
-    if hasattr(value, "tolist"):  # numpy: one conversion instead of three scalar ones
-        value = value.tolist()
     try:
-        x, y, z = (float(v) for v in value)  # type: ignore[attr-defined]  # checked at run time: TypeError
+        # numpy: one conversion instead of three scalar ones
+        x, y, z = value.tolist() if hasattr(value, "tolist") else value  # type: ignore[misc]
+        x, y, z = float(x), float(y), float(z)
     except (TypeError, ValueError):
         raise ModelError(f"target {name!r} must be 3 numbers [m], got {value!r}", name) from None
     if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
