@@ -10,6 +10,11 @@
     - time: 2.5                      # moves on the straight line
       pose: at_pick
 
+``turn:`` says what of the effector's orientation the line holds to: ``free`` (the point
+only), ``direction`` (its axis turns at a constant rate between the keys' axes) or ``frame``
+(its whole frame, a slerp). Without it: the effector's frame decides (``frame`` for an
+effector with an ``rpy``, ``direction`` for one with only an ``axis``, else ``free``).
+
 ``path`` is optional and needs file version 2 (an older robopose then says the file is newer
 than it reads, instead of refusing an unknown key). Each entry is checked at its line: the
 effector exists, the key has a next key to run to, and its interpolation is not ``step``.
@@ -22,9 +27,11 @@ from __future__ import annotations
 from robopose.config.source import Node
 from robopose.model import JointTree
 from robopose.motion.cartesian import LinePath, StraightPaths
+from robopose.motion.turns import Turn
 
 PATHS_VERSION = 2  # the first file version with key paths
 _KINDS = ("line",)
+_TURNS = tuple(t.value for t in Turn)
 
 
 def parse_paths(tree: JointTree, keyframes: Node | None, version: int) -> StraightPaths:
@@ -40,7 +47,8 @@ def parse_paths(tree: JointTree, keyframes: Node | None, version: int) -> Straig
                              f"{version} (write version: {PATHS_VERSION})")
         if not isinstance(node.value, dict):
             raise node.error(f"expected a mapping such as {{line: {_example(tree)}}}, got {node.value!r}")
-        effector_node = node.mapping(required=_KINDS)["line"]
+        node.mapping(required=_KINDS, optional=("turn",))
+        effector_node = node["line"]
         effector = effector_node.as_str()
         if effector not in tree.effector_names:
             raise effector_node.error(f"unknown effector {effector!r}; the arm's effectors: "
@@ -50,7 +58,8 @@ def parse_paths(tree: JointTree, keyframes: Node | None, version: int) -> Straig
         if item.has("interpolation") and item["interpolation"].value == "step":
             raise node.error("a straight line cannot follow a step key frame (it jumps); "
                              "use linear, smooth or ease")
-        paths[i] = LinePath(effector)
+        turn = Turn(node["turn"].as_str(_TURNS)) if node.has("turn") else None
+        paths[i] = LinePath(effector, turn)
     return StraightPaths.of(paths)
 
 
@@ -59,8 +68,11 @@ def _example(tree: JointTree) -> str:
 
 
 def path_data(path: LinePath) -> dict:
-    """A path in the file layout: ``{line: EFFECTOR}``."""
-    return {"line": path.effector}
+    """A path in the file layout: ``{line: EFFECTOR}``, with ``turn:`` where one was given."""
+    data = {"line": path.effector}
+    if path.turn is not None:
+        data["turn"] = path.turn.value
+    return data
 
 
 def add_path_data(keys: list[dict], paths: StraightPaths) -> None:

@@ -6,6 +6,7 @@ Pure numpy over :mod:`robopose.model`; no files and no drawing. The editor edits
 """
 
 from robopose.motion.animation import Animation, Loop
+from robopose.motion.cartesian import LinePath, PathError, PathFailure, StraightPaths
 from robopose.motion.interpolation import Interpolation
 from robopose.motion.key_reduction import KeyReduction, joint_tolerances, reduce_keys
 from robopose.motion.poses import PartialPose, PoseLibrary
@@ -27,6 +28,7 @@ from robopose.motion.transition import (
     plan_soft_stop,
     plan_transition,
 )
+from robopose.motion.turns import Turn
 
 __all__ = [
     "DEFAULT_RATE_HZ",
@@ -37,19 +39,24 @@ __all__ = [
     "KeyReduction",
     "KeyTangent",
     "Keyframe",
+    "LinePath",
     "Loop",
     "PartialPose",
+    "PathError",
+    "PathFailure",
     "PoseLibrary",
     "PreflightReport",
     "Profile",
     "Quantity",
     "RetimeResult",
+    "StraightPaths",
     "Stretch",
     "Tangent",
     "TangentMap",
     "TangentMode",
     "Timeline",
     "Transition",
+    "Turn",
     "check",
     "joint_tolerances",
     "plan_soft_start",

@@ -20,6 +20,7 @@ larger than :data:`MAX_STEP` (the line passes a place where the arm must flip), 
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from enum import Enum
@@ -27,15 +28,16 @@ from enum import Enum
 import numpy as np
 
 from robopose.errors import ModelError
-from robopose.model import JointKind
-from robopose.model.kinematics import effector_positions, joint_frames
+from robopose.model import JointKind, JointTree
 from robopose.motion.interpolation import Interpolation
-from robopose.motion.line_track import ChainJacobian, solve_sample
+from robopose.motion.line_samples import SolvedLine, monotone_slopes
+from robopose.motion.line_track import ChainJacobian, Goal, Placement, TrackedSample, solve_sample
 from robopose.motion.timeline import Timeline
+from robopose.motion.turns import Turn, slerp_directions, slerp_frames
 
 LINE_RATE_HZ = 100.0  # [Hz] the grid the joint values are solved on
-LINE_TOLERANCE = 1e-4  # the largest distance from the line, × the arm's reach
-SOLVE_TOLERANCE = 1e-5  # each solved sample's residual, × reach (room for the interpolation)
+LINE_TOLERANCE = 1e-4  # the largest distance from the line, × the arm's reach; [rad] off the turn
+SOLVE_TOLERANCE = 1e-5  # each solved sample's residual, × reach and [rad] (room for the cubic)
 MAX_STEP = 0.15  # [rad] per grid sample (15 rad/s at 100 Hz); a prismatic joint: this × reach [m]
 MAX_REFINEMENTS = 8  # halvings of a grid interval where the interpolation strays
 
@@ -51,24 +53,39 @@ class PathError(ModelError):
     """A straight-line segment the arm cannot follow.
 
     ``time`` [s] is on the timeline, ``distance`` [m] how far along the line (of ``length``
-    [m]) it happens, ``residual`` [m] how far off the line the effector stays there; for a
-    discontinuity ``joint`` and ``step`` [rad or m] name the jump.
+    [m]) it happens, ``residual`` [m] how far off the line the effector stays there and
+    ``angle`` [rad] how far off its turn; for a discontinuity ``joint`` and ``step`` [rad or m]
+    name the jump.
     """
 
     def __init__(self, message: str, *, segment: int, effector: str, failure: PathFailure,
                  time: float, distance: float, length: float, residual: float = 0.0,
-                 joint: str | None = None, step: float = 0.0) -> None:
+                 angle: float = 0.0, joint: str | None = None, step: float = 0.0) -> None:
         super().__init__(message, subject=effector)
         self.segment, self.effector, self.failure = segment, effector, failure
         self.time, self.distance, self.length = time, distance, length
-        self.residual, self.joint, self.step = residual, joint, step
+        self.residual, self.angle, self.joint, self.step = residual, angle, joint, step
 
 
 @dataclass(frozen=True)
 class LinePath:
-    """The segment after a key frame runs ``effector``'s point on a straight line."""
+    """The segment after a key frame runs ``effector``'s point on a straight line, and turns
+    its orientation as ``turn`` says; ``None``: as the effector's frame allows (its whole
+    frame when it has an ``rpy``, its axis when it has only an ``axis``, else free)."""
 
     effector: str
+    turn: Turn | None = None
+
+    def __post_init__(self) -> None:
+        if self.turn is not None:
+            object.__setattr__(self, "turn", Turn(self.turn))
+
+    def turn_on(self, tree: JointTree) -> Turn:
+        """The turn in force for ``tree``'s effector."""
+        if self.turn is not None:
+            return self.turn
+        eff = tree.effector(self.effector)
+        return Turn.FRAME if eff.rpy is not None else Turn.DIRECTION if eff.axis is not None else Turn.FREE
 
 
 @dataclass(frozen=True)
@@ -136,79 +153,57 @@ def time_law(interpolation: Interpolation, u: np.ndarray) -> np.ndarray:
     return u if interpolation is Interpolation.LINEAR else u * u * (3.0 - 2.0 * u)
 
 
-def _slopes(t: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Monotone cubic (Fritsch–Butland) slopes at knots ``t`` (K,) of values ``y`` (K, N)."""
-    h = np.diff(t)[:, None]
-    d = np.diff(y, axis=0) / h
-    m = np.zeros_like(y)
-    if len(t) == 2:
-        m[:] = d[0]
-        return m
-    w1, w2 = 2 * h[1:] + h[:-1], h[1:] + 2 * h[:-1]
-    same = d[:-1] * d[1:] > 0
-    with np.errstate(divide="ignore", invalid="ignore"):
-        mean = (w1 + w2) / (w1 / d[:-1] + w2 / d[1:])
-    m[1:-1] = np.where(same, mean, 0.0)
-    for end, (h0, h1, d0, d1) in ((0, (h[0], h[1], d[0], d[1])), (-1, (h[-1], h[-2], d[-1], d[-2]))):
-        edge = ((2 * h0 + h1) * d0 - h0 * d1) / (h0 + h1)  # three-point, kept shape-preserving
-        edge = np.where(np.sign(edge) != np.sign(d0), 0.0, edge)
-        m[end] = np.where((np.sign(d0) != np.sign(d1)) & (np.abs(edge) > 3 * np.abs(d0)), 3 * d0, edge)
-    return m
-
-
-@dataclass(frozen=True, eq=False)
-class SolvedLine:
-    """A straight segment's joint values (K, N) at knot ``times`` (K,) [s] and their monotone
-    cubic's ``slopes``; ``error`` is the largest distance from the line [m] found at the knots
-    and at every interval's midpoint."""
-
-    times: np.ndarray
-    q: np.ndarray
-    slopes: np.ndarray
-    error: float
-
-    def sample(self, times: np.ndarray) -> np.ndarray:
-        """Joint values (T, N) at ``times`` [s] within the segment."""
-        t = np.clip(np.asarray(times, dtype=float), self.times[0], self.times[-1])
-        k = np.clip(np.searchsorted(self.times, t, side="right") - 1, 0, len(self.times) - 2)
-        h = (self.times[k + 1] - self.times[k])[:, None]
-        x = ((t - self.times[k])[:, None]) / h
-        y0, y1, m0, m1 = self.q[k], self.q[k + 1], self.slopes[k], self.slopes[k + 1]
-        x2, x3 = x * x, x * x * x
-        return ((2 * x3 - 3 * x2 + 1) * y0 + (x3 - 2 * x2 + x) * h * m0
-                + (-2 * x3 + 3 * x2) * y1 + (x3 - x2) * h * m1)
-
-
 class _Line:
-    """One segment's line: the targets [m] at any time and the failures, worded."""
+    """One segment's line: the goals at any time and the failures, worded."""
 
     def __init__(self, timeline: Timeline, segment: int, path: LinePath) -> None:
         self.timeline, self.segment, self.effector = timeline, segment, path.effector
         self.t0, self.t1 = timeline[segment].departure, timeline[segment + 1].time
         self.law = timeline[segment].interpolation
-        self.index = timeline.tree.effector_index(path.effector)
-        ends = timeline.sample_many(np.array([self.t0, self.t1]))
-        self.a, self.b = (effector_positions(timeline.tree, joint_frames(timeline.tree, q))[self.index]
-                          for q in ends)
-        self.length = float(np.linalg.norm(self.b - self.a))
+        self.turn = path.turn_on(timeline.tree)
+        self.chain = ChainJacobian(timeline.tree, path.effector, self.turn)
+        self.start, self.end = (self.chain.placement(q) for q in
+                                timeline.sample_many(np.array([self.t0, self.t1])))
+        self.length = float(np.linalg.norm(self.end.point - self.start.point))
 
     def fraction(self, times: np.ndarray) -> np.ndarray:
         return time_law(self.law, (np.asarray(times) - self.t0) / (self.t1 - self.t0))
 
-    def targets(self, times: np.ndarray) -> np.ndarray:
-        return self.a + self.fraction(times)[:, None] * (self.b - self.a)
+    def goals(self, times: np.ndarray) -> list[Goal]:
+        a, b = self.start, self.end
+        out = []
+        for s in self.fraction(times):
+            point = a.point + s * (b.point - a.point)
+            if self.turn is Turn.DIRECTION:
+                out.append(Goal(point, direction=slerp_directions(a.direction, b.direction, s)))
+            elif self.turn is Turn.FRAME:
+                out.append(Goal(point, frame=slerp_frames(a.frame, b.frame, s)))
+            else:
+                out.append(Goal(point))
+        return out
+
+    def misses(self, q: np.ndarray, goals: list[Goal]) -> tuple[np.ndarray, np.ndarray]:
+        """(distance [m], angle [rad]) from its goal at each pose of ``q`` (K, N)."""
+        at = self.chain.placements(q)
+        out = np.array([self.chain.errors(Placement(p, d, f), g)
+                        for p, d, f, g in zip(at.point, at.direction, at.frame, goals)])
+        return out[:, 0], out[:, 1]
 
     def error(self, kind: PathFailure, time: float, what: str, **values: float | str) -> PathError:
         distance = float(self.fraction(np.array([time]))[0]) * self.length
+        turn = "" if self.turn is Turn.FREE else f" (turning its {self.turn.value})"
         message = (f"segment {self.segment} (key frames {self.segment}→{self.segment + 1}), straight "
-                   f"line of {self.effector}: {what} at {time:.3f} s, {distance:.4f} m along the "
-                   f"{self.length:.4f} m line")
+                   f"line of {self.effector}{turn}: {what} at {time:.3f} s, {distance:.4f} m along "
+                   f"the {self.length:.4f} m line")
         return PathError(message, segment=self.segment, effector=self.effector, failure=kind,
                          time=time, distance=distance, length=self.length, **values)  # type: ignore[arg-type]
 
-
-def _positions(tree, q: np.ndarray, index: int) -> np.ndarray:
-    return np.array([effector_positions(tree, joint_frames(tree, row))[index] for row in q])
+    def unreachable(self, time: float, sample: TrackedSample) -> PathError:
+        what = f"leaves the reachable space (the effector stays {sample.residual * 1000:.3g} mm off the line"
+        if self.turn is not Turn.FREE:
+            what += f" and {math.degrees(sample.angle):.3g}° off its turn"
+        return self.error(PathFailure.UNREACHABLE, time, what + ")", residual=sample.residual,
+                          angle=sample.angle)
 
 
 @functools.lru_cache(maxsize=64)
@@ -228,16 +223,14 @@ def solve_line(timeline: Timeline, segment: int, path: LinePath,
     count = max(2, int(np.ceil((line.t1 - line.t0) * rate_hz))) + 1
     times = np.linspace(line.t0, line.t1, count)
     refs = timeline.sample_many(times)
-    targets = line.targets(times)
-    chain = ChainJacobian(tree, path.effector)
+    goals = line.goals(times)
     q = np.empty_like(refs)
     q[0] = refs[0]
     for k in range(1, count):
-        sample = solve_sample(chain, q[k - 1], refs[k], targets[k], solve_tol)
-        if sample.residual > tol:
-            raise line.error(PathFailure.UNREACHABLE, float(times[k]),
-                             f"leaves the reachable space (the effector stays {sample.residual * 1000:.3g} "
-                             "mm off the line)", residual=sample.residual)
+        warm = q[k - 1] if k == 1 else 2 * q[k - 1] - q[k - 2]  # the previous step, carried on
+        sample = solve_sample(line.chain, warm, refs[k], goals[k], solve_tol, SOLVE_TOLERANCE)
+        if sample.residual > tol or sample.angle > LINE_TOLERANCE:
+            raise line.unreachable(float(times[k]), sample)
         q[k] = refs[k] if k == count - 1 else sample.q
         jump = np.abs(q[k] - q[k - 1]) - bound
         if (jump > 0).any():
@@ -249,26 +242,27 @@ def solve_line(timeline: Timeline, segment: int, path: LinePath,
                              f"{tree.names[j]} {reason}, a step of {step:+.3g} between two samples "
                              f"(at most {bound[j]:g} in {1000 / rate_hz:g} ms)",
                              joint=tree.names[j], step=step)
-    return _refined(line, chain, times, q, tol, solve_tol)
+    return _refined(line, times, q, tol, solve_tol)
 
 
-def _refined(line: _Line, chain: ChainJacobian, times: np.ndarray, q: np.ndarray,
-             tol: float, solve_tol: float) -> SolvedLine:
+def _refined(line: _Line, times: np.ndarray, q: np.ndarray, tol: float,
+             solve_tol: float) -> SolvedLine:
     """The solution with samples added at the midpoints where the interpolation strays."""
-    tree = line.timeline.tree
     for _ in range(MAX_REFINEMENTS + 1):
-        error = float(np.max(np.linalg.norm(_positions(tree, q, line.index) - line.targets(times), axis=1)))
-        solved = SolvedLine(times, q, _slopes(times, q), error)
+        knots = line.misses(q, line.goals(times))
+        solved = SolvedLine(times, q, monotone_slopes(times, q), float(knots[0].max()),
+                            float(knots[1].max()))
         mids = 0.5 * (times[:-1] + times[1:])
         guess = solved.sample(mids)
-        off = np.linalg.norm(_positions(tree, guess, line.index) - line.targets(mids), axis=1)
-        error = max(error, float(np.max(off)))
-        stray = np.flatnonzero(off > 0.5 * tol)
+        goals = line.goals(mids)
+        off, turned = line.misses(guess, goals)
+        stray = np.flatnonzero((off > 0.5 * tol) | (turned > 0.5 * LINE_TOLERANCE))
         if not len(stray):
-            return SolvedLine(times, q, solved.slopes, error)
+            return SolvedLine(times, q, solved.slopes, max(solved.error, float(off.max())),
+                              max(solved.angle, float(turned.max())))
         refs = line.timeline.sample_many(mids[stray])
-        extra = np.array([solve_sample(chain, guess[i], refs[n], line.targets(mids[i:i + 1])[0],
-                                       solve_tol).q for n, i in enumerate(stray)])
+        extra = np.array([solve_sample(line.chain, guess[i], refs[n], goals[i], solve_tol,
+                                       SOLVE_TOLERANCE).q for n, i in enumerate(stray)])
         order = np.argsort(np.concatenate([times, mids[stray]]), kind="stable")
         times = np.concatenate([times, mids[stray]])[order]
         q = np.concatenate([q, extra])[order]
@@ -276,7 +270,8 @@ def _refined(line: _Line, chain: ChainJacobian, times: np.ndarray, q: np.ndarray
     jump = np.abs(q[i + 1] - q[i])
     j = int(np.argmax(jump))
     step = float(q[i + 1, j] - q[i, j])
+    name = line.timeline.tree.names[j]
     raise line.error(PathFailure.DISCONTINUOUS, float(mids[i]),
-                     f"{tree.names[j]} would flip, a step of {step:+.3g} within "
+                     f"{name} would flip, a step of {step:+.3g} within "
                      f"{(times[i + 1] - times[i]) * 1000:.3g} ms that no curve follows on the line",
-                     joint=tree.names[j], step=step, residual=float(off[i]))
+                     joint=name, step=step, residual=float(off[i]), angle=float(turned[i]))

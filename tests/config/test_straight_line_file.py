@@ -12,6 +12,7 @@ from robopose.config.animation_file import load_animation
 from robopose.config.animation_save import save_animation
 from robopose.errors import ConfigError
 from robopose.motion.cartesian import LinePath, StraightPaths
+from robopose.motion.turns import Turn
 from tests.helpers import CONFIGS, ROOT
 
 OMX = load_arm(CONFIGS / "openmanipulator_x.yaml")
@@ -149,3 +150,17 @@ def test_a_path_stays_on_its_key_when_a_key_before_it_is_deleted(tmp_path):
     back = save_animation(edited, path)
     assert back == edited and load_animation(path) == edited
     assert "path: {line: end_effector}    # straight up with it" in path.read_text()
+
+
+def test_a_turn_is_read_saved_and_refused_by_name(tmp_path):
+    path = write(tmp_path, FILE.replace("path: {{line: end_effector}}",
+                                        "path: {{line: end_effector, turn: free}}"))
+    anim = load_animation(path, OMX)
+    assert anim.paths[1] == LinePath("end_effector", Turn.FREE)
+    framed = replace(anim, paths=StraightPaths.of({1: LinePath("end_effector", Turn.DIRECTION)}))
+    save_animation(framed, path)
+    assert "  path: {line: end_effector, turn: direction}   # straight down\n" in path.read_text()
+    assert load_animation(path, OMX) == framed
+    path.write_text(path.read_text().replace("turn: direction", "turn: sideways"))
+    with pytest.raises(ConfigError, match=r"line.yaml:13: keyframes\[1\].path.turn: .*'sideways'"):
+        load_animation(path, OMX)

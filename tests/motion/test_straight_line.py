@@ -9,17 +9,26 @@ from hypothesis import strategies as st
 
 from robopose.config import load_arm
 from robopose.model import Effector, Joint, JointKind, JointTree
-from robopose.model.kinematics import forward
+from robopose.model.kinematics import forward, joint_frames
 from robopose.motion import Animation, Interpolation, Keyframe, PartialPose, Timeline, cartesian, check
-from robopose.motion.cartesian import LINE_TOLERANCE, LinePath, PathError, PathFailure, StraightPaths
+from robopose.motion.cartesian import (
+    LINE_TOLERANCE,
+    LinePath,
+    PathError,
+    PathFailure,
+    StraightPaths,
+    time_law,
+)
+from robopose.motion.turns import Turn
 from tests.helpers import CONFIGS
 
 OMX = load_arm(CONFIGS / "openmanipulator_x.yaml")
 ARM4 = ("joint1", "joint2", "joint3", "joint4")
 
 
-def six_dof() -> JointTree:
-    """A 6-DOF arm: base yaw, shoulder and elbow pitch, a roll-pitch-roll wrist, a tool point."""
+def six_dof(**frame) -> JointTree:
+    """A 6-DOF arm: base yaw, shoulder and elbow pitch, a roll-pitch-roll wrist, a tool point
+    (with ``frame``: the tool's ``axis`` or ``rpy``)."""
     y, x, z = (0, 1, 0), (1, 0, 0), (0, 0, 1)
     joints = [
         Joint("base", None, JointKind.REVOLUTE, z, (0, 0, 0.1), lower=-3.0, upper=3.0),
@@ -29,7 +38,7 @@ def six_dof() -> JointTree:
         Joint("pitch", "roll1", JointKind.REVOLUTE, y, (0.1, 0, 0), lower=-2.0, upper=2.0),
         Joint("roll2", "pitch", JointKind.REVOLUTE, x, (0.05, 0, 0), lower=-3.0, upper=3.0),
     ]
-    return JointTree(joints, [Effector("tool", "roll2", (0.06, 0.0, 0.02))])
+    return JointTree(joints, [Effector("tool", "roll2", (0.06, 0.0, 0.02), **frame)])
 
 
 def animation(tree: JointTree, a: dict, b: dict, effector: str, duration: float = 2.0,
@@ -185,3 +194,90 @@ def test_a_path_needs_its_segment_and_a_known_effector():
     anim = Animation("a.yaml", tl, paths=StraightPaths.of({0: LinePath("end_effector")}))
     assert not anim.with_timeline(tl.delete(1)).paths
     assert anim.with_timeline(tl.scaled(2.0)).paths == anim.paths
+
+
+SIX_A = {"base": 0.4, "shoulder": -0.6, "elbow": 1.2, "roll1": 0.3, "pitch": 0.8, "roll2": -0.5}
+SIX_B = {"base": -0.5, "shoulder": -0.2, "elbow": 0.7, "roll1": -0.4, "pitch": 1.1, "roll2": 0.6}
+
+
+def placements(anim: Animation, effector: str, rate: float):
+    """(times, points (T, 3), axes (T, 3), frames (T, 3, 3)) of segment 0's samples at ``rate``."""
+    tree = anim.tree
+    eff = tree.effector(effector)
+    joint = tree.index(eff.joint)
+    local = np.array(eff.rotation).reshape(3, 3)
+    t0, t1 = anim.timeline[0].departure, anim.timeline[1].time
+    times, q = anim.sample_uniform(rate)
+    inside = (times >= t0) & (times <= t1)
+    frames = [joint_frames(tree, row)[joint] for row in q[inside]]
+    points = np.array([f[:3, :3] @ eff.point + f[:3, 3] for f in frames])
+    axes = np.array([f[:3, :3] @ np.array(eff.direction) for f in frames])
+    return times[inside], points, axes, np.array([f[:3, :3] @ local for f in frames])
+
+
+def _angle(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.arccos(np.clip((np.trace(a.T @ b) - 1) / 2, -1, 1)))
+
+
+@pytest.mark.parametrize("rate", [100.0, 350.0])
+def test_a_frame_turns_at_a_constant_rate_while_the_point_runs_the_line(rate):
+    tree = six_dof(rpy=(0.0, 0.2, 0.0))
+    anim = animation(tree, SIX_A, SIX_B, "tool", duration=1.5)
+    times, points, _, frames = placements(anim, "tool", rate)
+    r0, r1 = frames[0], frames[-1]
+    total = _angle(r0, r1)
+    assert total > 0.5  # a real turn
+    s = time_law(Interpolation.EASE, times / 1.5)
+    for k in range(len(times)):
+        expected = points[0] + s[k] * (points[-1] - points[0])
+        assert np.linalg.norm(points[k] - expected) <= LINE_TOLERANCE * tree.reach
+        # the slerp: rotated about one fixed axis by the fraction s of the whole angle
+        assert _angle(r0, frames[k]) == pytest.approx(s[k] * total, abs=LINE_TOLERANCE)
+        assert _angle(frames[k], r1) == pytest.approx((1 - s[k]) * total, abs=LINE_TOLERANCE)
+
+
+def test_a_direction_turns_in_its_plane_at_a_constant_rate():
+    tree = six_dof(axis=(1.0, 0.0, 0.0))
+    anim = animation(tree, SIX_A, SIX_B, "tool", duration=1.5)
+    times, points, axes, _ = placements(anim, "tool", 200.0)
+    total = float(np.arccos(axes[0] @ axes[-1]))
+    normal = np.cross(axes[0], axes[-1]) / np.sin(total)
+    s = time_law(Interpolation.EASE, times / 1.5)
+    assert np.abs(axes @ normal).max() <= LINE_TOLERANCE  # in the plane of the two keys' axes
+    np.testing.assert_allclose(np.arccos(np.clip(axes @ axes[0], -1, 1)), s * total, atol=LINE_TOLERANCE)
+    off = np.linalg.norm(points - (points[0] + s[:, None] * (points[-1] - points[0])), axis=1)
+    assert off.max() <= LINE_TOLERANCE * tree.reach
+
+
+def _omx_with_axis() -> JointTree:
+    tree = OMX.tree
+    effectors = [Effector(e.name, e.joint, e.point, axis=(1.0, 0.0, 0.0)) if e.name == "end_effector"
+                 else e for e in tree.effectors]
+    return JointTree(tree.joints, effectors)
+
+
+def test_the_omx_keeps_its_gripper_direction_on_a_line_in_its_own_plane():
+    tree = _omx_with_axis()
+    down = {"joint1": 0.6, "joint2": 0.2, "joint3": 0.2, "joint4": 0.95}
+    anim = animation(tree, OMX_A, down, "end_effector")
+    _, points, axes, _ = placements(anim, "end_effector", 100.0)
+    total = float(np.arccos(axes[0] @ axes[-1]))
+    s = time_law(Interpolation.EASE, np.linspace(0, 1, len(axes)))
+    off = np.linalg.norm(points - (points[0] + s[:, None] * (points[-1] - points[0])), axis=1)
+    assert off.max() <= LINE_TOLERANCE * tree.reach
+    np.testing.assert_allclose(np.arccos(np.clip(axes @ axes[0], -1, 1)), s * total, atol=LINE_TOLERANCE)
+
+
+def test_the_omx_cannot_turn_its_gripper_across_and_says_so_or_goes_free():
+    tree = _omx_with_axis()
+    anim = animation(tree, OMX_A, OMX_B, "end_effector")
+    with pytest.raises(PathError) as caught:
+        anim.sample(1.0)
+    exc = caught.value  # four joints cannot hold the point on the line and the axis on its turn
+    assert exc.failure is PathFailure.UNREACHABLE and exc.time < 0.1
+    assert exc.residual > LINE_TOLERANCE * tree.reach or exc.angle > LINE_TOLERANCE
+    assert "(turning its direction)" in str(exc) and "° off its turn" in str(exc)
+    free = Animation("arm.yaml", anim.timeline,
+                     paths=StraightPaths.of({0: LinePath("end_effector", Turn.FREE)}))
+    off, _ = line_distances(free, "end_effector", 100.0)
+    assert off.max() <= LINE_TOLERANCE * tree.reach
