@@ -126,12 +126,12 @@ class StraightPaths(Mapping[int, LinePath]):
     def carried(self, old: Timeline, new: Timeline) -> StraightPaths:
         """The paths of ``old`` on ``new``, an edit of it: by index while the number of keys
         stays (a retime, a new pose), else on the key that started them where ``new`` still
-        has it unchanged (a key added or deleted elsewhere); a path whose key went, goes."""
-        if len(old) == len(new):
-            return self
+        has it unchanged (a key added or deleted elsewhere); a path whose key went, or whose
+        key became a step (it jumps: no line to run), goes."""
         index = {key: i for i, key in enumerate(new.keys)}
-        kept = ((index.get(old[s]), p) for s, p in self.items_)
-        return StraightPaths(tuple((s, p) for s, p in kept if s is not None and s < len(new) - 1))
+        kept = [(s if len(old) == len(new) else index.get(old[s]), p) for s, p in self.items_]
+        return StraightPaths(tuple((s, p) for s, p in kept if s is not None and s < len(new) - 1
+                                   and new[s].interpolation is not Interpolation.STEP))
 
     def overlay(self, timeline: Timeline, times: np.ndarray, q: np.ndarray) -> np.ndarray:
         """``q`` (T, N), the timeline's samples at ``times`` [s], with every straight segment's

@@ -194,6 +194,7 @@ def test_a_path_needs_its_segment_and_a_known_effector():
     anim = Animation("a.yaml", tl, paths=StraightPaths.of({0: LinePath("end_effector")}))
     assert not anim.with_timeline(tl.delete(1)).paths
     assert anim.with_timeline(tl.scaled(2.0)).paths == anim.paths
+    assert not anim.with_timeline(tl.set_interpolation(0, Interpolation.STEP)).paths
 
 
 SIX_A = {"base": 0.4, "shoulder": -0.6, "elbow": 1.2, "roll1": 0.3, "pitch": 0.8, "roll2": -0.5}
