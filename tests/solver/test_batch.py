@@ -72,6 +72,17 @@ def test_batch_equals_single_solves(build, effectors) -> None:
     assert_agrees_with_single(tree, result, tree.zero_pose(), targets, options)
 
 
+def test_the_bundled_branching_figure() -> None:
+    tree = load_arm(CONFIG.parent / "planar_branching.yaml").tree
+    effectors = ("head", "l_hand", "r_hand")
+    targets = reached_targets(tree, effectors, 30, seed=9)
+    options = SolveOptions(tolerance=1e-3 * tree.reach)
+    start = tree.zero_pose()
+    result = solve_many(tree, start, targets, options)
+    assert result.converged.all()
+    assert_agrees_with_single(tree, result, start, targets, options)
+
+
 @pytest.mark.parametrize("effectors", [("end_effector",), ("end_effector", "gripper_sub")])
 def test_mimic_gripper_of_the_bundled_arm(omx_config, effectors) -> None:
     # targeting the follower's fingertip moves the gripper leader through the mimic rule
