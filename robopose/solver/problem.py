@@ -142,15 +142,34 @@ class Problem:
 
     def measure(self, positions: list[Vec3]) -> tuple[float, float]:
         """``(cost, worst)``: :meth:`cost` [m²] and :meth:`worst` [m] in one pass."""
-        if self.frames:
-            return self.cost(positions), self.worst(positions)
         total = out = 0.0
+        if self.frames:
+            count = self.count
+            for i, ((x, y, z), (tx, ty, tz), w) in enumerate(zip(positions, self.points, self.weights)):
+                d = (x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2
+                total += w * d
+                if i < count and w > 0.0 and d > out:  # terms count in the cost, not as distances
+                    out = d
+            return total, max(math.sqrt(out), self.angle_length * chord_angle(self._worst_chord2(positions)))
         for (x, y, z), (tx, ty, tz), w in zip(positions, self.points, self.weights):
             d = (x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2
             total += w * d
             if w > 0.0 and d > out:
                 out = d
         return total, math.sqrt(out)
+
+    def _worst_chord2(self, positions: list[Vec3]) -> float:
+        """The largest squared chord ``Σ f |v − d|²`` of a target's terms (the angle grows with it)."""
+        out = 0.0
+        points = self.points
+        for _, entries, factors in self.frames:
+            chord2 = 0.0
+            for i, f in zip(entries, factors):
+                (x, y, z), (tx, ty, tz) = positions[i], points[i]
+                chord2 += f * ((x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2)
+            if chord2 > out:
+                out = chord2
+        return out
 
     def cost(self, positions: list[Vec3]) -> float:
         """The weighted sum of squared distances [m²] over the entries (terms' angles as arcs)."""
@@ -170,7 +189,7 @@ class Problem:
                     out = d
         out = math.sqrt(out)
         if self.frames:
-            return max(out, self.angle_length * max(self.angles(positions).values()))
+            return max(out, self.angle_length * chord_angle(self._worst_chord2(positions)))
         return out
 
     def angles(self, positions: list[Vec3]) -> dict[int, float]:
