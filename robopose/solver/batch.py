@@ -101,20 +101,30 @@ WIDE = 64
 
 
 def _attempt(kernel, layout: Layout, q: Arr, goals, tol: float, options: SolveOptions, codes: Arr,
-             finish: Finish) -> tuple[Arr, Arr, Arr]:
+             finish: Finish, groups: Arr | None = None) -> tuple[Arr, Arr, Arr]:
     """One attempt on every column of ``q`` (in place): the CCD sweeps ``codes`` asks for per
     column (:data:`POLISH_ONLY`, :data:`ROOT_FIRST`, :data:`TIP_FIRST`), then the polish of all
-    of them together. Returns ``(cost, worst, iterations)`` per column."""
+    of them together. ``groups`` numbers the problem of each column when several attempts at one
+    problem run side by side: once one is solved the others stop. Returns ``(cost, worst,
+    iterations)`` per column."""
     n = q.shape[1]
     budget = options.iterations_per_attempt
     used = np.zeros(n, dtype=int)
     steps = options.polish_budget
     sweeps = budget if steps is None else min(options.ccd_sweeps, budget)
     cost, worst = measure(layout, layout.entries(*frames(kernel, layout.needed, q)[:2]), goals)
+    def unsolved(idx: Arr) -> Arr:
+        left = worst[idx] > tol
+        if groups is not None:
+            solved = np.zeros(int(groups.max(initial=-1)) + 1, dtype=bool)
+            solved[groups[worst <= tol]] = True
+            left &= ~solved[groups[idx]]
+        return idx[left]
+
     for code in (ROOT_FIRST, TIP_FIRST):
         idx = np.flatnonzero(codes == code)
         for _ in range(sweeps):
-            todo = idx[worst[idx] > tol]
+            todo = unsolved(idx)
             if todo.size == 0:
                 break
             whole = todo.size == n
@@ -129,7 +139,7 @@ def _attempt(kernel, layout: Layout, q: Arr, goals, tol: float, options: SolveOp
                 idx = todo[new_cost < cost[todo] * (1.0 - 1e-12)]
             cost[todo], worst[todo] = new_cost, new_worst
     if steps is not None:
-        todo = np.flatnonzero(worst > tol)
+        todo = unsolved(np.arange(n))
         swept = np.where(codes == POLISH_ONLY, 0, sweeps).max(initial=0)
         left = min(steps, BATCH_POLISH_STEPS, budget - swept)
         if todo.size and left > 0:
@@ -137,7 +147,7 @@ def _attempt(kernel, layout: Layout, q: Arr, goals, tol: float, options: SolveOp
             sub_goals = pick(goals, todo)
             c2, w2, trials = polish(kernel, layout, sub, sub_goals, tol, left,
                                     lambda i, values, k: finish(int(todo[i]), values, k),
-                                    BATCH_TRIALS, BATCH_SLOW_STEPS)
+                                    BATCH_TRIALS, BATCH_SLOW_STEPS, None if groups is None else groups[todo])
             q[:, todo] = sub
             cost[todo], worst[todo] = c2, w2
             used[todo] += trials
@@ -211,7 +221,8 @@ def solve_many(
         if not options.polish:
             codes[codes == POLISH_ONLY] = first
         sub_goals = pick(goals, idx)
-        c2, w2, used = _attempt(kernel, layout, q, sub_goals, tol, options, codes, finish)
+        groups = np.concatenate([np.arange(todo.size)] * len(blocks)) if len(blocks) > 1 else None
+        c2, w2, used = _attempt(kernel, layout, q, sub_goals, tol, options, codes, finish, groups)
         np.add.at(best.iterations, idx, used)
         for b, block in enumerate(blocks):  # one kind at a time: a problem appears once in each
             rows = slice(b * todo.size, (b + 1) * todo.size)

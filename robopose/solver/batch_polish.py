@@ -185,6 +185,7 @@ class _State:
     def __init__(self, index: Arr, q: Arr, goals: list[V3], e: list[V3], pos, axes, cost: Arr,
                  worst: Arr) -> None:
         self.index, self.q, self.goals, self.e, self.pos, self.axes = index, q, goals, e, pos, axes
+        self.groups: Arr | None = None
         self.cost, self.worst = cost, worst
         n = index.size
         self.mu = np.full(n, INITIAL_DAMPING)
@@ -204,10 +205,22 @@ class _State:
             self.axes[j] = pick(self.axes[j])
         for name in ("index", "cost", "worst", "mu", "slow", "steps", "trials", "rejected"):
             setattr(self, name, getattr(self, name)[keep])
+        if self.groups is not None:
+            self.groups = self.groups[keep]
+
+
+def _settled(s: _State, done: Arr, tol: float) -> Arr:
+    """``done`` and every attempt at a problem that another attempt has solved."""
+    if s.groups is None:
+        return done
+    solved = np.zeros(int(s.groups.max(initial=-1)) + 1, dtype=bool)
+    solved[s.groups[s.worst <= tol]] = True
+    return done | solved[s.groups]
 
 
 def polish(kernel: Kernel, layout: Layout, q: Arr, goals: list[V3], tol: float, max_steps: int,
-           finish: Finish | None = None, max_trials: int | None = None, slow_steps: int = 4):
+           finish: Finish | None = None, max_trials: int | None = None, slow_steps: int = 4,
+           groups: Arr | None = None):
     """Damped Gauss–Newton steps on every problem of ``q`` (joints × n, in place) towards
     ``goals`` until each is within ``tol`` [m], stalls or has taken ``max_steps`` steps.
 
@@ -215,7 +228,9 @@ def polish(kernel: Kernel, layout: Layout, q: Arr, goals: list[V3], tol: float, 
     numpy pass over a handful of problems costs more than the single solver's float loops):
     it polishes ``q_i`` (a list, in place) with up to ``steps`` steps and returns ``(cost,
     worst, steps)``. Returns ``(cost, worst, trials)`` per problem: Σ w |t − e|² [m²], the
-    largest distance [m] and the trials spent.
+    largest distance [m] and the trials spent. ``groups`` (n,) numbers the problem each column
+    is an attempt at, when attempts at the same problem run side by side: once one of them is
+    within ``tol`` the others stop.
     """
     n = q.shape[1]
     rots, pos, axes = frames(kernel, layout.needed, q)
@@ -229,7 +244,8 @@ def polish(kernel: Kernel, layout: Layout, q: Arr, goals: list[V3], tol: float, 
     joints = tuple(sorted({m for group in layout.members for m, _, _ in group} | set(active)))
     lower, upper, wrap = kernel.lower, kernel.upper, kernel.wrap_kind
     s = _State(np.arange(n), q[:, :].copy(), goals, e, list(pos), list(axes), cost, worst)
-    done = s.worst <= tol
+    s.groups = groups
+    done = _settled(s, s.worst <= tol, tol)
     if max_trials is None:
         max_trials = TRIALS_PER_STEP * max_steps + 10
     while True:
@@ -339,6 +355,7 @@ def polish(kernel: Kernel, layout: Layout, q: Arr, goals: list[V3], tol: float, 
         s.rejected = ~accept
         s.steps += accept
         s.trials += live
-        done = (done | (s.worst <= tol) | (s.mu >= 1e6) | (s.slow >= slow_steps) | stationary
-                | (s.steps >= max_steps) | (s.trials >= max_trials))
+        done = _settled(s, done | (s.worst <= tol), tol) | (
+            (s.mu >= 1e6) | (s.slow >= slow_steps) | stationary | (s.steps >= max_steps)
+            | (s.trials >= max_trials))
     return out_cost, out_worst, out_trials
