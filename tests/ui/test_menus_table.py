@@ -3,6 +3,7 @@ answers has a menu entry (or repeats one, or is a mouse action), and every entry
 what the key makes."""
 
 import itertools
+import re
 
 import pygame
 import pytest
@@ -33,9 +34,9 @@ def chords_in(keys_text):
     """The chords a help line names: "P, L / Shift+L, A" -> P, L, Shift+L, A."""
     out = []
     for token in keys_text.split():
-        if token in WORDS:
-            continue
         token = token if token == "," else token.rstrip(",")
+        if token in WORDS or re.fullmatch(r"[a-z][a-z']*", token):
+            continue  # prose: keys are written capitalised (or are punctuation)
         if "/" in token:  # "Alt+Shift+I/O": Alt+Shift+I, Alt+Shift+O
             head, _, tail = token.rpartition("+")
             out += [f"{head}+{name}" for name in tail.split("/")]
@@ -51,7 +52,7 @@ def test_every_key_in_the_help_has_a_menu_entry_or_is_a_pointer_action(keys_text
     if keys_text in POINTER_ONLY:
         return
     chords = chords_in(keys_text)
-    assert chords, keys_text
+    assert chords, f"{keys_text!r} names no key: list it as a mouse action"
     for chord in chords:
         shown = KEY_ALIASES.get(chord, chord)
         assert shown in BY_KEYS, f"{chord!r} of help line {keys_text!r} has no menu entry"

@@ -91,6 +91,10 @@ TARGETS = Menu("Targets", (
     e("Weight ÷2", K.K_w, shift=True, enabled=_has_target),
     e("Type weight...", K.K_w, alt=True, enabled=_has_target),
     e("Remove target", K.K_DELETE, enabled=_has_target),
+    None,
+    e("Point the effector down", K.K_q, enabled=_has_target),
+    e("Point the effector forward", K.K_q, shift=True, enabled=_has_target),
+    e("Keep the effector's direction", K.K_q, alt=True, enabled=_has_target),
 ))
 STRUCTURE = Menu("Structure", (
     e("Add child joint", K.K_n, ctrl=True),
@@ -198,4 +202,5 @@ POINTER_ONLY: frozenset[str] = frozenset({
     "double-click right", "drag a key / the ruler",
     "click, Shift+click, drag on empty rows", "drag selected keys",
     "wheel, Ctrl+wheel, middle drag", "click a name's triangle", "drag a key in the curves view",
+    "left drag on an arrow's tip",
 })
