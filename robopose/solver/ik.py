@@ -69,8 +69,10 @@ def _result(
     iterations: int,
     restarts: int,
     avoid: CollisionAvoidance | None = None,
+    cost: float | None = None,
 ) -> IKResult:
-    """The result for joint values ``q`` with entries ``e`` (:meth:`Problem.positions`)."""
+    """The result for joint values ``q`` with entries ``e`` (:meth:`Problem.positions`);
+    ``cost`` is their weighted error when the caller has it."""
     errors = {}
     missed: list[tuple[str, Part]] = []
     for name, (x, y, z), (tx, ty, tz), w in zip(problem.names, e, problem.points, problem.weights):
@@ -84,7 +86,8 @@ def _result(
             angle_errors[name] = angle
             if angle > angle_tol:
                 missed.append((name, Part.ORIENTATION))
-    cost = problem.cost(e)
+    if cost is None:
+        cost = problem.cost(e)
     clearance = None if avoid is None else avoid.clearance(q)
     converged = not missed and (avoid is None or (clearance is not None and clearance > avoid.margin))
     return IKResult(Pose(tree.names, q, tree=tree), errors, iterations, converged, cost, restarts, clearance,
@@ -197,14 +200,19 @@ def solve(
     kernel, problem, start = _prepare(tree, start_pose, targets, weights, tol, angle_tol)
     frames = kernel.frames_of(start)
     e = problem.positions(kernel, frames[0], frames[1])
-    _, worst = problem.measure(e)
+    cost0, worst0 = problem.measure(e)
+    worst = worst0
+    start_e = e
     avoid = options.avoid_collisions
     feasible = None if avoid is None else avoid.clear
     if worst <= tol and (avoid is None or avoid.clear(start)):
-        return _result(tree, problem, start, e, tol, angle_tol, 0, 0, avoid)
+        return _result(tree, problem, start, e, tol, angle_tol, 0, 0, avoid, cost0)
     polish_steps = options.polish_budget
     budget = options.iterations_per_attempt
-    warm = polish_steps is not None and _warm(problem, e, options.warm_start_radius, tree.reach)
+    radius = options.warm_start_radius
+    # without orientation terms the worst distance is at hand
+    warm = polish_steps is not None and (_warm(problem, e, radius, tree.reach) if problem.frames
+                                         else worst <= radius * tree.reach)
     flip = flip_joint(kernel, problem)
     rng: random.Random | None = None
     best_q, best_cost, best_e, iterations, repeats = start, math.inf, e, 0, 0
@@ -230,14 +238,15 @@ def solve(
         else:
             if attempt.ccd:
                 used, _ = _ccd(kernel, problem, q, sweep, tol, min(options.ccd_sweeps, budget), 0.05)
-            known = frames if not attempt.ccd and attempt.start is Seed.START else None
+            first = not attempt.ccd and attempt.start is Seed.START
             cost, worst, steps, e = polish(kernel, problem, q, tol, min(polish_steps, budget - used),
-                                           known, feasible)
+                                           frames if first else None, feasible,
+                                           (start_e, cost0, worst0) if first else None)
             used += steps
         iterations += used
         ok = feasible is None or feasible(q)
         if worst <= tol and ok:
-            best_q, best_e = q, e
+            best_q, best_e, best_cost = q, e, cost
             break
         # A pose that keeps the clearance beats any that does not, whatever their errors.
         if (ok and not best_ok) or (ok == best_ok and cost < best_cost * (1.0 - SAME_ERROR)):
@@ -249,4 +258,5 @@ def solve(
             repeats += 1
             if repeats >= REPEATS_TO_GIVE_UP:
                 break
-    return _result(tree, problem, best_q, best_e, tol, angle_tol, iterations, tried - 1, avoid)
+    final = best_cost if math.isfinite(best_cost) else None
+    return _result(tree, problem, best_q, best_e, tol, angle_tol, iterations, tried - 1, avoid, final)

@@ -238,10 +238,11 @@ def _spins(problem: Problem):
 
 
 def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_steps: int, frames=None,
-           feasible=None):
+           feasible=None, measured=None):
     """Damped Gauss–Newton steps on ``q`` (in place) until every target is within ``tol`` [m].
 
-    ``frames`` may pass in :meth:`Kernel.frames` of ``q`` when the caller already has them.
+    ``frames`` may pass in :meth:`Kernel.frames` of ``q`` when the caller already has them, and
+    with them ``measured``, ``(positions, cost, worst)`` of ``q``.
     ``feasible(q) -> bool`` is a constraint: from a feasible ``q``, a step that would leave it
     is rejected like one that raises the error (more damping, a shorter step).
 
@@ -258,8 +259,11 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
     blocks = count + len(problem.frames)
     spins, spun = _spins(problem) if problem.frames else ((), ())
     rots, pos, axes = frames or kernel.frames(q)
-    e = problem.positions(kernel, rots, pos)
-    cost, worst = problem.measure(e)
+    if frames is not None and measured is not None:
+        e, cost, worst = measured
+    else:
+        e = problem.positions(kernel, rots, pos)
+        cost, worst = problem.measure(e)
     if not active:
         return cost, worst, 0, e
     mu = INITIAL_DAMPING
