@@ -20,7 +20,8 @@ from robopose.errors import OptionError
 from robopose.model import JointTree, Pose
 from robopose.solver.batch_ccd import Layout, complete, sweep
 from robopose.solver.batch_frames import Arr, frames
-from robopose.solver.batch_polish import Finish, angles, measure, polish
+from robopose.solver.batch_lsq import angles, measure
+from robopose.solver.batch_polish import Finish, polish
 from robopose.solver.batch_seeds import Seeds
 from robopose.solver.batch_targets import layout_of, pick, points_of, starts_of
 from robopose.solver.ik import REPEATS_TO_GIVE_UP, SAME_ERROR, solve
