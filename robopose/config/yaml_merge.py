@@ -111,8 +111,10 @@ class _Merger:
             end += width
         doc_block = isinstance(node, (yaml.MappingNode, yaml.SequenceNode)) and not node.flow_style
         if doc_block and doc.starts_line(start):
-            # a block collection on lines of its own: the flow text takes its place there
-            text = " " * doc.column(start) + text + "\n"
+            # a block collection on lines of its own: the flow text takes its place there, one
+            # step further in for a list (a list may sit at its key's own column, a value not)
+            column = doc.column(start) + (2 if isinstance(node, yaml.SequenceNode) else 0)
+            text = " " * column + text + "\n"
             start, end = doc.line_start(start), doc.entry_end(node)
         self.edits.replace(start, end, text)
 
@@ -207,9 +209,11 @@ class _Merger:
                 sibling, (yaml.MappingNode, yaml.SequenceNode)) and sibling.flow_style:
             text = f"{flow_text(key)}: {flow_text(value)}\n"
         elif isinstance(value, dict) and value and isinstance(sibling, yaml.MappingNode):
-            text = block_text({key: Block(value)})
+            text = block_text(Block({key: Block(value)}))
         elif isinstance(value, (dict, list)) and value:
-            text = block_text({key: value})
+            # the entry itself is a block line ``key: ...`` (a plain one-entry mapping of
+            # plain values would be dumped as ``{key: ...}``, a line that does not parse here)
+            text = block_text(Block({key: value}))
         else:
             text = f"{flow_text(key)}: {flow_text(value)}\n"
         self._insert_lines(at, text, column)
@@ -264,8 +268,11 @@ class _Merger:
         dash = doc.line_start(sibling.start_mark.index) + column
         if anchor is None and doc.starts_line(dash):
             at = doc.line_start(dash)
+        elif anchor is None:  # the first item shares its line with the list's own dash
+            raise CannotMerge(f"line {sibling.start_mark.line + 1}: inserting before the first "
+                              f"item of a list nested on one line")
         else:
-            at = doc.entry_end(items[kept[-1] if anchor is None else anchor])
+            at = doc.entry_end(items[anchor])
         flow = isinstance(sibling, (yaml.MappingNode, yaml.SequenceNode)) and sibling.flow_style
         if flow or not isinstance(value, (dict, list)) or not value:
             text = f"- {flow_text(value)}\n"

@@ -151,3 +151,20 @@ def test_a_unix_file_gets_no_carriage_returns(tmp_path: Path) -> None:
     path.write_text(ARM)
     set_config_values(path, {("poses", "wave"): {"joint1": 0.5}})
     assert b"\r" not in path.read_bytes()
+
+
+def test_new_keys_with_collections_go_into_block_style_entries_as_block_lines(tmp_path: Path) -> None:
+    # Servo entries written in block style, as some people write them: calibration adds
+    # limits and registers to them, and a new servo joins them.
+    path = tmp_path / "arm.yaml"
+    block = ARM.replace(
+        "  joint1: {id: 11, model: XM430-W350, max_velocity: 2.0, max_acceleration: 8.0}\n",
+        "  joint1:\n    id: 11   # base\n    model: XM430-W350\n    max_velocity: 2.0\n")
+    path.write_text(block)
+    set_config_values(path, {("servos", "joint1", "limits"): [-1.2, 1.3],
+                             ("servos", "joint1", "registers"): {"homing_offset": 0, "reverse": True}})
+    text = path.read_text()
+    assert "    limits: [-1.2, 1.3]\n" in text and "    registers: {homing_offset: 0, reverse: true}\n" in text
+    assert "    id: 11   # base\n" in text
+    spec = next(s for s in load_arm(path).servos if s.joint == "joint1")
+    assert spec.limits == (-1.2, 1.3) and spec.registers.reverse
