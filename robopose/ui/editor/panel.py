@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import math
+
 import pygame
 
 from robopose.model import JointKind
@@ -10,6 +12,7 @@ from robopose.ui import commands as c
 from robopose.ui.chrome import commands as cc
 from robopose.ui.commands import Command
 from robopose.ui.draw import primitives as pr
+from robopose.ui.draw.aim import angle_residual
 from robopose.ui.draw.geometry import Scene
 from robopose.ui.draw.scene import draw_scene
 from robopose.ui.draw.style import DrawOptions, Theme
@@ -61,6 +64,10 @@ def _drag_readout(surface: pygame.Surface, state: EditorState, theme: Theme) -> 
     elif drag.kind is DragKind.TARGET:
         error = dict(state.solver.errors).get(drag.name)
         text = drag.name if error is None else f"{drag.name} {error * 1000:.1f} mm"
+        target = state.doc.target(drag.name)
+        if target is not None and target.direction is not None:  # and the angle left
+            angle = angle_residual(state.tree, state.doc.pose, target.effector, target.direction)
+            text += f" {math.degrees(angle):.1f}°"
     else:
         return
     x, y = drag.last
