@@ -164,7 +164,8 @@ def test_new_keys_with_collections_go_into_block_style_entries_as_block_lines(tm
     set_config_values(path, {("servos", "joint1", "limits"): [-1.2, 1.3],
                              ("servos", "joint1", "registers"): {"homing_offset": 0, "reverse": True}})
     text = path.read_text()
-    assert "    limits: [-1.2, 1.3]\n" in text and "    registers: {homing_offset: 0, reverse: true}\n" in text
+    assert "    limits: [-1.2, 1.3]\n" in text
+    assert "    registers: {homing_offset: 0, reverse: true}\n" in text
     assert "    id: 11   # base\n" in text
     spec = next(s for s in load_arm(path).servos if s.joint == "joint1")
     assert spec.limits == (-1.2, 1.3) and spec.registers.reverse
