@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from robopose import load_arm
@@ -194,3 +194,30 @@ def test_an_orientation_only_target_on_a_slide_takes_no_part_of_the_slide():
 def test_bad_targets_say_what_is_wrong(kwargs, words):
     with pytest.raises(ModelError, match=words):
         Target((0.1, 0.0, 0.1), **kwargs)
+
+
+@pytest.fixture(scope="module")
+def omx_avoid(omx):
+    from robopose.collision import CollisionChecker
+    from robopose.solver import CollisionAvoidance
+
+    arm = load_arm(CONFIGS / "openmanipulator_x.yaml")
+    return CollisionAvoidance(CollisionChecker(omx, arm.collision))
+
+
+@settings(max_examples=15, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1))
+def test_direction_targets_are_solved_clear_of_collisions_with_the_mimic_gripper(omx, omx_avoid, seed):
+    pose = _random_pose(omx, seed)
+    assume(omx_avoid.clear(pose.q))
+    target = target_at(omx, pose, "end_effector", Aim.DIRECTION)
+    options = SolveOptions(tolerance=1e-3 * omx.reach, avoid_collisions=omx_avoid)
+    result = solve(omx, _zero(omx), {"end_effector": target}, options)
+    assert result.clearance is not None
+    if result.converged:
+        assert result.clearance > omx_avoid.margin and omx_avoid.clear(result.pose.q)
+        _check_reached(omx, result, "end_effector", target, Aim.DIRECTION)
+    else:  # only when the clearance could not be kept: the parts are met or named
+        assert result.clearance <= omx_avoid.margin or result.missed
+    # the mimic follower follows its leader in the result
+    np.testing.assert_allclose(omx.complete(np.array(result.pose.q)), result.pose.q)
