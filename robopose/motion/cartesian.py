@@ -5,8 +5,9 @@ its effector on the straight line from where key ``i``'s pose holds it to where 
 does (the forward kinematics of the timeline's poses at those times), at the fraction
 ``s(u)`` of the way at the fraction ``u`` of the segment's time: ``u`` for a ``linear`` key,
 ``3u² − 2u³`` (at rest at both keys) for ``smooth`` and ``ease``. The joint values are solved
-once (:mod:`robopose.motion.line_track`) on a grid at :data:`LINE_RATE_HZ`, from key ``i``'s
-pose, each sample warm from the one before; the grid is refined where a monotone cubic
+once on a grid at :data:`LINE_RATE_HZ`: all samples at once from the timeline's poses
+(:mod:`robopose.motion.line_batch`), else sample after sample from key ``i``'s pose, each warm
+from the one before (:mod:`robopose.motion.line_track`); the grid is refined where a monotone cubic
 through the solved samples would leave the line by more than the tolerance, so every
 sample anyone takes is within :data:`LINE_TOLERANCE` × reach of the line. A solution is kept
 per timeline, segment and effector, so the player's chunks and the editor's frames
@@ -30,6 +31,7 @@ import numpy as np
 from robopose.errors import ModelError
 from robopose.model import JointKind, JointTree
 from robopose.motion.interpolation import Interpolation
+from robopose.motion.line_batch import Goals, solve_batch
 from robopose.motion.line_samples import SolvedLine, monotone_slopes
 from robopose.motion.line_track import ChainJacobian, Goal, Placement, TrackedSample, solve_sample
 from robopose.motion.timeline import Timeline
@@ -169,24 +171,23 @@ class _Line:
     def fraction(self, times: np.ndarray) -> np.ndarray:
         return time_law(self.law, (np.asarray(times) - self.t0) / (self.t1 - self.t0))
 
-    def goals(self, times: np.ndarray) -> list[Goal]:
+    def goals(self, times: np.ndarray) -> Goals:
+        """The goals at ``times`` [s]: points on the line, and the turn's directions or frames."""
         a, b = self.start, self.end
-        out = []
-        for s in self.fraction(times):
-            point = a.point + s * (b.point - a.point)
-            if self.turn is Turn.DIRECTION:
-                out.append(Goal(point, direction=slerp_directions(a.direction, b.direction, s)))
-            elif self.turn is Turn.FRAME:
-                out.append(Goal(point, frame=slerp_frames(a.frame, b.frame, s)))
-            else:
-                out.append(Goal(point))
-        return out
+        s = self.fraction(times)
+        points = a.point + s[:, None] * (b.point - a.point)
+        if self.turn is Turn.DIRECTION:
+            return Goals(points, directions=np.array([slerp_directions(a.direction, b.direction, f)
+                                                      for f in s]))
+        if self.turn is Turn.FRAME:
+            return Goals(points, frames=np.array([slerp_frames(a.frame, b.frame, f) for f in s]))
+        return Goals(points)
 
-    def misses(self, q: np.ndarray, goals: list[Goal]) -> tuple[np.ndarray, np.ndarray]:
+    def misses(self, q: np.ndarray, goals: Goals) -> tuple[np.ndarray, np.ndarray]:
         """(distance [m], angle [rad]) from its goal at each pose of ``q`` (K, N)."""
         at = self.chain.placements(q)
-        out = np.array([self.chain.errors(Placement(p, d, f), g)
-                        for p, d, f, g in zip(at.point, at.direction, at.frame, goals)])
+        out = np.array([self.chain.errors(Placement(p, d, f), _goal(goals, k))
+                        for k, (p, d, f) in enumerate(zip(at.point, at.direction, at.frame))])
         return out[:, 0], out[:, 1]
 
     def error(self, kind: PathFailure, time: float, what: str, **values: float | str) -> PathError:
@@ -204,6 +205,12 @@ class _Line:
             what += f" and {math.degrees(sample.angle):.3g}° off its turn"
         return self.error(PathFailure.UNREACHABLE, time, what + ")", residual=sample.residual,
                           angle=sample.angle)
+
+
+def _goal(goals: Goals, k: int) -> Goal:
+    """Sample ``k``'s goal, for the one-sample solver."""
+    return Goal(goals.points[k], None if goals.directions is None else goals.directions[k],
+                None if goals.frames is None else goals.frames[k])
 
 
 @functools.lru_cache(maxsize=64)
@@ -224,11 +231,14 @@ def solve_line(timeline: Timeline, segment: int, path: LinePath,
     times = np.linspace(line.t0, line.t1, count)
     refs = timeline.sample_many(times)
     goals = line.goals(times)
-    q = np.empty_like(refs)
-    q[0] = refs[0]
+    q, converged = solve_batch(line.chain, refs, goals, solve_tol, SOLVE_TOLERANCE)
+    if converged.all() and (np.abs(np.diff(q, axis=0)) <= bound).all():
+        q[0], q[-1] = refs[0], refs[-1]
+        return _refined(line, times, q, tol, solve_tol)
+    q[0] = refs[0]  # else sample after sample, each warm from the one before: its verdict holds
     for k in range(1, count):
         warm = q[k - 1] if k == 1 else 2 * q[k - 1] - q[k - 2]  # the previous step, carried on
-        sample = solve_sample(line.chain, warm, refs[k], goals[k], solve_tol, SOLVE_TOLERANCE)
+        sample = solve_sample(line.chain, warm, refs[k], _goal(goals, k), solve_tol, SOLVE_TOLERANCE)
         if sample.residual > tol or sample.angle > LINE_TOLERANCE:
             raise line.unreachable(float(times[k]), sample)
         q[k] = refs[k] if k == count - 1 else sample.q
@@ -261,7 +271,7 @@ def _refined(line: _Line, times: np.ndarray, q: np.ndarray, tol: float,
             return SolvedLine(times, q, solved.slopes, max(solved.error, float(off.max())),
                               max(solved.angle, float(turned.max())))
         refs = line.timeline.sample_many(mids[stray])
-        extra = np.array([solve_sample(line.chain, guess[i], refs[n], goals[i], solve_tol,
+        extra = np.array([solve_sample(line.chain, guess[i], refs[n], _goal(goals, int(i)), solve_tol,
                                        SOLVE_TOLERANCE).q for n, i in enumerate(stray)])
         order = np.argsort(np.concatenate([times, mids[stray]]), kind="stable")
         times = np.concatenate([times, mids[stray]])[order]

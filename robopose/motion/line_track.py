@@ -95,8 +95,17 @@ class ChainJacobian:
     def placements(self, q: np.ndarray) -> Placement:
         """Where the effector is at each complete pose of ``q`` (K, N): points (K, 3), axes
         (K, 3) and frames (K, 3, 3), the chain's transforms composed for all poses at once."""
+        end, _ = self.chain_frames(q)
+        r = end[:, :3, :3]
+        return Placement(r @ self.point + end[:, :3, 3], r @ self.axis, r @ self.rotation)
+
+    def chain_frames(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """World frames at each pose of ``q`` (K, N): the effector joint's (K, 4, 4) and the
+        moving chain joints' (K, M, 4, 4), in the order of ``joints``."""
         tree = self.tree
         end = np.broadcast_to(np.eye(4), (len(q), 4, 4))
+        moving = np.empty((len(q), len(self.joints), 4, 4))
+        slot = {int(j): m for m, j in enumerate(self.joints)}
         for name in tree.chain(tree.names[self.joint]):
             i = tree.index(name)
             local = np.broadcast_to(tree.origins[i], (len(q), 4, 4)).copy()
@@ -105,8 +114,9 @@ class ChainJacobian:
             elif tree.kinds[i] is JointKind.PRISMATIC:
                 local[:, :3, 3] += np.outer(q[:, i], tree.origins[i][:3, :3] @ tree.axes[i])
             end = end @ local
-        r = end[:, :3, :3]
-        return Placement(r @ self.point + end[:, :3, 3], r @ self.axis, r @ self.rotation)
+            if i in slot:
+                moving[:, slot[i]] = end
+        return end, moving
 
     def at(self, q: np.ndarray) -> tuple[Placement, np.ndarray, np.ndarray]:
         """(placement, position Jacobian (3, V), angular Jacobian (3, V)) at the pose ``q``."""

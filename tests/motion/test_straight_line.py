@@ -94,7 +94,9 @@ def test_linear_key_moves_at_a_constant_rate_along_the_line():
     anim = animation(OMX.tree, OMX_A, OMX_B, "end_effector", interpolation=Interpolation.LINEAR)
     off, u = line_distances(anim, "end_effector", 100.0)
     assert off.max() <= LINE_TOLERANCE * OMX.tree.reach
-    np.testing.assert_allclose(np.diff(u), 1 / 200, atol=1e-5)
+    a, b = (forward(OMX.tree, anim.timeline.sample(t))["end_effector"] for t in (0.0, 2.0))
+    slack = 2 * LINE_TOLERANCE * OMX.tree.reach / np.linalg.norm(b - a)  # each end within the tolerance
+    np.testing.assert_allclose(np.diff(u), 1 / 200, atol=slack)
 
 
 def test_joints_off_the_chain_follow_their_own_tracks():
@@ -155,17 +157,19 @@ def test_a_line_through_a_branch_flip_fails_by_the_continuity_rule():
 
 def test_sampling_again_interpolates_and_never_solves_again(monkeypatch):
     calls = []
-    solve = cartesian.solve_sample
 
-    def counted(*args, **kwargs):
-        calls.append(1)
-        return solve(*args, **kwargs)
+    def counted(solver):
+        def call(*args, **kwargs):
+            calls.append(solver.__name__)
+            return solver(*args, **kwargs)
+        return call
 
-    monkeypatch.setattr(cartesian, "solve_sample", counted)
+    for name in ("solve_batch", "solve_sample"):
+        monkeypatch.setattr(cartesian, name, counted(getattr(cartesian, name)))
     anim = animation(OMX.tree, OMX_A, {**OMX_B, "joint4": 0.9}, "end_effector", duration=1.7)
     anim.sample_uniform(100.0)
     solved = len(calls)
-    assert solved >= 170  # once per grid sample
+    assert "solve_batch" in calls  # the grid, all samples at once
     for rate in (30.0, 100.0, 1000.0):
         anim.sample_uniform(rate)
     for t in np.linspace(0, 1.7, 50):
