@@ -151,6 +151,7 @@ def layout_of(tree: JointTree, kernel: Kernel, points: dict[str, Arr], count: in
     for name, p in points.items():
         w = (weights or {}).get(name, 1.0)
         ow = (orientation_weights or {}).get(name, 1.0)
+        first = tuple(p[0]) if count else (0.0, 0.0, 0.0)  # any point: the layout is the same
         if name in directions:
             d = _rows(name, "directions", directions[name], count, ((3,),))
             norm = np.linalg.norm(d, axis=1)
@@ -158,13 +159,13 @@ def layout_of(tree: JointTree, kernel: Kernel, points: dict[str, Arr], count: in
                 row = int(np.flatnonzero(norm == 0.0)[0])
                 raise ModelError(f"directions[{name!r}][{row}] must not be zero", name)
             goals_of[name] = (d / norm[:, None])[:, None, :]  # one term: the direction
-            one[name] = Target(tuple(p[0]), direction=(0.0, 0.0, 1.0), weight=w, orientation_weight=ow)
+            one[name] = Target(first, direction=(0.0, 0.0, 1.0), weight=w, orientation_weight=ow)
         elif name in orientations:
             r = rotations(_rows(name, "orientations", orientations[name], count, ((3,), (4,), (3, 3))))
             goals_of[name] = np.transpose(r, (0, 2, 1))  # three terms: the goal's columns
-            one[name] = Target(tuple(p[0]), rpy=(0.0, 0.0, 0.0), weight=w, orientation_weight=ow)
+            one[name] = Target(first, rpy=(0.0, 0.0, 0.0), weight=w, orientation_weight=ow)
         else:
-            one[name] = Target(tuple(p[0]), weight=w) if w != 1.0 else p[0]
+            one[name] = Target(first, weight=w) if w != 1.0 else first
     problem = Problem(tree, kernel, one, None, angle_length)
     needed = needed_joints(kernel, [j for j, _ in problem.anchors] + [j for j, _ in problem.vectors]
                            + list(problem.active) + [m for group in problem.members for m, _, _ in group])

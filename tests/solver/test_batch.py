@@ -108,6 +108,8 @@ def test_one_problem_and_every_form_of_start(omx_config) -> None:
     first = solve_many(omx_config, home, {"end_effector": targets["end_effector"][:1]})
     assert first.poses.shape == (1, len(omx_config)) and first.errors.shape == (1, 1)
     assert first.converged[0] and first.pose(0)["joint1"] == first.poses[0, 0]
+    none = solve_many(omx_config, home, {"end_effector": np.zeros((0, 3))})
+    assert none.poses.shape == (0, len(omx_config)) and none.errors.shape == (0, 1)
 
 
 def test_each_problem_starts_from_its_own_pose(omx_config) -> None:
