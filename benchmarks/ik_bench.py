@@ -43,8 +43,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from ik_cases import CASES, CONFIGS, Case, check_rtb, ikpy_chain, rtb_ets
 
 from robopose import load_arm
-from robopose.model import JointTree, forward
-from robopose.solver import Ordering, SolveOptions, solve, solve_many
+from robopose.model import JointTree, Pose, forward
+from robopose.solver import Aim, Ordering, SolveOptions, solve, solve_many
+from robopose.solver.target import target_at
 
 TOLERANCES = (1e-3, 1e-6)
 CLOCKS = {"wall": time.perf_counter, "cpu": time.thread_time}
@@ -289,6 +290,41 @@ def straight_line(tree: JointTree, samples: int, seed: int):
     return {"end_effector": pa + (pb - pa) * s}, tree.clip(a + (b - a) * s), float(np.linalg.norm(pb - pa))
 
 
+def aimed_section(tree: JointTree, poses: np.ndarray, args) -> None:
+    """The same poses as position + gripper-direction targets (the approach axis, x of joint4),
+    in one solve_many call against solve one by one, at 1e-3 × reach and 1e-3 rad."""
+    effectors = [replace(e, axis=(1.0, 0.0, 0.0)) if e.name == "end_effector" else e for e in tree.effectors]
+    aimed = JointTree(tree.joints, effectors)
+    made = [target_at(aimed, Pose(aimed.names, q, tree=aimed), "end_effector", Aim.DIRECTION) for q in poses]
+    points = {"end_effector": np.array([t.position for t in made])}
+    directions = {"end_effector": np.array([t.direction for t in made])}
+    options = SolveOptions(tolerance=1e-3 * aimed.reach)
+    times = []
+    result = None
+    for _ in range(args.repeats):
+        begin = clock()
+        result = solve_many(aimed, aimed.zero_pose(), points, options, directions=directions)
+        times.append(clock() - begin)
+    assert result is not None
+    seconds = float(np.median(times))
+    ok = 0
+    for i, target in enumerate(made):
+        reached = target_at(aimed, result.pose(i), "end_effector", Aim.DIRECTION)
+        angle = float(np.arccos(np.clip(np.dot(reached.direction, target.direction), -1.0, 1.0)))
+        gap = float(np.linalg.norm(np.subtract(reached.position, target.position)))
+        ok += gap <= options.tolerance_for(aimed.reach) and angle <= options.angle_tolerance
+    single = []
+    for target in made:
+        begin = clock()
+        solve(aimed, aimed.zero_pose(), {"end_effector": target}, options)
+        single.append(clock() - begin)
+    per = seconds / len(made)
+    print(f" position + gripper direction, tol 1e-3 × reach and 1e-3 rad: solve_many {1e3 * seconds:7.2f} ms"
+          f" total, {1e3 * per:6.4f} ms per target, success {100.0 * ok / len(made):6.2f}%;"
+          f" solve one by one median {1e3 * float(np.median(single)):6.4f} ms"
+          f" ({float(np.median(single)) / per:5.1f}× per target)")
+
+
 def batch_section(args) -> None:
     """solve_many on the bundled OpenMANIPULATOR-X: random targets and a straight line."""
     tree = load_arm(CONFIGS / "openmanipulator_x.yaml").tree
@@ -323,6 +359,7 @@ def batch_section(args) -> None:
                   f" total {1e3 * sum(peer.times):7.2f} ms, success {100.0 * peer.ok / count:6.2f}%,"
                   f" in limits {peer.in_limits}/{count};"
                   f" solve_many per target / rtb median {per / peer.median:5.2f}×")
+    aimed_section(tree, poses, args)
     line, starts, length = straight_line(tree, LINE_SAMPLES, args.seed + 600)
     print(f"batch: a straight line of {LINE_SAMPLES} samples ({1e3 * length:.0f} mm), each started from the "
           "joint-space blend of its end poses")
