@@ -5,8 +5,9 @@ from the start in each order, then restarts), but each attempt runs on all the p
 unsolved together, vectorised with numpy (:mod:`~robopose.solver.batch_ccd`,
 :mod:`~robopose.solver.batch_polish`): the per-call overhead of numpy is paid once per batch
 instead of once per problem. Problems drop out as they converge, so the cost follows the hard
-ones; the last few stragglers go to the single :func:`~robopose.solver.solve`, which a numpy pass
-over a handful of problems would not beat. See docs/solver.md, "Batch IK".
+ones; the last few of a polish finish in the single solver's polish, which a numpy pass over a
+handful of problems would not beat, and the few still unsolved when the restarts are spent get
+one more try with :func:`~robopose.solver.solve`. See docs/solver.md, "Batch IK".
 """
 
 from __future__ import annotations
@@ -32,8 +33,8 @@ from robopose.solver.problem import Problem
 
 _CODES = {Ordering.ROOT_FIRST: 1, Ordering.TIP_FIRST: 2}
 
-#: At most this many problems still unsolved after the batch attempts from the start (and after
-#: each restart round) are handed to the single solver, one by one.
+#: At most this many problems still unsolved when the batch's restarts are spent (and not given
+#: up as out of reach) get one more try with the single solver, one by one.
 SINGLE_FALLBACK = 16
 
 
