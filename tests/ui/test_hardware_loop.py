@@ -178,3 +178,21 @@ def test_the_stop_button_is_a_click_away():
     state = rig.run(30)
     assert not state.hardware.live
     assert all(g == rig.seen[21] for g in rig.seen[21:])
+
+
+@pytest.mark.parametrize("live", [False, True])
+def test_a_structure_edit_while_connected_keeps_the_editor_drawing(live):
+    # Insert adds a child joint while the servos are polled (or followed): the measured pose is
+    # one of the old joints and is no longer drawn on the new tree; the loop goes on.
+    rig = Rig()
+    if not live:
+        rig.state = replace(rig.state, hardware=HardwareState(effects=(fx.Connect("sim://"),)))
+        rig.state = replace(rig.state, timeline=replace(
+            rig.state.timeline, playback=replace(rig.state.timeline.playback, playing=False)))
+    rig.events[30] = [lambda: key(pygame.K_INSERT)]
+    state = rig.run(60)
+    assert len(state.tree) == len(omx_arm().tree) + 1
+    assert state.hardware.status is LinkStatus.CONNECTED and not state.hardware.live
+    assert state.hardware.measured is None
+    if live:
+        assert "structure changed" in state.hardware.message

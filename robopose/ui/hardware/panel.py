@@ -37,7 +37,7 @@ class StopOverlay:
     def draw(self, surface: pygame.Surface, state: EditorState, theme: Theme) -> None:
         viewport = viewport_surface(surface, state)
         h = state.hardware
-        if h.connected and h.measured is not None:
+        if h.connected and h.measured is not None and h.measured.names == state.tree.names:
             draw_measured(viewport, state.camera, state.tree, h.measured)
         vw, vh = viewport.get_size()
         draw_stop_button(viewport, stop_button_rect((0, 0, vw, vh)), h, theme)

@@ -155,7 +155,13 @@ class HardwareSession:
             if state.live:
                 state = replace(self.hold(state), message="live mode stopped: the joint "
                                 "structure changed; disconnect and connect again (F10)")
-            return state
+            # What the servos measured is a pose of the old joints, not of the tree on screen.
+            return replace(state, measured=None, commanded=None)
+        return self._connected_tick(state, follower, link, pose, now)
+
+    def _connected_tick(self, state: HardwareState, follower: LiveFollower, link: ArmLink,
+                        pose: Pose, now: float) -> HardwareState:
+        """One tick of a connected session whose arm is the one on screen."""
         due = self.bus_run is None and now - self._last_poll >= self.options.poll_s
         if due:
             self._last_poll = now
