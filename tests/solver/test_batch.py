@@ -271,3 +271,19 @@ def test_bad_orientation_parts_are_refused(omx_config) -> None:
         solve_many(omx_config, zero, points, directions={"gripper": np.ones((2, 3))})
     with pytest.raises(ModelError, match=r"directions\['end_effector'\]\[1\] must not be zero"):
         solve_many(omx_config, zero, points, directions={"end_effector": [[0, 0, 1], [0, 0, 0]]})
+
+
+@settings(max_examples=15, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), count=st.integers(1, 12))
+def test_directions_from_real_poses_are_reached(omx_config, seed, count) -> None:
+    tree = _with_axis(omx_config, "end_effector", (1.0, 0.0, 0.0))
+    made, positions, directions = _aimed(tree, "end_effector", Aim.DIRECTION, count, seed)
+    options = SolveOptions(tolerance=1e-3 * tree.reach)
+    result = solve_many(tree, tree.zero_pose(), {"end_effector": positions}, options,
+                        directions={"end_effector": directions})
+    assert result.converged.all()
+    for i, target in enumerate(made):  # checked with the model's kinematics, not the solver's word
+        reached = target_at(tree, result.pose(i), "end_effector", Aim.DIRECTION)
+        assert float(np.dot(reached.direction, target.direction)) >= math.cos(options.angle_tolerance) - 1e-12
+        assert np.linalg.norm(np.subtract(reached.position, target.position)) <= options.tolerance
+    assert np.all(result.poses >= tree.lower - 1e-12) and np.all(result.poses <= tree.upper + 1e-12)
