@@ -8,8 +8,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from robopose.model import Effector, Joint, JointTree, forward
+from robopose.solver.damped import cholesky_solve, damped_step
 from robopose.solver.kernel import kernel_for
-from robopose.solver.polish import _cholesky_solve, _damped_step, polish
+from robopose.solver.polish import polish
 from robopose.solver.problem import Problem
 
 
@@ -19,12 +20,12 @@ def test_cholesky_solve_matches_numpy(seed, n):
     a = rng.normal(size=(n, n))
     m = a @ a.T + 0.1 * np.eye(n)
     b = rng.normal(size=n)
-    x = _cholesky_solve(m.tolist(), b.tolist())
+    x = cholesky_solve(m.tolist(), b.tolist())
     np.testing.assert_allclose(x, np.linalg.solve(m, b), rtol=1e-8, atol=1e-10)
 
 
 def test_cholesky_solve_rejects_an_indefinite_matrix():
-    assert _cholesky_solve([[1.0, 2.0], [2.0, 1.0]], [1.0, 1.0]) is None
+    assert cholesky_solve([[1.0, 2.0], [2.0, 1.0]], [1.0, 1.0]) is None
 
 
 @given(seed=st.integers(0, 2**31 - 1), rows=st.integers(1, 9), cols=st.integers(1, 9))
@@ -34,7 +35,7 @@ def test_damped_step_is_the_regularised_least_squares_solution(seed, rows, cols)
     j = rng.normal(size=(rows, cols))
     r = rng.normal(size=rows)
     lam = 0.05
-    dq = _damped_step([list(c) for c in j.T], r.tolist(), lam)
+    dq = damped_step([list(c) for c in j.T], r.tolist(), lam)
     expected = np.linalg.solve(j.T @ j + lam * np.eye(cols), j.T @ r)
     np.testing.assert_allclose(dq, expected, rtol=1e-7, atol=1e-9)
 
