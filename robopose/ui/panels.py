@@ -13,7 +13,8 @@ from robopose.ui.timeline.panel import TimelineStrip
 
 _PARTS: tuple[Panel, ...] = (Viewport(), PosePage(), HardwarePage(), TimelineStrip(),
                              DopeSheet(), StatusBar())
-HELP: Help = tuple(entry for panel in (*_PARTS, Dialogs()) for entry in panel.help)
+HELP: Help = tuple(entry for panel in (*_PARTS, Toolbar(), MenuBar(), Dialogs())
+                   for entry in panel.help)
 
 # The menus and the toolbar run their keys through the panels that own them.
 _KEYED: tuple[Panel, ...] = (*_PARTS, StopOverlay())

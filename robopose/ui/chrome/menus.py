@@ -202,5 +202,6 @@ POINTER_ONLY: frozenset[str] = frozenset({
     "double-click right", "drag a key / the ruler",
     "click, Shift+click, drag on empty rows", "drag selected keys",
     "wheel, Ctrl+wheel, middle drag", "click a name's triangle", "drag a key in the curves view",
-    "left drag on an arrow's tip",
+    "left drag on an arrow's tip", "click / double-click a pose", "drag a pose onto the timeline",
+    "right-click a pose", "rest on a toolbar button", "click a menu, then an entry",
 })

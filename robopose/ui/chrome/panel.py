@@ -39,7 +39,7 @@ def context_commands(index: int) -> list[Command]:
 class Toolbar:
     """The frequent actions as buttons along the viewport's top, right of STOP."""
 
-    help: Help = ()  # its actions are the menus' and the keys'
+    help: Help = (("rest on a toolbar button", "its tooltip: what it does and its key"),)
     interactive = True
 
     def __init__(self, panels: Sequence[Panel] = ()) -> None:
@@ -68,7 +68,7 @@ class Toolbar:
 class MenuBar:
     """The menu bar; an open menu or context menu; tooltips; the library drag's ghost."""
 
-    help: Help = ()
+    help: Help = (("click a menu, then an entry", "run it (each shows its key); Esc closes"),)
     interactive = True
 
     def __init__(self, panels: Sequence[Panel] = ()) -> None:

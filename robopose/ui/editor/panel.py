@@ -130,7 +130,11 @@ class PosePage:
     works: click selects, double-click (or Apply) applies, a drag onto the timeline strip keys
     the pose at the drop time, right-click opens its menu (rename, mirror, delete)."""
 
-    help: Help = ()
+    help: Help = (
+        ("click / double-click a pose", "pose library: select it / apply it (or Apply)"),
+        ("drag a pose onto the timeline", "key frame of it where it is let go"),
+        ("right-click a pose", "apply, apply mirrored, key at the playhead, rename, delete"),
+    )
     interactive = True
 
     def rect(self, state: EditorState) -> Rect | None:
