@@ -248,6 +248,7 @@ class Tracks:
     _columns: tuple = field(repr=False)  # the coefficient columns a, b, c, d, contiguous
     _bounds: tuple | None = field(repr=False)  # per row scale, scaled and plain segment bounds
     _mimic: MimicMap | None = field(default=None, repr=False)  # followers set from leaders
+    _lengths: np.ndarray | None = field(default=None, repr=False)  # each row's duration [s]
 
     @classmethod
     def build(cls, tree: JointTree, keys: Sequence[KeySpec]) -> Tracks:
@@ -288,7 +289,9 @@ class Tracks:
             scaled = (scale, lower / scale, upper / scale, lower, upper)
             _readonly(*scaled)
         mimic = tree.mimic_map if tree.followers else None
-        return cls(tree.names, tracks, *arrays, tuple(lists), columns, scaled, mimic)
+        lengths = np.concatenate([np.append(np.diff(tr.times), np.inf) for tr in tracks])
+        _readonly(lengths)
+        return cls(tree.names, tracks, *arrays, tuple(lists), columns, scaled, mimic, lengths)
 
     def sample(self, times: np.ndarray, derivative: int = 0) -> np.ndarray:
         """Joint values at ``times`` [s], shape (T, N); with ``derivative`` 1 the velocities
@@ -314,7 +317,12 @@ class Tracks:
             index = np.cumsum(np.bincount(where, minlength=shifted.size + 1)[:-1]) - 1
         else:
             index = np.searchsorted(self._knots, shifted, side="right") - 1
+        # A query within an ulp of a knot may round, once shifted, into the neighbouring
+        # segment: its local time is kept within that segment, which gives the knot's value
+        # instead of the neighbour's curve extrapolated past its end.
         tau = clipped.ravel() - self._starts[index]
+        if self._lengths is not None:
+            tau = np.minimum(np.maximum(tau, 0.0), self._lengths[index])
         if derivative:
             return self._derivative(t, index, tau, derivative)
         a, b, c, d = self._columns

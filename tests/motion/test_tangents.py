@@ -378,3 +378,18 @@ def test_joint_keys_are_the_keys_of_a_joints_curve():
         [TangentMode.AUTO_CLAMPED] * 2
     with pytest.raises(ModelError, match="unknown joint 'knee'"):
         timeline.joint_keys("knee")
+
+
+@pytest.mark.parametrize("value", [1.0, -1.0])
+def test_a_sample_an_ulp_from_a_knot_stays_within_its_segment(value):
+    # Joints' knots share one shifted time axis; a query an ulp from a knot of a later joint
+    # can round into the neighbouring segment, whose line must not be extrapolated past its end.
+    keys = [Keyframe(0.0, PartialPose(TREE, {"elbow": 0.0}), Interpolation.LINEAR, 1.0),
+            Keyframe(1.0 + 1e-6, PartialPose(TREE, {"elbow": value}), Interpolation.LINEAR)]
+    timeline = Timeline(TREE, keys)
+    edges = [0.0, 1.0, 1.0 + 1e-6]
+    t = np.array(sorted(edges + [math.nextafter(e, math.inf) for e in edges]
+                        + [math.nextafter(e, -math.inf) for e in edges]))
+    q = column(timeline, t, joint="elbow")
+    assert np.all(q >= min(0.0, value)) and np.all(q <= max(0.0, value))
+    assert list(q) == [timeline.sample(x)["elbow"] for x in t]  # as the per-sample path
