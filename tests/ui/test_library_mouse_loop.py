@@ -1,12 +1,14 @@
 """The pose library as a list the mouse works, through the editor's real loop: a click selects
-a pose, a double-click or the Apply button applies it, a drag onto the timeline strip keys it
-at the drop time, a right-click opens its menu (apply, apply mirrored, key, rename, delete);
-each edit is one undo step, and redo puts it back."""
+a pose, a double-click or the Apply button applies it, a drag onto the timeline strip (or the
+dope sheet's time axis) keys it at the drop time, a right-click opens its menu (apply, apply
+mirrored, key, rename, delete); each edit is one undo step, and redo puts it back."""
 
 import pygame
 
 from robopose.ui.chrome import layout as cl
 from robopose.ui.editor.library import Home, entries
+from robopose.ui.timeline.dope_base import window
+from robopose.ui.timeline.dope_panel import sheet_layout
 from robopose.ui.timeline.layout import StripLayout
 
 from .chrome_support import (
@@ -200,3 +202,35 @@ def test_the_wheel_over_the_list_steps_through_the_poses():
                                          pygame.MOUSEWHEEL, x=0, y=-1, precise_y=-1.0)), None])
     runtime.close()
     assert last.library_index == 1
+
+
+def test_a_drag_onto_the_dope_sheet_keys_the_pose_at_the_time_under_the_pointer():
+    state, runtime = figure()
+    assert state.layout.sheet_height > 0  # the sheet shows with an animation open
+    sheet = sheet_layout(state)
+    start, span = window(state.timeline)
+    t = 6.0
+    dx, dy = sheet.time_to_x(t, start, span), sheet.rows_y + 30
+    k = index_of(state, "sway_right", Home.ANIMATION)
+    x, y = pose_row(state, k)
+    seen, last = drive(state, runtime, [lambda: press(x, y), lambda: move(dx, dy, (1, 0, 0)),
+                                        lambda: release(dx, dy), None,
+                                        lambda: key(pygame.K_z, pygame.KMOD_CTRL), None])
+    runtime.close()
+    dropped = seen[3].timeline.timeline
+    times = [dropped[i].time for i in range(len(dropped)) if dropped[i].pose == "sway_right"]
+    assert min(abs(time - t) for time in times) < 0.03
+    assert last.timeline.animation == state.timeline.animation  # one undo step
+
+
+def test_esc_during_a_drag_lets_the_pose_go_and_the_drop_keys_nothing():
+    state, runtime = figure()
+    strip = StripLayout(*state.layout.strip)
+    dx, dy = strip.time_to_x(5.0, state.timeline.span()), strip.lane_mid
+    x, y = pose_row(state, index_of(state, "sway_right", Home.ANIMATION))
+    seen, last = drive(state, runtime, [lambda: press(x, y), lambda: move(dx, dy, (1, 0, 0)),
+                                        lambda: key(pygame.K_ESCAPE), lambda: release(dx, dy),
+                                        None])
+    runtime.close()
+    assert seen[2].chrome.library_drag is not None and seen[3].chrome.library_drag is None
+    assert last.timeline.animation == state.timeline.animation and "STOP" in seen[3].message

@@ -19,7 +19,7 @@ def apply_chrome(s: EditorState, command: ChromeCommand) -> EditorState:
         case cc.OpenMenu(index):
             return replace(s, chrome=replace(ch, open_menu=index, context=None))
         case cc.ClosePopups():
-            return close_popups(s)
+            return replace(s, chrome=replace(ch, open_menu=None, context=None))
         case cc.LibraryChoose(index):
             return choose(s, index)
         case cc.OpenPoseMenu(index, x, y):
@@ -67,10 +67,13 @@ def apply_mirrored(s: EditorState) -> EditorState:
 
 
 def close_popups(s: EditorState) -> EditorState:
+    """The open menu or context menu closed; on Esc (which applies :class:`Cancel` and
+    ``Stop``) a pose being dragged out of the library is let go of too, so its drop keys
+    nothing."""
     ch = s.chrome
-    if not ch.popup:
+    if not ch.popup and ch.library_drag is None:
         return s
-    return replace(s, chrome=replace(ch, open_menu=None, context=None))
+    return replace(s, chrome=replace(ch, open_menu=None, context=None, library_drag=None))
 
 
 def pointed(s: EditorState, x: float, y: float) -> EditorState:

@@ -14,6 +14,7 @@ from robopose.ui.chrome.menus import MENUS, TOOLBAR
 from robopose.ui.draw import primitives as pr
 from robopose.ui.draw.style import Theme, mix
 from robopose.ui.editor.library import entries
+from robopose.ui.editor.panel import drop_time
 from robopose.ui.state import EditorState
 
 TEXT = 17  # [px] the chrome's font size
@@ -143,9 +144,8 @@ def draw_library_drag(surface: pygame.Surface, state: EditorState, theme: Theme)
     x, y = drag.at
     pr.text(surface, f"key {found[drag.index].name} here", (x + 14, y + 10), TEXT,
             theme.selected, anchor="topleft", halo=theme.background)
-    sx, sy, sw, sh = state.layout.strip
-    if sx <= x < sx + sw and sy <= y < sy + sh:
-        pygame.draw.line(surface, theme.selected, (int(x), sy), (int(x), sy + sh - 1), 2)
+    if drop_time(state, x, y) is not None:  # where the key frame will go
+        pygame.draw.line(surface, theme.selected, (int(x), int(y) - 30), (int(x), int(y) + 30), 2)
 
 
 def tool_tip(state: EditorState, rects: Sequence[Rect]) -> tuple[str, Rect] | None:

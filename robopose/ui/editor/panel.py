@@ -25,6 +25,8 @@ from robopose.ui.hardware.state import SidePage
 from robopose.ui.panel import Help, Key, Pointer, PointerKind, Rect, in_rect
 from robopose.ui.state import PANEL_WIDTH, STATUS_HEIGHT, DragKind, EditorState
 from robopose.ui.timeline import commands as tc
+from robopose.ui.timeline.dope_base import window
+from robopose.ui.timeline.dope_panel import sheet_layout
 from robopose.ui.timeline.layout import StripLayout
 
 VIEW_OPTIONS = DrawOptions(unit=1.0)  # the window keeps one size of lines and text
@@ -176,17 +178,26 @@ class PosePage:
 
 
 def drop(state: EditorState, x: float, y: float) -> list[Command]:
-    """What letting a dragged library pose go at (x, y) [px] does: on the timeline strip, a key
-    frame of it at the time under the pointer (the playhead goes there, as it would for the
-    key); anywhere else, nothing."""
+    """What letting a dragged library pose go at (x, y) [px] does: on the timeline strip or the
+    dope sheet's time axis, a key frame of it at the time under the pointer (the playhead goes
+    there, as it would for the key); anywhere else, nothing."""
     drag = state.chrome.library_drag
-    if drag is None or not drag.moved or state.layout.timeline_height <= 0:
+    if drag is None or not drag.moved:
         return []
+    t = drop_time(state, x, y)
+    return [] if t is None else [tc.Scrub(t), c.KeyFromLibrary()]
+
+
+def drop_time(state: EditorState, x: float, y: float) -> float | None:
+    """The time [s] a pose let go at (x, y) [px] is keyed at, or None off the time axes."""
     strip = StripLayout(*state.layout.strip)
-    if not strip.contains(x, y):
-        return []
-    t = strip.x_to_time(min(x, strip.axis_x0 + strip.axis_width), state.timeline.span())
-    return [tc.Scrub(t), c.KeyFromLibrary()]
+    if state.layout.timeline_height > 0 and strip.contains(x, y):
+        return strip.x_to_time(min(x, strip.axis_x0 + strip.axis_width), state.timeline.span())
+    sheet = sheet_layout(state)
+    if state.layout.sheet_height > 0 and sheet.in_dope(x, y) and x >= sheet.axis_x0:
+        start, span = window(state.timeline)
+        return max(0.0, sheet.x_to_time(x, start, span))
+    return None
 
 
 class StatusBar:
