@@ -20,11 +20,12 @@ Layout (angles [rad], lengths [m], times [s], slopes [rad/s or m/s])::
           joint2: {mode: aligned, slope: 0.3}
           joint3: {mode: vector}
 
-Version 2 added key tangents; a version-1 file loads as it always did (every tangent
-auto-clamped). A save writes the lowest version that holds the animation, never lower than
-the file already says: a version-1 file stays version 1 until a tangent is saved into it (so
-the robopose that wrote it can still read it), and a version 3 file is refused, naming what
-this robopose reads.
+Version 2 added key tangents and key paths (``path:``, straight-line segments); a version-1
+file loads as it always did (every tangent auto-clamped, every segment joint by joint). A
+save writes the lowest version that holds the animation, never lower than the file already
+says: a version-1 file stays version 1 until a tangent or a path is saved into it (so the
+robopose that wrote it can still read it), and a version 3 file is refused, naming what this
+robopose reads.
 
 Every key is checked: unknown keys, unknown joint or pose names (listed against the known
 ones) and out-of-order key frames are errors located at ``file:line: key``. Saving writes
@@ -211,7 +212,7 @@ def file_version(node: Node) -> int:
     reads = f"robopose {_installed_version()} reads animation versions 1 to {FORMAT_VERSION}"
     if version > FORMAT_VERSION:
         raise node.error(f"version {version} is newer than this robopose reads: {reads} "
-                         f"(2 added key tangents); open it with the robopose that wrote it")
+                         f"(2 added key tangents and paths); open it with the robopose that wrote it")
     if version < 1:
         raise node.error(f"unsupported version {version}; {reads}")
     return version
