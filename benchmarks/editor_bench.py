@@ -14,7 +14,12 @@ in the same run, taking turns over three rounds. Goal: within 1 ms of off.
 A third case plays an animation on the timeline with live mode streaming every frame's pose to
 the simulated bus through the driver (Sync Write + Sync Read through dynamixel-sdk, the servos
 answering from robopose.sim); its peer is the same playback with no bus. Goal: median ≤ 10 ms
-(OMX).
+(OMX). Playback is measured with the dope sheet hidden (as before it existed) and shown.
+
+The dope sheet case: a 10-joint arm with 200 key frames (each setting 4 to 10 joints), the
+dope sheet and the curves view open on three joints, 20 selected keys dragged back and forth
+along the time axis (snapping on, so the keys jump frame to frame); its peer is the same
+window with no events. Goal: median ≤ 8 ms.
 
     python benchmarks/editor_bench.py            # 400 frames per case
     python benchmarks/editor_bench.py --quick    # 80
@@ -116,9 +121,9 @@ def measure(state, drag: str | None, frames: int) -> tuple[float, float]:
     return statistics.median(result.frame_times[10:]) * 1e3, wall
 
 
-def measure_playback(frames: int, live: bool) -> tuple[float, float]:
+def measure_playback(frames: int, live: bool, sheet: bool = False) -> tuple[float, float]:
     """Median frame time [ms] (CPU, wall) while examples/omx_wave.yaml plays on the timeline,
-    streamed live to a simulated bus when ``live``."""
+    streamed live to a simulated bus when ``live``, with the dope sheet shown when ``sheet``."""
     from robopose.cli.edit_panels import SimPorts
     from robopose.config.animation_file import load_animation
     from robopose.drivers import open_live_follower
@@ -138,6 +143,8 @@ def measure_playback(frames: int, live: bool) -> tuple[float, float]:
     state = replace(state, doc=replace(state.doc, pose=animation.first_pose.clip(arm.tree)))
     timeline = initial_timeline(arm, animation)
     timeline = replace(timeline, playback=replace(timeline.playback, playing=True))
+    if hasattr(timeline, "sheet"):  # the dope sheet hidden: the window as before it existed
+        timeline = replace(timeline, sheet=replace(timeline.sheet, shown=sheet))
     effects = (fx.Connect("sim://"), fx.Live(True)) if live else ()
     state = replace(state, timeline=timeline, effects=effects)
     connect = follow_ports(open_live_follower, SimPorts(arm, animation.first_pose))
@@ -152,6 +159,75 @@ def measure_playback(frames: int, live: bool) -> tuple[float, float]:
         assert not hw.settling and result.state.timeline.playhead > 0.5 * frames * 1e-3
     wall = statistics.median(np.diff(walls[10:])) * 1e3
     return statistics.median(result.frame_times[10:]) * 1e3, wall
+
+
+def dope_state(keys: int = 200, seed: int = 3):
+    """A 10-joint arm with ``keys`` key frames 0.2 s apart, each setting 4 to 10 joints, and
+    20 keys on three joints selected (so the curves view shows those three)."""
+    from robopose.motion import Keyframe, PartialPose, Timeline
+    from robopose.ui.timeline.state import initial_timeline, with_animation
+
+    tree = branching_tree(10, 2)
+    arm = Arm("branching 10", tree)
+    rng = np.random.default_rng(seed)
+    frames = []
+    for k in range(keys):
+        count = int(rng.integers(4, len(tree) + 1))
+        names = [str(n) for n in rng.choice(tree.names, count, replace=False)]
+        if k == 0:
+            names = list(tree.names)
+        frames.append(Keyframe(0.2 * k, PartialPose(tree, {n: float(rng.uniform(-1.5, 1.5))
+                                                          for n in names})))
+    timeline = initial_timeline(arm)
+    animation = timeline.animation.with_timeline(Timeline(tree, frames))
+    chosen = ("t0", "t1", "b0_0")
+    cells = [(i, n) for i in range(100, keys) for n in chosen if n in Timeline(tree, frames)
+             .resolved(i)][:20]
+    timeline = with_animation(replace(timeline, playhead=20.0), animation)
+    timeline = replace(timeline, sheet=replace(timeline.sheet, selection=frozenset(cells),
+                                               shown=True))
+    state = initial_state(arm, layout=LAYOUT)
+    return replace(state, timeline=timeline)
+
+
+def measure_dope(frames: int, dragging: bool) -> tuple[float, float, int]:
+    """Median frame time [ms] (CPU, wall) with the dope sheet open, dragging 20 selected keys
+    (or not), and how many key frames the last drag frame moved."""
+    from robopose.ui.timeline import dope_commands as dk
+    from robopose.ui.timeline.dope_base import rows, window
+    from robopose.ui.timeline.dope_layout import ROW_H
+    from robopose.ui.timeline.dope_panel import sheet_layout
+    from robopose.ui.timeline.sheet_sync import settle_sheet
+
+    state = settle_sheet(dope_state(), dk.FocusSheet(True))
+    ts = state.timeline
+    lay = sheet_layout(state)
+    start, span = window(ts)
+    first = min(ts.sheet.selection)
+    row = next(k for k, r in enumerate(rows(ts)) if r.joint == first[1])
+    x0 = lay.time_to_x(ts.timeline[first[0]].time, start, span)
+    y0 = lay.row_y(row) + ROW_H // 2
+    walls: list[float] = []
+
+    def script(frame, _):
+        walls.append(time.perf_counter())
+        if not dragging:
+            return
+        if frame == 0:
+            pygame.event.post(pygame.event.Event(pygame.MOUSEBUTTONDOWN, pos=(x0, y0), button=1))
+            return
+        x = x0 + 60 * math.sin(2 * math.pi * frame / 90)
+        pygame.event.post(pygame.event.Event(pygame.MOUSEMOTION, pos=(x, y0), rel=(0, 0),
+                                             buttons=(1, 0, 0)))
+
+    result = run(state, max_frames=frames + 10, clock=time.process_time, fps=None,
+                 before_frame=script)
+    sheet = result.state.timeline.sheet
+    if dragging:
+        assert sheet.drag is not None and len(sheet.selection) == 20, "the drag did not start"
+    moved = len({i for i, _ in sheet.selection})
+    wall = statistics.median(np.diff(walls[10:])) * 1e3
+    return statistics.median(result.frame_times[10:]) * 1e3, wall, moved
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -209,6 +285,15 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  {'OMX playback, live on sim://':<28} play {streaming:6.2f} ms ({streaming_wall:6.2f})"
           f"   no bus {screen:6.2f} ms ({screen_wall:6.2f})   ratio {streaming / screen:4.2f}   "
           f"goal 10 ms: {verdict}")
+    with_sheet, with_sheet_wall = measure_playback(frames, live=False, sheet=True)
+    print(f"  {'OMX playback, dope sheet':<28} play {with_sheet:6.2f} ms ({with_sheet_wall:6.2f})"
+          f"   sheet hidden {screen:6.2f} ms   ratio {with_sheet / screen:4.2f}")
+    dragging, dragging_wall, moved = measure_dope(frames, dragging=True)
+    idle, idle_wall, _ = measure_dope(frames, dragging=False)
+    verdict = "meets" if dragging <= 8.0 else "misses"
+    print(f"  {'dope sheet, 10 j, 200 keys':<28} drag {dragging:6.2f} ms ({dragging_wall:6.2f})   "
+          f"idle {idle:6.2f} ms ({idle_wall:6.2f})   ratio {dragging / idle:4.2f}   "
+          f"goal 8 ms: {verdict}  (20 keys in {moved} key frames dragged, curves on 3 joints)")
     return 0
 
 

@@ -20,6 +20,7 @@ from robopose.ui.timeline.dope_base import rows, window
 from robopose.ui.timeline.dope_cells import key_table
 from robopose.ui.timeline.dope_layout import MARKER_H, NAMES_W, ROW_H, RULER_H, SheetLayout
 from robopose.ui.timeline.dope_state import SheetDragKind
+from robopose.ui.timeline.layer_cache import Layer
 from robopose.ui.timeline.state import TimelineState
 
 TEXT = 15  # [px] font size
@@ -91,7 +92,9 @@ def _names(surface: pygame.Surface, ts: TimelineState, lay: SheetLayout, theme: 
 
 
 def _keys(surface: pygame.Surface, ts: TimelineState, lay: SheetLayout, theme: Theme,
-          start: float, span: float) -> None:
+          start: float, span: float, moving: bool) -> None:
+    """The key marks: those that stay put (``moving`` False) or the dragged ones where they
+    go, their old places faint (``moving`` True)."""
     table = key_table(ts.timeline)
     column = {n: k for k, n in enumerate(ts.arm.tree.names)}
     chosen = np.zeros_like(table.mask)
@@ -118,13 +121,14 @@ def _keys(surface: pygame.Surface, ts: TimelineState, lay: SheetLayout, theme: T
         some, every = sets.any(axis=1), sets.all(axis=1)
         picked_rows = chosen[:, cols].any(axis=1)
         shown = some & (xs >= x_lo) & (xs <= x_hi)
-        still = shown & ~picked_rows if offset else shown
-        for image, which in ((plain, still & every & ~picked_rows),
-                             (partial, still & ~every & ~picked_rows),
-                             (picked, still & picked_rows)):
-            r = image.get_width() // 2
-            blits += [(image, (x - r, mid - r)) for x in xs_int[which].tolist()]
-        if offset:  # the moved keys where they will go, their old places faint
+        if not moving:
+            still = shown & ~picked_rows if offset else shown
+            for image, which in ((plain, still & every & ~picked_rows),
+                                 (partial, still & ~every & ~picked_rows),
+                                 (picked, still & picked_rows)):
+                r = image.get_width() // 2
+                blits += [(image, (x - r, mid - r)) for x in xs_int[which].tolist()]
+        elif offset:
             blits += [(ghost, (x - 4, mid - 4)) for x in xs_int[picked_rows & shown].tolist()]
             going = picked_rows & (moved_xs >= x_lo) & (moved_xs <= x_hi)
             blits += [(picked, (x - 6, mid - 6)) for x in moved_int[going].tolist()]
@@ -142,9 +146,8 @@ def _segments(surface: pygame.Surface, ts: TimelineState, lay: SheetLayout, them
             pygame.draw.line(surface, theme.label, (round(a), mid), (round(b), mid), 4)
 
 
-def draw_dope_sheet(surface: pygame.Surface, ts: TimelineState, lay: SheetLayout,
-                    theme: Theme) -> None:
-    """Draw the dope sheet for ``ts`` into the left part of ``lay``'s rectangle."""
+def _static(surface: pygame.Surface, ts: TimelineState, lay: SheetLayout, theme: Theme) -> None:
+    """Everything that stays while the playhead moves or keys are dragged."""
     start, span = window(ts)
     rect = pygame.Rect(lay.x, lay.y, lay.dope_width, lay.height)
     pygame.draw.rect(surface, theme.panel, rect)
@@ -160,13 +163,41 @@ def draw_dope_sheet(surface: pygame.Surface, ts: TimelineState, lay: SheetLayout
     pr.text(surface, "dope sheet", (lay.x + 8, lay.y + 3), TEXT - 2,
             theme.selected if ts.sheet.focused else theme.text_dim)
     pr.text(surface, "markers", (lay.x + 8, lay.marker_y + 1), TEXT - 4, theme.text_dim)
-    clip = surface.get_clip()
     surface.set_clip(pygame.Rect(lay.axis_x0 - 7, lay.y, lay.axis_width + 14, lay.height))
     _ruler(surface, ts, lay, theme, start, span)
     _markers(surface, ts, lay, theme, start, span)
     _segments(surface, ts, lay, theme, start, span)
-    _keys(surface, ts, lay, theme, start, span)
+    _keys(surface, ts, lay, theme, start, span, moving=False)
+    surface.set_clip(None)
+    _names(surface, ts, lay, theme)
+    pygame.draw.line(surface, theme.panel_edge, (lay.x + NAMES_W - 4, lay.y + RULER_H),
+                     (lay.x + NAMES_W - 4, lay.y + lay.height))
+    if len(ts.timeline) == 0:
+        pr.text(surface, "no keys yet: I keys the pose at the playhead", (lay.axis_x0 + 8,
+                lay.rows_y + MARKER_H), TEXT, theme.text_dim)
+
+
+_LAYER = Layer()
+
+
+def draw_dope_sheet(surface: pygame.Surface, ts: TimelineState, lay: SheetLayout,
+                    theme: Theme) -> None:
+    """Draw the dope sheet for ``ts`` into the left part of ``lay``'s rectangle: the keys
+    from a cached layer, the dragged keys, a box and the playhead over it."""
+    start, span = window(ts)
     drag = ts.sheet.drag
+    dragging = drag is not None and drag.kind is SheetDragKind.MOVE and drag.offset != 0
+    sheet = ts.sheet
+    key = (ts.timeline, sheet.selection, sheet.collapsed, start, span, lay.width, lay.height,
+           lay.curves, ts.markers, ts.transport, ts.duration, sheet.focused, dragging, theme)
+    local = SheetLayout(0, 0, lay.width, lay.height, lay.curves)
+    layer = _LAYER.get(key, (lay.dope_width, lay.height),
+                       lambda target: _static(target, ts, local, theme))
+    surface.blit(layer, (lay.x, lay.y))
+    clip = surface.get_clip()
+    surface.set_clip(pygame.Rect(lay.axis_x0 - 7, lay.y, lay.axis_width + 14, lay.height))
+    if dragging:
+        _keys(surface, ts, lay, theme, start, span, moving=True)
     if drag is not None and drag.kind is SheetDragKind.BOX:
         box = pygame.Rect(min(drag.x0, drag.x), min(drag.y0, drag.y), abs(drag.x - drag.x0),
                           abs(drag.y - drag.y0))
@@ -174,9 +205,3 @@ def draw_dope_sheet(surface: pygame.Surface, ts: TimelineState, lay: SheetLayout
     x = lay.time_to_x(ts.playhead, start, span)
     pygame.draw.line(surface, theme.target, (round(x), lay.y + 2), (round(x), lay.y + lay.height))
     surface.set_clip(clip)
-    _names(surface, ts, lay, theme)
-    pygame.draw.line(surface, theme.panel_edge, (lay.x + NAMES_W - 4, lay.y + RULER_H),
-                     (lay.x + NAMES_W - 4, lay.y + lay.height))
-    if len(ts.timeline) == 0:
-        pr.text(surface, "no keys yet: I keys the pose at the playhead", (lay.axis_x0 + 8,
-                lay.rows_y + MARKER_H), TEXT, theme.text_dim)

@@ -15,6 +15,7 @@ from robopose.motion import Interpolation
 from robopose.ui.draw import primitives as pr
 from robopose.ui.draw.backdrop import nice_step
 from robopose.ui.draw.style import Colour, Theme, mix
+from robopose.ui.timeline.layer_cache import Layer
 from robopose.ui.timeline.layout import StripLayout
 from robopose.ui.timeline.state import TimelineState
 
@@ -173,10 +174,24 @@ def draw_timeline(surface: pygame.Surface, ts: TimelineState, lay: StripLayout,
     pygame.draw.line(surface, theme.panel_edge, rect.topleft, rect.topright)
     span = ts.span()
     _header(surface, ts, lay, theme)
-    for label, y in (("time", lay.ruler_y + 2), ("keys", lay.lane_mid - 8),
-                     ("checks", lay.marks_y + 3)):
-        pr.text(surface, label, (lay.x + 10, y), TEXT - 3, theme.text_dim)
+    pr.text(surface, "time", (lay.x + 10, lay.ruler_y + 2), TEXT - 3, theme.text_dim)
     _ruler(surface, lay, span, theme)
+    top = lay.HEADER + lay.RULER  # the lane and the checks: drawn again only when they change
+    local = StripLayout(0, -top, lay.width, lay.height)
+    key = (ts.timeline, ts.marks, ts.selected, span, lay.width, lay.height, theme)
+    layer = _LANE.get(key, (lay.width, max(lay.height - top, 1)),
+                      lambda target: _lane_layer(target, ts, local, span, theme))
+    surface.blit(layer, (lay.x, lay.lane_y))
+    _playhead(surface, ts, lay, span, theme)
+
+
+_LANE = Layer()
+
+
+def _lane_layer(surface: pygame.Surface, ts: TimelineState, lay: StripLayout, span: float,
+                theme: Theme) -> None:
+    surface.fill(theme.panel)
+    for label, y in (("keys", lay.lane_mid - 8), ("checks", lay.marks_y + 3)):
+        pr.text(surface, label, (lay.x + 10, y), TEXT - 3, theme.text_dim)
     _lane(surface, ts, lay, span, theme)
     _marks(surface, ts, lay, span, theme)
-    _playhead(surface, ts, lay, span, theme)
