@@ -146,3 +146,14 @@ def test_the_menu_rows_fit_the_window():
     for k in range(len(MENUS)):
         x, y, w, h = cl.menu_rect(state, k)
         assert x >= 0 and x + w <= state.layout.width and y + h <= state.layout.height
+
+
+def test_a_key_while_a_menu_is_open_closes_it_and_does_what_it_does():
+    state, runtime = figure()
+    x, y = title(state, "View")
+    seen, last = drive(state, runtime, [lambda: click(x, y), *LOPSIDED[:3],
+                                        lambda: key(pygame.K_m), None])
+    runtime.close()
+    assert seen[1].chrome.open_menu == menu_index("View")
+    assert seen[2].chrome.open_menu is None  # the first Tab closed it (and selected a joint)
+    assert last.message == "mirrored"

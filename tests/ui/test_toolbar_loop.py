@@ -8,7 +8,7 @@ from robopose.ui.chrome import layout as cl
 from robopose.ui.chrome.draw import tool_tip
 from robopose.ui.chrome.state import TOOLTIP_DELAY_S
 
-from .chrome_support import QUIET, click, drive, figure, key, move, press, release, tool
+from .chrome_support import QUIET, click, drive, figure, key, move, post, press, release, tool
 from .test_menus_loop import LOPSIDED, same
 
 
@@ -116,3 +116,22 @@ def test_a_disabled_buttons_tooltip_says_so():
     runtime.close()
     text, _ = tool_tip(last, cl.tool_rects(last))
     assert last.chrome.rested and text == "Live (Ctrl+L): not now"
+
+
+def test_a_shift_drag_begun_in_the_view_pans_across_the_toolbar_and_presses_no_button():
+    state, runtime = figure()
+    vx, vy, vw, vh = state.layout.viewport
+    x0, y0 = vx + vw / 2, vy + vh / 2
+    sx, sy = tool(state, "Play")
+
+    def shift(down):
+        post(pygame.KEYDOWN if down else pygame.KEYUP, key=pygame.K_LSHIFT,
+             mod=pygame.KMOD_SHIFT if down else 0, unicode="")
+
+    seen, last = drive(state, runtime, [lambda: shift(True), lambda: press(x0, y0),
+                                        lambda: move(sx, sy, (1, 0, 0)),
+                                        lambda: release(sx, sy), lambda: shift(False), None])
+    runtime.close()
+    assert seen[3].drag is not None and seen[3].drag.kind.value == "pan"
+    assert last.camera != state.camera and last.drag is None
+    assert not last.timeline.playback.playing  # the release over Play did not press it

@@ -4,7 +4,7 @@
 A menu entry or a toolbar button runs its key chord through the panels it is given (the
 window's, see :mod:`robopose.ui.panels`), so it does exactly what its key does. While a menu or
 a context menu is open it takes every click: on an entry it runs it, anywhere else it closes
-(Esc closes it too, and still stops the arm).
+(Esc closes it too, and still stops the arm; any other key closes it and does what it does).
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ from robopose.ui import commands as c
 from robopose.ui.chrome import commands as cc
 from robopose.ui.chrome import draw as cd
 from robopose.ui.chrome import layout as cl
+from robopose.ui.chrome.menu_table import route_key
 from robopose.ui.chrome.menus import MENUS, TOOLBAR
 from robopose.ui.chrome.state import ItemKind
 from robopose.ui.commands import Command
@@ -78,7 +79,9 @@ class MenuBar:
         return cl.bar_rect(state)
 
     def key(self, key: Key, state: EditorState) -> list[Command] | None:
-        return None
+        if not state.chrome.popup:
+            return None
+        return [cc.ClosePopups(), *route_key(self.panels, key, state)]  # a key closes it, and acts
 
     def pointer(self, pointer: Pointer, state: EditorState) -> list[Command] | None:
         ch = state.chrome
