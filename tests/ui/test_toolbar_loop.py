@@ -7,8 +7,21 @@ import pygame
 from robopose.ui.chrome import layout as cl
 from robopose.ui.chrome.draw import tool_tip
 from robopose.ui.chrome.state import TOOLTIP_DELAY_S
+from robopose.ui.view import draw_editor
 
-from .chrome_support import QUIET, click, drive, figure, key, move, post, press, release, tool
+from .chrome_support import (
+    QUIET,
+    click,
+    drive,
+    figure,
+    key,
+    move,
+    pose_row,
+    post,
+    press,
+    release,
+    tool,
+)
 from .test_menus_loop import LOPSIDED, same
 
 
@@ -135,3 +148,29 @@ def test_a_shift_drag_begun_in_the_view_pans_across_the_toolbar_and_presses_no_b
     assert seen[3].drag is not None and seen[3].drag.kind.value == "pan"
     assert last.camera != state.camera and last.drag is None
     assert not last.timeline.playback.playing  # the release over Play did not press it
+
+
+def _drawn(state):
+    surface = pygame.Surface((state.layout.width, state.layout.height))
+    draw_editor(surface, state)
+    return surface
+
+
+def _differs(a, b, rect):
+    x, y, w, h = (int(v) for v in rect)
+    return any(a.get_at((i, j)) != b.get_at((i, j))
+               for i in range(x, x + w, 3) for j in range(y, y + h, 3))
+
+
+def test_the_tooltips_are_drawn_once_due_by_a_button_and_by_a_library_pose():
+    pygame.font.init()
+    for where in ("button", "pose"):
+        state, runtime = figure()
+        x, y = tool(state, "Key") if where == "button" else pose_row(state, 2)
+        seen, _ = drive(state, runtime, [lambda x=x, y=y: move(x, y), *[None] * 30])
+        runtime.close()
+        early, due = seen[2], seen[-1]
+        assert not early.chrome.rested and due.chrome.rested
+        # the box goes just under the pointer (a pose's to its left, the panel being narrow)
+        box = (x - 30, y + 14, 60, 24) if where == "button" else (x - 400, y + 14, 300, 24)
+        assert _differs(_drawn(early), _drawn(due), box), where
