@@ -4,12 +4,14 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import numpy as np
 import pytest
 
 from robopose.cli.main import main
 from robopose.config import load_arm
 from robopose.config.animation_file import load_animation
 from robopose.config.animation_save import save_animation
+from robopose.config.export import read_csv
 from robopose.errors import ConfigError
 from robopose.motion.cartesian import LinePath, StraightPaths
 from robopose.motion.turns import Turn
@@ -164,3 +166,12 @@ def test_a_turn_is_read_saved_and_refused_by_name(tmp_path):
     path.write_text(path.read_text().replace("turn: direction", "turn: sideways"))
     with pytest.raises(ConfigError, match=r"line.yaml:13: keyframes\[1\].path.turn: .*'sideways'"):
         load_animation(path, OMX)
+
+
+def test_robopose_export_writes_the_straight_samples(tmp_path):
+    out = tmp_path / "line.csv"
+    assert main(["export", str(CONFIGS / "openmanipulator_x.yaml"), str(EXAMPLE), "--out", str(out)]) == 0
+    written = read_csv(out)
+    anim = load_animation(EXAMPLE, OMX)
+    np.testing.assert_array_equal(written.q, anim.sample_many(written.times))
+    assert not np.allclose(written.q, anim.timeline.sample_many(written.times))
