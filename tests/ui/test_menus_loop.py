@@ -4,8 +4,10 @@ compared), a disabled entry does nothing, Esc and a click outside close the menu
 
 import pygame
 
+from robopose.ui import commands as c
 from robopose.ui.chrome import layout as cl
 from robopose.ui.chrome.menus import MENUS
+from robopose.ui.spine import apply
 
 from .chrome_support import QUIET, click, drive, entry, figure, key, move, title
 
@@ -140,12 +142,14 @@ def test_an_entry_that_opens_a_prompt_opens_it_without_typing_into_it():
     assert last.entry is not None and last.entry.text == ""
 
 
-def test_the_menu_rows_fit_the_window():
+def test_the_menu_rows_fit_the_window_and_a_smaller_one():
     state, runtime = figure()
     runtime.close()
-    for k in range(len(MENUS)):
-        x, y, w, h = cl.menu_rect(state, k)
-        assert x >= 0 and x + w <= state.layout.width and y + h <= state.layout.height
+    for size in ((1280, 800), (1024, 640)):
+        s = apply(state, c.Resize(*size))
+        for k in range(len(MENUS)):
+            x, y, w, h = cl.menu_rect(s, k)
+            assert x >= 0 and x + w <= s.layout.width and y + h <= s.layout.height, (size, k)
 
 
 def test_a_key_while_a_menu_is_open_closes_it_and_does_what_it_does():

@@ -21,6 +21,7 @@ CHAR_PX = 8.5  # [px] room per character of the chrome's 17 px text
 BAR_HEIGHT = 24  # [px] the menu bar's row
 TOOL_HEIGHT = 26  # [px] the toolbar's row
 ENTRY_HEIGHT = 24  # [px] a menu entry
+MIN_ENTRY_HEIGHT = 17  # [px] a menu entry squeezed into a small window
 SEPARATOR_HEIGHT = 9  # [px]
 MENU_WIDTH = 360  # [px] a drop-down menu
 CONTEXT_WIDTH = 190  # [px] the library pose's context menu
@@ -82,14 +83,18 @@ def entry_rects(state: EditorState, index: int) -> list[Rect | None]:
     tx, ty, _, th = title_rects(state)[index]
     x = min(tx, state.layout.width - MENU_WIDTH - 4)
     y = ty + th + 2
+    entries = MENUS[index].entries
+    rows = sum(e is not None for e in entries)
+    room = state.layout.height - y - 8 - SEPARATOR_HEIGHT * (len(entries) - rows)
+    height = max(MIN_ENTRY_HEIGHT, min(ENTRY_HEIGHT, room // max(rows, 1)))  # a small window
     out: list[Rect | None] = []
-    for entry in MENUS[index].entries:
+    for entry in entries:
         if entry is None:
             out.append(None)
             y += SEPARATOR_HEIGHT
         else:
-            out.append((x, y, MENU_WIDTH, ENTRY_HEIGHT))
-            y += ENTRY_HEIGHT
+            out.append((x, y, MENU_WIDTH, height))
+            y += height
     return out
 
 
