@@ -71,8 +71,11 @@ class _Best:
         self.repeats = np.zeros(cost.size, dtype=int)
         self.iterations = np.zeros(cost.size, dtype=int)
 
-    def offer(self, idx: Arr, q: Arr, cost: Arr, worst: Arr, tol: float, count_repeats: bool) -> None:
-        """Take the poses ``q`` (joints × len(idx)) of problems ``idx`` where they are better."""
+    def offer(self, idx: Arr, q: Arr, cost: Arr, worst: Arr, tol: float) -> tuple[Arr, Arr]:
+        """Take the poses ``q`` (joints × len(idx)) of problems ``idx`` where they are better.
+
+        Returns two masks over ``idx``: taken, and not taken but as good as the best within
+        ``SAME_ERROR`` (the same closest pose found again)."""
         old = self.cost[idx]
         better = ((worst <= tol) & (self.worst[idx] > tol)) | (cost < old * (1.0 - SAME_ERROR))
         better |= (cost < old) & (worst <= tol)
@@ -80,9 +83,7 @@ class _Best:
         self.q[:, take] = q[:, better]
         self.cost[take], self.worst[take] = cost[better], worst[better]
         self.repeats[take] = 0
-        if count_repeats:
-            same = ~better & (cost <= old * (1.0 + SAME_ERROR))
-            self.repeats[idx[same]] += 1
+        return better, ~better & (cost <= old * (1.0 + SAME_ERROR))
 
 
 #: How an attempt starts its rows: polish only, or CCD sweeps root first or tip first before it.
@@ -226,9 +227,17 @@ def solve_many(
         groups = np.concatenate([np.arange(todo.size)] * len(blocks)) if len(blocks) > 1 else None
         c2, w2, used = _attempt(kernel, layout, q, sub_goals, tol, options, codes, finish, groups)
         np.add.at(best.iterations, idx, used)
+        improved = np.zeros(todo.size, dtype=bool)
+        again = np.zeros(todo.size, dtype=bool)
         for b, block in enumerate(blocks):  # one kind at a time: a problem appears once in each
             rows = slice(b * todo.size, (b + 1) * todo.size)
-            best.offer(todo, q[:, rows], c2[rows], w2[rows], tol, block[2])
+            taken, same = best.offer(todo, q[:, rows], c2[rows], w2[rows], tol)
+            improved |= taken
+            if block[2]:
+                again |= same
+        # a round that finds only the same closest pose again counts once towards giving up,
+        # however many of its attempts found it
+        best.repeats[todo[again & ~improved]] += 1
 
     def pending() -> Arr:
         return np.flatnonzero((best.worst > tol) & (best.repeats < REPEATS_TO_GIVE_UP))
@@ -275,14 +284,14 @@ def solve_many(
             break
         run(todo, blocks)
         round_ += 1
-    todo = pending()
+    todo = pending()  # out of restarts, not given up as out of reach
     for i in todo[~far[todo]][:fallback]:
         result = solve(tree, Pose(tree.names, start_q[:, i]), single_targets(int(i)), options)
         best.iterations[i] += result.iterations
         q = result.pose.q[:, None].copy()
         one = layout.entries(*frames(kernel, layout.needed, q)[:2])
         c, w = measure(layout, one, pick(goals, np.array([i])))
-        best.offer(np.array([i]), q, c, w, tol, False)
+        best.offer(np.array([i]), q, c, w, tol)
     e = layout.entries(*frames(kernel, layout.needed, best.q)[:2])
     errors = np.column_stack([np.sqrt((x - g[0]) ** 2 + (y - g[1]) ** 2 + (z - g[2]) ** 2)
                               for (x, y, z), g in zip(e[: layout.count], goals)])
