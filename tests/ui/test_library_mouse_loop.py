@@ -150,10 +150,14 @@ def test_apply_mirrored_from_the_context_menu_is_one_undo_step():
 def test_rename_from_the_context_menu_asks_for_the_name_prefilled():
     state, runtime = figure()
     seen, last = context(state, runtime, "home", Home.CONFIG, "Rename...",
-                         after=[lambda: post_text("_2"), lambda: key(pygame.K_RETURN)])
+                         after=[lambda: post_text("_2"), lambda: key(pygame.K_RETURN), None,
+                                lambda: key(pygame.K_z, pygame.KMOD_CTRL), None,
+                                lambda: key(pygame.K_y, pygame.KMOD_CTRL)])
     runtime.close()
     assert seen[1].entry is not None and seen[1].entry.text == "home"
-    assert [n for n, _ in last.library] == ["home_2"]
+    assert [n for n, _ in seen[4].library] == ["home_2"]
+    assert [n for n, _ in seen[6].library] == ["home"]  # undone
+    assert [n for n, _ in last.library] == ["home_2"]  # redone
 
 
 def post_text(text):

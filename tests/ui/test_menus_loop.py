@@ -3,6 +3,7 @@ moving along the bar opens the others, a click on an entry does what its key doe
 compared), a disabled entry does nothing, Esc and a click outside close the menu."""
 
 import pygame
+import pytest
 
 from robopose.ui import commands as c
 from robopose.ui.chrome import layout as cl
@@ -161,3 +162,26 @@ def test_a_key_while_a_menu_is_open_closes_it_and_does_what_it_does():
     assert seen[1].chrome.open_menu == menu_index("View")
     assert seen[2].chrome.open_menu is None  # the first Tab closed it (and selected a joint)
     assert last.message == "mirrored"
+
+
+@pytest.mark.parametrize("menu, label", [("Pose", "Mirror pose"), ("Timeline", "Key from pose"),
+                                         ("Structure", "Add child joint"),
+                                         ("Pose", "Apply library pose")])
+def test_undo_and_redo_take_a_menu_edit_back_and_forth(menu, label):
+    state, runtime = figure()
+    _, start = drive(state, runtime, [*LOPSIDED, lambda: key(pygame.K_l), None])
+    tx, ty = title(start, menu)
+    _, opened = drive(start, runtime, [lambda: click(tx, ty), None])
+    ex, ey = entry(opened, menu, label)
+    seen, last = drive(opened, runtime, [lambda: click(ex, ey), None,
+                                         lambda: key(pygame.K_z, pygame.KMOD_CTRL), None,
+                                         lambda: key(pygame.K_y, pygame.KMOD_CTRL), None])
+    runtime.close()
+    done, undone = seen[2], seen[4]
+
+    def edited(s):
+        return s.doc, s.timeline.animation
+
+    assert edited(done) != edited(start), label
+    assert edited(undone) == edited(start), label
+    assert edited(last) == edited(done), label
