@@ -175,3 +175,14 @@ def test_robopose_export_writes_the_straight_samples(tmp_path):
     anim = load_animation(EXAMPLE, OMX)
     np.testing.assert_array_equal(written.q, anim.sample_many(written.times))
     assert not np.allclose(written.q, anim.timeline.sample_many(written.times))
+
+
+def test_robopose_check_reports_a_flip_by_the_continuity_rule(tmp_path, capsys):
+    text = FILE.replace("above: {{joint1: 0.6, joint2: -0.2, joint3: 0.1, joint4: 1.0}}",
+                        "above: {{joint1: 0.02, joint2: -1.2, joint3: 0.3, joint4: 0.0}}")
+    text = text.replace("down: {{joint1: 0.6, joint2: 0.2, joint3: 0.2, joint4: 0.95}}",
+                        "down: {{joint1: 3.0, joint2: -1.2, joint3: 0.3, joint4: 0.0}}")
+    assert main(["check", str(CONFIGS / "openmanipulator_x.yaml"), str(write(tmp_path, text))]) == 1
+    out = capsys.readouterr().out
+    assert "straight line of end_effector: joint1 would flip, a step of " in out
+    assert "(at most 0.15 in 10 ms) at " in out and " m along the " in out
