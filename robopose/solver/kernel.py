@@ -208,7 +208,9 @@ class Kernel:
         """Keep ``frames`` as those of the pose ``key`` (see :meth:`frames_of`)."""
         recent = self.recent
         if len(recent) >= RECENT_POSES:
-            recent.pop(next(iter(recent), None), None)  # the oldest (a pop that cannot fail)
+            for oldest in recent:  # the first is the oldest; a pop that cannot fail
+                recent.pop(oldest, None)
+                break
         recent[key] = frames
 
     def effector(self, rots: list[Mat3], pos: list[Vec3], effector: int) -> Vec3:
