@@ -185,3 +185,31 @@ def test_undo_and_redo_take_a_menu_edit_back_and_forth(menu, label):
     assert edited(done) != edited(start), label
     assert edited(undone) == edited(start), label
     assert edited(last) == edited(done), label
+
+
+def test_the_arrow_keys_move_through_a_menu_and_enter_runs_the_lit_entry():
+    state, runtime = figure()
+    x, y = title(state, "View")
+    down, up = (lambda: key(pygame.K_DOWN)), (lambda: key(pygame.K_UP))
+    seen, last = drive(state, runtime, [
+        lambda: click(x, y), down, down, down, up, down,  # Front, Side, Top, Side, Top
+        lambda: key(pygame.K_RIGHT), lambda: key(pygame.K_LEFT),  # Timeline, back to View
+        down, down, down, lambda: key(pygame.K_RETURN), None,
+    ])
+    runtime.close()
+    assert [s.chrome.highlight for s in seen[2:7]] == [0, 1, 2, 1, 2]
+    assert seen[7].chrome.open_menu == menu_index("Timeline") and seen[7].chrome.highlight is None
+    assert seen[8].chrome.open_menu == menu_index("View")
+    assert last.chrome.open_menu is None
+    assert same(last, run_key(pygame.K_3))  # Top, as its key
+
+
+def test_the_arrow_keys_skip_what_cannot_act_and_enter_with_nothing_lit_does_nothing():
+    state, runtime = figure()
+    x, y = title(state, "Edit")
+    seen, last = drive(state, runtime, [lambda: click(x, y), lambda: key(pygame.K_RETURN),
+                                        lambda: key(pygame.K_DOWN), None])
+    runtime.close()
+    assert seen[2].chrome.open_menu == menu_index("Edit")  # Enter with nothing lit
+    entries = MENUS[menu_index("Edit")].entries
+    assert entries[last.chrome.highlight].label == "Copy pose"  # Undo and Redo cannot act yet

@@ -186,6 +186,7 @@ def _cases(s):
         (cc.LibraryDragStart(0, 990, 700), lambda b, a: a.chrome.library_drag is not None),
         (cc.LibraryDragMove(990, 650), lambda b, a: a.chrome.library_drag is None),  # none began
         (cc.LibraryDragEnd(), lambda b, a: a.chrome.library_drag is None),
+        (cc.HighlightEntry(3), lambda b, a: a.chrome.highlight is None),  # no menu open
         *calibration_cases(s),
         *dope_cases(s),  # the dope sheet's, curves view's and transport's
     ]

@@ -17,14 +17,16 @@ def apply_chrome(s: EditorState, command: ChromeCommand) -> EditorState:
     ch = s.chrome
     match command:
         case cc.OpenMenu(index):
-            return replace(s, chrome=replace(ch, open_menu=index, context=None))
+            return replace(s, chrome=replace(ch, open_menu=index, context=None, highlight=None))
         case cc.ClosePopups():
-            return replace(s, chrome=replace(ch, open_menu=None, context=None))
+            return replace(s, chrome=replace(ch, open_menu=None, context=None, highlight=None))
+        case cc.HighlightEntry(index):
+            return replace(s, chrome=replace(ch, highlight=index)) if ch.popup else s
         case cc.LibraryChoose(index):
             return choose(s, index)
         case cc.OpenPoseMenu(index, x, y):
             s = choose(s, index)
-            return replace(s, chrome=replace(s.chrome, open_menu=None,
+            return replace(s, chrome=replace(s.chrome, open_menu=None, highlight=None,
                                              context=ContextMenu(index, x, y)))
         case cc.ApplyMirrored():
             return apply_mirrored(s)
@@ -73,7 +75,8 @@ def close_popups(s: EditorState) -> EditorState:
     ch = s.chrome
     if not ch.popup and ch.library_drag is None:
         return s
-    return replace(s, chrome=replace(ch, open_menu=None, context=None, library_drag=None))
+    return replace(s, chrome=replace(ch, open_menu=None, context=None, highlight=None,
+                                     library_drag=None))
 
 
 def pointed(s: EditorState, x: float, y: float) -> EditorState:
@@ -82,7 +85,7 @@ def pointed(s: EditorState, x: float, y: float) -> EditorState:
     ch = s.chrome
     if ch.pointer == (x, y):
         return s
-    return replace(s, chrome=replace(ch, pointer=(x, y), rest_since=None))
+    return replace(s, chrome=replace(ch, pointer=(x, y), rest_since=None, highlight=None))
 
 
 def ticked(s: EditorState, now: float) -> EditorState:

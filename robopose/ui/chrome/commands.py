@@ -20,6 +20,14 @@ class ClosePopups:
 
 
 @dataclass(frozen=True)
+class HighlightEntry:
+    """Light entry ``index`` of the open menu (or context menu) for Enter, as the arrow keys
+    move it."""
+
+    index: int
+
+
+@dataclass(frozen=True)
 class LibraryChoose:
     """Select library pose ``index`` (of the config's poses, then the animation's)."""
 
@@ -62,7 +70,7 @@ class LibraryDragEnd:
 
 
 ChromeCommand = (
-    OpenMenu | ClosePopups | LibraryChoose | OpenPoseMenu | ApplyMirrored | LibraryDragStart
+    OpenMenu | ClosePopups | HighlightEntry | LibraryChoose | OpenPoseMenu | ApplyMirrored | LibraryDragStart
     | LibraryDragMove | LibraryDragEnd
 )
 CHROME_COMMANDS = get_args(ChromeCommand)

@@ -66,11 +66,18 @@ def draw_toolbar(surface: pygame.Surface, state: EditorState, theme: Theme) -> N
                 anchor="center")
 
 
+def _lit(state: EditorState, index: int, rect: Rect) -> bool:
+    """Whether a popup's row ``index`` is lit: the one the arrow keys chose, else the one under
+    the pointer."""
+    highlight = state.chrome.highlight
+    return index == highlight if highlight is not None else _inside(rect, state.chrome.pointer)
+
+
 def _entry_row(surface: pygame.Surface, state: EditorState, entry: MenuEntry, rect: Rect,
-               theme: Theme) -> None:
+               theme: Theme, index: int) -> None:
     enabled = entry.enabled(state)
     x, y, w, h = rect
-    if enabled and _inside(rect, state.chrome.pointer):
+    if enabled and _lit(state, index, rect):
         pygame.draw.rect(surface, mix(theme.panel, theme.selected, 0.3), rect, border_radius=3)
     colour = theme.label if enabled else mix(theme.panel, theme.text_dim, 0.55)
     if entry.on is not None and entry.on(state):
@@ -93,13 +100,13 @@ def draw_open_menu(surface: pygame.Surface, state: EditorState, theme: Theme) ->
     rows = cl.entry_rects(state, index)
     x0 = rows[0][0] if rows[0] is not None else 0
     y = 0
-    for entry, rect in zip(MENUS[index].entries, rows):
+    for k, (entry, rect) in enumerate(zip(MENUS[index].entries, rows)):
         if entry is None or rect is None:
             pygame.draw.line(surface, theme.panel_edge, (x0 + 8, y + cl.SEPARATOR_HEIGHT // 2),
                              (x0 + cl.MENU_WIDTH - 8, y + cl.SEPARATOR_HEIGHT // 2))
             y += cl.SEPARATOR_HEIGHT
             continue
-        _entry_row(surface, state, entry, rect, theme)
+        _entry_row(surface, state, entry, rect, theme, k)
         y = rect[1] + rect[3]
 
 
@@ -113,7 +120,7 @@ def draw_context(surface: pygame.Surface, state: EditorState, theme: Theme) -> N
     mirror = bool(state.doc.arm.mirror)
     for k, (label, rect) in enumerate(zip(cl.CONTEXT_ENTRIES, rows)):
         enabled = mirror or k != 1
-        if enabled and _inside(rect, state.chrome.pointer):
+        if enabled and _lit(state, k, rect):
             pygame.draw.rect(surface, mix(theme.panel, theme.selected, 0.3), rect, border_radius=3)
         pr.text(surface, label, (rect[0] + 12, rect[1] + rect[3] // 2), TEXT,
                 theme.label if enabled else mix(theme.panel, theme.text_dim, 0.55),

@@ -27,6 +27,8 @@ from robopose.ui.panel import Help, Key, Panel, Pointer, PointerKind, Rect
 from robopose.ui.state import EditorState, EntryPurpose
 
 _CLICKS = (PointerKind.PRESS, PointerKind.DOUBLE)
+_ARROWS = {pygame.K_UP: -1, pygame.K_DOWN: 1, pygame.K_LEFT: -1, pygame.K_RIGHT: 1}
+_ENTER = (pygame.K_RETURN, pygame.K_KP_ENTER)
 LIBRARY_TIP = "click: select   double-click: apply   drag onto the timeline: key   right-click: more"
 
 
@@ -81,7 +83,41 @@ class MenuBar:
     def key(self, key: Key, state: EditorState) -> list[Command] | None:
         if not state.chrome.popup:
             return None
+        if (key.key in _ARROWS or key.key in _ENTER) and not (key.ctrl or key.alt):
+            return self._navigate(key.key, state)
         return [cc.ClosePopups(), *route_key(self.panels, key, state)]  # a key closes it, and acts
+
+    def _rows(self, state: EditorState) -> list[tuple[int, list[Command]]]:
+        """The open popup's entries that can act now: (index, what choosing it does)."""
+        ch = state.chrome
+        if ch.context is not None:
+            return [(k, context_commands(k)) for k in range(len(cl.CONTEXT_ENTRIES))
+                    if k != 1 or state.doc.arm.mirror]
+        if ch.open_menu is None:
+            return []
+        return [(k, entry.commands(state, self.panels))
+                for k, entry in enumerate(MENUS[ch.open_menu].entries)
+                if entry is not None and entry.enabled(state)]
+
+    def _navigate(self, code: int, state: EditorState) -> list[Command]:
+        """Up and Down light the previous / next entry that can act, Left and Right open the
+        neighbouring menu, Enter runs the lit entry."""
+        ch = state.chrome
+        if code in (pygame.K_LEFT, pygame.K_RIGHT):
+            if ch.open_menu is None:
+                return []
+            return [cc.OpenMenu((ch.open_menu + _ARROWS[code]) % len(MENUS))]
+        rows = self._rows(state)
+        order = [k for k, _ in rows]
+        if code in _ENTER:
+            chosen = dict(rows).get(ch.highlight) if ch.highlight is not None else None
+            return [] if chosen is None else [cc.ClosePopups(), *chosen]
+        if not order:
+            return []
+        step = _ARROWS[code]
+        if ch.highlight in order:
+            return [cc.HighlightEntry(order[(order.index(ch.highlight) + step) % len(order)])]
+        return [cc.HighlightEntry(order[0] if step > 0 else order[-1])]
 
     def pointer(self, pointer: Pointer, state: EditorState) -> list[Command] | None:
         ch = state.chrome

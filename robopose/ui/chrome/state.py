@@ -58,6 +58,7 @@ class ChromeState:
     anything between frames."""
 
     open_menu: int | None = None  # index into the menu table
+    highlight: int | None = None  # the entry the arrow keys lit (None: the one under the pointer)
     context: ContextMenu | None = None
     pointer: tuple[float, float] | None = None  # [px] where the pointer last moved to
     rest_since: float | None = None  # [s] loop time it came to rest there (None: next tick)
