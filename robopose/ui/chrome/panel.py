@@ -4,7 +4,8 @@
 A menu entry or a toolbar button runs its key chord through the panels it is given (the
 window's, see :mod:`robopose.ui.panels`), so it does exactly what its key does. While a menu or
 a context menu is open it takes every click: on an entry it runs it, anywhere else it closes
-(Esc closes it too, and still stops the arm; any other key closes it and does what it does).
+(Esc closes it too, and still stops the arm; the arrows and Enter move through it, any other
+key closes it and does what it does).
 """
 
 from __future__ import annotations
