@@ -10,8 +10,10 @@ kinematics, not the solver's word, and every result against the joint limits.
     python benchmarks/orientation_bench.py --quick     # 60
     python benchmarks/orientation_bench.py --clock cpu # this thread's CPU time
 
-roboticstoolbox-python's LM with the same mask is the anchor when it is installed (the IK
-benchmark, benchmarks/ik_bench.py, times it on the position cases); without it the rows stand alone.
+roboticstoolbox-python's C++ ``ETS.ik_LM`` is the anchor when it is installed, on the orientation
+cases with the full mask (position and orientation, its tolerance ½|e|² below ½ (1e-3 × reach)²),
+from the same zero pose, its chain built by ``ik_cases.rtb_ets`` and its frames checked against
+robopose's first; a direction is no mask of its, so the direction case stands alone.
 """
 
 from __future__ import annotations
@@ -81,7 +83,41 @@ def _angle(case: Case, reached: Target, target: Target) -> float:
     return math.acos(min(1.0, max(-1.0, (float(np.trace(a.T @ b)) - 1.0) / 2.0)))
 
 
-def run(case: Case, count: int, seed: int, clock) -> str:
+def _rtb_row(case: Case, targets: list[Target], zero: Pose, tol: float, angle_tol: float, clock) -> str:
+    """rtb's ``ik_LM`` on the same orientation targets from the same start, checked the same way."""
+    from ik_cases import rtb_ets
+
+    tree = case.tree
+    ets, columns = rtb_ets(tree, case.effector)
+    cols = list(columns)
+    rng = np.random.default_rng(0)
+    for _ in range(50):  # the same frames as robopose's, or no row
+        q = tree.complete(rng.uniform(tree.lower, tree.upper))
+        mine = target_at(tree, Pose(tree.names, q, tree=tree), case.effector, Aim.ORIENTATION)
+        theirs = np.asarray(ets.eval(q[cols]))
+        assert mine.rotation is not None
+        if (np.abs(theirs[:3, 3] - mine.position).max() > 1e-9
+                or np.abs(theirs[:3, :3] - np.reshape(mine.rotation, (3, 3))).max() > 1e-9):
+            return "  rtb ik_LM: its chain's frames differ from robopose's, not timed"
+    mask = np.ones(6)
+    times, ok = [], 0
+    for target in targets:
+        assert target.rotation is not None
+        goal = np.eye(4)
+        goal[:3, :3], goal[:3, 3] = np.reshape(target.rotation, (3, 3)), target.position
+        start = clock()
+        solution = ets.ik_LM(goal, q0=zero.q[cols], mask=mask, tol=0.5 * tol * tol)
+        times.append(clock() - start)
+        q = zero.q.copy()
+        q[cols] = solution.q if hasattr(solution, "q") else solution[0]
+        reached = target_at(tree, Pose(tree.names, tree.complete(q), tree=tree), case.effector, case.aim)
+        distance = float(np.linalg.norm(np.subtract(reached.position, target.position)))
+        ok += distance <= tol and _angle(case, reached, target) <= angle_tol + 1e-12
+    return (f"  {'  rtb ik_LM (C++)':<20}           success {100.0 * ok / len(targets):6.2f}%  "
+            f"median {1e3 * statistics.median(times):7.3f} ms")
+
+
+def run(case: Case, count: int, seed: int, clock, rtb: bool) -> str:
     tree = case.tree
     rng = np.random.default_rng(seed)
     values = [tree.complete(rng.uniform(tree.lower, tree.upper)) for _ in range(count)]
@@ -102,8 +138,16 @@ def run(case: Case, count: int, seed: int, clock) -> str:
         inside += bool(np.all(q >= tree.lower) and np.all(q <= tree.upper))
     times_ms = sorted(t * 1e3 for t in times)
     p95 = times_ms[min(len(times_ms) - 1, int(0.95 * len(times_ms)))]
-    return (f"  {case.name:<20} {len(tree)} joints  success {100.0 * ok / count:6.2f}%  "
-            f"median {statistics.median(times_ms):7.3f} ms  p95 {p95:7.3f} ms  in limits {inside}/{count}")
+    median = statistics.median(times_ms)
+    row = (f"  {case.name:<20} {len(tree)} joints  success {100.0 * ok / count:6.2f}%  "
+           f"median {median:7.3f} ms  p95 {p95:7.3f} ms  in limits {inside}/{count}")
+    if rtb and case.aim is Aim.ORIENTATION:
+        peer = _rtb_row(case, targets, zero, tol, angle_tol, clock)
+        row += "\n" + peer
+        if "median" in peer:
+            theirs = float(peer.rsplit("median", 1)[1].split()[0])
+            row += f"  robopose/rtb median {median / theirs:5.2f}×"
+    return row
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -112,6 +156,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--targets", type=int, default=None, help="targets per case (default 500)")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--clock", choices=sorted(CLOCKS), default="wall", help="what a solve's time is")
+    parser.add_argument("--no-rtb", action="store_true", help="skip the roboticstoolbox-python rows")
     args = parser.parse_args(argv)
     count = args.targets or (60 if args.quick else 500)
     load = ", ".join(f"{v:.2f}" for v in os.getloadavg())
@@ -119,10 +164,12 @@ def main(argv: list[str] | None = None) -> int:
           f"({args.clock} clock; load average {load} on {os.cpu_count()} CPUs)")
     try:
         import roboticstoolbox  # noqa: F401
+        rtb = not args.no_rtb
     except ImportError:
         print("  (roboticstoolbox not installed: no same-run anchor)")
+        rtb = False
     for make in (omx, six, koch):
-        print(run(make(), count, args.seed, CLOCKS[args.clock]))
+        print(run(make(), count, args.seed, CLOCKS[args.clock], rtb))
     return 0
 
 
