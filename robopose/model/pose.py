@@ -48,6 +48,22 @@ class Pose(Mapping[str, float]):
         if len(self._index) != len(names):
             raise ModelError("pose joint names must be unique")
 
+    @classmethod
+    def trusted(cls, names: tuple[str, ...], values: list[float], index: dict[str, int],
+                tree: JointTree | None = None) -> Pose:
+        """A pose made without the checks of the constructor, for code that already guarantees
+        them (the solver's results): ``values`` [rad or m] are finite, one per name, in tree
+        order, followers already set; ``index`` maps each name to its position and is shared,
+        never changed; ``tree`` is None or a tree with followers (as the constructor keeps it)."""
+        arr = np.array(values, dtype=float)
+        arr.setflags(write=False)
+        pose = cls.__new__(cls)
+        pose._names = names
+        pose._q = arr
+        pose._tree = tree
+        pose._index = index
+        return pose
+
     @property
     def names(self) -> tuple[str, ...]:
         return self._names

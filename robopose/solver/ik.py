@@ -61,6 +61,7 @@ class IKResult(NamedTuple):
 
 def _result(
     tree: JointTree,
+    kernel: Kernel,
     problem: Problem,
     q: list[float],
     e: list[Vec3],
@@ -90,7 +91,9 @@ def _result(
         cost = problem.cost(e)
     clearance = None if avoid is None else avoid.clearance(q)
     converged = not missed and (avoid is None or (clearance is not None and clearance > avoid.margin))
-    return IKResult(Pose(tree.names, q, tree=tree), errors, iterations, converged, cost, restarts, clearance,
+    # q is in the limits, finite and complete (every attempt keeps it so): no checks again
+    pose = Pose.trusted(kernel.names, q, kernel.name_index, tree if kernel.mimic.followers else None)
+    return IKResult(pose, errors, iterations, converged, cost, restarts, clearance,
                     angle_errors, tuple(missed))
 
 
@@ -135,7 +138,8 @@ def step(
     kernel, problem, q = _prepare(tree, pose, targets, weights, tol, options.angle_tolerance)
     _SWEEPS[sweep_orders(options.ordering)[0]](kernel, problem, q)
     rots, pos, _ = kernel.frames(q)
-    return _result(tree, problem, q, problem.positions(kernel, rots, pos), tol, options.angle_tolerance, 1, 0)
+    e = problem.positions(kernel, rots, pos)
+    return _result(tree, kernel, problem, q, e, tol, options.angle_tolerance, 1, 0)
 
 
 def _ccd(kernel: Kernel, problem: Problem, q: list[float], sweep: Sweep, tol: float, budget: int,
@@ -206,7 +210,7 @@ def solve(
     avoid = options.avoid_collisions
     feasible = None if avoid is None else avoid.clear
     if worst <= tol and (avoid is None or avoid.clear(start)):
-        return _result(tree, problem, start, e, tol, angle_tol, 0, 0, avoid, cost0)
+        return _result(tree, kernel, problem, start, e, tol, angle_tol, 0, 0, avoid, cost0)
     polish_steps = options.polish_budget
     budget = options.iterations_per_attempt
     radius = options.warm_start_radius
@@ -259,4 +263,4 @@ def solve(
             if repeats >= REPEATS_TO_GIVE_UP:
                 break
     final = best_cost if math.isfinite(best_cost) else None
-    return _result(tree, problem, best_q, best_e, tol, angle_tol, iterations, tried - 1, avoid, final)
+    return _result(tree, kernel, problem, best_q, best_e, tol, angle_tol, iterations, tried - 1, avoid, final)

@@ -52,7 +52,8 @@ class Kernel:
     __slots__ = (
         "axial", "chain_reach", "consts", "effector_axis", "effector_joint", "effector_point",
         "effector_rotation", "followers", "independent", "kind", "layouts", "lower", "mimic", "n",
-        "parent", "reach", "recent", "shapes", "subtree_end", "upper", "wrap_kind",
+        "name_index", "names", "parent", "reach", "recent", "shapes", "subtree_end",
+        "upper", "wrap_kind",
     )  # fmt: skip
 
     def __init__(self, tree: JointTree) -> None:
@@ -63,6 +64,10 @@ class Kernel:
         self.lower = tuple(float(v) for v in tree.lower)
         self.upper = tuple(float(v) for v in tree.upper)
         self.mimic = tree.mimic_map
+        # what the results' poses share (Pose.trusted); no reference to the tree, which would keep
+        # it alive in the cache of kernel_for
+        self.names = tree.names
+        self.name_index = {name: i for i, name in enumerate(tree.names)}
         follower_set = set(self.mimic.followers)
         self.independent = tuple(i not in follower_set for i in range(self.n))
         followers: list[list[tuple[int, float]]] = [[] for _ in range(self.n)]

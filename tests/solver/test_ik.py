@@ -271,3 +271,18 @@ def test_restart_seeds_stay_inside_the_limits(arms):
                     assert tree.lower[j] <= turned <= tree.upper[j], name
                     if tree.upper[j] - tree.lower[j] >= 2 * math.pi:
                         assert math.cos(turned - best[j]) == pytest.approx(-1.0)
+
+
+@pytest.mark.parametrize("name", sorted(REACHABLE))
+def test_the_result_pose_is_an_ordinary_pose(arms, draw, name):
+    tree = arms[name]
+    goal = forward(tree, draw(tree, 7))
+    result = solve(tree, tree.zero_pose(), {n: goal[n] for n in REACHABLE[name]})
+    pose = result.pose
+    same = Pose(tree.names, pose.q, tree=tree)
+    assert pose == same and hash(pose) == hash(same)
+    assert not pose.q.flags.writeable and pose.q.dtype == float
+    assert [pose[n] for n in tree.names] == pose.q.tolist()
+    assert pose.replace({tree.names[0]: 0.0})[tree.names[0]] == 0.0
+    with pytest.raises(UnknownNameError):
+        pose["nope"]

@@ -132,3 +132,12 @@ def test_followers_are_never_active_joints():
         problem = Problem(tree, kernel, {e: (0.1, 0.0, 0.1) for e in effectors})
         followers = {tree.index(n) for n in tree.followers}
         assert not followers & set(problem.active)
+
+
+def test_a_result_pose_keeps_its_tree_s_followers():
+    tree = gripper_arm()
+    goal = forward(tree, random_reachable(tree, np.random.default_rng(3)))
+    result = solve(tree, tree.zero_pose(), {name: goal[name] for name in tree.effector_names})
+    assert result.iterations > 0
+    assert result.pose.tree is tree
+    assert result.pose == Pose(tree.names, result.pose.q, tree=tree)
