@@ -14,6 +14,7 @@ from robopose.solver.ccd import sweep_root_first, sweep_tip_first
 from robopose.solver.kernel import Kernel, Vec3, kernel_for
 from robopose.solver.options import DEFAULT_OPTIONS, DEFAULT_RELATIVE_TOL, WARM_RADIUS, Ordering, SolveOptions
 from robopose.solver.polish import polish
+from robopose.solver.polish_point import applies, polish_point
 from robopose.solver.problem import Problem
 from robopose.solver.target import Part, Target
 
@@ -218,6 +219,7 @@ def solve(
     warm = polish_steps is not None and (_warm(problem, e, radius, tree.reach) if problem.frames
                                          else worst <= radius * tree.reach)
     flip = flip_joint(kernel, problem)
+    point = feasible is None and applies(problem)  # the polish of one point target, unconstrained
     rng: random.Random | None = None
     best_q, best_cost, best_e, iterations, repeats = start, math.inf, e, 0, 0
     best_ok = False  # whether the best pose keeps the clearance (always, without avoidance)
@@ -243,9 +245,12 @@ def solve(
             if attempt.ccd:
                 used, _ = _ccd(kernel, problem, q, sweep, tol, min(options.ccd_sweeps, budget), 0.05)
             first = not attempt.ccd and attempt.start is Seed.START
-            cost, worst, steps, e = polish(kernel, problem, q, tol, min(polish_steps, budget - used),
-                                           frames if first else None, feasible,
-                                           (start_e, cost0, worst0) if first else None)
+            steps_left = min(polish_steps, budget - used)
+            known, measured = (frames, (start_e, cost0, worst0)) if first else (None, None)
+            if point:
+                cost, worst, steps, e = polish_point(kernel, problem, q, tol, steps_left, known, measured)
+            else:
+                cost, worst, steps, e = polish(kernel, problem, q, tol, steps_left, known, feasible, measured)
             used += steps
         iterations += used
         ok = feasible is None or feasible(q)

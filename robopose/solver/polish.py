@@ -46,7 +46,7 @@ def _drop_still_rows(r: list[float], cols: list[list[float]]):
     return [r[i] for i in keep], [[c[i] for i in keep] for c in cols]
 
 
-def _wraps(kind: int, v: float, lower: float, upper: float) -> bool:
+def wraps(kind: int, v: float, lower: float, upper: float) -> bool:
     """True when revolute ``v`` [rad], past a bound, is a whole turn from a value inside the limits.
 
     A servo's range is often a little under a turn: the way past one bound then ends just inside
@@ -240,7 +240,7 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                     f for f, d in zip(free, dq)
                     if ((d < 0.0 and q[active[f]] <= lower[active[f]])
                         or (d > 0.0 and q[active[f]] >= upper[active[f]]))
-                    and not _wraps(wrap_kind[active[f]], q[active[f]] + d, lower[active[f]], upper[active[f]])
+                    and not wraps(wrap_kind[active[f]], q[active[f]] + d, lower[active[f]], upper[active[f]])
                 ]  # fmt: skip
                 if not pinned:
                     break
@@ -256,9 +256,9 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                 j = active[f]
                 v = q[j] + d
                 if v < lower[j]:
-                    v = v + TAU if _wraps(wrap_kind[j], v, lower[j], upper[j]) else lower[j]
+                    v = v + TAU if wraps(wrap_kind[j], v, lower[j], upper[j]) else lower[j]
                 elif v > upper[j]:
-                    v = v - TAU if _wraps(wrap_kind[j], v, lower[j], upper[j]) else upper[j]
+                    v = v - TAU if wraps(wrap_kind[j], v, lower[j], upper[j]) else upper[j]
                 trial[j] = v
             if has_followers:
                 kernel.complete(trial)

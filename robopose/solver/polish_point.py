@@ -1,0 +1,167 @@
+""":func:`~robopose.solver.polish.polish` for the commonest problem: one point target.
+
+With one target and no orientation terms the residual has three rows, so every Jacobian column
+is a 3-tuple and the damped system is one 3×3 solve by cofactors. This module takes the same
+steps as the general polish (the same damping schedule, active set, whole-turn wrap and stops,
+the same arithmetic in the same order) with the lists, the dispatch and the per-row loops of
+the general case left out: about a third of a warm solve's time was spent there. It does not
+handle a mimic group that carries the target or a clearance constraint; :func:`applies` says
+when it may be used.
+"""
+
+from __future__ import annotations
+
+import math
+
+from robopose.solver.kernel import REVOLUTE, Kernel, Vec3
+from robopose.solver.polish import INITIAL_DAMPING, STATIONARY, TAU, wraps
+from robopose.solver.problem import Problem
+
+
+def applies(problem: Problem) -> bool:
+    """True when :func:`polish_point` solves ``problem``'s polish: one target, a point, and no
+    mimic group carrying it."""
+    return problem.count == 1 and not problem.frames and not any(problem.coupled)
+
+
+def _solve3(cols: list[Vec3], rx: float, ry: float, rz: float, lam: float) -> list[float] | None:
+    """``dq`` minimising ``|r − J dq|² + lam |dq|²`` for a 3-row ``J`` given by its columns, in
+    task space by cofactors (as :func:`~robopose.solver.damped.damped_step3`)."""
+    xx = yy = zz = lam
+    xy = xz = yz = 0.0
+    for cx, cy, cz in cols:
+        xx += cx * cx
+        yy += cy * cy
+        zz += cz * cz
+        xy += cx * cy
+        xz += cx * cz
+        yz += cy * cz
+    c00, c01, c02 = yy * zz - yz * yz, xz * yz - xy * zz, xy * yz - xz * yy
+    det = xx * c00 + xy * c01 + xz * c02
+    if not det > 0.0:
+        return None
+    c11, c12, c22 = xx * zz - xz * xz, xy * xz - xx * yz, xx * yy - xy * xy
+    ux = (c00 * rx + c01 * ry + c02 * rz) / det
+    uy = (c01 * rx + c11 * ry + c12 * rz) / det
+    uz = (c02 * rx + c12 * ry + c22 * rz) / det
+    return [cx * ux + cy * uy + cz * uz for cx, cy, cz in cols]
+
+
+def polish_point(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_steps: int, frames=None,
+                 measured=None):
+    """:func:`~robopose.solver.polish.polish` without a constraint, for a problem
+    :func:`applies` to; the same arguments (but ``feasible``) and the same result:
+    ``(cost [m²], worst [m], steps, positions [m])``."""
+    lower, upper, wrap_kind = kernel.lower, kernel.upper, kernel.wrap_kind
+    active = problem.active
+    revolute = [kernel.kind[j] == REVOLUTE for j in active]
+    has_followers = bool(kernel.mimic.followers)
+    joint, (ox, oy, oz) = problem.anchors[0]
+    tx, ty, tz = problem.points[0]
+    weight = problem.weights[0]
+    w = problem.roots[0]
+    rots, pos, axes = frames or kernel.frames(q)
+    if frames is not None and measured is not None:
+        e, cost, worst = measured
+        ex, ey, ez = e[0]
+    else:
+        r, t = rots[joint], pos[joint]
+        ex = t[0] + r[0] * ox + r[1] * oy + r[2] * oz
+        ey = t[1] + r[3] * ox + r[4] * oy + r[5] * oz
+        ez = t[2] + r[6] * ox + r[7] * oy + r[8] * oz
+        e = [(ex, ey, ez)]
+        d2 = (ex - tx) ** 2 + (ey - ty) ** 2 + (ez - tz) ** 2
+        cost, worst = weight * d2, math.sqrt(d2) if weight > 0.0 else 0.0
+    if not active:
+        return cost, worst, 0, e
+    mu = INITIAL_DAMPING
+    moved = None
+    steps = 0
+    slow = 0
+    count = len(active)
+    everything = list(range(count))
+    while worst > tol and steps < max_steps:
+        steps += 1
+        rx, ry, rz = w * (tx - ex), w * (ty - ey), w * (tz - ez)
+        cols: list[Vec3] = []
+        scale = 0.0
+        for j, turns in zip(active, revolute):
+            ax, ay, az = axes[j]
+            if turns:
+                px, py, pz = pos[j]
+                vx, vy, vz = ex - px, ey - py, ez - pz
+                cx, cy, cz = w * (ay * vz - az * vy), w * (az * vx - ax * vz), w * (ax * vy - ay * vx)
+            else:
+                cx, cy, cz = w * ax, w * ay, w * az
+            cols.append((cx, cy, cz))
+            scale += cx * cx + cy * cy + cz * cz
+        scale = scale / count or 1.0
+        bound = [f for f, j in enumerate(active) if q[j] <= lower[j] or q[j] >= upper[j]]
+        accepted = stationary = rejected = False
+        while mu < 1e6 and not stationary:
+            free = everything
+            while True:
+                dq = _solve3([cols[f] for f in free] if bound else cols, rx, ry, rz, mu * scale)
+                if dq is None or not bound:
+                    break
+                pinned = [
+                    f for f, d in zip(free, dq)
+                    if ((d < 0.0 and q[active[f]] <= lower[active[f]])
+                        or (d > 0.0 and q[active[f]] >= upper[active[f]]))
+                    and not wraps(wrap_kind[active[f]], q[active[f]] + d, lower[active[f]], upper[active[f]])
+                ]  # fmt: skip
+                if not pinned:
+                    break
+                free = [f for f in free if f not in pinned]
+                if not free:  # all held by limits; more damping turns the step towards the gradient
+                    dq = None
+                    break
+            if dq is None:
+                mu *= 10.0
+                continue
+            trial = list(q)
+            for f, d in zip(free, dq):
+                j = active[f]
+                v = q[j] + d
+                if v < lower[j]:
+                    v = v + TAU if wraps(wrap_kind[j], v, lower[j], upper[j]) else lower[j]
+                elif v > upper[j]:
+                    v = v - TAU if wraps(wrap_kind[j], v, lower[j], upper[j]) else upper[j]
+                trial[j] = v
+            if has_followers:
+                kernel.complete(trial)
+            if rejected and mu <= 1e-2:
+                lx, ly, lz = rx, ry, rz
+                for f, d in zip(free, dq):
+                    cx, cy, cz = cols[f]
+                    lx -= cx * d
+                    ly -= cy * d
+                    lz -= cz * d
+                if (rx * rx + ry * ry + rz * rz) - (lx * lx + ly * ly + lz * lz) <= STATIONARY * cost:
+                    # Even the linear model sees no way down: a saddle, a limit or the closest point.
+                    stationary = True
+                    break
+            rots, pos2, axes2 = kernel.frames(trial)
+            r, t = rots[joint], pos2[joint]
+            x = t[0] + r[0] * ox + r[1] * oy + r[2] * oz
+            y = t[1] + r[3] * ox + r[4] * oy + r[5] * oz
+            z = t[2] + r[6] * ox + r[7] * oy + r[8] * oz
+            d2 = (x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2
+            cost2 = weight * d2
+            if cost2 < cost:
+                slow = slow + 1 if cost2 > 0.5 * cost else 0
+                q[:] = trial
+                pos, axes, ex, ey, ez, cost = pos2, axes2, x, y, z, cost2
+                worst = math.sqrt(d2) if weight > 0.0 else 0.0
+                moved = (rots, pos2, axes2)
+                mu = max(mu * 0.1, 1e-9)
+                accepted = True
+                break
+            rejected = True
+            mu *= 10.0
+        if not accepted or slow >= 4:
+            break
+    if moved is not None:  # the next solve often starts here (a drag, a path)
+        kernel.remember(tuple(q), moved)
+        e = [(ex, ey, ez)]
+    return cost, worst, steps, e
