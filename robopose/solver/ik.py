@@ -11,6 +11,7 @@ from robopose.model import JointTree, Pose
 from robopose.solver.attempts import Seed, flip_joint, half_turn, near, plan, random_pose, sweep_orders
 from robopose.solver.avoid import CollisionAvoidance
 from robopose.solver.ccd import sweep_root_first, sweep_tip_first
+from robopose.solver.ccd_point import sweep_root_first_point, sweep_tip_first_point
 from robopose.solver.kernel import Kernel, Vec3, kernel_for
 from robopose.solver.options import DEFAULT_OPTIONS, DEFAULT_RELATIVE_TOL, WARM_RADIUS, Ordering, SolveOptions
 from robopose.solver.polish import polish
@@ -32,6 +33,8 @@ REPEATS_TO_GIVE_UP = 6
 SAME_ERROR = 1e-2
 
 _SWEEPS: dict[Ordering, Sweep] = {Ordering.ROOT_FIRST: sweep_root_first, Ordering.TIP_FIRST: sweep_tip_first}
+_POINT_SWEEPS: dict[Ordering, Sweep] = {Ordering.ROOT_FIRST: sweep_root_first_point,
+                                        Ordering.TIP_FIRST: sweep_tip_first_point}
 
 
 class IKResult(NamedTuple):
@@ -219,7 +222,8 @@ def solve(
     warm = polish_steps is not None and (_warm(problem, e, radius, tree.reach) if problem.frames
                                          else worst <= radius * tree.reach)
     flip = flip_joint(kernel, problem)
-    point = feasible is None and applies(problem)  # the polish of one point target, unconstrained
+    one_point = applies(problem)  # one point target: the sweeps and the polish of ccd_point, polish_point
+    point = one_point and feasible is None
     rng: random.Random | None = None
     best_q, best_cost, best_e, iterations, repeats = start, math.inf, e, 0, 0
     best_ok = False  # whether the best pose keeps the clearance (always, without avoidance)
@@ -236,7 +240,7 @@ def solve(
             elif attempt.start is Seed.NEAR_BEST:
                 q = near(kernel, best_q, rng)
             kernel.complete(q)
-        sweep = _SWEEPS[attempt.order]
+        sweep = (_POINT_SWEEPS if one_point else _SWEEPS)[attempt.order]
         used = 0
         if polish_steps is None:
             used, e = _ccd(kernel, problem, q, sweep, tol, budget, 1e-12)

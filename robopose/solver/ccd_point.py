@@ -1,0 +1,125 @@
+"""The CCD sweeps of :mod:`robopose.solver.ccd` for one point target.
+
+A problem of one point target (no orientation terms, no mimic group carrying it; see
+:func:`~robopose.solver.polish_point.applies`) is the commonest, and for it the general sweep's
+per-joint calls (the update, the rotation, the turns of the effectors and of the frames below)
+and their loops over one target cost more than the arithmetic. These sweeps do the same
+arithmetic in the same order, inline, and so return the same joint values and position.
+"""
+
+from __future__ import annotations
+
+import math
+
+from robopose.solver.angle import best_angle
+from robopose.solver.kernel import REVOLUTE, Kernel, Vec3
+from robopose.solver.problem import Problem
+
+
+def _start(kernel: Kernel, problem: Problem, q: list[float]):
+    """The frames of ``q``, the target's anchor joint and point, its goal and weight, and the
+    effector's position [m]."""
+    rots, pos, axes = kernel.frames(q)
+    joint, (ox, oy, oz) = problem.anchors[0]
+    r, t = rots[joint], pos[joint]
+    e = (t[0] + r[0] * ox + r[1] * oy + r[2] * oz, t[1] + r[3] * ox + r[4] * oy + r[5] * oz,
+         t[2] + r[6] * ox + r[7] * oy + r[8] * oz)  # fmt: skip
+    return pos, axes, e
+
+
+def _best(kernel: Kernel, q: list[float], j: int, a: Vec3, p: Vec3, e: Vec3, target: Vec3,
+          w: float) -> tuple[float, float, float]:
+    """Joint ``j``'s closed-form move towards ``target`` (as :func:`~robopose.solver.ccd._update`):
+    sets ``q[j]`` and returns ``(1, cos δ, sin δ)`` for a turn by ``δ``, ``(0, d, 0)`` for a
+    slide by ``d`` [m]."""
+    ax, ay, az = a
+    ex, ey, ez = e
+    tx, ty, tz = target
+    old = q[j]
+    lower, upper = kernel.lower[j], kernel.upper[j]
+    if kernel.kind[j] == REVOLUTE:
+        px, py, pz = p
+        rx, ry, rz = ex - px, ey - py, ez - pz
+        sx, sy, sz = tx - px, ty - py, tz - pz
+        # 0.0 + as the general sums start, so a signed zero cannot change atan2's quadrant
+        ss = 0.0 + w * (ax * (ry * sz - rz * sy) + ay * (rz * sx - rx * sz) + az * (rx * sy - ry * sx))
+        along = (ax * rx + ay * ry + az * rz) * (ax * sx + ay * sy + az * sz)
+        cc = 0.0 + w * (rx * sx + ry * sy + rz * sz - along)
+        if cc == 0.0 and ss == 0.0:
+            new = old
+        else:
+            new = old + math.atan2(ss, cc)
+            if not lower <= new <= upper:
+                new = best_angle(old, cc, ss, lower, upper)
+        q[j] = new
+        delta = new - old
+        return 1.0, math.cos(delta), math.sin(delta)
+    num = 0.0 + w * (ax * (tx - ex) + ay * (ty - ey) + az * (tz - ez))
+    den = 0.0 + w
+    if den <= 0.0:
+        return 0.0, 0.0, 0.0
+    new = min(max(old + num / den, lower), upper)
+    q[j] = new
+    return 0.0, new - old, 0.0
+
+
+def _rotation(a: Vec3, c: float, s: float):
+    """The rotation (row-major) about unit ``a`` by the angle of cosine ``c`` and sine ``s``."""
+    ax, ay, az = a
+    t = 1.0 - c
+    return (
+        t * ax * ax + c, t * ax * ay - s * az, t * ax * az + s * ay,
+        t * ax * ay + s * az, t * ay * ay + c, t * ay * az - s * ax,
+        t * ax * az - s * ay, t * ay * az + s * ax, t * az * az + c,
+    )  # fmt: skip
+
+
+def sweep_root_first_point(kernel: Kernel, problem: Problem, q: list[float]) -> list[Vec3]:
+    """:func:`~robopose.solver.ccd.sweep_root_first` for one point target."""
+    pos, axes, e = _start(kernel, problem, q)
+    target, w = problem.points[0], problem.weights[0]
+    for j, below in zip(problem.active, problem.below):
+        p, a = pos[j], axes[j]
+        turns, c, s = _best(kernel, q, j, a, p, e, target, w)
+        if not turns:
+            dx, dy, dz = a[0] * c, a[1] * c, a[2] * c
+            e = (e[0] + dx, e[1] + dy, e[2] + dz)
+            for i in below:
+                x, y, z = pos[i]
+                pos[i] = (x + dx, y + dy, z + dz)
+            continue
+        if c == 1.0 and s == 0.0:
+            continue
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = _rotation(a, c, s)
+        px, py, pz = p
+        x, y, z = e[0] - px, e[1] - py, e[2] - pz
+        e = (px + r0 * x + r1 * y + r2 * z, py + r3 * x + r4 * y + r5 * z, pz + r6 * x + r7 * y + r8 * z)
+        for i in below:
+            x, y, z = pos[i]
+            x, y, z = x - px, y - py, z - pz
+            pos[i] = (px + r0 * x + r1 * y + r2 * z, py + r3 * x + r4 * y + r5 * z,
+                      pz + r6 * x + r7 * y + r8 * z)  # fmt: skip
+            x, y, z = axes[i]
+            # 0.0 + as the general sweep's turn about the origin, for the same signed zeros
+            axes[i] = (0.0 + r0 * x + r1 * y + r2 * z, 0.0 + r3 * x + r4 * y + r5 * z,
+                       0.0 + r6 * x + r7 * y + r8 * z)  # fmt: skip
+    kernel.complete(q)
+    return [e]
+
+
+def sweep_tip_first_point(kernel: Kernel, problem: Problem, q: list[float]) -> list[Vec3]:
+    """:func:`~robopose.solver.ccd.sweep_tip_first` for one point target."""
+    pos, axes, e = _start(kernel, problem, q)
+    target, w = problem.points[0], problem.weights[0]
+    for j in reversed(problem.active):
+        p, a = pos[j], axes[j]
+        turns, c, s = _best(kernel, q, j, a, p, e, target, w)
+        if not turns:
+            e = (e[0] + a[0] * c, e[1] + a[1] * c, e[2] + a[2] * c)
+        elif c != 1.0 or s != 0.0:
+            r0, r1, r2, r3, r4, r5, r6, r7, r8 = _rotation(a, c, s)
+            px, py, pz = p
+            x, y, z = e[0] - px, e[1] - py, e[2] - pz
+            e = (px + r0 * x + r1 * y + r2 * z, py + r3 * x + r4 * y + r5 * z, pz + r6 * x + r7 * y + r8 * z)
+    kernel.complete(q)
+    return [e]
