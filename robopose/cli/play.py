@@ -253,6 +253,18 @@ def _loop(text: str | None):
 
 def preflight(arm, animation, args: argparse.Namespace):
     """The animation to play after the pre-flight check, or ``None`` when it must not play."""
+    from robopose.motion import PathError
+
+    try:
+        return _checked(arm, animation, args)
+    except PathError as exc:  # a straight line the arm cannot follow: found, nothing moved
+        print(f"pre-flight: {exc}", file=sys.stderr)
+        print("refusing to play a straight-line segment the arm cannot follow", file=sys.stderr)
+        return None
+
+
+def _checked(arm, animation, args: argparse.Namespace):
+    """:func:`preflight`'s checks: collisions, then limits and caps (retimed with --retime)."""
     from robopose.cli.collision_report import refuse_colliding
     from robopose.motion import check, retime
 

@@ -55,9 +55,10 @@ def _first_contact(arm: Arm, guard: CollisionGuard, what: str, path, rate_hz: fl
                    from_contact: bool) -> str | None:
     """The first contact of ``path`` as one line naming ``what``, time, pair and depth."""
     tree = arm.tree
-    timeline = path.timeline if isinstance(path, Animation) else path
+    # An animation is sampled as a whole, so its straight-line segments are checked as played.
     # check_collisions reads only .duration and .sample_many(times) of what it is given, though
     # it is annotated with the two motion types; _AsCommanded has both.
+    timeline = path
     report = check_collisions(arm, _AsCommanded(timeline, tree.lower, tree.upper),  # type: ignore[arg-type]
                               rate_hz, guard.margin, guard.checker)
     for span in report.spans:

@@ -137,6 +137,17 @@ def test_robopose_check_reports_a_line_out_of_reach_with_time_and_distance(tmp_p
     assert " s, " in out and " m along the " in out
 
 
+def test_robopose_play_refuses_a_line_out_of_reach_before_it_moves(tmp_path, capsys):
+    text = FILE.replace("down: {{joint1: 0.6, joint2: 0.2, joint3: 0.2, joint4: 0.95}}",
+                        "down: {{joint1: 0.649, joint2: -1.421, joint3: -0.204, joint4: -0.335}}")
+    text = text.replace("above: {{joint1: 0.6, joint2: -0.2, joint3: 0.1, joint4: 1.0}}",
+                        "above: {{joint1: 0.663, joint2: 0.918, joint3: 0.328, joint4: -0.369}}")
+    path = write(tmp_path, text)
+    assert main(["play", str(CONFIGS / "openmanipulator_x.yaml"), str(path), "--virtual"]) == 1
+    captured = capsys.readouterr()
+    assert "leaves the reachable space" in captured.err and "playing" not in captured.out
+
+
 def test_the_example_loads_with_the_arm_it_names():
     anim = load_animation(EXAMPLE)
     assert sorted(anim.paths) == [1, 4, 5, 6, 9]
