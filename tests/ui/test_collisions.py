@@ -207,7 +207,8 @@ def test_keying_a_pose_dragged_into_the_table_is_marked_by_the_pre_flight():
     s = omx_state()
     lay = strip_layout(s)
     ruler = (round(lay.time_to_x(2.0, s.timeline.span())), lay.ruler_y + 5)
-    drag, frames = knob_drag(s, "joint2", 2.4)
+    frames = knob_drag(s, "joint2", 2.4)[1]
+    drag = []  # made once the key is there: the dope sheet it brings shrinks the 3D view
 
     def script(frame, state):
         if frame == 0:  # a key at 0 s from home
@@ -216,7 +217,9 @@ def test_keying_a_pose_dragged_into_the_table_is_marked_by_the_pre_flight():
             post(pygame.MOUSEBUTTONDOWN, pos=ruler, button=1)
             post(pygame.MOUSEBUTTONUP, pos=ruler, button=1)
         elif frame - 2 < frames:  # the upper arm swung down through the table
-            drag(frame - 2, state)
+            if not drag:
+                drag.append(knob_drag(state, "joint2", 2.4)[0])
+            drag[0](frame - 2, state)
         elif frame == frames + 2:  # keyed there
             post(pygame.KEYDOWN, key=pygame.K_i, mod=0, unicode="i")
 
