@@ -143,8 +143,10 @@ def test_enter_ends_a_recording_by_hand_and_the_motion_comes_back(served, tmp_pa
     assert joint2[-1] == pytest.approx(0.3, abs=slack)
     keys = yaml.safe_load(out.read_text())["keyframes"]
     samples = int(terminal.text.split(" samples at ")[0].rsplit(" ", 1)[1])
-    # the hand turns the horn in steps of up to 4°, each a corner the keys follow
-    assert 4 <= sum("joint2" in k["pose"] for k in keys) < samples / 2
+    # the hand turns the horn in 40 steps of up to 4°, each a corner the keys may follow; how
+    # many samples a step spans depends on how fast this machine runs the recorder
+    joint2_keys = sum("joint2" in k["pose"] for k in keys)
+    assert 4 <= joint2_keys <= 2 * 40 + 2 and joint2_keys < samples
     assert sum("joint1" in k["pose"] for k in keys) == 2
 
 
