@@ -25,7 +25,7 @@ import numpy as np
 import robopose
 from robopose.config.animation_file import load_animation
 from robopose.model.kinematics import forward
-from robopose.motion.cartesian import SOLVE_TOLERANCE, LinePath, solve_line, time_law
+from robopose.motion.cartesian import SOLVE_TOLERANCE, LinePath, forget_solved_lines, solve_line, time_law
 
 try:
     from benchmarks.timing import median_time
@@ -48,7 +48,7 @@ def _lines(animation):
 
 
 def tracker(animation) -> list[np.ndarray]:
-    solve_line.cache_clear()
+    forget_solved_lines()
     return [solve_line(animation.timeline, segment, LinePath(path.effector)).sample(times)
             for segment, path, times, _, _ in _lines(animation)]
 

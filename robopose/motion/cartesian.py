@@ -213,15 +213,37 @@ def _goal(goals: Goals, k: int) -> Goal:
                 None if goals.frames is None else goals.frames[k])
 
 
-@functools.lru_cache(maxsize=64)
 def solve_line(timeline: Timeline, segment: int, path: LinePath,
                rate_hz: float = LINE_RATE_HZ) -> SolvedLine:
     """Solve segment ``segment`` of ``timeline`` as a straight line of ``path.effector``.
 
     Raises :class:`PathError` where the line leaves the reachable space or a joint would
-    jump by more than :data:`MAX_STEP` between two samples. Kept per arguments, so sampling
-    the same timeline again interpolates the kept solution.
+    jump by more than :data:`MAX_STEP` between two samples. The outcome is kept per
+    arguments, a failure as well as a solution, so sampling the same timeline again (every
+    frame of the editor, every chunk of the player) neither solves nor fails slowly again.
     """
+    outcome = _line_outcome(timeline, segment, path, rate_hz)
+    if isinstance(outcome, PathError):
+        raise outcome.with_traceback(None)  # the kept error, its traceback never growing
+    return outcome
+
+
+@functools.lru_cache(maxsize=64)
+def _line_outcome(timeline: Timeline, segment: int, path: LinePath,
+                  rate_hz: float) -> SolvedLine | PathError:
+    try:
+        return _solved_line(timeline, segment, path, rate_hz)
+    except PathError as exc:
+        return exc.with_traceback(None)  # kept without its frames
+
+
+def forget_solved_lines() -> None:
+    """Drop every kept line outcome (for measuring a cold solve)."""
+    _line_outcome.cache_clear()
+
+
+def _solved_line(timeline: Timeline, segment: int, path: LinePath,
+                 rate_hz: float) -> SolvedLine:
     line = _Line(timeline, segment, path)
     tree = timeline.tree
     reach = tree.reach

@@ -328,3 +328,15 @@ def test_live_mode_stops_short_of_the_table_and_says_why(rig):
         state = rig.frame()
     assert state.message == "live mode: following again"
     assert state.commanded.q == pytest.approx(rig.pose.q, abs=1e-3)
+
+
+def test_playback_on_the_bus_refuses_a_straight_line_the_arm_cannot_follow(rig, tmp_path):
+    from tests.ui.test_timeline_lines import unreachable_line
+
+    connected(rig)
+    goals = [rig.ports.bus[i].get("Goal Position") for i in rig.session.link.ids]
+    rig.state = apply_hardware(rig.state, hs.PlayOnBus())
+    state = rig.frame(unreachable_line(tmp_path))
+    assert not state.playing and rig.session.bus_run is None
+    assert state.message.startswith("pre-flight: ") and "leaves the reachable space" in state.message
+    assert [rig.ports.bus[i].get("Goal Position") for i in rig.session.link.ids] == goals

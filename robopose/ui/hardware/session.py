@@ -37,7 +37,7 @@ from robopose.drivers import release as release_joints
 from robopose.drivers.recorder import RecordBuffer, RecordingEnd, recorded_joints
 from robopose.errors import BusError, PortLost, ServoMismatch
 from robopose.model import Arm, Pose
-from robopose.motion import Animation, check
+from robopose.motion import Animation, PathError, check
 from robopose.ui import effects as fx
 from robopose.ui.hardware.calibration_session import Calibrator
 from robopose.ui.hardware.playback import BusRun
@@ -304,7 +304,10 @@ class HardwareSession:
         if animation.tree.names != self.arm.tree.names:
             return replace(state, message="the animation is for another joint structure; "
                            "reconnect first")
-        report = check(self.arm, animation)
+        try:
+            report = check(self.arm, animation)
+        except PathError as exc:  # as robopose play: a line the arm cannot follow does not go out
+            return replace(state, message=f"pre-flight: {exc}")
         if not report.ok:  # as robopose play: a motion over the caps does not go out
             return replace(state, message=f"pre-flight: {len(report.excesses)} excess(es) "
                            "over the caps; Ctrl+R retimes them")

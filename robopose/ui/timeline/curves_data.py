@@ -14,9 +14,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from robopose.model import Arm
-from robopose.motion import Timeline
+from robopose.motion import Animation, Timeline
 from robopose.motion.mimic_limits import caps
 from robopose.ui.timeline.dope_cells import key_table
+from robopose.ui.timeline.played import played_samples
 
 SAMPLES = 240  # samples across the shown time
 
@@ -33,13 +34,14 @@ class Curves:
     acceleration: np.ndarray | None = None
 
 
-def sample_curves(timeline: Timeline, joints: tuple[str, ...], start: float, span: float,
+def sample_curves(animation: Animation, joints: tuple[str, ...], start: float, span: float,
                   derivatives: bool, count: int = SAMPLES) -> Curves:
-    """``joints`` sampled ``count`` times across ``[start, start + span]`` [s]."""
+    """``joints`` sampled ``count`` times across ``[start, start + span]`` [s], as played
+    (straight-line segments as solved, :mod:`robopose.ui.timeline.played`)."""
     times = np.linspace(start, start + span, count)
-    columns = [timeline.tree.index(n) for n in joints]
-    values = timeline.sample_many(times)[:, columns] if len(timeline) else np.zeros(
-        (count, len(joints)))
+    columns = [animation.tree.index(n) for n in joints]
+    values = played_samples(animation, times)[:, columns] if len(animation.timeline) else \
+        np.zeros((count, len(joints)))
     if not derivatives:
         return Curves(joints, times, values)
     velocity = np.asarray(np.gradient(values, times, axis=0))

@@ -160,7 +160,7 @@ def draw_curves(surface: pygame.Surface, ts: TimelineState, lay: SheetLayout,
                 TEXT, theme.text_dim)
         return
     start, span = window(ts)
-    curves = sample_curves(ts.timeline, joints, start, span, ts.sheet.derivatives)
+    curves = sample_curves(ts.animation, joints, start, span, ts.sheet.derivatives)
     clip = surface.get_clip()
     surface.set_clip(rect)
     _values(surface, ts, cl, curves, lay, start, span, theme)

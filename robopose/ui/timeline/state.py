@@ -21,6 +21,8 @@ from robopose.motion import (
     Interpolation,
     Keyframe,
     PartialPose,
+    PathError,
+    PathFailure,
     PoseLibrary,
     PreflightReport,
     Quantity,
@@ -31,6 +33,7 @@ from robopose.motion.collision_check import CollisionReport, check_collisions
 from robopose.ui.editor.collisions import checker_for
 from robopose.ui.effects import FileEffect
 from robopose.ui.timeline.dope_state import Marker, SheetState
+from robopose.ui.timeline.played import line_failure, played_pose
 from robopose.ui.timeline.transport import Transport
 
 HISTORY_LIMIT = 200  # undo steps kept
@@ -77,10 +80,11 @@ class Mark:
     quantity: Quantity | None
     label: str
     detail: str
+    line: bool = False  # a straight-line segment the arm cannot follow (``quantity`` None)
 
     @property
     def collision(self) -> bool:
-        return self.quantity is None
+        return self.quantity is None and not self.line
 
 
 class TimelineQuestion(Enum):
@@ -161,7 +165,7 @@ class TimelineState:
         """The interpolated pose under the playhead, or None without key frames."""
         if not len(self.timeline):
             return None
-        return self.timeline.sample(self.playhead)
+        return played_pose(self.animation, self.playhead)
 
     def onion_poses(self) -> tuple[Pose, ...]:
         """The previous and next key poses around the playhead (for faint ghosts)."""
@@ -171,7 +175,7 @@ class TimelineState:
         before = [k for k in keys if k.time < self.playhead - 1e-9]
         after = [k for k in keys if k.time > self.playhead + 1e-9]
         times = ([before[-1].time] if before else []) + ([after[0].time] if after else [])
-        return tuple(self.timeline.sample(t) for t in times)
+        return tuple(played_pose(self.animation, t) for t in times)
 
     def span(self) -> float:
         """The stretch of time the strip shows [s], from 0."""
@@ -209,11 +213,25 @@ def collision_marks(report: CollisionReport, timeline: Timeline) -> tuple[Mark, 
     return tuple(out)
 
 
+def line_mark(failure: PathError, timeline: Timeline) -> Mark:
+    """A straight line the arm cannot follow placed on the strip: its segment, from where it
+    fails to the segment's end."""
+    end = timeline[failure.segment + 1].time
+    joint = failure.joint or failure.effector
+    what = "flips" if failure.failure is PathFailure.DISCONTINUOUS else "leaves the reach"
+    return Mark(failure.segment, failure.time, max(end, failure.time), joint, None,
+                f"line of {failure.effector} {what}", str(failure), line=True)
+
+
 def preflight(arm: Arm, animation: Animation) -> tuple[PreflightReport | None, tuple[Mark, ...]]:
     """The pre-flight report and marks of ``animation`` on ``arm`` (none without two keys):
-    the limit and cap excesses, then, for an arm with collision geometry, the contacts."""
+    the limit and cap excesses, then, for an arm with collision geometry, the contacts; for a
+    straight-line segment the arm cannot follow, no report and that line's mark alone."""
     if len(animation.timeline) < 2 or animation.tree.names != arm.tree.names:
         return None, ()
+    failure = line_failure(animation)
+    if failure is not None:  # no motion to check past it: the line is what to fix first
+        return None, (line_mark(failure, animation.timeline),)
     report = check(arm, animation, MARK_RATE_HZ)
     marks = marks_of(report, animation.timeline)
     if arm.collision is not None:

@@ -53,12 +53,14 @@ def _header(surface: pygame.Surface, ts: TimelineState, lay: StripLayout, theme:
                          border_radius=3)
         pr.text(surface, f"render {done}/{total}", (bx - 8, y), TEXT, theme.label,
                 anchor="midright")
-    elif ts.report is not None:
+    elif ts.report is not None or ts.marks:
         hits = sum(m.collision for m in ts.marks)
-        excesses = len(ts.marks) - hits
+        lines = sum(m.line for m in ts.marks)
+        excesses = len(ts.marks) - hits - lines
         ok = not ts.marks
         problems = ([f"{excesses} excess(es), Ctrl+R retimes"] if excesses else []) + \
-            ([f"{hits} collision(s)"] if hits else [])
+            ([f"{hits} collision(s)"] if hits else []) + \
+            (["a straight line the arm cannot follow"] if lines else [])
         text = "pre-flight ok" if ok else "pre-flight: " + "; ".join(problems)
         pr.text(surface, text, (lay.x + lay.width - lay.right, y), TEXT,
                 theme.effector if ok else theme.at_limit, anchor="midright")

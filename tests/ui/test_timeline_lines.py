@@ -1,0 +1,134 @@
+"""Straight-line segments in the editor: the playhead, the ghosts and the curves show the joint
+values solved along the line, not the joint-space curve between the keys; a line the arm cannot
+follow opens, is marked on the strip and named in the status, and the editor keeps running."""
+
+from dataclasses import replace
+
+import numpy as np
+import pygame
+import pytest
+
+from robopose.config.animation_file import load_animation
+from robopose.model.kinematics import forward
+from robopose.ui.state import initial_state
+from robopose.ui.timeline.curves_data import sample_curves
+from robopose.ui.timeline.panel import strip_layout
+from robopose.ui.timeline.state import initial_timeline
+
+from .dope_support import drive, press, release
+from .timeline_support import OMX_FILE, omx_arm
+
+LINE = """\
+version: 2
+arm: {arm}
+poses:
+  above: {{joint1: {above}}}
+  down: {{joint1: {down}}}
+keyframes:
+- time: 0.0
+  pose: above
+- time: 1.0
+  pose: above
+  interpolation: ease
+  path: {{line: end_effector}}
+- time: 2.5
+  pose: down
+"""
+REACHABLE = ("0.6, joint2: -0.2, joint3: 0.1, joint4: 1.0", "0.6, joint2: 0.2, joint3: 0.2, joint4: 0.95")
+# two poses whose straight line between the gripper's points passes out of the arm's reach
+OUT_OF_REACH = ("0.663, joint2: 0.918, joint3: 0.328, joint4: -0.369",
+                "0.649, joint2: -1.421, joint3: -0.204, joint4: -0.335")
+
+
+def line_file(tmp_path, poses=REACHABLE):
+    path = tmp_path / "line.yaml"
+    path.write_text(LINE.format(arm=OMX_FILE, above=poses[0], down=poses[1]))
+    return path
+
+
+def unreachable_line(tmp_path):
+    return load_animation(line_file(tmp_path, OUT_OF_REACH), omx_arm())
+
+
+def opened(path):
+    arm = omx_arm()
+    animation = load_animation(path, arm)
+    return replace(initial_state(arm), timeline=initial_timeline(arm, animation, path=path,
+                                                                 arm_file=arm.source))
+
+
+def scrubbed_to(state, t):
+    """The state after a click on the strip's ruler at ``t`` [s], through the real loop."""
+    lay = strip_layout(state)
+    x = round(lay.time_to_x(t, state.timeline.span()))
+    _, result = drive(state, [lambda: (press(x, lay.ruler_y + 5), release(x, lay.ruler_y + 5)),
+                              None])
+    return result.state
+
+
+def test_scrubbing_a_straight_segment_shows_the_arm_on_the_line(tmp_path):
+    state = opened(line_file(tmp_path))
+    out = scrubbed_to(state, 1.75)
+    ts = out.timeline
+    t = ts.playhead
+    assert 1.5 < t < 2.0
+    animation, tree = ts.animation, ts.animation.tree
+    on_line = animation.sample(t)
+    joint_space = animation.timeline.sample(t)
+    assert np.abs(on_line.q - joint_space.q).max() > 1e-3  # the two differ here
+    assert ts.pose_at_playhead().q == pytest.approx(on_line.q, abs=1e-12)
+    assert out.doc.pose.q == pytest.approx(on_line.q, abs=1e-9)
+    start, end = (forward(tree, animation.sample(s).q)["end_effector"] for s in (1.0, 2.5))
+    point = forward(tree, out.doc.pose.q)["end_effector"]
+    along = end - start
+    off = np.linalg.norm(np.cross(point - start, along)) / np.linalg.norm(along)
+    assert off <= 1e-4 * tree.reach
+    assert not ts.marks  # the line is followed: nothing to mark
+
+
+def test_the_curves_view_plots_the_joint_values_solved_along_the_line(tmp_path):
+    ts = opened(line_file(tmp_path)).timeline
+    curves = sample_curves(ts.animation, ("joint2", "joint3"), 0.0, 2.5, derivatives=True)
+    inside = (curves.times > 1.05) & (curves.times < 2.45)
+    solved = ts.animation.sample_many(curves.times)[:, [1, 2]]
+    assert curves.values == pytest.approx(solved, abs=1e-12)
+    joint_space = ts.animation.timeline.sample_many(curves.times)[:, [1, 2]]
+    assert np.abs(curves.values[inside] - joint_space[inside]).max() > 1e-3
+
+
+def test_a_line_out_of_reach_opens_marked_and_the_editor_runs_on(tmp_path):
+    state = opened(line_file(tmp_path, OUT_OF_REACH))
+    ts = state.timeline
+    (mark,) = ts.marks
+    assert mark.line and not mark.collision and mark.segment == 1
+    assert 1.0 < mark.start <= mark.end == 2.5
+    assert mark.label == "line of end_effector leaves the reach"
+    assert "leaves the reachable space" in mark.detail and " m along the " in mark.detail
+    out = scrubbed_to(state, 2.0)  # drawn, scrubbed and drawn again without an error
+    ts = out.timeline
+    # with no motion solved past the failure, the playhead shows the joint-space curve
+    assert ts.pose_at_playhead().q == pytest.approx(
+        ts.animation.timeline.sample(ts.playhead).q)
+    curves = sample_curves(ts.animation, ("joint2",), 0.0, 2.5, derivatives=False)
+    assert np.isfinite(curves.values).all()
+
+
+def test_the_status_line_names_the_line_the_arm_cannot_follow(tmp_path):
+    from robopose.ui.draw.style import DEFAULT_THEME
+    from robopose.ui.timeline import view
+
+    state = opened(line_file(tmp_path, OUT_OF_REACH))
+    said = []
+    real_text = view.pr.text
+
+    def text(surface, words, *args, **kwargs):
+        said.append(words)
+        return real_text(surface, words, *args, **kwargs)
+
+    surface = pygame.Surface((1280, 800))
+    view.pr.text = text
+    try:
+        view.draw_timeline(surface, state.timeline, strip_layout(state), DEFAULT_THEME)
+    finally:
+        view.pr.text = real_text
+    assert "pre-flight: a straight line the arm cannot follow" in said
