@@ -28,6 +28,9 @@ from robopose.ui.timeline.state import Focus, TimelineQuestion, TimelineState, i
 PANEL_WIDTH = 300  # [px] the side panel on the right
 STATUS_HEIGHT = 28  # [px] the status bar at the bottom
 TIMELINE_HEIGHT = 150  # [px] the timeline strip under the viewport
+# [px] the menu bar and toolbar drawn over the viewport's top (ui/chrome/layout.py: 6 px in,
+# a 24 px bar, 4 px, a 26 px toolbar), and 4 px under them: the arm is framed below them
+CHROME_HEIGHT = 64
 UNREACHABLE = 0.01  # a target left farther than this fraction of the arm's reach is unreachable
 
 
@@ -206,7 +209,7 @@ def framed(camera: Camera, tree: JointTree, poses: list[Pose],
     # Half the reach around the base, so a folded arm still has room to move in view.
     r = 0.5 * max(tree.reach, 1e-3)
     points.append(np.array([[r, 0, 0], [-r, 0, 0], [0, r, 0], [0, -r, 0], [0, 0, r]]))
-    return camera.fit(np.vstack(points), margin=0.1)
+    return camera.fit(np.vstack(points), margin=0.1, top=CHROME_HEIGHT)
 
 
 def initial_state(

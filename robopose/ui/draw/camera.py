@@ -210,8 +210,9 @@ class Camera:
     def resized(self, width: int, height: int) -> Camera:
         return replace(self, width=int(width), height=int(height))
 
-    def fit(self, points, margin: float = 0.08) -> Camera:
-        """This camera centred and zoomed so every point [m] fits with ``margin`` (fraction) to spare."""
+    def fit(self, points, margin: float = 0.08, top: float = 0.0) -> Camera:
+        """This camera centred and zoomed so every point [m] fits with ``margin`` (fraction) to
+        spare, below the top ``top`` px of the view (which something is drawn over)."""
         p = np.asarray(points, dtype=float).reshape(-1, 3)
         if len(p) == 0:
             return self
@@ -224,8 +225,9 @@ class Camera:
             + right * (u.min() + span_u / 2)
             + up * (w.min() + span_w / 2)
         )
+        top = min(max(float(top), 0.0), 0.5 * self.height)
         usable_w = self.width * (1 - 2 * margin)
-        usable_h = self.height * (1 - 2 * margin)
+        usable_h = (self.height - top) * (1 - 2 * margin)
         # A flat or single-point set still gets a finite zoom: at least 1 mm fills the view.
         scale = min(usable_w / max(span_u, 1e-3), usable_h / max(span_w, 1e-3))
         radius = float(np.max(np.linalg.norm(p - centre, axis=1)))
@@ -245,7 +247,8 @@ class Camera:
                 off = np.abs(fitted.project(p) - np.array([cx, cy])).max(axis=0)
                 over = max(2 * off[0] / usable_w, 2 * off[1] / usable_h, 1e-9)
                 fitted = replace(fitted, scale=fitted.scale / over)
-        return fitted
+        # The picture's middle moves to the middle of what is left under the top strip.
+        return fitted.pan(0.0, top / 2) if top else fitted
 
 
 def plane_normal(axes: np.ndarray, tol: float = 1e-6) -> np.ndarray | None:

@@ -5,6 +5,9 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
+import numpy as np
+
+from robopose.model import Pose
 from robopose.motion import Animation
 from robopose.ui import effects as fx
 from robopose.ui.document import Document
@@ -12,6 +15,7 @@ from robopose.ui.draw.camera import ViewPreset
 from robopose.ui.editor import editing, posing
 from robopose.ui.state import EditorState, Question, SolverStatus, framed
 from robopose.ui.timeline import files as tf
+from robopose.ui.timeline.played import played_samples
 from robopose.ui.timeline.state import rebase
 
 AUTOSAVE_PERIOD = 10.0  # [s] between recovery-file writes while there are unsaved edits
@@ -36,11 +40,12 @@ def fit_view(state: EditorState) -> EditorState:
 def frame_animation(state: EditorState, samples: int = 32) -> EditorState:
     """The camera zoomed to show the arm all through the animation on the timeline (at
     ``samples`` + 1 evenly spaced times) and the targets."""
-    motion = state.timeline.timeline
-    if len(motion) == 0:
+    animation = state.timeline.animation
+    if len(animation.timeline) == 0:
         return state
-    poses = [motion.sample(motion.duration * k / samples).clip(state.tree)
-             for k in range(samples + 1)]
+    times = animation.duration * np.arange(samples + 1) / samples
+    poses = [Pose(state.tree.names, q, tree=state.tree).clip(state.tree)
+             for q in played_samples(animation, times)]
     camera = framed(state.camera, state.tree, poses, [t.position for t in state.doc.targets])
     return replace(state, camera=camera)
 
