@@ -49,8 +49,8 @@ def sweep_orders(ordering: Ordering) -> tuple[Ordering, Ordering]:
     return ordering, ordering
 
 
-def plan(kernel: Kernel, problem: Problem, ordering: Ordering, warm: bool, restarts: int,
-         turn: bool) -> Iterator[Attempt]:
+def plan(kernel: Kernel, problem: Problem, ordering: Ordering, warm: bool,
+         restarts: int) -> Iterator[Attempt]:
     """The attempts of :func:`~robopose.solver.solve`, made lazily (the common case of a first
     attempt that converges pays for nothing else).
 
@@ -58,7 +58,8 @@ def plan(kernel: Kernel, problem: Problem, ordering: Ordering, warm: bool, resta
     (and, for ``ALTERNATE``, in the other). Restarts cycle through :data:`RESTART_CYCLE`: the
     half-turned and near-best ones only polish, since a CCD sweep would turn the root back to
     face the targets, into the basin earlier attempts fell into; random ones alternate the
-    orders. Without ``turn`` (no joint to turn) a random start takes the half-turned one's place.
+    orders. Without a joint to turn (:func:`flip_joint`) a random start takes the half-turned
+    one's place.
     """
     first, other = sweep_orders(ordering)
     if warm:
@@ -68,6 +69,7 @@ def plan(kernel: Kernel, problem: Problem, ordering: Ordering, warm: bool, resta
         yield Attempt(Seed.START, other)
     if problem.unreachable(kernel):
         return
+    turn = flip_joint(kernel, problem) is not None
     cycle = RESTART_CYCLE if turn else tuple(Seed.RANDOM if s is Seed.TURNED else s for s in RESTART_CYCLE)
     for n in range(restarts):
         kind = cycle[n % len(cycle)]

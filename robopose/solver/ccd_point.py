@@ -94,15 +94,21 @@ def sweep_root_first_point(kernel: Kernel, problem: Problem, q: list[float]) -> 
         px, py, pz = p
         x, y, z = e[0] - px, e[1] - py, e[2] - pz
         e = (px + r0 * x + r1 * y + r2 * z, py + r3 * x + r4 * y + r5 * z, pz + r6 * x + r7 * y + r8 * z)
+        seen = turned = None
         for i in below:
             x, y, z = pos[i]
             x, y, z = x - px, y - py, z - pz
             pos[i] = (px + r0 * x + r1 * y + r2 * z, py + r3 * x + r4 * y + r5 * z,
                       pz + r6 * x + r7 * y + r8 * z)  # fmt: skip
-            x, y, z = axes[i]
-            # 0.0 + as the general sweep's turn about the origin, for the same signed zeros
-            axes[i] = (0.0 + r0 * x + r1 * y + r2 * z, 0.0 + r3 * x + r4 * y + r5 * z,
-                       0.0 + r6 * x + r7 * y + r8 * z)  # fmt: skip
+            axis = axes[i]
+            if axis != seen:  # parallel joints share their axis: turned once (equal, signed zeros aside)
+                seen = axis
+                x, y, z = axis
+                # 0.0 + as the general sweep's turn about the origin: never a negative zero, so
+                # axes that differ only in their zeros' signs turn to the very same tuple
+                turned = (0.0 + r0 * x + r1 * y + r2 * z, 0.0 + r3 * x + r4 * y + r5 * z,
+                          0.0 + r6 * x + r7 * y + r8 * z)  # fmt: skip
+            axes[i] = turned
     kernel.complete(q)
     return [e]
 

@@ -108,7 +108,7 @@ def _prepare(
     """The tree's kernel, the problem, and the start pose clipped into the limits as a complete list."""
     kernel = kernel_for(tree)
     values: list[float] = tree.check_pose(start_pose).tolist()
-    q = [min(max(v, lo), hi) for v, lo, hi in zip(values, kernel.lower, kernel.upper)]
+    q = list(map(min, map(max, values, kernel.lower), kernel.upper))
     angle_length = tol / angle_tol if tol > 0.0 else 1.0
     return kernel, Problem(tree, kernel, targets, weights, angle_length), kernel.complete(q)
 
@@ -221,22 +221,24 @@ def solve(
     # without orientation terms the worst distance is at hand
     warm = polish_steps is not None and (_warm(problem, e, radius, tree.reach) if problem.frames
                                          else worst <= radius * tree.reach)
-    flip = flip_joint(kernel, problem)
+    flip: int | None = None  # the joint a half-turned restart turns, found when one is made
     one_point = applies(problem)  # one point target: the sweeps and the polish of ccd_point, polish_point
     point = one_point and feasible is None
     rng: random.Random | None = None
     best_q, best_cost, best_e, iterations, repeats = start, math.inf, e, 0, 0
     best_ok = False  # whether the best pose keeps the clearance (always, without avoidance)
     tried = 0
-    for attempt in plan(kernel, problem, options.ordering, warm, options.restarts, flip is not None):
+    for attempt in plan(kernel, problem, options.ordering, warm, options.restarts):
         tried += 1
         if attempt.start is Seed.START:
             q = list(start)
         else:
             rng = rng or random.Random(options.seed)
             q = random_pose(kernel, rng)
-            if attempt.start is Seed.TURNED and flip is not None:
-                q[flip] = half_turn(kernel, flip, best_q[flip])
+            if attempt.start is Seed.TURNED:  # planned only when there is a joint to turn
+                flip = flip_joint(kernel, problem) if flip is None else flip
+                if flip is not None:
+                    q[flip] = half_turn(kernel, flip, best_q[flip])
             elif attempt.start is Seed.NEAR_BEST:
                 q = near(kernel, best_q, rng)
             kernel.complete(q)

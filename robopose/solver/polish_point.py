@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 
-from robopose.solver.kernel import REVOLUTE, Kernel, Vec3
+from robopose.solver.kernel import Kernel, Vec3
 from robopose.solver.polish import INITIAL_DAMPING, STATIONARY, TAU, wraps
 from robopose.solver.problem import Problem
 
@@ -53,8 +53,7 @@ def polish_point(kernel: Kernel, problem: Problem, q: list[float], tol: float, m
     :func:`applies` to; the same arguments (but ``feasible``) and the same result:
     ``(cost [m²], worst [m], steps, positions [m])``."""
     lower, upper, wrap_kind = kernel.lower, kernel.upper, kernel.wrap_kind
-    active = problem.active
-    revolute = [kernel.kind[j] == REVOLUTE for j in active]
+    active, revolute = problem.active, problem.revolute
     has_followers = bool(kernel.mimic.followers)
     joint, (ox, oy, oz) = problem.anchors[0]
     tx, ty, tz = problem.points[0]
@@ -85,6 +84,7 @@ def polish_point(kernel: Kernel, problem: Problem, q: list[float], tol: float, m
         rx, ry, rz = w * (tx - ex), w * (ty - ey), w * (tz - ez)
         cols: list[Vec3] = []
         scale = 0.0
+        bound = False  # some joint on a limit, which the active set may have to hold
         for j, turns in zip(active, revolute):
             ax, ay, az = axes[j]
             if turns:
@@ -95,13 +95,15 @@ def polish_point(kernel: Kernel, problem: Problem, q: list[float], tol: float, m
                 cx, cy, cz = w * ax, w * ay, w * az
             cols.append((cx, cy, cz))
             scale += cx * cx + cy * cy + cz * cz
+            v = q[j]
+            if v <= lower[j] or v >= upper[j]:
+                bound = True
         scale = scale / count or 1.0
-        bound = [f for f, j in enumerate(active) if q[j] <= lower[j] or q[j] >= upper[j]]
         accepted = stationary = rejected = False
         while mu < 1e6 and not stationary:
             free = everything
             while True:
-                dq = _solve3([cols[f] for f in free] if bound else cols, rx, ry, rz, mu * scale)
+                dq = _solve3(cols if free is everything else [cols[f] for f in free], rx, ry, rz, mu * scale)
                 if dq is None or not bound:
                     break
                 pinned = [

@@ -8,7 +8,7 @@ from collections.abc import Mapping
 
 from robopose.errors import ModelError, UnknownNameError
 from robopose.model import JointTree
-from robopose.solver.kernel import FIXED, PRISMATIC, Kernel, Vec3
+from robopose.solver.kernel import FIXED, PRISMATIC, REVOLUTE, Kernel, Vec3
 from robopose.solver.orientation import chord_angle, direction_terms, orientation_terms
 from robopose.solver.target import Target
 
@@ -36,12 +36,14 @@ class Problem:
     ``below[n]`` the joint indices of the active joints in its subtree. ``members[n]`` is
     ``((joint, multiplier, targets it carries), ...)`` over the active joint and its followers
     that carry targets, and ``coupled[n]`` says whether any follower is among them (then the
-    joint's moves are worked out by :mod:`robopose.solver.coupled`).
+    joint's moves are worked out by :mod:`robopose.solver.coupled`); ``revolute[n]`` whether the
+    joint turns (else it slides).
     """
 
     __slots__ = (
         "active", "anchors", "angle_length", "below", "count", "coupled", "effectors", "frames",
-        "members", "names", "points", "reaches", "roots", "target_terms", "turns", "vectors", "weights",
+        "members", "names", "points", "reaches", "revolute", "roots", "target_terms", "turns", "vectors",
+        "weights",
     )  # fmt: skip
 
     def __init__(
@@ -65,7 +67,7 @@ class Problem:
                     self.points = tuple(plain)
                     (self.names, self.effectors, self.count, self.anchors, self.vectors, self.frames,
                      self.target_terms, self.weights, self.roots, self.active, self.reaches, self.turns,
-                     self.below, self.members, self.coupled) = shape
+                     self.below, self.members, self.coupled, self.revolute) = shape
                     return
         weights = weights or {}
         for name in weights:
@@ -120,7 +122,7 @@ class Problem:
         layout = kernel.layouts.get(key)
         if layout is None:
             layout = kernel.layouts[key] = _layout(kernel, self.effectors, live, self.target_terms)
-        self.active, self.reaches, self.turns, self.below, self.members, self.coupled = layout
+        self.active, self.reaches, self.turns, self.below, self.members, self.coupled, self.revolute = layout
         plain_points = not any(isinstance(t, Target) for t in targets.values())
         if not weights and plain_points and len(kernel.shapes) < SHAPES:
             kernel.shapes[self.names] = (
@@ -238,7 +240,8 @@ def _layout(kernel: Kernel, effectors: tuple[int, ...], live: tuple[bool, ...],
     below = tuple(
         tuple(i for i in active if j < i < kernel.subtree_end[j]) for j in active
     )
-    return tuple(active), tuple(reaches), tuple(turns), below, tuple(members), tuple(coupled)
+    revolute = tuple(kernel.kind[j] == REVOLUTE for j in active)
+    return tuple(active), tuple(reaches), tuple(turns), below, tuple(members), tuple(coupled), revolute
 
 
 def _terms(kernel: Kernel, effector: int, target: Target) -> tuple[tuple[Vec3, Vec3, float], ...]:
