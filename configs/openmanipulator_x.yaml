@@ -13,7 +13,7 @@ joints:
   - {name: gripper, parent: joint4, type: prismatic, axis: [0, 1, 0], xyz: [0.0817, 0.021, 0], limits: [-0.010, 0.019]}
   - {name: gripper_sub, parent: joint4, type: prismatic, axis: [0, -1, 0], xyz: [0.0817, -0.021, 0], limits: [-0.010, 0.019], mimic: {joint: gripper}}
 effectors:
-  - {name: end_effector, joint: joint4, point: [0.126, 0, 0]}
+  - {name: end_effector, joint: joint4, point: [0.126, 0, 0], axis: [1, 0, 0]}   # axis: the gripper's approach
   - {name: gripper, joint: gripper, point: [0, 0, 0]}
   - {name: gripper_sub, joint: gripper_sub, point: [0, 0, 0]}
 servos:

@@ -3,7 +3,8 @@
 # segment after it a straight line of the gripper's point, from this key's pose to the next
 # key's; the key's interpolation is the time law along it (ease: at rest at both ends). The
 # other segments move joint by joint. Keys at the ends of a line set every arm joint, so the
-# arm is at rest where a line starts and ends.
+# arm is at rest where a line starts and ends. The gripper's direction (the config's effector
+# axis) turns evenly along a line unless the path says `turn: free`.
 version: 2
 arm: ../configs/openmanipulator_x.yaml
 poses:
@@ -35,7 +36,8 @@ keyframes:
 - time: 5.9
   pose: above_pick
   interpolation: ease
-  path: {line: end_effector}    # across at the same height
+  path: {line: end_effector, turn: free}   # across at the same height; the point only: four
+                                # joints cannot hold the gripper's direction off their plane
 - time: 7.4
   pose: above_place
   interpolation: ease

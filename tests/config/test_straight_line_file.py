@@ -129,6 +129,7 @@ def test_robopose_check_reports_a_line_out_of_reach_with_time_and_distance(tmp_p
                         "down: {{joint1: 0.649, joint2: -1.421, joint3: -0.204, joint4: -0.335}}")
     text = text.replace("above: {{joint1: 0.6, joint2: -0.2, joint3: 0.1, joint4: 1.0}}",
                         "above: {{joint1: 0.663, joint2: 0.918, joint3: 0.328, joint4: -0.369}}")
+    text = text.replace("path: {{line: end_effector}}", "path: {{line: end_effector, turn: free}}")
     path = write(tmp_path, text)
     assert main(["check", str(CONFIGS / "openmanipulator_x.yaml"), str(path)]) == 1
     out = capsys.readouterr().out
@@ -193,6 +194,7 @@ def test_robopose_check_reports_a_flip_by_the_continuity_rule(tmp_path, capsys):
                         "above: {{joint1: 0.02, joint2: -1.2, joint3: 0.3, joint4: 0.0}}")
     text = text.replace("down: {{joint1: 0.6, joint2: 0.2, joint3: 0.2, joint4: 0.95}}",
                         "down: {{joint1: 3.0, joint2: -1.2, joint3: 0.3, joint4: 0.0}}")
+    text = text.replace("path: {{line: end_effector}}", "path: {{line: end_effector, turn: free}}")
     assert main(["check", str(CONFIGS / "openmanipulator_x.yaml"), str(write(tmp_path, text))]) == 1
     out = capsys.readouterr().out
     assert "straight line of end_effector: joint1 would flip, a step of " in out

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -22,7 +24,12 @@ from robopose.motion.cartesian import (
 from robopose.motion.turns import Turn
 from tests.helpers import CONFIGS
 
-OMX = load_arm(CONFIGS / "openmanipulator_x.yaml")
+_BUNDLED = load_arm(CONFIGS / "openmanipulator_x.yaml")
+# The gripper's point alone: these lines cross the arm's vertical plane, where its four joints
+# cannot hold the gripper's direction (the config's effector axis) as it turns; lines that turn
+# a direction or a frame are tested below on arms that can.
+OMX = replace(_BUNDLED, tree=JointTree(_BUNDLED.tree.joints,
+                                       [replace(e, axis=None) for e in _BUNDLED.tree.effectors]))
 ARM4 = ("joint1", "joint2", "joint3", "joint4")
 
 
