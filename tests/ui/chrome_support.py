@@ -14,17 +14,10 @@ from robopose.ui.editor.view import apply_button, library_rows
 from robopose.ui.state import Layout, initial_state
 from tests.helpers import CONFIGS, ROOT
 
+from .loop_support import FakeClock
+
 DANCE = ROOT / "examples" / "branching_dance.yaml"
 QUIET = 12  # frames between two clicks that must not make a double-click (> 0.35 s)
-
-
-class FakeClock:
-    def __init__(self):
-        self.t = 0.0
-
-    def __call__(self):
-        self.t += 1 / 60
-        return self.t
 
 
 def figure(animation=True):

@@ -87,3 +87,10 @@ def figure_state():
     from robopose.ui.state import Layout, initial_state
 
     return initial_state(figure_arm(), layout=Layout(1280, 800))
+
+
+@pytest.fixture(autouse=True)
+def own_settings(tmp_path, monkeypatch):
+    """The editor's settings (the recent-files list) go to a folder of the test's own, never
+    the user's."""
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "settings"))

@@ -13,6 +13,8 @@ from robopose.ui.timeline.dope_base import rows, window
 from robopose.ui.timeline.dope_layout import ROW_H
 from robopose.ui.timeline.dope_panel import sheet_layout
 
+from .loop_support import FakeClock
+
 
 def settled(state):
     """``state`` laid out as the loop would after its first command (the sheet given room)."""
@@ -155,15 +157,6 @@ def cells(state):
     """Every (time, joint) set by a key, for comparing timelines."""
     t = state.timeline.timeline
     return sorted((round(t[i].time, 6), n) for i in range(len(t)) for n in t.resolved(i).names)
-
-
-class FakeClock:
-    def __init__(self, step=1 / 60):
-        self.t, self.step = 0.0, step
-
-    def __call__(self):
-        self.t += self.step
-        return self.t
 
 
 def drive(state, frames, **kwargs):

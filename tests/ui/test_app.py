@@ -14,6 +14,8 @@ from robopose.ui.editor import recovery
 from robopose.ui.runner import Runner
 from robopose.ui.state import Question
 
+from .loop_support import FakeClock
+
 
 class Storage:
     def save_arm(self, arm, path):
@@ -30,15 +32,6 @@ class Storage:
 
     def parse_animation(self, text, arm):
         return parse_animation(Source(text, "<test>"), arm)
-
-
-class FakeClock:
-    def __init__(self, step=1 / 60):
-        self.t, self.step = 0.0, step
-
-    def __call__(self):
-        self.t += self.step
-        return self.t
 
 
 def post(kind, **fields):

@@ -32,6 +32,8 @@ from robopose.ui.state import initial_state
 from tests.drivers.calibration_arms import comment_lines, copy_config, truth_for
 from tests.ui.timeline_support import omx_arm
 
+from .loop_support import FakeClock
+
 _names = itertools.count()
 CTRL = pygame.KMOD_CTRL
 
@@ -42,15 +44,6 @@ def key(k, mod=0):
 
 def typed(text):
     pygame.event.post(pygame.event.Event(pygame.TEXTINPUT, text=text))
-
-
-class FakeClock:
-    def __init__(self, step=1 / 60):
-        self.t, self.step = 0.0, step
-
-    def __call__(self):
-        self.t += self.step
-        return self.t
 
 
 class Rig:

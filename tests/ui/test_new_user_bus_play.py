@@ -19,6 +19,8 @@ from robopose.ui.runner import Runner
 from robopose.ui.state import Layout, initial_state
 from tests.ui.timeline_support import OMX_FILE, SimPorts, connector, omx_arm
 
+from .loop_support import FakeClock
+
 FRAME = 1 / 60  # [s]
 
 
@@ -72,15 +74,6 @@ def key(k, mod=0):
     pygame.event.post(pygame.event.Event(pygame.KEYDOWN, key=k, mod=mod, unicode=""))
 
 
-class FakeClock:
-    def __init__(self):
-        self.t = 0.0
-
-    def __call__(self):
-        self.t += FRAME
-        return self.t
-
-
 @pytest.fixture
 def rig(tmp_path):
     arm = omx_arm()
@@ -109,7 +102,7 @@ def test_ctrl_b_moves_the_playhead_the_arm_and_the_table_with_the_driver(rig):
         elif frame > 2 and s.hardware.playing:
             time.step(FRAME)
 
-    result = run(state, max_frames=400, clock=FakeClock(), fps=None, before_frame=script,
+    result = run(state, max_frames=400, clock=FakeClock(FRAME), fps=None, before_frame=script,
                  runner=runner)
     assert seen[2].hardware.status is LinkStatus.CONNECTED
     playing = [s for s in seen if s.hardware.playing]

@@ -17,12 +17,7 @@ from robopose.ui.hardware.view import hardware_panel_layout
 from robopose.ui.state import PANEL_WIDTH, STATUS_HEIGHT, Layout, initial_state
 from tests.helpers import CONFIGS
 
-
-@pytest.fixture(autouse=True)
-def own_settings(tmp_path, monkeypatch):
-    """The recent-files list goes to a folder of the test's own, not the user's."""
-    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "settings"))
-
+from .loop_support import FakeClock
 
 MIN_HEIGHT = 13  # [px]
 MIN_CONTRAST = 4.5
@@ -65,15 +60,6 @@ def editor_args(**over):
     values = dict(animation=None, port=None, connect=False, live=False, play=False)
     values.update(over)
     return argparse.Namespace(**values)
-
-
-class FakeClock:
-    def __init__(self):
-        self.t = 0.0
-
-    def __call__(self):
-        self.t += 1 / 60
-        return self.t
 
 
 def test_the_panel_after_f11_and_f10_on_the_branching_figure_is_readable():

@@ -18,20 +18,7 @@ from robopose.ui.editor.panel import VIEW_OPTIONS, scene_of
 from robopose.ui.state import Layout, initial_state
 from tests.helpers import CONFIGS, ROOT
 
-
-@pytest.fixture(autouse=True)
-def own_settings(tmp_path, monkeypatch):
-    """The recent-files list goes to a folder of the test's own, not the user's."""
-    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "settings"))
-
-
-class FakeClock:
-    def __init__(self):
-        self.t = 0.0
-
-    def __call__(self):
-        self.t += 1 / 60
-        return self.t
+from .loop_support import FakeClock
 
 
 def overlapping(state):

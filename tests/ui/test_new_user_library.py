@@ -5,7 +5,6 @@ applied and keyed (by its name), and a config pose as before."""
 import argparse
 
 import pygame
-import pytest
 
 from robopose.cli.edit_panels import with_panels
 from robopose.config import load_arm
@@ -14,29 +13,9 @@ from robopose.ui.editor.library import Home, entries, selected
 from robopose.ui.state import Layout, initial_state
 from tests.helpers import CONFIGS, ROOT
 
-
-@pytest.fixture(autouse=True)
-def own_settings(tmp_path, monkeypatch):
-    """The recent-files list goes to a folder of the test's own, not the user's."""
-    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "settings"))
-
+from .loop_support import FakeClock, key
 
 DANCE = ROOT / "examples" / "branching_dance.yaml"
-
-
-class FakeClock:
-    def __init__(self):
-        self.t = 0.0
-
-    def __call__(self):
-        self.t += 1 / 60
-        return self.t
-
-
-def key(k, text="", mod=0):
-    pygame.event.post(pygame.event.Event(pygame.KEYDOWN, key=k, mod=mod, unicode=text))
-    if text:
-        pygame.event.post(pygame.event.Event(pygame.TEXTINPUT, text=text))
 
 
 def opened():

@@ -15,14 +15,7 @@ from robopose.ui.app import run
 from robopose.ui.draw.geometry import arm_geometry
 from robopose.ui.state import Layout, initial_state
 
-
-class FakeClock:
-    def __init__(self):
-        self.t = 0.0
-
-    def __call__(self):
-        self.t += 0.5  # apart enough that no two presses make a double-click
-        return self.t
+from .loop_support import FakeClock  # FakeClock(0.5): no two presses make a double-click
 
 
 def mouse(kind, pos, **fields):
@@ -45,7 +38,7 @@ def drag(state, start, path):
         if frame < len(frames):
             frames[frame]()
 
-    result = run(state, max_frames=len(frames) + 1, clock=FakeClock(), fps=None,
+    result = run(state, max_frames=len(frames) + 1, clock=FakeClock(0.5), fps=None,
                  before_frame=script)
     return seen, result.state
 
@@ -124,7 +117,7 @@ def test_removing_a_leader_takes_its_followers_along():
         if frame < len(frames):
             frames[frame]()
 
-    out = run(state, max_frames=3, clock=FakeClock(), fps=None, before_frame=script).state
+    out = run(state, max_frames=3, clock=FakeClock(0.5), fps=None, before_frame=script).state
     assert "gripper" not in out.tree
     for name in followers:
         assert name not in out.tree

@@ -6,7 +6,6 @@ from dataclasses import replace
 
 import numpy as np
 import pygame
-import pytest
 
 from robopose.cli.edit_panels import with_panels
 from robopose.config import load_arm
@@ -15,28 +14,9 @@ from robopose.ui.draw.geometry import arm_geometry
 from robopose.ui.state import Layout, initial_state
 from tests.helpers import CONFIGS, ROOT
 
+from .loop_support import FakeClock, key
+
 DANCE = ROOT / "examples" / "branching_dance.yaml"
-
-
-@pytest.fixture(autouse=True)
-def own_settings(tmp_path, monkeypatch):
-    """The recent-files list goes to a folder of the test's own, not the user's."""
-    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "settings"))
-
-
-class FakeClock:
-    def __init__(self):
-        self.t = 0.0
-
-    def __call__(self):
-        self.t += 1 / 60
-        return self.t
-
-
-def key(k, text="", mod=0):
-    pygame.event.post(pygame.event.Event(pygame.KEYDOWN, key=k, mod=mod, unicode=text))
-    if text:
-        pygame.event.post(pygame.event.Event(pygame.TEXTINPUT, text=text))
 
 
 def clear_and_type(text):

@@ -7,14 +7,7 @@ import pytest
 from robopose.ui.app import run
 from robopose.ui.spine import apply
 
-
-class FakeClock:
-    def __init__(self, step=1 / 60):
-        self.t, self.step = 0.0, step
-
-    def __call__(self):
-        self.t += self.step
-        return self.t
+from .loop_support import FakeClock
 
 
 def key(k, text="", mod=0):

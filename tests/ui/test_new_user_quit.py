@@ -15,26 +15,7 @@ from robopose.ui.editor import editing
 from robopose.ui.state import Layout, Question, initial_state
 from tests.helpers import CONFIGS, ROOT
 
-
-@pytest.fixture(autouse=True)
-def own_settings(tmp_path, monkeypatch):
-    """The recent-files list goes to a folder of the test's own, not the user's."""
-    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "settings"))
-
-
-class FakeClock:
-    def __init__(self):
-        self.t = 0.0
-
-    def __call__(self):
-        self.t += 1 / 60
-        return self.t
-
-
-def key(k, text="", mod=0):
-    pygame.event.post(pygame.event.Event(pygame.KEYDOWN, key=k, mod=mod, unicode=text))
-    if text:
-        pygame.event.post(pygame.event.Event(pygame.TEXTINPUT, text=text))
+from .loop_support import FakeClock, key
 
 
 def drive(state, frames, frame_count=8, **kwargs):

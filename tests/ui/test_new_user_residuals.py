@@ -14,14 +14,7 @@ from robopose.ui.draw.geometry import arm_geometry
 from robopose.ui.editor.panel import scene_of
 from robopose.ui.timeline.panel import strip_layout
 
-
-class FakeClock:
-    def __init__(self):
-        self.t = 0.0
-
-    def __call__(self):
-        self.t += 0.5  # no two presses make a double-click unless posted in one frame
-        return self.t
+from .loop_support import FakeClock  # FakeClock(0.5): presses double-click only within a frame
 
 
 def mouse(kind, pos, **fields):
@@ -45,7 +38,7 @@ def drive(state, frames):
         if frame < len(frames) and frames[frame] is not None:
             frames[frame]()
 
-    result = run(state, max_frames=len(frames) + 1, clock=FakeClock(), fps=None,
+    result = run(state, max_frames=len(frames) + 1, clock=FakeClock(0.5), fps=None,
                  before_frame=script)
     return seen, result.state
 

@@ -12,14 +12,7 @@ from robopose.ui.draw.geometry import arm_geometry
 from robopose.ui.state import Layout, initial_state
 from tests.helpers import CONFIGS
 
-
-class FakeClock:
-    def __init__(self):
-        self.t = 0.0
-
-    def __call__(self):
-        self.t += 0.01
-        return self.t
+from .loop_support import FakeClock
 
 
 def double_click(pos):
@@ -39,7 +32,7 @@ def drive(state, frames):
         if frame < len(frames) and frames[frame] is not None:
             frames[frame]()
 
-    result = run(state, max_frames=len(frames) + 1, clock=FakeClock(), fps=None,
+    result = run(state, max_frames=len(frames) + 1, clock=FakeClock(0.01), fps=None,
                  before_frame=script)
     return seen, result.state
 

@@ -14,14 +14,7 @@ from robopose.ui.draw.aim import angle_residual, arrow_tip, effector_axis
 from robopose.ui.state import Layout, initial_state
 from tests.helpers import CONFIGS
 
-
-class FakeClock:
-    def __init__(self):
-        self.t = 0.0
-
-    def __call__(self):
-        self.t += 0.01
-        return self.t
+from .loop_support import FakeClock
 
 
 def post(kind, **attrs):
@@ -46,7 +39,7 @@ def drive(state, frames):
         if frame < len(frames) and frames[frame] is not None:
             frames[frame](s)
 
-    result = run(state, max_frames=len(frames) + 1, clock=FakeClock(), fps=None, before_frame=script)
+    result = run(state, max_frames=len(frames) + 1, clock=FakeClock(0.01), fps=None, before_frame=script)
     return seen, result.state
 
 
