@@ -9,6 +9,7 @@ from robopose.motion.animation import Animation, Loop
 from robopose.motion.cartesian import LinePath, PathError, PathFailure, StraightPaths
 from robopose.motion.interpolation import Interpolation
 from robopose.motion.key_reduction import KeyReduction, joint_tolerances, reduce_keys
+from robopose.motion.markers import Marker
 from robopose.motion.poses import PartialPose, PoseLibrary
 from robopose.motion.preflight import (
     DEFAULT_RATE_HZ,
@@ -41,6 +42,7 @@ __all__ = [
     "Keyframe",
     "LinePath",
     "Loop",
+    "Marker",
     "PartialPose",
     "PathError",
     "PathFailure",

@@ -1,8 +1,9 @@
-"""An animation: what an animation file holds — a timeline, its arm, and how it loops."""
+"""An animation: what an animation file holds — a timeline, its arm, how it loops, its markers."""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -11,6 +12,7 @@ import numpy as np
 from robopose.errors import ModelError
 from robopose.model import JointTree, Pose
 from robopose.motion.cartesian import StraightPaths
+from robopose.motion.markers import Marker, ordered_markers
 from robopose.motion.poses import PoseLibrary
 from robopose.motion.timeline import Timeline, uniform_times
 
@@ -54,6 +56,8 @@ class Animation:
     samples one pass, :meth:`playback_time` maps a time since playback started onto it.
     ``paths`` are its straight-line segments (:mod:`robopose.motion.cartesian`): sampling
     includes them, a :class:`~robopose.motion.cartesian.PathError` where one cannot be followed.
+    ``markers`` are its named times (:mod:`robopose.motion.markers`), any iterable given, held
+    in time order; they do not change the motion.
     """
 
     arm_path: Path
@@ -61,6 +65,7 @@ class Animation:
     loop: Loop = field(default_factory=Loop)
     source: Path | None = field(default=None, compare=False)
     paths: StraightPaths = field(default_factory=StraightPaths)
+    markers: tuple[Marker, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "arm_path", Path(self.arm_path))
@@ -69,6 +74,7 @@ class Animation:
         if not isinstance(self.timeline, Timeline):
             raise ModelError("an animation needs a Timeline")
         self.paths.validate(self.timeline)
+        object.__setattr__(self, "markers", ordered_markers(self.markers))
 
     @property
     def resolved_arm_path(self) -> Path:
@@ -147,8 +153,14 @@ class Animation:
 
     def with_timeline(self, timeline: Timeline) -> Animation:
         """The animation over ``timeline`` (an edit of its own): straight segments carried
-        (:meth:`~robopose.motion.cartesian.StraightPaths.carried`)."""
+        (:meth:`~robopose.motion.cartesian.StraightPaths.carried`), markers kept where they
+        are (a key moved in time leaves them; a retime moves them, see
+        :meth:`~robopose.motion.retime.RetimeResult.applied_to`)."""
         return replace(self, timeline=timeline, paths=self.paths.carried(self.timeline, timeline))
 
     def with_loop(self, loop: Loop) -> Animation:
         return replace(self, loop=loop)
+
+    def with_markers(self, markers: Iterable[Marker]) -> Animation:
+        """The animation with these markers (put in time order; names must be unique)."""
+        return replace(self, markers=tuple(markers))

@@ -12,6 +12,7 @@ from robopose.model import Arm
 from robopose.motion.animation import Animation
 from robopose.motion.interpolation import CONST, derivatives
 from robopose.motion.preflight import DEFAULT_RATE_HZ, Excess, PreflightReport, Quantity, check
+from robopose.motion.retime_markers import moved_markers
 from robopose.motion.timeline import Timeline
 
 # A segment whose own curve comes this close to the cap near an excess is its cause
@@ -49,6 +50,12 @@ class RetimeResult:
     @property
     def ok(self) -> bool:
         return self.report.ok
+
+    def applied_to(self, animation: Animation) -> Animation:
+        """``animation`` over the retimed timeline, its markers moved with the stretched
+        motion (a marker on a key stays on it; :mod:`robopose.motion.retime_markers`)."""
+        return animation.with_timeline(self.timeline).with_markers(
+            moved_markers(animation.timeline, self.timeline, animation.markers))
 
 
 def segments_for(timeline: Timeline, excess: Excess, step: float) -> set[int]:
