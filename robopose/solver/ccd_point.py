@@ -76,6 +76,13 @@ def _rotation(a: Vec3, c: float, s: float):
 
 def sweep_root_first_point(kernel: Kernel, problem: Problem, q: list[float]) -> list[Vec3]:
     """:func:`~robopose.solver.ccd.sweep_root_first` for one point target."""
+    return [root_first_frames(kernel, problem, q)[0]]
+
+
+def root_first_frames(kernel: Kernel, problem: Problem,
+                      q: list[float]) -> tuple[Vec3, list[Vec3], list[Vec3]]:
+    """:func:`sweep_root_first_point`'s sweep, returning the effector's position [m] and the
+    joints' origins [m] and axes as the sweep carried them along (every active joint's is current)."""
     pos, axes, e = _start(kernel, problem, q)
     target, w = problem.points[0], problem.weights[0]
     for j, below in zip(problem.active, problem.below):
@@ -110,7 +117,37 @@ def sweep_root_first_point(kernel: Kernel, problem: Problem, q: list[float]) -> 
                           0.0 + r6 * x + r7 * y + r8 * z)  # fmt: skip
             axes[i] = turned
     kernel.complete(q)
-    return [e]
+    return e, pos, axes
+
+
+#: Relative size below which a joint's first-order pull is taken as none (rounding).
+STILL = 1e-9
+
+
+def settled(kernel: Kernel, problem: Problem, e: Vec3, pos: list[Vec3], axes: list[Vec3]) -> bool:
+    """True when no joint can move towards the target from here: each revolute joint is at the
+    minimum of its own turn (``S`` ≈ 0 with ``C`` > 0 in the terms of :mod:`~robopose.solver.ccd`)
+    and each slide at the minimum of its own slide, inside its limits.
+
+    ``S`` is also the joint's entry of the gradient ``Jᵀ r``, so the error is stationary: neither
+    another sweep nor a Gauss–Newton step moves (the straight-arm saddle a root-first sweep
+    leaves a SCARA arm on). ``e``, ``pos`` and ``axes`` are from :func:`root_first_frames`.
+    """
+    tx, ty, tz = problem.points[0]
+    ex, ey, ez = e
+    for j, turns in zip(problem.active, problem.revolute):
+        ax, ay, az = axes[j]
+        if turns:
+            px, py, pz = pos[j]
+            rx, ry, rz = ex - px, ey - py, ez - pz
+            sx, sy, sz = tx - px, ty - py, tz - pz
+            ss = ax * (ry * sz - rz * sy) + ay * (rz * sx - rx * sz) + az * (rx * sy - ry * sx)
+            cc = rx * sx + ry * sy + rz * sz - (ax * rx + ay * ry + az * rz) * (ax * sx + ay * sy + az * sz)
+            if not abs(ss) <= STILL * cc and not (ss == 0.0 and cc == 0.0):
+                return False
+        elif abs(ax * (tx - ex) + ay * (ty - ey) + az * (tz - ez)) > STILL * kernel.reach:
+            return False
+    return True
 
 
 def sweep_tip_first_point(kernel: Kernel, problem: Problem, q: list[float]) -> list[Vec3]:

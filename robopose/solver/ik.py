@@ -11,7 +11,12 @@ from robopose.model import JointTree, Pose
 from robopose.solver.attempts import Seed, flip_joint, half_turn, near, plan, random_pose, sweep_orders
 from robopose.solver.avoid import CollisionAvoidance
 from robopose.solver.ccd import sweep_root_first, sweep_tip_first
-from robopose.solver.ccd_point import sweep_root_first_point, sweep_tip_first_point
+from robopose.solver.ccd_point import (
+    root_first_frames,
+    settled,
+    sweep_root_first_point,
+    sweep_tip_first_point,
+)
 from robopose.solver.kernel import Kernel, Vec3, kernel_for
 from robopose.solver.options import DEFAULT_OPTIONS, DEFAULT_RELATIVE_TOL, WARM_RADIUS, Ordering, SolveOptions
 from robopose.solver.polish import polish
@@ -147,13 +152,13 @@ def step(
 
 
 def _ccd(kernel: Kernel, problem: Problem, q: list[float], sweep: Sweep, tol: float, budget: int,
-         stall: float) -> tuple[int, list[Vec3]]:
-    """CCD sweeps until within ``tol``, ``budget`` sweeps, or a sweep gains less than ``stall``.
+         stall: float, cost: float = math.inf) -> tuple[int, list[Vec3]]:
+    """CCD sweeps until within ``tol``, ``budget`` sweeps, or a sweep gains less than ``stall``
+    (of ``cost`` [m²] for the first).
 
     Returns the number of sweeps and the effector positions [m] after the last one (the start's
     when ``budget`` is 0).
     """
-    cost = math.inf
     sweeps = 0
     e: list[Vec3] | None = None
     while sweeps < budget:
@@ -248,12 +253,24 @@ def solve(
             used, e = _ccd(kernel, problem, q, sweep, tol, budget, 1e-12)
             cost, worst = problem.measure(e)
         else:
-            if attempt.ccd:
-                used, _ = _ccd(kernel, problem, q, sweep, tol, min(options.ccd_sweeps, budget), 0.05)
+            sweeps = min(options.ccd_sweeps, budget)
+            stuck = False
+            if attempt.ccd and one_point and attempt.order is Ordering.ROOT_FIRST and sweeps:
+                end, pos, axes = root_first_frames(kernel, problem, q)
+                used = 1
+                cost, worst = problem.measure([end])
+                # stuck where neither more sweeps nor the polish move: the attempt ends here
+                stuck = worst > tol and settled(kernel, problem, end, pos, axes)
+                if worst > tol and not stuck:
+                    used += _ccd(kernel, problem, q, sweep, tol, sweeps - 1, 0.05, cost)[0]
+            elif attempt.ccd:
+                used, _ = _ccd(kernel, problem, q, sweep, tol, sweeps, 0.05)
             first = not attempt.ccd and attempt.start is Seed.START
             steps_left = min(polish_steps, budget - used)
             known, measured = (frames, (start_e, cost0, worst0)) if first else (None, None)
-            if point:
+            if stuck:
+                steps, e = 0, [end]
+            elif point:
                 cost, worst, steps, e = polish_point(kernel, problem, q, tol, steps_left, known, measured)
             else:
                 cost, worst, steps, e = polish(kernel, problem, q, tol, steps_left, known, feasible, measured)

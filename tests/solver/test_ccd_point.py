@@ -6,8 +6,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robopose.model import forward
+from robopose.solver import Ordering, SolveOptions, solve
 from robopose.solver.ccd import sweep_root_first, sweep_tip_first
-from robopose.solver.ccd_point import sweep_root_first_point, sweep_tip_first_point
+from robopose.solver.ccd_point import (
+    root_first_frames,
+    settled,
+    sweep_root_first_point,
+    sweep_tip_first_point,
+)
 from robopose.solver.kernel import kernel_for
 from robopose.solver.problem import Problem
 
@@ -33,3 +39,34 @@ def test_the_same_sweeps_as_the_general_ones(arms, draw, name, general, point, s
             assert q1 == q2
             assert e1 == e2
             assert np.isfinite(q2).all()
+
+
+def test_a_straight_scara_arm_aimed_at_its_target_is_settled(arms):
+    """Root-first from the straight zero pose: the arm points at the target and no joint, alone
+    or in a Gauss–Newton step, can shorten it; an attempt ends there, the tip-first one solves."""
+    tree = arms["scara"]
+    kernel = kernel_for(tree)
+    targets = {"tool": (0.2, 0.25, 0.2)}
+    problem = Problem(tree, kernel, targets)
+    q = tree.zero_pose().q.tolist()
+    e, pos, axes = root_first_frames(kernel, problem, q)
+    assert settled(kernel, problem, e, pos, axes)
+    assert [e] == sweep_root_first_point(kernel, problem, tree.zero_pose().q.tolist())
+    result = solve(tree, tree.zero_pose(), targets)
+    assert result.converged and result.restarts == 1
+    polished = solve(tree, tree.zero_pose(), targets, SolveOptions(ordering=Ordering.ROOT_FIRST, restarts=0))
+    assert not polished.converged and polished.iterations == 1  # one sweep, nothing after it
+
+
+@pytest.mark.parametrize("name", sorted(ONE_POINT))
+def test_a_sweep_that_leaves_a_pull_is_not_settled(arms, draw, name):
+    tree = arms[name]
+    kernel = kernel_for(tree)
+    effector = ONE_POINT[name]
+    unsettled = 0
+    for seed in range(20):
+        problem = Problem(tree, kernel, {effector: forward(tree, draw(tree, seed))[effector]})
+        q = tree.clip(draw(tree, seed + 100)).tolist()
+        e, pos, axes = root_first_frames(kernel, problem, q)
+        unsettled += not settled(kernel, problem, e, pos, axes)
+    assert unsettled >= 15
