@@ -5,6 +5,7 @@ Layout (angles [rad], lengths [m], times [s], slopes [rad/s or m/s])::
     version: 2                               # 1: the same without tangents
     arm: ../configs/openmanipulator_x.yaml   # the arm config, relative to this file
     loop: forever                            # or a play count: 1 (the default), 3, ...
+    markers: {raise: 0.9, lower: 8.1}        # version 2: named times [s]
     poses:                                   # the pose library: full or masked poses
       up: {joint1: 0.0, joint2: -0.5, joint3: 0.2, joint4: 0.3, gripper: 0.0}
       open: {gripper: 0.019}
@@ -20,12 +21,12 @@ Layout (angles [rad], lengths [m], times [s], slopes [rad/s or m/s])::
           joint2: {mode: aligned, slope: 0.3}
           joint3: {mode: vector}
 
-Version 2 added key tangents and key paths (``path:``, straight-line segments); a version-1
-file loads as it always did (every tangent auto-clamped, every segment joint by joint). A
-save writes the lowest version that holds the animation, never lower than the file already
-says: a version-1 file stays version 1 until a tangent or a path is saved into it (so the
-robopose that wrote it can still read it), and a version 3 file is refused, naming what this
-robopose reads.
+Version 2 added key tangents, key paths (``path:``, straight-line segments) and markers
+(:mod:`robopose.config.animation_markers`); a version-1 file loads as it always did (every
+tangent auto-clamped, every segment joint by joint). A save writes the lowest version that
+holds the animation, never lower than the file already says: a version-1 file stays version
+1 until a tangent, a path or a marker is saved into it (so the robopose that wrote it can
+still read it), and a version 3 file is refused, naming what this robopose reads.
 
 Every key is checked: unknown keys, unknown joint or pose names (listed against the known
 ones) and out-of-order key frames are errors located at ``file:line: key``. Saving writes
@@ -39,6 +40,7 @@ from pathlib import Path
 
 import yaml
 
+from robopose.config.animation_markers import MARKERS_VERSION, markers_data, parse_markers
 from robopose.config.arm_file import load_arm
 from robopose.config.limits import (
     MAX_ANIMATION_TIME,
@@ -66,7 +68,7 @@ from robopose.motion.timeline import MIN_SEGMENT
 
 FORMAT_VERSION = 2  # the newest version this robopose reads and writes
 TANGENTS_VERSION = 2  # the first version with key tangents
-_TOP = ("version", "arm", "loop", "poses", "keyframes")
+_TOP = ("version", "arm", "loop", "markers", "poses", "keyframes")
 _KEY_FIELDS = ("time", "pose", "interpolation", "hold", "tangents", "path")
 _INTERPOLATIONS = tuple(i.value for i in Interpolation)
 _MODES = tuple(m.value for m in TangentMode)
@@ -203,7 +205,9 @@ def parse_animation(doc: Document, arm: Arm | None = None) -> Animation:
     except ModelError as exc:
         raise root["keyframes"].error(str(exc)) from None
     paths = parse_paths(tree, root.get("keyframes"), version)
-    return Animation(arm_path, timeline, _loop(root.get("loop")), source=Path(doc.file), paths=paths)
+    markers = parse_markers(root.get("markers"), version)
+    return Animation(arm_path, timeline, _loop(root.get("loop")), source=Path(doc.file), paths=paths,
+                     markers=markers)
 
 
 def file_version(node: Node) -> int:
@@ -212,7 +216,8 @@ def file_version(node: Node) -> int:
     reads = f"robopose {_installed_version()} reads animation versions 1 to {FORMAT_VERSION}"
     if version > FORMAT_VERSION:
         raise node.error(f"version {version} is newer than this robopose reads: {reads} "
-                         f"(2 added key tangents and paths); open it with the robopose that wrote it")
+                         f"(2 added key tangents, paths and markers); open it with the robopose "
+                         f"that wrote it")
     if version < 1:
         raise node.error(f"unsupported version {version}; {reads}")
     return version
@@ -226,11 +231,14 @@ def _installed_version() -> str:
 
 
 def required_version(animation: Animation) -> int:
-    """The lowest file version that holds ``animation``: 2 when a key has a stored tangent or a path."""
+    """The lowest file version that holds ``animation``: 2 when a key has a stored tangent or a
+    path, or the animation has markers."""
     if any(key.tangents for key in animation.timeline.keys):
         return TANGENTS_VERSION
     if animation.paths:
         return PATHS_VERSION
+    if animation.markers:
+        return MARKERS_VERSION
     return 1
 
 
@@ -285,6 +293,8 @@ def animation_to_data(animation: Animation, version: int | None = None) -> dict:
     version = required_version(animation) if version is None else version
     data: dict = {"version": version, "arm": animation.arm_path.as_posix()}
     data["loop"] = "forever" if animation.loop.forever else animation.loop.count
+    if animation.markers:  # left out when there are none, so older files save as they were
+        data["markers"] = markers_data(animation.markers)
     data["poses"] = {name: pose.as_dict() for name, pose in timeline.library.items()}
     keys = []
     for key in timeline.keys:

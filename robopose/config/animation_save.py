@@ -7,14 +7,15 @@ with the file (:func:`~robopose.config.roundtrip.reconcile`): every key frame, p
 setting the animation the file loads as agrees on is written as the file states it (a
 default left out, ``interpolation: smooth`` or ``loop: 1``, stays out; ``1.50`` stays
 ``1.50``). A library pose renamed (the same values under a new name, or a new name at the
-same place) is renamed where it is defined; the key frames that use it get the new name. The
-result is merged into the file's text and checked to load back as the animation before the
+same place) is renamed where it is defined; the key frames that use it get the new name. A
+renamed marker (the same time under a new name) has its name changed in place, its time as
+written. The result is merged into the file's text and checked to load back as the animation before the
 file is replaced.
 
 The file's ``version:`` is the lowest that holds the animation, but never lower than the file
-says: a version-1 file is rewritten as version 2 only when a key tangent is saved into it, so
-it stays loadable by the robopose that wrote it until a new feature is used; a version-2 file
-stays version 2 when its tangents are removed.
+says: a version-1 file is rewritten as version 2 only when a key tangent, a path or a marker
+is saved into it, so it stays loadable by the robopose that wrote it until a new feature is
+used; a version-2 file stays version 2 when its tangents, paths and markers are removed.
 """
 
 from __future__ import annotations
@@ -47,7 +48,17 @@ def animation_file_data(animation: Animation, doc: YamlText) -> tuple[Any, dict[
     new = animation_to_data(animation, max(stated, required_version(animation)))
     old = animation_to_data(old_animation, stated)
     renames = renamed_entries(old["poses"], new["poses"])
+    renames.update(_marker_renames(old, new, renames))
     return reconcile(new, old, doc.data, renames), renames
+
+
+def _marker_renames(old: dict, new: dict, pose_renames: dict[str, str]) -> dict[str, str]:
+    """Markers renamed between the file's data and the new data. The merge applies renames
+    to every mapping, so one whose names are also pose names is left out: the marker is then
+    written anew, which loads the same."""
+    poses = {*old["poses"], *new["poses"], *pose_renames, *pose_renames.values()}
+    renames = renamed_entries(old.get("markers", {}), new.get("markers", {}))
+    return {a: b for a, b in renames.items() if a not in poses and b not in poses}
 
 
 def save_animation(animation: Animation, path: str | Path) -> Animation:

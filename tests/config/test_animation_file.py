@@ -112,7 +112,7 @@ def test_a_failed_save_leaves_the_old_file(tmp_path, monkeypatch):
 
 BAD = [
     ("version: 1\narm: x.yaml\nspeed: 2\n", 3,
-     "speed: unknown key 'speed'; allowed: version, arm, loop, poses, keyframes"),
+     "speed: unknown key 'speed'; allowed: version, arm, loop, markers, poses, keyframes"),
     ("version: 3\narm: x.yaml\n", 1, "version: version 3 is newer than this robopose reads"),
     ("version: 1\n", 1, "missing key 'arm'"),
     ("version: 1\narm: x.yaml\nposes:\n  up: {knee: 1.0}\n", 4,
