@@ -82,7 +82,9 @@ def test_markers_are_added_renamed_by_double_click_deleted_and_undone():
     assert seen[6].timeline.markers == ()
     assert seen[7].timeline.markers[0].name == "wave"  # the delete undone
     assert result.state.timeline.markers[0].name == "m1"  # and the rename
-    assert result.state.timeline.animation == s.timeline.animation  # markers are not keys
+    assert result.state.timeline.timeline == s.timeline.timeline  # markers are not keys
+    assert all(seen[k].timeline.dirty for k in (2, 5, 7))  # they are the animation's
+    assert not seen[1].timeline.dirty and not seen[6].timeline.dirty  # none, as it was opened
 
 
 def test_f8_renames_the_marker_nearest_the_playhead():

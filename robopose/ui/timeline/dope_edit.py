@@ -11,19 +11,14 @@ from __future__ import annotations
 from dataclasses import replace
 
 from robopose.errors import ModelError
-from robopose.motion import Interpolation, Timeline
+from robopose.motion import Interpolation, Marker, Timeline
 from robopose.ui.timeline import dope_cells as dc
 from robopose.ui.timeline import dope_commands as dk
 from robopose.ui.timeline.curves_edit import cycle_tangent
 from robopose.ui.timeline.dope_base import sheet_with, toggle_group, with_selection
 from robopose.ui.timeline.dope_pointer import motion, press, release, wheel
-from robopose.ui.timeline.dope_state import (
-    FRAME_S,
-    Cell,
-    Marker,
-    TimeView,
-)
-from robopose.ui.timeline.state import HISTORY_LIMIT, TimelineState, clamp_playhead, edited
+from robopose.ui.timeline.dope_state import FRAME_S, Cell, TimeView
+from robopose.ui.timeline.state import TimelineState, clamp_playhead, edited
 from robopose.ui.timeline.transport import Transport, step_frames, with_point
 
 DUPLICATE_GAP = 0.5  # [s] between the selection and its duplicate
@@ -124,11 +119,8 @@ def set_selection_hold(ts: TimelineState, hold: float) -> TimelineState:
 
 
 def marked(ts: TimelineState, markers: tuple[Marker, ...], message: str) -> TimelineState:
-    """``ts`` with ``markers`` (in time order), as one undo step."""
-    markers = tuple(sorted(markers, key=lambda m: m.time))
-    return replace(ts, markers=markers, undo=(*ts.undo, ts.animation)[-HISTORY_LIMIT:],
-                   marker_undo=(*ts.marker_undo, ts.markers)[-HISTORY_LIMIT:], redo=(),
-                   marker_redo=(), message=message)
+    """``ts`` with the animation's markers set to ``markers``, as one undo step."""
+    return edited(ts, ts.animation.with_markers(markers), message)
 
 
 def nearest_marker(ts: TimelineState) -> int | None:
@@ -153,11 +145,17 @@ def rename_marker(ts: TimelineState, name: str) -> TimelineState:
     k = nearest_marker(ts)
     if k is None:
         return replace(ts, message="no marker to rename (Ctrl+M adds one at the playhead)")
-    if not name.strip():
+    name = name.strip()
+    if not name:
         return replace(ts, message="a marker needs a name")
     old = ts.markers[k]
-    markers = tuple(replace(m, name=name.strip()) if j == k else m for j, m in enumerate(ts.markers))
-    return marked(ts, markers, f"marker {old.name!r} is {name.strip()!r} now")
+    if name == old.name:
+        return replace(ts, message=f"marker {name!r} keeps its name")
+    if any(m.name == name for m in ts.markers):
+        return replace(ts, message=f"there is a marker named {name!r} already; marker names "
+                                   f"are unique")
+    markers = tuple(m.renamed(name) if j == k else m for j, m in enumerate(ts.markers))
+    return marked(ts, markers, f"marker {old.name!r} is {name!r} now")
 
 
 def delete_marker(ts: TimelineState) -> TimelineState:

@@ -2,8 +2,8 @@
 
 Plain frozen data, no pygame. A *cell* is one joint's value in one key frame: ``(key index,
 joint name)``; a key frame that sets only some joints (a :class:`~robopose.motion.PartialPose`)
-has cells on those joints' rows only. Markers are named times kept in the editor state (the
-animation file format has no place for them).
+has cells on those joints' rows only. Markers are not sheet state: the animation holds them
+(:attr:`robopose.motion.Animation.markers`), so its file and its undo history carry them.
 """
 
 from __future__ import annotations
@@ -17,14 +17,6 @@ Cell = tuple[int, str]  # (key frame index, joint name)
 FRAME_S = 1.0 / 30.0  # [s] one frame: the grid keys snap to and the transport steps by
 MIN_VIEW_SPAN = 0.2  # [s] the most the time axis zooms in
 MAX_VIEW_SPAN = 3600.0  # [s] the most it zooms out
-
-
-@dataclass(frozen=True)
-class Marker:
-    """A named time on the time axis [s]."""
-
-    time: float
-    name: str
 
 
 @dataclass(frozen=True)

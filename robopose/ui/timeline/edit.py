@@ -205,7 +205,7 @@ def do_retime(state: TimelineState) -> TimelineState:
     result = retime(state.arm, state.animation)
     stretched = ", ".join(f"segment {s.segment} ×{s.factor:.2f}" for s in result.stretched)
     left = "" if result.ok else f"; {len(result.report.excesses)} excess(es) a retime cannot fix"
-    return edited(state, state.animation.with_timeline(result.timeline),
+    return edited(state, result.applied_to(state.animation),
                   f"retimed: {stretched or 'nothing to stretch'}{left}")
 
 
@@ -259,30 +259,19 @@ def advance(state: TimelineState, dt: float) -> TimelineState:
 # -- history ---------------------------------------------------------------------------------
 
 
-def _markers_at(stack: tuple, steps: int, now: tuple) -> tuple:
-    """The markers kept with the last of ``steps`` history steps (aligned from the end)."""
-    return stack[-1] if len(stack) >= steps and stack else now
-
-
 def undo(state: TimelineState) -> TimelineState:
     if not state.undo:
         return replace(state, message="nothing to undo in the timeline")
-    markers = _markers_at(state.marker_undo, len(state.undo), state.markers)
     return with_animation(state, state.undo[-1], undo=state.undo[:-1],
                           redo=(*state.redo, state.animation), drag=None,
-                          markers=markers, marker_undo=state.marker_undo[:-1],
-                          marker_redo=(*state.marker_redo, state.markers),
                           message="timeline edit undone")
 
 
 def redo(state: TimelineState) -> TimelineState:
     if not state.redo:
         return replace(state, message="nothing to redo in the timeline")
-    markers = _markers_at(state.marker_redo, len(state.redo), state.markers)
     return with_animation(state, state.redo[-1], redo=state.redo[:-1],
                           undo=(*state.undo, state.animation), drag=None,
-                          markers=markers, marker_redo=state.marker_redo[:-1],
-                          marker_undo=(*state.marker_undo, state.markers),
                           message="timeline edit redone")
 
 

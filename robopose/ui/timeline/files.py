@@ -187,11 +187,11 @@ def _fresh(state: TimelineState) -> TimelineState:
 
 
 def another_animation(state: TimelineState) -> dict[str, Any]:
-    """What goes with the animation when another one comes: the markers, ranges, the
-    sheet's selection, drag and zoom (its clipboard and what it shows stay)."""
+    """What goes with the animation when another one comes: the play and loop ranges, the
+    sheet's selection, drag and zoom (its clipboard and what it shows stay; the markers are
+    the animation's own)."""
     sheet = replace(state.sheet, selection=frozenset(), drag=None, view=TimeView())
-    return {"markers": (), "marker_undo": (), "marker_redo": (), "transport": Transport(),
-            "sheet": sheet}
+    return {"transport": Transport(), "sheet": sheet}
 
 
 def arm_path_for(state: TimelineState, path: Path) -> Path:

@@ -20,6 +20,7 @@ from robopose.motion import (
     Animation,
     Interpolation,
     Keyframe,
+    Marker,
     PartialPose,
     PathError,
     PathFailure,
@@ -32,7 +33,7 @@ from robopose.motion import (
 from robopose.motion.collision_check import CollisionReport, check_collisions
 from robopose.ui.editor.collisions import checker_for
 from robopose.ui.effects import FileEffect
-from robopose.ui.timeline.dope_state import Marker, SheetState
+from robopose.ui.timeline.dope_state import SheetState
 from robopose.ui.timeline.played import line_failure, played_pose
 from robopose.ui.timeline.transport import Transport
 
@@ -134,14 +135,15 @@ class TimelineState:
     render_progress: tuple[int, int] | None = None  # (frames done, total) while rendering
     sheet: SheetState = field(default_factory=SheetState)
     transport: Transport = field(default_factory=Transport)
-    markers: tuple[Marker, ...] = ()  # in time order
-    # The markers at each undo (redo) step, aligned with ``undo`` (``redo``) from the end.
-    marker_undo: tuple[tuple[Marker, ...], ...] = ()
-    marker_redo: tuple[tuple[Marker, ...], ...] = ()
 
     @property
     def timeline(self) -> Timeline:
         return self.animation.timeline
+
+    @property
+    def markers(self) -> tuple[Marker, ...]:
+        """The animation's markers, in time order."""
+        return self.animation.markers
 
     @property
     def dirty(self) -> bool:
@@ -279,9 +281,7 @@ def edited(state: TimelineState, animation: Animation, message: str,
     if animation == before:
         return with_animation(state, animation, message=message, **changes)
     undo = (*state.undo, before)[-HISTORY_LIMIT:]
-    markers = (*state.marker_undo, state.markers)[-HISTORY_LIMIT:]
-    return with_animation(state, animation, undo=undo, redo=(), marker_undo=markers,
-                          marker_redo=(), message=message, **changes)
+    return with_animation(state, animation, undo=undo, redo=(), message=message, **changes)
 
 
 def initial_timeline(arm: Arm, animation: Animation | None = None, path: Path | None = None,
