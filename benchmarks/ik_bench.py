@@ -21,7 +21,9 @@ calling thread, which leaves out time the process waits for a core others are us
 also leave out any helper threads ikpy's numpy started, in ikpy's favour). rtb's ETS is built
 from the same joint tree (``ik_cases.rtb_ets``) and its forward kinematics must match robopose's
 to 1e-9 m before it is timed; its tolerance is set so that its error measure ``½ |e|²`` below it
-means a position error below the case's tolerance. Without rtb or ikpy installed their rows are
+means a position error below the case's tolerance. robopose and rtb solve each target (and each
+step of a path) in turn, so a change in the load of a shared machine reaches both and their
+ratio stays steady. Without rtb or ikpy installed their rows are
 skipped with a note (``pip install '.[bench]'`` installs both).
 """
 
@@ -186,16 +188,42 @@ def run_rtb(case: Case, targets, tol: float) -> Tally:
     return tally
 
 
-def warm_rtb(case: Case, paths, tol: float) -> Tally:
-    run, tally = rtb_solver(case.tree, case.effectors[0], tol), Tally()
+def run_pair(case: Case, targets, tol: float, options: SolveOptions) -> tuple[Tally, Tally]:
+    """robopose and rtb on the same targets, one target each in turn, so that a change in the
+    machine's load reaches both: their ratio is then steadier than that of two separate runs."""
+    tree, mine, theirs = case.tree, Tally(), Tally()
+    run, zero = rtb_solver(tree, case.effectors[0], tol), tree.zero_pose()
+    options = replace(options, tolerance=tol)
+    for t in targets:
+        start = clock()
+        result = solve(tree, zero, t, options)
+        elapsed = clock() - start
+        mine.add(elapsed, worst_error(case, result.pose, t), tol, tree.within_limits(result.pose))
+        start = clock()
+        q = run(t[case.effectors[0]], zero.q)
+        elapsed = clock() - start
+        theirs.add(elapsed, worst_error(case, q, t), tol, inside(case, q))
+    return mine, theirs
+
+
+def warm_pair(case: Case, paths, tol: float) -> tuple[Tally, Tally]:
+    """:func:`warm_robopose` and :func:`warm_rtb` along the same paths, a step of each in turn."""
+    tree, mine, theirs = case.tree, Tally(), Tally()
+    run, options = rtb_solver(tree, case.effectors[0], tol), SolveOptions(tolerance=tol)
     for path in paths:
-        q = run(path[0][case.effectors[0]], case.tree.zero_pose().q)
+        pose = solve(tree, tree.zero_pose(), path[0], options).pose
+        q = run(path[0][case.effectors[0]], tree.zero_pose().q)
         for t in path[1:]:
+            start = clock()
+            result = solve(tree, pose, t, options)
+            elapsed = clock() - start
+            pose = result.pose
+            mine.add(elapsed, worst_error(case, pose, t), tol, tree.within_limits(pose))
             start = clock()
             q = run(t[case.effectors[0]], q)
             elapsed = clock() - start
-            tally.add(elapsed, worst_error(case, q, t), tol, inside(case, q))
-    return tally
+            theirs.add(elapsed, worst_error(case, q, t), tol, inside(case, q))
+    return mine, theirs
 
 
 def inside(case: Case, q: np.ndarray) -> bool:
@@ -434,12 +462,15 @@ def main(argv: list[str] | None = None) -> int:
         for rel in TOLERANCES:
             tol = rel * tree.reach
             print(f" tol {rel:g} × reach = {tol:.3g} m")
+            mine, rtb = run_pair(case, targets, tol, variants["robopose"]) if use_rtb else (None, None)
             peers = {
-                "rtb": run_rtb(case, targets, tol) if use_rtb else None,
+                "rtb": rtb,
                 "ikpy": ikpy_tally(case, ikpy_runs, targets, tol) if ikpy_runs is not None else None,
             }
             for label, options in variants.items():
-                print(run_robopose(case, targets, tol, options).row(label, peers))
+                paired = label == "robopose" and mine is not None
+                tally = mine if paired else run_robopose(case, targets, tol, options)
+                print(tally.row(label, peers))
             if peers["rtb"] is not None:
                 print(peers["rtb"].row("rtb ik_LM (C++)"))
             if peers["ikpy"] is not None:
@@ -448,9 +479,13 @@ def main(argv: list[str] | None = None) -> int:
         for rel in TOLERANCES:
             tol = rel * tree.reach
             print(f" warm start, {paths} paths × {steps} steps, tol {rel:g} × reach")
-            peers = {"rtb": warm_rtb(case, walk, tol) if use_rtb else None,
-                     "ikpy": warm_ikpy(case, walk, tol) if use_ikpy else None}
-            print(warm_robopose(case, walk, tol).row("robopose warm", peers))
+            rtb_warm: Tally | None = None
+            if use_rtb:
+                walked, rtb_warm = warm_pair(case, walk, tol)
+            else:
+                walked = warm_robopose(case, walk, tol)
+            peers = {"rtb": rtb_warm, "ikpy": warm_ikpy(case, walk, tol) if use_ikpy else None}
+            print(walked.row("robopose warm", peers))
             if peers["rtb"] is not None:
                 print(peers["rtb"].row("rtb ik_LM warm"))
             if peers["ikpy"] is not None:
