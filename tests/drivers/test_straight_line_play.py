@@ -103,3 +103,54 @@ def test_robopose_play_runs_the_example_on_the_simulated_bus(capsys):
     assert main(["play", config, str(EXAMPLE), "--virtual", "--quiet"]) == 0
     out = capsys.readouterr().out
     assert out.startswith("pre-flight: ok") and "ok: played to the end" in out
+
+
+# A gripper lowered in a straight line around a thin post (a 10 mm cube of keep-out half way
+# down the line, between the fingers); moved joint by joint between the same two keys, the
+# wrist swings into it.
+AROUND_THE_POST = """\
+version: 2
+arm: {arm}
+poses:
+  high: {{joint1: 0.0, joint2: -0.37, joint3: -0.13, joint4: -0.75, gripper: 0.0}}
+  low: {{joint1: 0.0, joint2: 0.43, joint3: 0.62, joint4: -1.17, gripper: 0.0}}
+keyframes:
+- time: 0.0
+  pose: high
+  interpolation: ease
+{path}- time: 4.0
+  pose: low
+"""
+
+
+def _arm_with_a_post(tmp_path, fraction: float = 0.5):
+    from robopose.config import load_arm
+
+    arm = load_arm(CONFIGS / "openmanipulator_x.yaml")
+    tree = arm.tree
+    a, b = (forward(tree, arm.tree.pose(**pose).q)["end_effector"] for pose in (
+        {"joint2": -0.37, "joint3": -0.13, "joint4": -0.75},
+        {"joint2": 0.43, "joint3": 0.62, "joint4": -1.17}))
+    x, _, z = a + fraction * (b - a)
+    text = (CONFIGS / "openmanipulator_x.yaml").read_text().replace(
+        "  floor: 0.0 ", f"  keep_out:\n    post: {{size: [0.01, 0.01, 0.01], xyz: [{x:.4f}, 0, {z:.4f}]}}"
+        "\n  floor: 0.0 ", 1)
+    config = tmp_path / "omx_post.yaml"
+    config.write_text(text)
+    return config
+
+
+@pytest.mark.parametrize("line", [True, False])
+def test_the_pre_run_collision_check_follows_the_line_as_played(tmp_path, capsys, line):
+    config = _arm_with_a_post(tmp_path)
+    path = "  path: {line: end_effector, turn: free}\n" if line else ""
+    animation = tmp_path / "around_the_post.yaml"
+    animation.write_text(AROUND_THE_POST.format(arm=config, path=path))
+    code = main(["play", str(config), str(animation), "--virtual"])
+    captured = capsys.readouterr()
+    if line:  # between the fingers all the way down: clear, and played
+        assert code == 0, captured.err
+        assert "post" not in captured.err
+    else:  # the joint-space path between the same keys: refused before anything moves
+        assert code == 1
+        assert "joint4" in captured.err and "post" in captured.err
