@@ -2,6 +2,8 @@
 the wheel zooms about the pointer, Ctrl+wheel and a middle drag pan, J shows and hides the
 sheet (the 3D view gives it room), markers are added, renamed, deleted and undone."""
 
+from dataclasses import replace
+
 import pygame
 import pytest
 
@@ -93,3 +95,46 @@ def test_f8_renames_the_marker_nearest_the_playhead():
                              lambda: (pygame.event.post(pygame.event.Event(
                                  pygame.TEXTINPUT, text="x")), key(pygame.K_RETURN)), None])
     assert result.state.timeline.markers[0].name == "m1x"
+
+
+def test_a_rename_to_a_name_in_use_is_refused_and_changes_nothing():
+    from robopose.ui.timeline.dope_panel import sheet_layout
+
+    s = four_keys()
+    ruler, x = sheet_layout(s).y + 8, time_x(s, 2.0)
+    seen, result = drive(s, [
+        lambda: key(pygame.K_m, CTRL, "m"),                        # m1 at 0 s
+        lambda: (press(x, ruler), release(x, ruler)),
+        lambda: key(pygame.K_m, CTRL, "m"),                        # m2 at 2 s
+        lambda: key(pygame.K_F8),
+        lambda: (key(pygame.K_BACKSPACE), pygame.event.post(
+            pygame.event.Event(pygame.TEXTINPUT, text="1")), key(pygame.K_RETURN)),
+        None,
+    ])
+    assert [m.name for m in seen[4].timeline.markers] == ["m1", "m2"]
+    assert [m.name for m in result.state.timeline.markers] == ["m1", "m2"]
+    assert "there is a marker named 'm1' already" in result.state.message
+    assert result.state.timeline.undo == seen[4].timeline.undo  # no undo step
+
+
+def test_ctrl_r_retimes_and_moves_the_markers_with_the_stretched_motion():
+    from robopose.motion import Keyframe, Marker, PartialPose, Timeline
+    from robopose.ui.timeline.state import initial_timeline
+
+    s = four_keys()
+    arm = s.timeline.arm
+    tree = arm.tree
+    keys = [Keyframe(0.0, PartialPose(tree, {"joint1": 0.0})),
+            Keyframe(0.2, PartialPose(tree, {"joint1": 2.0})),   # far too fast for the servos
+            Keyframe(2.2, PartialPose(tree, {"joint1": 2.1}))]
+    animation = s.timeline.animation.with_timeline(Timeline(tree, keys)).with_markers(
+        [Marker(0.2, "top"), Marker(0.1, "half"), Marker(2.2, "end")])
+    s = replace(s, timeline=initial_timeline(arm, animation))
+    assert s.timeline.report is not None and not s.timeline.report.ok
+    _, result = drive(s, [lambda: key(pygame.K_r, CTRL, "r"), None])
+    ts = result.state.timeline
+    new = ts.timeline
+    assert new[1].time > 0.2 and "retimed" in result.state.message
+    at = {m.name: m.time for m in ts.markers}
+    assert at["top"] == new[1].time and at["end"] == new[2].time  # on their keys still
+    assert at["half"] == pytest.approx(new[1].time / 2)
