@@ -130,7 +130,7 @@ def _preflight(arm: Arm, args: argparse.Namespace) -> int:
     if args.retime:
         out = Path(args.retime)
         result = retime(arm, animation, args.rate)
-        fixed = animation.with_timeline(result.timeline)
+        fixed = result.applied_to(animation)  # markers move with the stretched motion
         if not named.is_absolute():
             fixed = replace(fixed, arm_path=Path(os.path.relpath(named, out.parent or ".")))
         save_animation(fixed, out)

@@ -60,6 +60,19 @@ def test_retime_writes_a_copy_that_fits(tmp_path, capsys):
     assert main(["check", str(OMX), str(out_path)]) == 0
 
 
+def test_retime_moves_the_markers_with_the_stretched_motion(tmp_path, capsys):
+    text = FAST.replace("    keyframes:", "    markers: {up: 0.5, halfway: 1.5, end: 2.5}\n    keyframes:")
+    path = write(tmp_path, text.replace("version: 1", "version: 2"))
+    out_path = tmp_path / "fixed.yaml"
+    assert main(["check", str(OMX), str(path), "--retime", str(out_path)]) == 1
+    fixed = load_animation(out_path)
+    keys = [k.time for k in fixed.timeline.keys]
+    marks = {m.name: m.time for m in fixed.markers}
+    assert keys[1] > 0.5  # the first segment was stretched
+    assert marks["up"] == pytest.approx(keys[1]) and marks["end"] == pytest.approx(keys[2])
+    assert marks["halfway"] == pytest.approx(keys[1] + 0.5 * (keys[2] - keys[1]))
+
+
 def test_a_bad_animation_exits_2_with_the_located_error(tmp_path, capsys):
     path = write(tmp_path, """\
         version: 1
