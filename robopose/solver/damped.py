@@ -104,3 +104,34 @@ def damped_step(cols: list[list[float]], r: list[float], lam: float) -> list[flo
     for a in range(n):
         mat[a][a] += lam
     return cholesky_solve(mat, [sum(map(mul, c, r)) for c in cols])
+
+
+class DampedSystem:
+    """:func:`damped_step` of one Jacobian and residual for any damping: the polish retries a
+    rejected step with more damping, and for a system numpy solves the normal matrix
+    (``J Jᵀ`` or ``Jᵀ J``, before the damping is added) is made once, the same bit for bit."""
+
+    __slots__ = ("_cols", "_normal", "_r")
+
+    def __init__(self, cols: list[list[float]], r: list[float]) -> None:
+        self._cols, self._r = cols, r
+        m, n = len(r), len(cols)
+        self._normal = None
+        if m != 3 and min(m, n) > 3:
+            a = np.array(cols)  # one row per joint: Jᵀ
+            if m <= n:
+                self._normal = (a, a.T @ a, np.asarray(r, dtype=float), True)
+            else:
+                self._normal = (a, a @ a.T, a @ np.asarray(r), False)
+
+    def step(self, lam: float) -> list[float] | None:
+        """``dq`` minimising ``|r − J dq|² + lam |dq|²``; None if the system is singular."""
+        if self._normal is None:
+            return damped_step(self._cols, self._r, lam)
+        a, normal, rhs, task = self._normal
+        mat = normal.copy()
+        mat.flat[:: len(mat) + 1] += lam
+        try:
+            return (a @ np.linalg.solve(mat, rhs)).tolist() if task else np.linalg.solve(mat, rhs).tolist()
+        except np.linalg.LinAlgError:
+            return None

@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 from operator import mul
 
-from robopose.solver.damped import damped_step
+from robopose.solver.damped import DampedSystem
 from robopose.solver.kernel import REVOLUTE, Kernel
 from robopose.solver.problem import Problem
 
@@ -230,10 +230,15 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
             f for f, j in enumerate(active) if q[j] <= lower[j] or q[j] >= upper[j]
         ]  # joints on a limit, which the active set may have to hold
         accepted = stationary = rejected = False
+        systems: dict[tuple[int, ...], DampedSystem] = {}  # this step's, per set of free joints
         while mu < 1e6 and not stationary:
             free = list(range(len(active)))
             while True:
-                dq = damped_step([cols[f] for f in free] if bound else cols, r, mu * scale)
+                key = tuple(free)
+                system = systems.get(key)
+                if system is None:
+                    system = systems[key] = DampedSystem([cols[f] for f in free] if bound else cols, r)
+                dq = system.step(mu * scale)
                 if dq is None or not bound:
                     break
                 pinned = [

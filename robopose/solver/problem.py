@@ -147,12 +147,21 @@ class Problem:
         total = out = 0.0
         if self.frames:
             count = self.count
+            squares = []
             for i, ((x, y, z), (tx, ty, tz), w) in enumerate(zip(positions, self.points, self.weights)):
                 d = (x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2
+                squares.append(d)
                 total += w * d
                 if i < count and w > 0.0 and d > out:  # terms count in the cost, not as distances
                     out = d
-            return total, max(math.sqrt(out), self.angle_length * chord_angle(self._worst_chord2(positions)))
+            chord2 = 0.0  # the largest target's, as _worst_chord2 from the squares at hand
+            for _, entries, factors in self.frames:
+                c2 = 0.0
+                for i, f in zip(entries, factors):
+                    c2 += f * squares[i]
+                if c2 > chord2:
+                    chord2 = c2
+            return total, max(math.sqrt(out), self.angle_length * chord_angle(chord2))
         for (x, y, z), (tx, ty, tz), w in zip(positions, self.points, self.weights):
             d = (x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2
             total += w * d

@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from robopose.model import Effector, Joint, JointTree, forward
-from robopose.solver.damped import cholesky_solve, damped_step
+from robopose.solver.damped import DampedSystem, cholesky_solve, damped_step
 from robopose.solver.kernel import kernel_for
 from robopose.solver.polish import polish
 from robopose.solver.problem import Problem
@@ -77,3 +77,14 @@ def test_polish_passes_the_gap_of_a_joint_that_turns_almost_fully():
     _, worst, _, _ = polish(kernel, problem, q, 1e-9, 30)
     assert worst <= 1e-9
     assert q[0] == pytest.approx(goal - 2 * math.pi)
+
+
+@given(seed=st.integers(0, 2**31 - 1), rows=st.integers(1, 9), cols=st.integers(1, 9))
+def test_a_damped_system_takes_damped_step_s_steps_for_any_damping(seed, rows, cols):
+    """The polish retries a step with more damping on one system: bit for bit the same steps."""
+    rng = np.random.default_rng(seed)
+    columns = [list(c) for c in rng.normal(size=(cols, rows))]
+    r = rng.normal(size=rows).tolist()
+    system = DampedSystem(columns, r)
+    for lam in (1e-9, 1e-4, 0.1, 10.0, 1e5):
+        assert system.step(lam) == damped_step(columns, r, lam)
