@@ -3,6 +3,8 @@
 version: 1
 name: OpenMANIPULATOR-X (URDF)
 urdf: openmanipulator_x.urdf
+effectors:   # amends the imported end_effector: the gripper's approach, as in openmanipulator_x.yaml
+  - {name: end_effector, axis: [1, 0, 0]}
 servos:
   joint1: {id: 11, model: XM430-W350, max_velocity: 2.0, max_acceleration: 8.0}
   joint2: {id: 12, model: XM430-W350, max_velocity: 2.0, max_acceleration: 8.0}

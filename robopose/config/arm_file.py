@@ -75,6 +75,25 @@ def _located(node: Node, build):
         raise node.error(str(exc)) from None
 
 
+def _three(node: Node, bound: float) -> tuple[float, float, float]:
+    x, y, z = node.as_floats(3, bound=bound)
+    return x, y, z
+
+
+def _amended(node: Node, effector: Effector) -> Effector:
+    """``effector`` (imported from a URDF link) with what ``node`` sets: its ``point`` [m],
+    ``axis`` or ``rpy`` [rad]; ``joint``, if given, must be the joint the URDF puts it on."""
+    node.mapping(required=("name",), optional=("joint", "point", "axis", "rpy"))
+    if node.has("joint") and node["joint"].as_str() != effector.joint:
+        raise node["joint"].error(f"effector {effector.name!r} comes from the URDF, on joint "
+                                  f"{effector.joint!r}; an entry for it may set point, axis or "
+                                  "rpy, not move it to another joint")
+    point = _three(node["point"], MAX_LENGTH) if node.has("point") else effector.point
+    axis = _three(node["axis"], MAX_AXIS) if node.has("axis") else effector.axis
+    rpy = _three(node["rpy"], MAX_ANGLE) if node.has("rpy") else effector.rpy
+    return _located(node, lambda: Effector(effector.name, effector.joint, point, axis, rpy))
+
+
 def _limits(node: Node, allow_inf: bool, bound: float = MAX_VALUE) -> tuple[float, float]:
     lo, hi = node.as_floats(2, allow_inf=allow_inf, bound=bound)
     if lo > hi:
@@ -232,7 +251,12 @@ def parse_arm(doc: Document, base_dir: Path | None = None) -> Arm:
         joints = [_joint(n) for n in root["joints"].list(min_length=1)]
         default_name = Path(doc.file).stem
     effector_nodes = root["effectors"].list() if root.get("effectors") else []
+    imported = {e.name: k for k, e in enumerate(effectors)}  # a URDF's leaf links
     for node in effector_nodes:
+        name = node["name"].as_str() if node.has("name") else None
+        if name in imported:  # amends what the URDF gave: its frame, or its point
+            effectors[imported[name]] = _amended(node, effectors[imported[name]])
+            continue
         node.mapping(required=("name", "joint"), optional=("point", "axis", "rpy"))
         point = node["point"].as_floats(3, bound=MAX_LENGTH) if node.has("point") else (0.0, 0.0, 0.0)
         axis = node["axis"].as_floats(3, bound=MAX_AXIS) if node.has("axis") else None

@@ -77,3 +77,45 @@ def test_a_urdf_link_reached_through_a_turned_fixed_joint_carries_its_frame():
     turned = rpy_matrix(0.0, math.pi / 2, 0.0)
     np.testing.assert_allclose(np.reshape(tcp.rotation, (3, 3)), turned, atol=1e-12)
     assert flat.rpy is None and not flat.has_frame
+
+
+def _wrapped(tmp_path, effectors: str):
+    (tmp_path / "gripper.urdf").write_text(URDF)
+    path = tmp_path / "wrapped.yaml"
+    path.write_text(f"version: 1\nurdf: gripper.urdf\neffectors:\n{effectors}")
+    return path
+
+
+def test_a_wrapper_config_amends_a_urdf_effector_by_its_name(tmp_path):
+    path = _wrapped(tmp_path, "  - {name: flat, axis: [0, 1, 0]}   # its approach\n"
+                              "  - {name: tcp, point: [0.1, 0, 0.02]}\n"
+                              "  - {name: extra, joint: spin, point: [0, 0, 0.05]}\n")
+    tree = load_arm(path).tree
+    _, urdf = parse_urdf(URDF, "gripper.urdf")
+    flat, tcp = tree.effector("flat"), tree.effector("tcp")
+    assert flat.axis == (0.0, 1.0, 0.0) and flat.point == urdf.effector("flat").point
+    assert tcp.point == (0.1, 0.0, 0.02) and tcp.rpy == urdf.effector("tcp").rpy  # frame kept
+    assert [e.name for e in tree.effectors] == [e.name for e in urdf.effectors] + ["extra"]
+
+
+def test_an_amendment_cannot_move_a_urdf_effector_to_another_joint(tmp_path):
+    (tmp_path / "gripper.urdf").write_text(URDF.replace(
+        '<link name="base"/>', '<link name="base"/><link name="l0"/>').replace(
+        '<joint name="spin"', '<joint name="lift" type="prismatic"><parent link="base"/>'
+        '<child link="l0"/><axis xyz="0 0 1"/><limit lower="0" upper="1"/></joint>'
+        '<joint name="spin"').replace('<parent link="base"/><child link="l1"/>',
+                                      '<parent link="l0"/><child link="l1"/>'))
+    path = tmp_path / "wrapped.yaml"
+    path.write_text("version: 1\nurdf: gripper.urdf\neffectors:\n  - {name: tcp, joint: lift}\n")
+    with pytest.raises(ConfigError) as info:
+        load_arm(path)
+    assert info.value.line == 4 and "comes from the URDF, on joint 'spin'" in str(info.value)
+
+
+def test_the_bundled_urdf_arm_points_its_gripper_as_the_yaml_one_does():
+    from tests.helpers import CONFIGS
+
+    urdf_arm = load_arm(CONFIGS / "openmanipulator_x_urdf.yaml").tree.effector("end_effector")
+    yaml_arm = load_arm(CONFIGS / "openmanipulator_x.yaml").tree.effector("end_effector")
+    assert urdf_arm.axis == yaml_arm.axis == (1.0, 0.0, 0.0)
+    assert urdf_arm.point == pytest.approx(yaml_arm.point)
