@@ -132,3 +132,27 @@ def test_the_status_line_names_the_line_the_arm_cannot_follow(tmp_path):
     finally:
         view.pr.text = real_text
     assert "pre-flight: a straight line the arm cannot follow" in said
+
+
+def test_the_strip_labels_a_straight_segment_as_a_line(tmp_path, monkeypatch):
+    from robopose.ui.draw.style import DEFAULT_THEME
+    from robopose.ui.timeline import view
+    from robopose.ui.timeline.layer_cache import Layer
+
+    monkeypatch.setattr(view, "_LANE", Layer())  # drawn now, not taken from an earlier test
+    state = opened(line_file(tmp_path))
+    said = []
+    real_text = view.pr.text
+
+    def text(surface, words, *args, **kwargs):
+        said.append(words)
+        return real_text(surface, words, *args, **kwargs)
+
+    view.pr.text = text
+    try:
+        view.draw_timeline(pygame.Surface((1280, 800)), state.timeline, strip_layout(state),
+                           DEFAULT_THEME)
+    finally:
+        view.pr.text = real_text
+    assert "ease · line of end_effector" in said  # the segment after key 1
+    assert "smooth" in said  # the joint-space segment before it, as before

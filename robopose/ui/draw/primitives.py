@@ -163,6 +163,11 @@ def _text_surface(text: str, size: int, colour: Colour, aa: bool) -> pygame.Surf
     return font(size).render(text, aa, colour)
 
 
+def text_width(message: str, size: int) -> int:
+    """How wide [px] :func:`text` draws ``message`` at ``size``."""
+    return font(int(size)).size(message)[0]
+
+
 def text(
     surface: pygame.Surface,
     message: str,

@@ -107,9 +107,14 @@ def _lane(surface: pygame.Surface, ts: TimelineState, lay: StripLayout, span: fl
             pygame.draw.line(surface, theme.label, (round(x), mid), (round(xd), mid), 7)
         if i + 1 < len(timeline):
             pygame.draw.line(surface, colour, (round(xd), mid), (round(xn), mid), 3)
-            if xn - xd > 60:
-                pr.text(surface, key.interpolation.value, ((xd + xn) / 2, mid - 5), TEXT - 4,
-                        colour, anchor="midbottom")
+            if xn - xd > 60:  # a straight-line segment says so, and of which effector
+                path = ts.animation.paths.get(i)
+                label = key.interpolation.value + ("" if path is None else
+                                                   f" · line of {path.effector}")
+                if path is not None and pr.text_width(label, TEXT - 4) > xn - xd - 8:
+                    label = f"{key.interpolation.value} · line"
+                pr.text(surface, label, ((xd + xn) / 2, mid - 5), TEXT - 4, colour,
+                        anchor="midbottom")
     label_end = -1e9  # [px] where the last key label ended: labels never overlap
     plain = key_mark(theme.link, theme.link_edge, 6)
     chosen = key_mark(theme.selected, theme.link_edge, 8)
@@ -180,7 +185,8 @@ def draw_timeline(surface: pygame.Surface, ts: TimelineState, lay: StripLayout,
     _ruler(surface, lay, span, theme)
     top = lay.HEADER + lay.RULER  # the lane and the checks: drawn again only when they change
     local = StripLayout(0, -top, lay.width, lay.height)
-    key = (ts.timeline, ts.marks, ts.selected, span, lay.width, lay.height, theme)
+    key = (ts.timeline, ts.animation.paths, ts.marks, ts.selected, span, lay.width, lay.height,
+           theme)
     layer = _LANE.get(key, (lay.width, max(lay.height - top, 1)),
                       lambda target: _lane_layer(target, ts, local, span, theme))
     surface.blit(layer, (lay.x, lay.lane_y))
