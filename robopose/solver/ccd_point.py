@@ -91,6 +91,7 @@ def root_first_frames(kernel: Kernel, problem: Problem,
         if not turns:
             dx, dy, dz = a[0] * c, a[1] * c, a[2] * c
             e = (e[0] + dx, e[1] + dy, e[2] + dz)
+            pos[j] = (p[0] + dx, p[1] + dy, p[2] + dz)  # a slide moves its own frame (for the polish)
             for i in below:
                 x, y, z = pos[i]
                 pos[i] = (x + dx, y + dy, z + dz)
@@ -148,6 +149,32 @@ def settled(kernel: Kernel, problem: Problem, e: Vec3, pos: list[Vec3], axes: li
         elif abs(ax * (tx - ex) + ay * (ty - ey) + az * (tz - ez)) > STILL * kernel.reach:
             return False
     return True
+
+
+def root_first_sweeps(kernel: Kernel, problem: Problem, q: list[float], tol: float, budget: int,
+                      stall: float):
+    """Up to ``budget`` ≥ 1 root-first sweeps on ``q`` (in place), as
+    :func:`~robopose.solver.ik.solve` runs CCD: until within ``tol`` [m] or a sweep gains less
+    than the fraction ``stall``, and no further when the first leaves the arm :func:`settled`.
+
+    Returns ``(sweeps, settled, frames, measured)``: ``frames`` is ``(None, origins, axes)`` as the
+    last sweep carried them and ``measured`` ``(positions, cost, worst)`` after it, what
+    :func:`~robopose.solver.polish_point.polish_point` takes in place of a forward pass.
+    """
+    cost = math.inf
+    sweeps = 0
+    while True:
+        e, pos, axes = root_first_frames(kernel, problem, q)
+        sweeps += 1
+        new, worst = problem.measure([e])
+        if worst <= tol:
+            break
+        if sweeps == 1 and settled(kernel, problem, e, pos, axes):
+            return sweeps, True, (None, pos, axes), ([e], new, worst)
+        if sweeps >= budget or new > cost * (1.0 - stall):
+            break
+        cost = new
+    return sweeps, False, (None, pos, axes), ([e], new, worst)
 
 
 def sweep_tip_first_point(kernel: Kernel, problem: Problem, q: list[float]) -> list[Vec3]:

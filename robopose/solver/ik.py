@@ -11,12 +11,7 @@ from robopose.model import JointTree, Pose
 from robopose.solver.attempts import Seed, flip_joint, half_turn, near, plan, random_pose, sweep_orders
 from robopose.solver.avoid import CollisionAvoidance
 from robopose.solver.ccd import sweep_root_first, sweep_tip_first
-from robopose.solver.ccd_point import (
-    root_first_frames,
-    settled,
-    sweep_root_first_point,
-    sweep_tip_first_point,
-)
+from robopose.solver.ccd_point import root_first_sweeps, sweep_root_first_point, sweep_tip_first_point
 from robopose.solver.kernel import Kernel, Vec3, kernel_for
 from robopose.solver.options import DEFAULT_OPTIONS, DEFAULT_RELATIVE_TOL, WARM_RADIUS, Ordering, SolveOptions
 from robopose.solver.polish import polish
@@ -152,13 +147,13 @@ def step(
 
 
 def _ccd(kernel: Kernel, problem: Problem, q: list[float], sweep: Sweep, tol: float, budget: int,
-         stall: float, cost: float = math.inf) -> tuple[int, list[Vec3]]:
-    """CCD sweeps until within ``tol``, ``budget`` sweeps, or a sweep gains less than ``stall``
-    (of ``cost`` [m²] for the first).
+         stall: float) -> tuple[int, list[Vec3]]:
+    """CCD sweeps until within ``tol``, ``budget`` sweeps, or a sweep gains less than ``stall``.
 
     Returns the number of sweeps and the effector positions [m] after the last one (the start's
     when ``budget`` is 0).
     """
+    cost = math.inf
     sweeps = 0
     e: list[Vec3] | None = None
     while sweeps < budget:
@@ -255,21 +250,19 @@ def solve(
         else:
             sweeps = min(options.ccd_sweeps, budget)
             stuck = False
+            first = not attempt.ccd and attempt.start is Seed.START
+            known, measured = (frames, (start_e, cost0, worst0)) if first else (None, None)
             if attempt.ccd and one_point and attempt.order is Ordering.ROOT_FIRST and sweeps:
-                end, pos, axes = root_first_frames(kernel, problem, q)
-                used = 1
-                cost, worst = problem.measure([end])
-                # stuck where neither more sweeps nor the polish move: the attempt ends here
-                stuck = worst > tol and settled(kernel, problem, end, pos, axes)
-                if worst > tol and not stuck:
-                    used += _ccd(kernel, problem, q, sweep, tol, sweeps - 1, 0.05, cost)[0]
+                # the frames the sweeps carried spare the polish a forward pass; a settled arm
+                # (neither more sweeps nor the polish move) ends the attempt
+                used, stuck, carried, after = root_first_sweeps(kernel, problem, q, tol, sweeps, 0.05)
+                if point:
+                    known, measured = carried, after
             elif attempt.ccd:
                 used, _ = _ccd(kernel, problem, q, sweep, tol, sweeps, 0.05)
-            first = not attempt.ccd and attempt.start is Seed.START
             steps_left = min(polish_steps, budget - used)
-            known, measured = (frames, (start_e, cost0, worst0)) if first else (None, None)
             if stuck:
-                steps, e = 0, [end]
+                steps, (e, cost, worst) = 0, after
             elif point:
                 cost, worst, steps, e = polish_point(kernel, problem, q, tol, steps_left, known, measured)
             else:

@@ -10,6 +10,7 @@ from robopose.solver import Ordering, SolveOptions, solve
 from robopose.solver.ccd import sweep_root_first, sweep_tip_first
 from robopose.solver.ccd_point import (
     root_first_frames,
+    root_first_sweeps,
     settled,
     sweep_root_first_point,
     sweep_tip_first_point,
@@ -70,3 +71,22 @@ def test_a_sweep_that_leaves_a_pull_is_not_settled(arms, draw, name):
         e, pos, axes = root_first_frames(kernel, problem, q)
         unsettled += not settled(kernel, problem, e, pos, axes)
     assert unsettled >= 15
+
+
+@pytest.mark.parametrize("name", sorted(ONE_POINT))
+def test_the_frames_root_first_sweeps_carry_are_the_pose_s(arms, draw, name):
+    """What the polish takes in place of a forward pass: the active joints' origins and axes as
+    the sweeps carried them, and the position, agree with the pose's own frames to rounding."""
+    tree = arms[name]
+    kernel = kernel_for(tree)
+    effector = ONE_POINT[name]
+    for seed in range(10):
+        problem = Problem(tree, kernel, {effector: forward(tree, draw(tree, seed))[effector]})
+        q = tree.clip(draw(tree, seed + 100)).tolist()
+        sweeps, _, (_, pos, axes), (e, _, _) = root_first_sweeps(kernel, problem, q, 1e-9, 2, 0.05)
+        assert 1 <= sweeps <= 2
+        _, fresh_pos, fresh_axes = kernel.frames(q)
+        for j in problem.active:
+            np.testing.assert_allclose(pos[j], fresh_pos[j], atol=1e-12)
+            np.testing.assert_allclose(axes[j], fresh_axes[j], atol=1e-12)
+        np.testing.assert_allclose(e, problem.positions(kernel, *kernel.frames(q)[:2]), atol=1e-12)
