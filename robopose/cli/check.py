@@ -57,7 +57,10 @@ def summary(arm: Arm) -> str:
     lines.append("effectors:")
     for eff in tree.effectors:
         point = ", ".join(f"{v:.4g}" for v in eff.point)
-        lines.append(f"  {eff.name} on {eff.joint} at ({point}) m")
+        frame = "" if eff.axis is None else ", axis (" + ", ".join(f"{v:.4g}" for v in eff.axis) + ")"
+        if eff.rpy is not None:
+            frame += ", rpy (" + ", ".join(f"{v:.4g}" for v in eff.rpy) + ") rad"
+        lines.append(f"  {eff.name} on {eff.joint} at ({point}) m{frame}")
     if arm.servos:
         lines.append("servos:")
         for s in sorted(arm.servos, key=lambda s: s.id):

@@ -13,16 +13,39 @@ class TargetError(RoboposeError):
     """A ``--target`` argument that is not ``EFFECTOR=X,Y,Z``."""
 
 
-def parse_target(text: str) -> tuple[str, tuple[float, float, float]]:
-    """``"tip=0.2,0,0.1"`` → ``("tip", (0.2, 0.0, 0.1))`` [m]."""
+def parse_target(text: str, option: str = "--target",
+                 form: str = "EFFECTOR=X,Y,Z in metres") -> tuple[str, tuple[float, float, float]]:
+    """``"tip=0.2,0,0.1"`` → ``("tip", (0.2, 0.0, 0.1))`` (for ``option``, whose values are
+    ``form``); the three numbers must be finite."""
     name, sep, values = text.partition("=")
     try:
         x, y, z = (float(v) for v in values.split(","))
     except ValueError:
-        raise TargetError(f"--target {text!r}: expected EFFECTOR=X,Y,Z in metres") from None
-    if not sep or not name:
-        raise TargetError(f"--target {text!r}: expected EFFECTOR=X,Y,Z in metres")
+        raise TargetError(f"{option} {text!r}: expected {form}") from None
+    if not sep or not name or not all(math.isfinite(v) for v in (x, y, z)):
+        raise TargetError(f"{option} {text!r}: expected {form}")
     return name, (x, y, z)
+
+
+def _targets(args: argparse.Namespace, points: dict[str, tuple[float, float, float]]) -> dict:
+    """The solver's targets: each point, with the direction or orientation asked for it."""
+    from robopose.solver import Target
+
+    directions = dict(parse_target(t, "--direction", "EFFECTOR=X,Y,Z (a direction)")
+                      for t in args.direction)
+    rpys = dict(parse_target(t, "--rpy", "EFFECTOR=ROLL,PITCH,YAW in radians") for t in args.rpy)
+    for name in (*directions, *rpys):
+        if name not in points:
+            raise TargetError(f"--direction/--rpy {name}: give its point too (--target {name}=X,Y,Z)")
+        if name in directions and name in rpys:
+            raise TargetError(f"{name}: give --direction or --rpy, not both")
+    return {name: Target(point, direction=directions.get(name), rpy=rpys.get(name))
+            if name in directions or name in rpys else point for name, point in points.items()}
+
+
+def _aims(target) -> bool:
+    return getattr(target, "direction", None) is not None or \
+        getattr(target, "rotation", None) is not None
 
 
 def register(subparsers) -> argparse.ArgumentParser:
@@ -37,6 +60,11 @@ def register(subparsers) -> argparse.ArgumentParser:
     parser.add_argument("config", help="arm config file (.yaml or .urdf)")
     parser.add_argument("--target", action="append", default=[], metavar="EFFECTOR=X,Y,Z",
                         help="a target point [m] for an effector; repeat for several")
+    parser.add_argument("--direction", action="append", default=[], metavar="EFFECTOR=X,Y,Z",
+                        help="the world direction the effector's axis should point along (0,0,-1: "
+                        "down), beside its --target")
+    parser.add_argument("--rpy", action="append", default=[], metavar="EFFECTOR=R,P,Y",
+                        help="the effector frame's whole orientation [rad], beside its --target")
     parser.add_argument("--from", dest="start", default=None, metavar="POSE",
                         help="start from this named pose (default: the zero pose)")
     parser.add_argument("--tol", type=positive("metres"), default=None, metavar="M",
@@ -55,7 +83,9 @@ def run(args: argparse.Namespace) -> int:
     tree = arm.tree
     start = arm.named_pose(args.start) if args.start else tree.zero_pose()
     if args.target:
-        targets = dict(parse_target(t) for t in args.target)
+        targets = _targets(args, dict(parse_target(t) for t in args.target))
+    elif args.direction or args.rpy:
+        raise TargetError("--direction and --rpy go with a --target for the same effector")
     elif "home" not in dict(arm.poses):
         # The default home is the zero pose, where the solve would start: nothing to show.
         raise TargetError(f"{args.config} has no 'home' pose for the demo; give "
@@ -83,9 +113,14 @@ def run(args: argparse.Namespace) -> int:
           f"{result.iterations} iterations")
     for name, target in targets.items():
         got = ", ".join(f"{v:+.4f}" for v in reached[name])
-        want = ", ".join(f"{v:+.4f}" for v in target)
+        want = ", ".join(f"{v:+.4f}" for v in getattr(target, "position", target))
+        angle = result.angle_errors.get(name)
+        turned = "" if angle is None or not _aims(target) else f", {math.degrees(angle):.3f}° off"
         print(f"  {name}: target ({want}) m, reached ({got}) m, error "
-              f"{result.errors[name] * 1000:.3f} mm")
+              f"{result.errors[name] * 1000:.3f} mm{turned}")
+    for name, part in result.missed:
+        print(f"  {name}: its {part.value} is not reached; the pose is the best weighted "
+              "compromise")
     for joint in tree.joints:
         if joint.movable:
             value = result.pose[joint.name]

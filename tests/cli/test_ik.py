@@ -4,6 +4,7 @@ from robopose.cli.ik import TargetError, parse_target
 from robopose.cli.main import main
 from robopose.config import load_arm
 from robopose.model import forward
+from robopose.model.kinematics import joint_frames
 from tests.helpers import CONFIGS
 
 
@@ -63,3 +64,43 @@ def test_a_tolerance_that_is_not_positive_is_refused(capsys):
         main(["ik", str(CONFIGS / "planar_3link.yaml"), "--tol", "-1"])
     assert stop.value.code == 2
     assert "argument --tol: expected a positive number of metres" in capsys.readouterr().err
+
+
+def test_a_direction_beside_a_target_points_the_gripper_down(capsys):
+    omx = CONFIGS / "openmanipulator_x.yaml"
+    assert main(["ik", str(omx), "--target", "end_effector=0.2,0,0.05",
+                 "--direction", "end_effector=0,0,-1"]) == 0
+    out = capsys.readouterr().out
+    line = next(row for row in out.splitlines() if "reached" in row)
+    assert "error 0.000 mm, 0.000° off" in line
+    arm = load_arm(omx)
+    values = {row.split()[0]: float(row.split()[1]) for row in out.splitlines()
+              if row.startswith("  joint")}
+    tree = arm.tree
+    frames = joint_frames(tree, tree.pose(**values))
+    gripper = tree.effector("end_effector")
+    axis = frames[tree.index(gripper.joint)][:3, :3] @ gripper.direction
+    assert axis == pytest.approx([0.0, 0.0, -1.0], abs=1e-4)  # 5 decimals printed
+
+
+def test_an_orientation_the_arm_cannot_take_is_a_compromise_that_exits_1(capsys):
+    assert main(["ik", str(CONFIGS / "openmanipulator_x.yaml"), "--target",
+                 "end_effector=0.2,0.1,0.05", "--rpy", "end_effector=0,1.57,0"]) == 1
+    out = capsys.readouterr().out
+    assert "NOT converged" in out and "° off" in out
+    assert "end_effector: its orientation is not reached; the pose is the best weighted " \
+           "compromise" in out
+
+
+@pytest.mark.parametrize(("words", "error"), [
+    (["--direction", "end_effector=0,0,-1"], "go with a --target for the same effector"),
+    (["--target", "end_effector=0.2,0,0.05", "--direction", "gripper=0,0,-1"],
+     "give its point too (--target gripper=X,Y,Z)"),
+    (["--target", "end_effector=0.2,0,0.05", "--direction", "end_effector=0,0,nan"],
+     "--direction 'end_effector=0,0,nan': expected EFFECTOR=X,Y,Z (a direction)"),
+    (["--target", "end_effector=0.2,0,0.05", "--direction", "end_effector=0,0,-1",
+      "--rpy", "end_effector=0,0,0"], "give --direction or --rpy, not both"),
+])
+def test_bad_orientation_arguments_exit_2_saying_why(capsys, words, error):
+    assert main(["ik", str(CONFIGS / "openmanipulator_x.yaml"), *words]) == 2
+    assert error in capsys.readouterr().err
