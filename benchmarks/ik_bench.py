@@ -468,8 +468,8 @@ def main(argv: list[str] | None = None) -> int:
                 "ikpy": ikpy_tally(case, ikpy_runs, targets, tol) if ikpy_runs is not None else None,
             }
             for label, options in variants.items():
-                paired = label == "robopose" and mine is not None
-                tally = mine if paired else run_robopose(case, targets, tol, options)
+                paired = mine is not None and label == "robopose"  # timed beside rtb above
+                tally = mine if paired and mine is not None else run_robopose(case, targets, tol, options)
                 print(tally.row(label, peers))
             if peers["rtb"] is not None:
                 print(peers["rtb"].row("rtb ik_LM (C++)"))
