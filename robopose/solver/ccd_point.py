@@ -17,7 +17,7 @@ from robopose.solver.problem import Problem
 
 
 def _start(kernel: Kernel, problem: Problem, q: list[float]):
-    """The frames of ``q``, the target's anchor joint and point, its goal and weight, and the
+    """The origins [m] and axes of ``q``'s joint frames (fresh lists the sweep may change) and the
     effector's position [m]."""
     rots, pos, axes = kernel.frames(q)
     joint, (ox, oy, oz) = problem.anchors[0]
