@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import struct
 from collections.abc import Iterator, Mapping
 from typing import TYPE_CHECKING
 
@@ -11,6 +12,20 @@ from robopose.errors import ModelError, UnknownNameError
 
 if TYPE_CHECKING:
     from robopose.model.tree import JointTree
+
+
+#: Packers of n doubles, by n, for :func:`_readonly`.
+_PACKERS: dict[int, struct.Struct] = {}
+
+
+def _readonly(values: list[float]) -> np.ndarray:
+    """A read-only float array of ``values``: numpy over an immutable buffer, about half the cost
+    of an array made and then locked."""
+    n = len(values)
+    packer = _PACKERS.get(n)
+    if packer is None:
+        packer = _PACKERS[n] = struct.Struct(f"{n}d")
+    return np.frombuffer(packer.pack(*values))  # float64, numpy's default
 
 
 class Pose(Mapping[str, float]):
@@ -55,9 +70,8 @@ class Pose(Mapping[str, float]):
         them (the solver's results): ``values`` [rad or m] are finite, one per name, in tree
         order, followers already set; ``index`` maps each name to its position and is shared,
         never changed; ``tree`` is None or a tree with followers (as the constructor keeps it)."""
-        arr = np.array(values, dtype=float)
-        arr.setflags(write=False)
         pose = cls.__new__(cls)
+        arr = _readonly(values)
         pose._names = names
         pose._q = arr
         pose._tree = tree

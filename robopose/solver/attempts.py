@@ -36,6 +36,11 @@ class Attempt(NamedTuple):
     ccd: bool = True
 
 
+#: The attempts from the start pose, made once (a NamedTuple made with a keyword costs): polish
+#: only, and CCD then the polish, per sweep order.
+_POLISH_START = {o: Attempt(Seed.START, o, ccd=False) for o in (Ordering.ROOT_FIRST, Ordering.TIP_FIRST)}
+_CCD_START = {o: Attempt(Seed.START, o) for o in (Ordering.ROOT_FIRST, Ordering.TIP_FIRST)}
+
 #: The kinds of restart, in turn. Measured on the two-effector OpenMANIPULATOR-X (docs/solver.md):
 #: this order solved all of 1,800 targets; half-turned and near-best alone did too but, rarely
 #: ending on the same closest pose twice, took 50 % longer to give up on an unreachable target.
@@ -63,10 +68,10 @@ def plan(kernel: Kernel, problem: Problem, ordering: Ordering, warm: bool,
     """
     first, other = sweep_orders(ordering)
     if warm:
-        yield Attempt(Seed.START, other, ccd=False)
-    yield Attempt(Seed.START, first)
+        yield _POLISH_START[other]
+    yield _CCD_START[first]
     if ordering is Ordering.ALTERNATE:
-        yield Attempt(Seed.START, other)
+        yield _CCD_START[other]
     if problem.unreachable(kernel):
         return
     turn = flip_joint(kernel, problem) is not None

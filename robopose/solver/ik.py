@@ -108,7 +108,8 @@ def _prepare(
     """The tree's kernel, the problem, and the start pose clipped into the limits as a complete list."""
     kernel = kernel_for(tree)
     values: list[float] = tree.check_pose(start_pose).tolist()
-    q = list(map(min, map(max, values, kernel.lower), kernel.upper))
+    lower, upper = kernel.lower, kernel.upper
+    q = [v if lo <= v <= hi else lo if v < lo else hi for v, lo, hi in zip(values, lower, upper)]
     angle_length = tol / angle_tol if tol > 0.0 else 1.0
     return kernel, Problem(tree, kernel, targets, weights, angle_length), kernel.complete(q)
 
