@@ -131,6 +131,11 @@ class Problem:
 
     def positions(self, kernel: Kernel, rots, pos) -> list[Vec3]:
         """The entries: each target's effector position [m], then each term's world vector."""
+        if len(self.anchors) == 1 and not self.vectors:  # one point target, the commonest
+            (j, (x, y, z)), = self.anchors
+            r, t = rots[j], pos[j]
+            return [(t[0] + r[0] * x + r[1] * y + r[2] * z, t[1] + r[3] * x + r[4] * y + r[5] * z,
+                     t[2] + r[6] * x + r[7] * y + r[8] * z)]  # fmt: skip
         out = []
         for j, (x, y, z) in self.anchors:
             r, t = rots[j], pos[j]
@@ -144,6 +149,12 @@ class Problem:
 
     def measure(self, positions: list[Vec3]) -> tuple[float, float]:
         """``(cost, worst)``: :meth:`cost` [m²] and :meth:`worst` [m] in one pass."""
+        if len(positions) == 1:  # one point target: the loop below for one entry
+            (x, y, z), = positions
+            tx, ty, tz = self.points[0]
+            w = self.weights[0]
+            d = (x - tx) ** 2 + (y - ty) ** 2 + (z - tz) ** 2
+            return w * d, math.sqrt(d) if w > 0.0 else 0.0
         total = out = 0.0
         if self.frames:
             count = self.count
