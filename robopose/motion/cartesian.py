@@ -203,8 +203,19 @@ class _Line:
         what = f"leaves the reachable space (the effector stays {sample.residual * 1000:.3g} mm off the line"
         if self.turn is not Turn.FREE:
             what += f" and {math.degrees(sample.angle):.3g}° off its turn"
+            if self.followed_without_turning():
+                what += "; the point alone can follow the line: turn: free runs it without turning"
         return self.error(PathFailure.UNREACHABLE, time, what + ")", residual=sample.residual,
                           angle=sample.angle)
+
+    def followed_without_turning(self) -> bool:
+        """Whether the same line with ``turn: free`` can be followed (a hint for a failure,
+        asked once: outcomes are kept)."""
+        try:
+            solve_line(self.timeline, self.segment, LinePath(self.effector, Turn.FREE))
+        except PathError:
+            return False
+        return True
 
 
 def _goal(goals: Goals, k: int) -> Goal:

@@ -199,3 +199,26 @@ def test_robopose_check_reports_a_flip_by_the_continuity_rule(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "straight line of end_effector: joint1 would flip, a step of " in out
     assert "(at most 0.15 in 10 ms) at " in out and " m along the " in out
+
+
+def test_a_turn_the_arm_cannot_hold_says_the_point_alone_is_in_reach(tmp_path):
+    from robopose.motion import PathError
+
+    text = EXAMPLE.read_text().replace("path: {line: end_effector, turn: free}",
+                                       "path: {line: end_effector}")
+    path = tmp_path / "across.yaml"
+    path.write_text(text.replace("arm: ../configs/", f"arm: {CONFIGS}/"))
+    with pytest.raises(PathError) as info:
+        load_animation(path, OMX).sample_many(np.array([0.0]))
+    assert info.value.segment == 5 and "(turning its direction)" in str(info.value)
+    assert "the point alone can follow the line: turn: free runs it without turning" in str(info.value)
+
+
+def test_a_line_out_of_reach_for_its_point_gives_no_such_hint(tmp_path, capsys):
+    text = FILE.replace("down: {{joint1: 0.6, joint2: 0.2, joint3: 0.2, joint4: 0.95}}",
+                        "down: {{joint1: 0.649, joint2: -1.421, joint3: -0.204, joint4: -0.335}}")
+    text = text.replace("above: {{joint1: 0.6, joint2: -0.2, joint3: 0.1, joint4: 1.0}}",
+                        "above: {{joint1: 0.663, joint2: 0.918, joint3: 0.328, joint4: -0.369}}")
+    assert main(["check", str(CONFIGS / "openmanipulator_x.yaml"), str(write(tmp_path, text))]) == 1
+    out = capsys.readouterr().out
+    assert "(turning its direction): leaves the reachable space" in out and "alone" not in out
