@@ -237,8 +237,11 @@ def kernel_for(tree: JointTree) -> Kernel:
         return hit[1]
     kernel = Kernel(tree)
 
-    def forget(_ref: weakref.ref[JointTree], key: int = key) -> None:
-        _CACHE.pop(key, None)
+    # The cache is bound here: at interpreter exit a tree may die after the module's names
+    # are gone, and the callback must still find it.
+    def forget(_ref: weakref.ref[JointTree], key: int = key,
+               cache: dict[int, tuple[weakref.ref[JointTree], Kernel]] = _CACHE) -> None:
+        cache.pop(key, None)
 
     _CACHE[key] = (weakref.ref(tree, forget), kernel)
     return kernel
