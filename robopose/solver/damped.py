@@ -7,6 +7,7 @@ space is smaller; from 4×4 both ways numpy is faster (measured) and takes over.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from operator import mul
 
 import numpy as np
@@ -45,7 +46,7 @@ def cholesky_solve(m: list[list[float]], b: list[float]) -> list[float] | None:
     return y
 
 
-def damped_step3(cols: list[list[float]], r: list[float], lam: float) -> list[float] | None:
+def damped_step3(cols: Sequence[Sequence[float]], r: Sequence[float], lam: float) -> list[float] | None:
     """:func:`damped_step` for one target, with the 3×3 system solved by cofactors."""
     xx = yy = zz = lam
     xy = xz = yz = 0.0

@@ -23,6 +23,7 @@ column ``√(2w) a``, give the same normal equations and so the same step.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from operator import mul
 
 from robopose.solver.damped import DampedSystem
@@ -56,6 +57,37 @@ def wraps(kind: int, v: float, lower: float, upper: float) -> bool:
         return False
     shifted = v + TAU if v < lower else v - TAU
     return lower <= shifted <= upper
+
+
+def pinned_columns(free: Sequence[int], dq: Sequence[float], q: Sequence[float],
+                   active: Sequence[int], lower: Sequence[float], upper: Sequence[float],
+                   wrap_kind: Sequence[int]) -> list[int]:
+    """The columns of ``free`` whose step ``dq`` would push their joint (``active[f]``) on
+    past the limit it sits on, and not round to the other side of a full turn."""
+    out = []
+    for f, d in zip(free, dq):
+        j = active[f]
+        if ((d < 0.0 and q[j] <= lower[j]) or (d > 0.0 and q[j] >= upper[j])) \
+                and not wraps(wrap_kind[j], q[j] + d, lower[j], upper[j]):
+            out.append(f)
+    return out
+
+
+def stepped(q: Sequence[float], free: Sequence[int], dq: Sequence[float],
+            active: Sequence[int], lower: Sequence[float], upper: Sequence[float],
+            wrap_kind: Sequence[int]) -> list[float]:
+    """``q`` with each free column's joint moved by its step, stopped at its limits, or taken
+    round a whole turn where that lands inside them."""
+    trial = list(q)
+    for f, d in zip(free, dq):
+        j = active[f]
+        v = q[j] + d
+        if v < lower[j]:
+            v = v + TAU if wraps(wrap_kind[j], v, lower[j], upper[j]) else lower[j]
+        elif v > upper[j]:
+            v = v - TAU if wraps(wrap_kind[j], v, lower[j], upper[j]) else upper[j]
+        trial[j] = v
+    return trial
 
 
 def _linear_gain(r: list[float], cols: list[list[float]], free: list[int], dq: list[float]) -> float:
@@ -241,12 +273,7 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
                 dq = system.step(mu * scale)
                 if dq is None or not bound:
                     break
-                pinned = [
-                    f for f, d in zip(free, dq)
-                    if ((d < 0.0 and q[active[f]] <= lower[active[f]])
-                        or (d > 0.0 and q[active[f]] >= upper[active[f]]))
-                    and not wraps(wrap_kind[active[f]], q[active[f]] + d, lower[active[f]], upper[active[f]])
-                ]  # fmt: skip
+                pinned = pinned_columns(free, dq, q, active, lower, upper, wrap_kind)
                 if not pinned:
                     break
                 free = [f for f in free if f not in pinned]
@@ -256,15 +283,7 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
             if dq is None:
                 mu *= 10.0
                 continue
-            trial = list(q)
-            for f, d in zip(free, dq):
-                j = active[f]
-                v = q[j] + d
-                if v < lower[j]:
-                    v = v + TAU if wraps(wrap_kind[j], v, lower[j], upper[j]) else lower[j]
-                elif v > upper[j]:
-                    v = v - TAU if wraps(wrap_kind[j], v, lower[j], upper[j]) else upper[j]
-                trial[j] = v
+            trial = stepped(q, free, dq, active, lower, upper, wrap_kind)
             if has_followers:
                 kernel.complete(trial)
             if rejected and mu <= 1e-2 and _linear_gain(r, cols, free, dq) <= STATIONARY * cost:

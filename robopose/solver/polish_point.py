@@ -13,8 +13,9 @@ from __future__ import annotations
 
 import math
 
+from robopose.solver.damped import damped_step3
 from robopose.solver.kernel import Kernel, Vec3
-from robopose.solver.polish import INITIAL_DAMPING, STATIONARY, TAU, wraps
+from robopose.solver.polish import INITIAL_DAMPING, STATIONARY, pinned_columns, stepped
 from robopose.solver.problem import Problem
 
 
@@ -22,29 +23,6 @@ def applies(problem: Problem) -> bool:
     """True when :func:`polish_point` solves ``problem``'s polish: one target, a point, and no
     mimic group carrying it."""
     return problem.count == 1 and not problem.frames and not any(problem.coupled)
-
-
-def _solve3(cols: list[Vec3], rx: float, ry: float, rz: float, lam: float) -> list[float] | None:
-    """``dq`` minimising ``|r − J dq|² + lam |dq|²`` for a 3-row ``J`` given by its columns, in
-    task space by cofactors (as :func:`~robopose.solver.damped.damped_step3`)."""
-    xx = yy = zz = lam
-    xy = xz = yz = 0.0
-    for cx, cy, cz in cols:
-        xx += cx * cx
-        yy += cy * cy
-        zz += cz * cz
-        xy += cx * cy
-        xz += cx * cz
-        yz += cy * cz
-    c00, c01, c02 = yy * zz - yz * yz, xz * yz - xy * zz, xy * yz - xz * yy
-    det = xx * c00 + xy * c01 + xz * c02
-    if not det > 0.0:
-        return None
-    c11, c12, c22 = xx * zz - xz * xz, xy * xz - xx * yz, xx * yy - xy * xy
-    ux = (c00 * rx + c01 * ry + c02 * rz) / det
-    uy = (c01 * rx + c11 * ry + c12 * rz) / det
-    uz = (c02 * rx + c12 * ry + c22 * rz) / det
-    return [cx * ux + cy * uy + cz * uz for cx, cy, cz in cols]
 
 
 def polish_point(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_steps: int, frames=None,
@@ -103,15 +81,11 @@ def polish_point(kernel: Kernel, problem: Problem, q: list[float], tol: float, m
         while mu < 1e6 and not stationary:
             free = everything
             while True:
-                dq = _solve3(cols if free is everything else [cols[f] for f in free], rx, ry, rz, mu * scale)
+                dq = damped_step3(cols if free is everything else [cols[f] for f in free], (rx, ry, rz),
+                                  mu * scale)
                 if dq is None or not bound:
                     break
-                pinned = [
-                    f for f, d in zip(free, dq)
-                    if ((d < 0.0 and q[active[f]] <= lower[active[f]])
-                        or (d > 0.0 and q[active[f]] >= upper[active[f]]))
-                    and not wraps(wrap_kind[active[f]], q[active[f]] + d, lower[active[f]], upper[active[f]])
-                ]  # fmt: skip
+                pinned = pinned_columns(free, dq, q, active, lower, upper, wrap_kind)
                 if not pinned:
                     break
                 free = [f for f in free if f not in pinned]
@@ -121,15 +95,7 @@ def polish_point(kernel: Kernel, problem: Problem, q: list[float], tol: float, m
             if dq is None:
                 mu *= 10.0
                 continue
-            trial = list(q)
-            for f, d in zip(free, dq):
-                j = active[f]
-                v = q[j] + d
-                if v < lower[j]:
-                    v = v + TAU if wraps(wrap_kind[j], v, lower[j], upper[j]) else lower[j]
-                elif v > upper[j]:
-                    v = v - TAU if wraps(wrap_kind[j], v, lower[j], upper[j]) else upper[j]
-                trial[j] = v
+            trial = stepped(q, free, dq, active, lower, upper, wrap_kind)
             if has_followers:
                 kernel.complete(trial)
             if rejected and mu <= 1e-2:
