@@ -58,14 +58,13 @@ def _first_contact(arm: Arm, guard: CollisionGuard, what: str, path, rate_hz: fl
     # An animation is sampled as a whole, so its straight-line segments are checked as played.
     # check_collisions reads only .duration and .sample_many(times) of what it is given, though
     # it is annotated with the two motion types; _AsCommanded has both.
-    timeline = path
-    report = check_collisions(arm, _AsCommanded(timeline, tree.lower, tree.upper),  # type: ignore[arg-type]
+    report = check_collisions(arm, _AsCommanded(path, tree.lower, tree.upper),  # type: ignore[arg-type]
                               rate_hz, guard.margin, guard.checker)
     for span in report.spans:
         if from_contact and span.start == 0.0 and span.end < report.duration:
             # It stands in contact now and the path leads out: the guard lets it, but never
             # deeper than it stands, so a way out that first goes deeper would be held there.
-            here = float(guard.checker.clearance(timeline.sample_many([0.0])[0])) - guard.margin
+            here = float(guard.checker.clearance(path.sample_many([0.0])[0])) - guard.margin
             if span.contact.distance - guard.margin >= here - DEEPER_TOLERANCE:
                 continue
             c = span.contact

@@ -4,7 +4,8 @@ An animation's straight-line segments (:mod:`robopose.motion.cartesian`) are joi
 along the line, not the timeline's joint-space curve between the keys; the playhead's pose, the
 onion ghosts and the curves view show those. A line the arm cannot follow has no played motion:
 there the editor falls back to the joint-space curve, and the pre-flight marks the place
-(:func:`line_mark`), so a file with such a line still opens and can be fixed.
+(:func:`robopose.ui.timeline.state.line_mark`), so a file with such a line still opens and can be
+fixed.
 """
 
 from __future__ import annotations
