@@ -10,6 +10,7 @@ import pytest
 
 from robopose.config.animation_file import load_animation
 from robopose.model.kinematics import forward
+from robopose.motion import LinePath as LineOf
 from robopose.ui.state import initial_state
 from robopose.ui.timeline.curves_data import sample_curves
 from robopose.ui.timeline.panel import strip_layout
@@ -156,3 +157,67 @@ def test_the_strip_labels_a_straight_segment_as_a_line(tmp_path, monkeypatch):
         view.pr.text = real_text
     assert "ease · line of end_effector" in said  # the segment after key 1
     assert "smooth" in said  # the joint-space segment before it, as before
+
+
+class _Files:
+    def load_animation(self, path, arm):
+        return load_animation(path, arm)
+
+    def save_animation(self, animation, path):
+        from robopose.config.animation_save import save_animation
+
+        return save_animation(animation, path)
+
+
+def test_shift_t_makes_a_segment_a_straight_line_saved_and_undone(tmp_path):
+    from robopose.ui.runner import Runner
+
+    from .loop_support import key
+
+    path = tmp_path / "moves.yaml"
+    path.write_text(LINE.format(arm=OMX_FILE, above=REACHABLE[0], down=REACHABLE[1]).replace(
+        "  path: {{line: end_effector}}\n".replace("{{", "{").replace("}}", "}"), ""))
+    state = opened(path)
+    assert not state.timeline.animation.paths
+    effectors = state.tree.effector_names
+    frames = [lambda: key(pygame.K_PERIOD, "."), lambda: key(pygame.K_t, "T", pygame.KMOD_SHIFT),
+              None]
+    seen, result = drive(state, frames)
+    ts = result.state.timeline
+    assert seen[1].timeline.selected == 1
+    assert dict(ts.animation.paths) == {1: LineOf(effectors[0])}
+    assert ts.dirty and result.state.message.endswith(f"a straight line of {effectors[0]}")
+    t = 1.75
+    on_line = ts.animation.sample(t).q
+    assert np.abs(on_line - ts.animation.timeline.sample(t).q).max() > 1e-3
+
+    # every effector in turn, then joint by joint again; Ctrl+Z steps back; Ctrl+E saves
+    cycle = [lambda: key(pygame.K_t, "T", pygame.KMOD_SHIFT)] * len(effectors)
+    seen, result = drive(result.state, [*cycle, lambda: key(pygame.K_z, "", pygame.KMOD_CTRL),
+                                        lambda: key(pygame.K_e, "", pygame.KMOD_CTRL), None, None],
+                         runner=Runner(animations=_Files()))
+    assert [dict(s.timeline.animation.paths).get(1) for s in seen[1:len(effectors) + 1]] == \
+        [LineOf(e) for e in effectors[1:]] + [None]
+    saved = result.state.timeline
+    assert dict(saved.animation.paths) == {1: LineOf(effectors[-1])} and not saved.dirty
+    text = path.read_text()
+    assert f"path: {{line: {effectors[-1]}}}" in text
+    assert load_animation(path, omx_arm()).paths == saved.animation.paths
+
+
+def test_shift_t_on_the_last_key_or_a_step_says_why_and_changes_nothing(tmp_path):
+    from dataclasses import replace as rep
+
+    from robopose.motion import Interpolation
+    from robopose.ui.spine import apply
+    from robopose.ui.timeline import commands as tc
+
+    state = opened(line_file(tmp_path))
+    last = apply(state, tc.CycleLine(2))
+    assert last.timeline.animation == state.timeline.animation
+    assert last.message == "the last key frame has no segment after it"
+    stepped = state.timeline.timeline.set_interpolation(0, Interpolation.STEP)
+    animation = state.timeline.animation.with_timeline(stepped)
+    state = rep(state, timeline=rep(state.timeline, animation=animation))
+    out = apply(state, tc.CycleLine(0))
+    assert out.timeline.animation == state.timeline.animation and "is a step" in out.message

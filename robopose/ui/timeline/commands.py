@@ -52,6 +52,13 @@ class SetInterpolation:
 
 
 @dataclass(frozen=True)
+class CycleLine:
+    """The segment after a key: joint by joint, then a straight line of each effector in turn."""
+
+    index: int | None = None  # None: the selected key
+
+
+@dataclass(frozen=True)
 class SetHold:
     hold: float  # [s]
     index: int | None = None
@@ -133,7 +140,7 @@ class StripRelease:
 
 TimelineCommand = (
     AddKey | AddLibraryKey | KeyFromInterpolated | DeleteKey | SelectKey | SetInterpolation
-    | SetHold | MoveKey | Scrub | TogglePlay | ToggleLoop | ChangeSpeed | Advance | ToggleOnion
+    | CycleLine | SetHold | MoveKey | Scrub | TogglePlay | ToggleLoop | ChangeSpeed | Advance | ToggleOnion
     | Retime | TimelineUndo | TimelineRedo | StripPress | StripMotion | StripRelease
     | SheetCommand  # the dope sheet's, the curves view's and the transport's
 )
