@@ -55,7 +55,9 @@ class Animation:
     if any (not part of equality). ``duration`` is one pass of the timeline; :meth:`sample`
     samples one pass, :meth:`playback_time` maps a time since playback started onto it.
     ``paths`` are its straight-line segments (:mod:`robopose.motion.cartesian`): sampling
-    includes them, a :class:`~robopose.motion.cartesian.PathError` where one cannot be followed.
+    includes them, solving each the first time a sample falls in it, and raises a
+    :class:`~robopose.motion.cartesian.PathError` when a sample falls in one that cannot be
+    followed (the pre-flight samples the whole pass, so it finds every such line).
     ``markers`` are its named times (:mod:`robopose.motion.markers`), any iterable given, held
     in time order; they do not change the motion.
     """

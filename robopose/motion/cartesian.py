@@ -136,12 +136,16 @@ class StraightPaths(Mapping[int, LinePath]):
                                    and new[s].interpolation is not Interpolation.STEP))
 
     def overlay(self, timeline: Timeline, times: np.ndarray, q: np.ndarray) -> np.ndarray:
-        """``q`` (T, N), the timeline's samples at ``times`` [s], with every straight segment's
-        solved samples put in (a new array when anything changes)."""
+        """``q`` (T, N), the timeline's samples at ``times`` [s], with the solved samples of
+        every straight segment they fall in (a new array when anything changes); a segment no
+        time falls in is not solved."""
         if not self.items_:
             return q
         out = np.array(q, dtype=float)
         for segment, path in self.items_:
+            t0, t1 = timeline[segment].departure, timeline[segment + 1].time
+            if not ((times >= t0) & (times <= t1)).any():
+                continue
             solved = solve_line(timeline, segment, path)
             inside = (times >= solved.times[0]) & (times <= solved.times[-1])
             if inside.any():

@@ -209,7 +209,7 @@ def test_a_turn_the_arm_cannot_hold_says_the_point_alone_is_in_reach(tmp_path):
     path = tmp_path / "across.yaml"
     path.write_text(text.replace("arm: ../configs/", f"arm: {CONFIGS}/"))
     with pytest.raises(PathError) as info:
-        load_animation(path, OMX).sample_many(np.array([0.0]))
+        load_animation(path, OMX).sample_uniform(100.0)
     assert info.value.segment == 5 and "(turning its direction)" in str(info.value)
     assert "the point alone can follow the line: turn: free runs it without turning" in str(info.value)
 

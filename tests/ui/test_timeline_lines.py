@@ -221,3 +221,25 @@ def test_shift_t_on_the_last_key_or_a_step_says_why_and_changes_nothing(tmp_path
     state = rep(state, timeline=rep(state.timeline, animation=animation))
     out = apply(state, tc.CycleLine(0))
     assert out.timeline.animation == state.timeline.animation and "is a step" in out.message
+
+
+def test_a_key_dragged_on_the_strip_rechecks_the_lines_once_on_release(tmp_path):
+    from .dope_support import move
+
+    state = opened(line_file(tmp_path, OUT_OF_REACH))
+    (before,) = state.timeline.marks
+    lay = strip_layout(state)
+    span = state.timeline.span()
+    x, y = lay.time_to_x(2.5, span), lay.lane_mid
+    later = lay.time_to_x(3.0, span)
+    steps = [x + (later - x) * k / 4 for k in range(1, 5)]
+    frames = [lambda: press(x, y), *[lambda v=v: move(v, y) for v in steps],
+              lambda: release(later, y), None]
+    seen, result = drive(state, frames)
+    dragging = [s.timeline for s in seen[2:6]]
+    assert all(ts.drag is not None for ts in dragging)
+    assert [ts.timeline[2].time for ts in dragging][-1] > 2.5  # the key follows the pointer
+    assert all(ts.marks == (before,) for ts in dragging)  # the line waits for the release
+    (after,) = result.state.timeline.marks
+    assert result.state.timeline.timeline[2].time == pytest.approx(3.0, abs=0.06)
+    assert after.end == result.state.timeline.timeline[2].time and after != before

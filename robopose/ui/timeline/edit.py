@@ -311,8 +311,11 @@ def motion(state: TimelineState, c: StripMotion) -> TimelineState:
     if out is None:
         return state  # would overlap a hold: the key stays at its last valid place
     timeline, index = out
-    return with_animation(state, drag.before.with_timeline(timeline), selected=index,
-                          playhead=timeline[index].time, message=f"key at {wanted:.2f} s")
+    # Straight lines are solved again for every new timeline (about 40 ms a line-second): with
+    # them the marks wait for the release, as the dope sheet's do; without, they follow the key.
+    return with_animation(state, drag.before.with_timeline(timeline), check=not drag.before.paths,
+                          selected=index, playhead=timeline[index].time,
+                          message=f"key at {wanted:.2f} s")
 
 
 def release(state: TimelineState) -> TimelineState:

@@ -14,6 +14,7 @@ import numpy as np
 
 from robopose.model import Pose
 from robopose.motion import Animation, PathError
+from robopose.motion.cartesian import solve_line
 
 
 def played_samples(animation: Animation, times: np.ndarray) -> np.ndarray:
@@ -35,10 +36,9 @@ def played_pose(animation: Animation, t: float) -> Pose:
 
 def line_failure(animation: Animation) -> PathError | None:
     """The first straight-line segment of ``animation`` the arm cannot follow, or None."""
-    if not animation.paths:
-        return None
-    try:
-        animation.sample_many(np.array([0.0]))  # solves every line (kept for later samples)
-    except PathError as exc:
-        return exc
+    for segment, path in animation.paths.items():
+        try:
+            solve_line(animation.timeline, segment, path)  # kept for the samples that follow
+        except PathError as exc:
+            return exc
     return None

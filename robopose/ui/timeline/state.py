@@ -255,9 +255,11 @@ def _contacts(arm: Arm, animation: Animation) -> CollisionReport:
     return report
 
 
-def with_animation(state: TimelineState, animation: Animation, **changes: Any) -> TimelineState:
-    """``state`` showing ``animation`` (marks recomputed, selection and playhead kept in range)."""
-    report, marks = preflight(state.arm, animation)
+def with_animation(state: TimelineState, animation: Animation, check: bool = True,
+                   **changes: Any) -> TimelineState:
+    """``state`` showing ``animation`` (marks recomputed unless not ``check``: then the last
+    ones stand until the next check; selection and playhead kept in range)."""
+    report, marks = preflight(state.arm, animation) if check else (state.report, state.marks)
     n = len(animation.timeline)
     selected = changes.pop("selected", state.selected)
     if selected is not None and not 0 <= selected < n:
