@@ -11,6 +11,8 @@
 version: 1
 name: PincherX-100
 urdf: px100.urdf
+effectors:   # amends the imported ee_gripper_link: the gripper's approach (x, as Interbotix draws it)
+  - {name: ee_gripper_link, axis: [1, 0, 0]}
 servos:
   waist: {id: 1, model: XL430-W250, max_velocity: 2.0, max_acceleration: 8.0}
   shoulder: {id: 2, model: XL430-W250, direction: -1, max_velocity: 2.0, max_acceleration: 8.0}
