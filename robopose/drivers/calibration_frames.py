@@ -22,7 +22,7 @@ which has no such registers.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 
 from robopose.drivers.calibration_check import read_registers
@@ -178,33 +178,42 @@ def adopt(arm: Arm, bus: ServoBus) -> list[SpecChange]:
     """Take each servo's own calibration registers into the config: record them and express
     the config's offset/direction in the servo's frame. The servos keep their registers (they
     are briefly set to the config's recorded frame to measure the difference, then restored)."""
-    table = connect_servos(arm, bus)
-    changes = []
-    hold = TorqueHold(bus, table, [s.id for s in arm.servos])
-    try:
-        for spec in arm.servos:
-            found = read_registers(bus, spec.id, table)
-            if table.homing_offset is None:
-                changes.append(SpecChange(spec, spec))
-                continue
-            direction, offset = spec.direction, spec.offset
-            if found.frame != spec.registers.frame:
-                try:
-                    a, b = _change_frame(bus, spec, table, spec.registers.frame, found.frame)
-                finally:
-                    if read_registers(bus, spec.id, table).frame != found.frame:
-                        write_frame(bus, spec, table, found.frame)
-                direction, offset = reexpress(spec, a, b)
-            changes.append(SpecChange(spec, replace(spec, direction=direction, offset=offset,
-                                                    registers=found.as_recorded())))
-    finally:
-        hold.restore()
-    return changes
+
+    def adopted(spec: ServoSpec, table: RegisterTable, found: ServoRegisters) -> ServoSpec:
+        direction, offset = spec.direction, spec.offset
+        if found.frame != spec.registers.frame:
+            try:
+                a, b = _change_frame(bus, spec, table, spec.registers.frame, found.frame)
+            finally:
+                if read_registers(bus, spec.id, table).frame != found.frame:
+                    write_frame(bus, spec, table, found.frame)
+            direction, offset = reexpress(spec, a, b)
+        return replace(spec, direction=direction, offset=offset, registers=found.as_recorded())
+
+    return _each_servo(arm, bus, adopted)
 
 
 def clear(arm: Arm, bus: ServoBus) -> list[SpecChange]:
     """Zero every servo's Homing Offset and reverse bit (torque off, read back) and move their
     effect into the config's offset/direction, read in the servo's frame."""
+
+    def cleared(spec: ServoSpec, table: RegisterTable, found: ServoRegisters) -> ServoSpec:
+        direction, offset = spec.direction, spec.offset
+        if found.frame != (0, False):
+            a, b = _change_frame(bus, spec, table, found.frame, (0, False))
+            direction, offset = reexpress(spec, a, b)
+        registers = ServoRegisters(operating_mode=found.operating_mode).as_recorded()
+        return replace(spec, direction=direction, offset=offset, registers=registers)
+
+    return _each_servo(arm, bus, cleared)
+
+
+def _each_servo(arm: Arm, bus: ServoBus,
+                change: Callable[[ServoSpec, RegisterTable, ServoRegisters], ServoSpec]
+                ) -> list[SpecChange]:
+    """``change`` applied to every servo of ``arm`` that has calibration registers, with their
+    torque held off meanwhile and restored after (whatever ``change`` raises); a servo without
+    such registers (AX-12A) is left as it is."""
     table = connect_servos(arm, bus)
     changes = []
     hold = TorqueHold(bus, table, [s.id for s in arm.servos])
@@ -214,13 +223,7 @@ def clear(arm: Arm, bus: ServoBus) -> list[SpecChange]:
             if table.homing_offset is None:
                 changes.append(SpecChange(spec, spec))
                 continue
-            direction, offset = spec.direction, spec.offset
-            if found.frame != (0, False):
-                a, b = _change_frame(bus, spec, table, found.frame, (0, False))
-                direction, offset = reexpress(spec, a, b)
-            registers = ServoRegisters(operating_mode=found.operating_mode).as_recorded()
-            changes.append(SpecChange(spec, replace(spec, direction=direction, offset=offset,
-                                                    registers=registers)))
+            changes.append(SpecChange(spec, change(spec, table, found)))
     finally:
         hold.restore()
     return changes
