@@ -5,9 +5,8 @@ from dataclasses import replace
 import numpy as np
 import pygame
 
-from robopose.config import dump_arm, parse_arm, save_arm
-from robopose.config.animation_file import dump_animation, parse_animation
-from robopose.config.source import Document as Source
+from robopose.cli.edit import ConfigStorage as Storage
+from robopose.config import dump_arm
 from robopose.model import forward
 from robopose.ui.app import run
 from robopose.ui.editor import recovery
@@ -15,23 +14,6 @@ from robopose.ui.runner import Runner
 from robopose.ui.state import Question
 
 from .loop_support import FakeClock
-
-
-class Storage:
-    def save_arm(self, arm, path):
-        return save_arm(arm, path)
-
-    def dump_arm(self, arm):
-        return dump_arm(arm)
-
-    def parse_arm(self, text):
-        return parse_arm(Source(text, "<test>"))
-
-    def dump_animation(self, animation):
-        return dump_animation(animation)
-
-    def parse_animation(self, text, arm):
-        return parse_animation(Source(text, "<test>"), arm)
 
 
 def post(kind, **fields):

@@ -5,6 +5,7 @@ from dataclasses import replace
 
 import pygame
 
+from robopose.cli.edit_panels import AnimationFiles as Files
 from robopose.config.animation_file import load_animation
 from robopose.config.animation_save import save_animation
 from robopose.ui.runner import Runner
@@ -14,14 +15,6 @@ from robopose.ui.timeline.state import initial_timeline
 from .dope_support import drive, four_keys, key, key_xy, move, press, release, settled, time_x
 
 CTRL = pygame.KMOD_CTRL
-
-
-class Files:
-    def load_animation(self, path, arm):
-        return load_animation(path, arm)
-
-    def save_animation(self, animation, path):
-        return save_animation(animation, path)
 
 
 def test_load_edit_in_the_dope_sheet_save_and_load_keeps_every_key(tmp_path):

@@ -6,14 +6,9 @@ from typing import get_args
 
 import pytest
 
-from robopose.config import dump_arm, load_arm, parse_arm, save_arm
-from robopose.config.animation_file import (
-    dump_animation,
-    load_animation,
-    parse_animation,
-)
-from robopose.config.animation_save import save_animation
-from robopose.config.source import Document as Source
+from robopose.cli.edit import ConfigStorage as Storage
+from robopose.cli.edit_panels import AnimationFiles as Files
+from robopose.config import load_arm
 from robopose.motion import Animation, Timeline
 from robopose.ui import effects as fx
 from robopose.ui.clipboard import MemoryClipboard
@@ -30,31 +25,6 @@ from robopose.ui.timeline.files import read_recent
 from .timeline_support import OMX_FILE, SimPorts, connector, omx_arm
 
 FRAME = 1.0 / 60.0
-
-
-class Storage:
-    def save_arm(self, arm, path):
-        return save_arm(arm, path)
-
-    def dump_arm(self, arm):
-        return dump_arm(arm)
-
-    def parse_arm(self, text):
-        return parse_arm(Source(text, "<test>"))
-
-    def dump_animation(self, animation):
-        return dump_animation(animation)
-
-    def parse_animation(self, text, arm):
-        return parse_animation(Source(text, "<test>"), arm)
-
-
-class Files:
-    def load_animation(self, path, arm):
-        return load_animation(path, arm)
-
-    def save_animation(self, animation, path):
-        return save_animation(animation, path)
 
 
 def wave(arm):

@@ -159,17 +159,8 @@ def test_the_strip_labels_a_straight_segment_as_a_line(tmp_path, monkeypatch):
     assert "smooth" in said  # the joint-space segment before it, as before
 
 
-class _Files:
-    def load_animation(self, path, arm):
-        return load_animation(path, arm)
-
-    def save_animation(self, animation, path):
-        from robopose.config.animation_save import save_animation
-
-        return save_animation(animation, path)
-
-
 def test_shift_t_makes_a_segment_a_straight_line_saved_and_undone(tmp_path):
+    from robopose.cli.edit_panels import AnimationFiles
     from robopose.ui.runner import Runner
 
     from .loop_support import key
@@ -195,7 +186,7 @@ def test_shift_t_makes_a_segment_a_straight_line_saved_and_undone(tmp_path):
     cycle = [lambda: key(pygame.K_t, "T", pygame.KMOD_SHIFT)] * len(effectors)
     seen, result = drive(result.state, [*cycle, lambda: key(pygame.K_z, "", pygame.KMOD_CTRL),
                                         lambda: key(pygame.K_e, "", pygame.KMOD_CTRL), None, None],
-                         runner=Runner(animations=_Files()))
+                         runner=Runner(animations=AnimationFiles()))
     assert [dict(s.timeline.animation.paths).get(1) for s in seen[1:len(effectors) + 1]] == \
         [LineOf(e) for e in effectors[1:]] + [None]
     saved = result.state.timeline

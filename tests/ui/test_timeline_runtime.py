@@ -4,8 +4,7 @@ from dataclasses import replace
 
 import pytest
 
-from robopose.config.animation_file import load_animation
-from robopose.config.animation_save import save_animation
+from robopose.cli.edit_panels import AnimationFiles as Files
 from robopose.ui import commands as c
 from robopose.ui.draw.render import RenderSettings
 from robopose.ui.hardware import state as hs
@@ -17,14 +16,6 @@ from robopose.ui.state import initial_state
 from robopose.ui.timeline import files as tf
 
 from .timeline_support import SimPorts, connector, omx_arm
-
-
-class Files:
-    def load_animation(self, path, arm):
-        return load_animation(path, arm)
-
-    def save_animation(self, animation, path):
-        return save_animation(animation, path)
 
 
 def keyed():
