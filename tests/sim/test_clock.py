@@ -16,10 +16,15 @@ def test_virtual_clock_moves_only_when_told():
 
 
 def test_real_clock_is_monotonic_and_ignores_advance():
+    import time
+
+    before = time.monotonic()
     clock = RealClock()
     first = clock.now()
     clock.advance(100.0)
-    assert 0.0 <= first <= clock.now() < 100.0 and not clock.virtual
+    later = clock.now()
+    # never more than the wall clock moved meanwhile, however slowly this runs: the 100 s is ignored
+    assert 0.0 <= first <= later <= time.monotonic() - before and not clock.virtual
 
 
 def test_bus_time_sleeping_moves_the_bus_on():
