@@ -20,6 +20,7 @@ import numpy as np
 from robopose.solver.batch_frames import V3, Arr, frames, positions
 from robopose.solver.kernel import PRISMATIC, REVOLUTE, Kernel
 from robopose.solver.problem import Problem
+from robopose.solver.rotation import rotation_about
 
 TAU = 2.0 * math.pi
 
@@ -78,16 +79,6 @@ def best_angles(q: Arr, c: Arr, s: Arr, lower: float, upper: float) -> Arr:
     bound = np.where(np.cos(lower - best) >= np.cos(upper - best), lower, upper)
     fits = np.clip(wrapped, lower, upper)
     return np.where(inside, best, np.where(wrapped <= upper, fits, bound))
-
-
-def _rotation(a: V3, c: Arr, s: Arr):
-    """Row-major rotation about unit ``a`` by the angle with cosine ``c``, sine ``s`` (ccd._rotation)."""
-    ax, ay, az = a
-    t = 1.0 - c
-    txy, txz, tyz = t * ax * ay, t * ax * az, t * ay * az
-    sx, sy, sz = s * ax, s * ay, s * az
-    return (t * ax * ax + c, txy - sz, txz + sy, txy + sz, t * ay * ay + c, tyz - sx,
-            txz - sy, tyz + sx, t * az * az + c)  # fmt: skip
 
 
 def _turn(m, p: V3 | None, v: V3) -> V3:
@@ -161,7 +152,7 @@ def sweep(kernel: Kernel, layout: Layout, q: Arr, goals: list[V3], root_first: b
             new = best_angles(old, cc, ss, kernel.lower[j], kernel.upper[j])
             q[j] = new
             delta = new - old
-            m = _rotation(a, np.cos(delta), np.sin(delta))
+            m = rotation_about(a, np.cos(delta), np.sin(delta))
             for k in targets:
                 e[k] = _turn(m, p, e[k])
             for i in layout.turns[n]:

@@ -25,19 +25,9 @@ from robopose.solver.angle import best_angle
 from robopose.solver.coupled import coupled_update
 from robopose.solver.kernel import REVOLUTE, Kernel, Vec3
 from robopose.solver.problem import Problem
+from robopose.solver.rotation import rotation_about
 
 _ORIGIN = (0.0, 0.0, 0.0)
-
-
-def _rotation(a: Vec3, c: float, s: float):
-    """The rotation matrix (row-major) about unit ``a`` by the angle with cosine ``c``, sine ``s``."""
-    ax, ay, az = a
-    t = 1.0 - c
-    return (
-        t * ax * ax + c, t * ax * ay - s * az, t * ax * az + s * ay,
-        t * ax * ay + s * az, t * ay * ay + c, t * ay * az - s * ax,
-        t * ax * az - s * ay, t * ay * az + s * ax, t * az * az + c,
-    )  # fmt: skip
 
 
 def _update(kernel: Kernel, problem: Problem, q: list[float], j: int, targets, turns, e: list[Vec3], p, a):
@@ -130,7 +120,7 @@ def sweep_tip_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[Ve
             _slide(e, targets, a, c)
             fresh = False
         elif c != 1.0 or s != 0.0:
-            rot = _rotation(a, c, s)
+            rot = rotation_about(a, c, s)
             _turn(e, targets, p, rot)
             if turned:
                 _turn(e, turned, _ORIGIN, rot)
@@ -175,7 +165,7 @@ def sweep_root_first(kernel: Kernel, problem: Problem, q: list[float]) -> list[V
         if c == 1.0 and s == 0.0:
             continue
         fresh = False
-        rot = _rotation(a, c, s)  # one matrix carries the effectors, terms, pivots and axes below
+        rot = rotation_about(a, c, s)  # one matrix carries the effectors, terms, pivots and axes below
         _turn(e, targets, p, rot)
         if turned:
             _turn(e, turned, _ORIGIN, rot)

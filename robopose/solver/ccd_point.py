@@ -14,6 +14,7 @@ import math
 from robopose.solver.angle import best_angle
 from robopose.solver.kernel import REVOLUTE, Kernel, Vec3
 from robopose.solver.problem import Problem
+from robopose.solver.rotation import rotation_about
 
 
 def _start(kernel: Kernel, problem: Problem, q: list[float]):
@@ -63,17 +64,6 @@ def _best(kernel: Kernel, q: list[float], j: int, a: Vec3, p: Vec3, e: Vec3, tar
     return 0.0, new - old, 0.0
 
 
-def _rotation(a: Vec3, c: float, s: float):
-    """The rotation (row-major) about unit ``a`` by the angle of cosine ``c`` and sine ``s``."""
-    ax, ay, az = a
-    t = 1.0 - c
-    return (
-        t * ax * ax + c, t * ax * ay - s * az, t * ax * az + s * ay,
-        t * ax * ay + s * az, t * ay * ay + c, t * ay * az - s * ax,
-        t * ax * az - s * ay, t * ay * az + s * ax, t * az * az + c,
-    )  # fmt: skip
-
-
 def sweep_root_first_point(kernel: Kernel, problem: Problem, q: list[float]) -> list[Vec3]:
     """:func:`~robopose.solver.ccd.sweep_root_first` for one point target."""
     return [root_first_frames(kernel, problem, q)[0]]
@@ -98,7 +88,7 @@ def root_first_frames(kernel: Kernel, problem: Problem,
             continue
         if c == 1.0 and s == 0.0:
             continue
-        r0, r1, r2, r3, r4, r5, r6, r7, r8 = _rotation(a, c, s)
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = rotation_about(a, c, s)
         px, py, pz = p
         x, y, z = e[0] - px, e[1] - py, e[2] - pz
         e = (px + r0 * x + r1 * y + r2 * z, py + r3 * x + r4 * y + r5 * z, pz + r6 * x + r7 * y + r8 * z)
@@ -187,7 +177,7 @@ def sweep_tip_first_point(kernel: Kernel, problem: Problem, q: list[float]) -> l
         if not turns:
             e = (e[0] + a[0] * c, e[1] + a[1] * c, e[2] + a[2] * c)
         elif c != 1.0 or s != 0.0:
-            r0, r1, r2, r3, r4, r5, r6, r7, r8 = _rotation(a, c, s)
+            r0, r1, r2, r3, r4, r5, r6, r7, r8 = rotation_about(a, c, s)
             px, py, pz = p
             x, y, z = e[0] - px, e[1] - py, e[2] - pz
             e = (px + r0 * x + r1 * y + r2 * z, py + r3 * x + r4 * y + r5 * z, pz + r6 * x + r7 * y + r8 * z)
