@@ -39,6 +39,15 @@ keyframes:
 """
 
 
+def out_of_reach(text: str = FILE) -> str:
+    """``text`` with two poses whose straight line between the gripper's points passes out of
+    the arm's reach."""
+    text = text.replace("down: {{joint1: 0.6, joint2: 0.2, joint3: 0.2, joint4: 0.95}}",
+                        "down: {{joint1: 0.649, joint2: -1.421, joint3: -0.204, joint4: -0.335}}")
+    return text.replace("above: {{joint1: 0.6, joint2: -0.2, joint3: 0.1, joint4: 1.0}}",
+                        "above: {{joint1: 0.663, joint2: 0.918, joint3: 0.328, joint4: -0.369}}")
+
+
 def write(tmp_path, text: str = FILE, **fields):
     path = tmp_path / "line.yaml"
     path.write_text(text.format(arm=CONFIGS / "openmanipulator_x.yaml", **fields))
@@ -125,10 +134,7 @@ def test_robopose_check_runs_the_pre_flight_on_straight_segments(tmp_path, capsy
 
 
 def test_robopose_check_reports_a_line_out_of_reach_with_time_and_distance(tmp_path, capsys):
-    text = FILE.replace("down: {{joint1: 0.6, joint2: 0.2, joint3: 0.2, joint4: 0.95}}",
-                        "down: {{joint1: 0.649, joint2: -1.421, joint3: -0.204, joint4: -0.335}}")
-    text = text.replace("above: {{joint1: 0.6, joint2: -0.2, joint3: 0.1, joint4: 1.0}}",
-                        "above: {{joint1: 0.663, joint2: 0.918, joint3: 0.328, joint4: -0.369}}")
+    text = out_of_reach()
     text = text.replace("path: {{line: end_effector}}", "path: {{line: end_effector, turn: free}}")
     path = write(tmp_path, text)
     assert main(["check", str(CONFIGS / "openmanipulator_x.yaml"), str(path)]) == 1
@@ -139,10 +145,7 @@ def test_robopose_check_reports_a_line_out_of_reach_with_time_and_distance(tmp_p
 
 
 def test_robopose_play_refuses_a_line_out_of_reach_before_it_moves(tmp_path, capsys):
-    text = FILE.replace("down: {{joint1: 0.6, joint2: 0.2, joint3: 0.2, joint4: 0.95}}",
-                        "down: {{joint1: 0.649, joint2: -1.421, joint3: -0.204, joint4: -0.335}}")
-    text = text.replace("above: {{joint1: 0.6, joint2: -0.2, joint3: 0.1, joint4: 1.0}}",
-                        "above: {{joint1: 0.663, joint2: 0.918, joint3: 0.328, joint4: -0.369}}")
+    text = out_of_reach()
     path = write(tmp_path, text)
     assert main(["play", str(CONFIGS / "openmanipulator_x.yaml"), str(path), "--virtual"]) == 1
     captured = capsys.readouterr()
@@ -215,10 +218,7 @@ def test_a_turn_the_arm_cannot_hold_says_the_point_alone_is_in_reach(tmp_path):
 
 
 def test_a_line_out_of_reach_for_its_point_gives_no_such_hint(tmp_path, capsys):
-    text = FILE.replace("down: {{joint1: 0.6, joint2: 0.2, joint3: 0.2, joint4: 0.95}}",
-                        "down: {{joint1: 0.649, joint2: -1.421, joint3: -0.204, joint4: -0.335}}")
-    text = text.replace("above: {{joint1: 0.6, joint2: -0.2, joint3: 0.1, joint4: 1.0}}",
-                        "above: {{joint1: 0.663, joint2: 0.918, joint3: 0.328, joint4: -0.369}}")
+    text = out_of_reach()
     assert main(["check", str(CONFIGS / "openmanipulator_x.yaml"), str(write(tmp_path, text))]) == 1
     out = capsys.readouterr().out
     assert "(turning its direction): leaves the reachable space" in out and "alone" not in out

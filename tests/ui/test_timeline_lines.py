@@ -15,40 +15,23 @@ from robopose.ui.state import initial_state
 from robopose.ui.timeline.curves_data import sample_curves
 from robopose.ui.timeline.panel import strip_layout
 from robopose.ui.timeline.state import initial_timeline
+from tests.config.test_straight_line_file import FILE, out_of_reach
 
 from .dope_support import drive, press, release
 from .timeline_support import OMX_FILE, omx_arm
 
-LINE = """\
-version: 2
-arm: {arm}
-poses:
-  above: {{joint1: {above}}}
-  down: {{joint1: {down}}}
-keyframes:
-- time: 0.0
-  pose: above
-- time: 1.0
-  pose: above
-  interpolation: ease
-  path: {{line: end_effector}}
-- time: 2.5
-  pose: down
-"""
-REACHABLE = ("0.6, joint2: -0.2, joint3: 0.1, joint4: 1.0", "0.6, joint2: 0.2, joint3: 0.2, joint4: 0.95")
-# two poses whose straight line between the gripper's points passes out of the arm's reach
-OUT_OF_REACH = ("0.663, joint2: 0.918, joint3: 0.328, joint4: -0.369",
-                "0.649, joint2: -1.421, joint3: -0.204, joint4: -0.335")
 
-
-def line_file(tmp_path, poses=REACHABLE):
+def line_file(tmp_path, reachable: bool = True):
+    """The straight move down of tests/config/test_straight_line_file.py: keys at 0, 1 and
+    2.5 s, the segment after key 1 a line of end_effector (``reachable=False``: a line that
+    passes out of the arm's reach)."""
     path = tmp_path / "line.yaml"
-    path.write_text(LINE.format(arm=OMX_FILE, above=poses[0], down=poses[1]))
+    path.write_text((FILE if reachable else out_of_reach()).format(arm=OMX_FILE))
     return path
 
 
 def unreachable_line(tmp_path):
-    return load_animation(line_file(tmp_path, OUT_OF_REACH), omx_arm())
+    return load_animation(line_file(tmp_path, reachable=False), omx_arm())
 
 
 def opened(path):
@@ -98,7 +81,7 @@ def test_the_curves_view_plots_the_joint_values_solved_along_the_line(tmp_path):
 
 
 def test_a_line_out_of_reach_opens_marked_and_the_editor_runs_on(tmp_path):
-    state = opened(line_file(tmp_path, OUT_OF_REACH))
+    state = opened(line_file(tmp_path, reachable=False))
     ts = state.timeline
     (mark,) = ts.marks
     assert mark.line and not mark.collision and mark.segment == 1
@@ -118,7 +101,7 @@ def test_the_status_line_names_the_line_the_arm_cannot_follow(tmp_path):
     from robopose.ui.draw.style import DEFAULT_THEME
     from robopose.ui.timeline import view
 
-    state = opened(line_file(tmp_path, OUT_OF_REACH))
+    state = opened(line_file(tmp_path, reachable=False))
     said = []
     real_text = view.pr.text
 
@@ -166,8 +149,8 @@ def test_shift_t_makes_a_segment_a_straight_line_saved_and_undone(tmp_path):
     from .loop_support import key
 
     path = tmp_path / "moves.yaml"
-    path.write_text(LINE.format(arm=OMX_FILE, above=REACHABLE[0], down=REACHABLE[1]).replace(
-        "  path: {{line: end_effector}}\n".replace("{{", "{").replace("}}", "}"), ""))
+    path.write_text(FILE.format(arm=OMX_FILE).replace("  path: {line: end_effector}   # straight down\n",
+                                                      ""))
     state = opened(path)
     assert not state.timeline.animation.paths
     effectors = state.tree.effector_names
@@ -217,7 +200,7 @@ def test_shift_t_on_the_last_key_or_a_step_says_why_and_changes_nothing(tmp_path
 def test_a_key_dragged_on_the_strip_rechecks_the_lines_once_on_release(tmp_path):
     from .dope_support import move
 
-    state = opened(line_file(tmp_path, OUT_OF_REACH))
+    state = opened(line_file(tmp_path, reachable=False))
     (before,) = state.timeline.marks
     lay = strip_layout(state)
     span = state.timeline.span()
