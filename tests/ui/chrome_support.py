@@ -7,14 +7,13 @@ import pygame
 
 from robopose.cli.edit_panels import with_panels
 from robopose.config import load_arm
-from robopose.ui.app import run
 from robopose.ui.chrome import layout as cl
 from robopose.ui.chrome.menus import MENUS, TOOLBAR
 from robopose.ui.editor.view import apply_button, library_rows
 from robopose.ui.state import Layout, initial_state
 from tests.helpers import CONFIGS, ROOT
 
-from .loop_support import FakeClock
+from .loop_support import drive as loop_drive
 
 DANCE = ROOT / "examples" / "branching_dance.yaml"
 QUIET = 12  # frames between two clicks that must not make a double-click (> 0.35 s)
@@ -32,15 +31,7 @@ def figure(animation=True):
 def drive(state, runtime, frames):
     """Run the loop for ``frames`` (callables or None, one per frame); the states each frame
     began with, and the last."""
-    seen = []
-
-    def script(frame, s):
-        seen.append(s)
-        if frame < len(frames) and frames[frame] is not None:
-            frames[frame]()
-
-    result = run(state, max_frames=len(frames) + 1, clock=FakeClock(), fps=None,
-                 before_frame=script, runner=runtime)
+    seen, result = loop_drive(state, frames, runner=runtime)
     return seen, result.state
 
 

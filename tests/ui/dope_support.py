@@ -13,7 +13,7 @@ from robopose.ui.timeline.dope_base import rows, window
 from robopose.ui.timeline.dope_layout import ROW_H
 from robopose.ui.timeline.dope_panel import sheet_layout
 
-from .loop_support import FakeClock
+from .loop_support import drive as drive  # the sheet tests run the loop as every other does
 
 
 def settled(state):
@@ -158,21 +158,3 @@ def cells(state):
     t = state.timeline.timeline
     return sorted((round(t[i].time, 6), n) for i in range(len(t)) for n in t.resolved(i).names)
 
-
-def drive(state, frames, **kwargs):
-    """Run the editor's real loop for ``frames`` (callables posting events, one per frame) and
-    return the states each frame began with, and the result. No modifier is held at first."""
-    from robopose.ui.app import run
-
-    seen = []
-
-    def script(frame, s):
-        seen.append(s)
-        if frame == 0:
-            pygame.key.set_mods(0)  # SDL keeps the modifiers of an earlier window
-        if frame < len(frames) and frames[frame] is not None:
-            frames[frame]()
-
-    result = run(state, max_frames=len(frames) + 1, clock=FakeClock(), fps=None,
-                 before_frame=script, **kwargs)
-    return seen, result

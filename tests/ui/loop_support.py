@@ -21,3 +21,29 @@ def key(k: int, text: str = "", mod: int = 0) -> None:
     pygame.event.post(pygame.event.Event(pygame.KEYDOWN, key=k, mod=mod, unicode=text))
     if text:
         pygame.event.post(pygame.event.Event(pygame.TEXTINPUT, text=text))
+
+
+def drive(state, frames, *, step: float = 1 / 60, max_frames: int | None = None,
+          with_state: bool = False, **kwargs):
+    """Run the editor's real loop, ``frames[k]`` posting frame ``k``'s events before it (None:
+    none; given the state the frame begins with when ``with_state``), on a :class:`FakeClock`
+    of ``step``, for ``max_frames`` frames (default: one more than ``frames``); ``kwargs`` go to
+    :func:`robopose.ui.app.run`. Returns the states each frame began with and the run's result.
+    No modifier is held at first (SDL keeps those of an earlier window)."""
+    from robopose.ui.app import run
+
+    seen = []
+
+    def script(frame, s):
+        seen.append(s)
+        if frame == 0:
+            pygame.key.set_mods(0)
+        if frame < len(frames) and frames[frame] is not None:
+            if with_state:
+                frames[frame](s)
+            else:
+                frames[frame]()
+
+    result = run(state, max_frames=len(frames) + 1 if max_frames is None else max_frames,
+                 clock=FakeClock(step), fps=None, before_frame=script, **kwargs)
+    return seen, result

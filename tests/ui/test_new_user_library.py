@@ -2,44 +2,20 @@
 poses and the animation's own, each with where it lives; an animation pose can be selected,
 applied and keyed (by its name), and a config pose as before."""
 
-import argparse
 
 import pygame
 
-from robopose.cli.edit_panels import with_panels
-from robopose.config import load_arm
-from robopose.ui.app import run
 from robopose.ui.editor.library import Home, entries, selected
-from robopose.ui.state import Layout, initial_state
-from tests.helpers import CONFIGS, ROOT
+from tests.helpers import ROOT
 
-from .loop_support import FakeClock, key
+from .chrome_support import drive, figure
+from .loop_support import key
 
 DANCE = ROOT / "examples" / "branching_dance.yaml"
 
 
-def opened():
-    """The branching figure with its dance open, as ``robopose edit CONFIG ANIM`` sets it up."""
-    arm = load_arm(CONFIGS / "planar_branching.yaml")
-    args = argparse.Namespace(animation=DANCE, port=None, connect=False, live=False, play=False)
-    return with_panels(initial_state(arm, layout=Layout(1280, 800)), arm, args)
-
-
-def drive(state, runtime, frames):
-    seen = []
-
-    def script(frame, s):
-        seen.append(s)
-        if frame < len(frames) and frames[frame] is not None:
-            frames[frame]()
-
-    result = run(state, max_frames=len(frames) + 1, clock=FakeClock(), fps=None,
-                 before_frame=script, runner=runtime)
-    return seen, result.state
-
-
 def test_the_library_lists_both_homes_config_first():
-    state, _ = opened()
+    state, _ = figure()
     listed = [(e.name, e.home) for e in entries(state)]
     assert listed[0] == ("home", Home.CONFIG)
     animation = [n for n, h in listed if h is Home.ANIMATION]
@@ -48,7 +24,7 @@ def test_the_library_lists_both_homes_config_first():
 
 
 def test_an_animation_pose_is_selected_applied_and_keyed_by_name():
-    state, runtime = opened()
+    state, runtime = figure()
     index = [(e.name, e.home) for e in entries(state)].index(("arms_up", Home.ANIMATION))
     presses = [lambda: key(pygame.K_l, "l") for _ in range(index)]
     seen, out = drive(state, runtime, [
@@ -81,7 +57,7 @@ def test_a_config_pose_is_still_keyed_and_renamed(figure_state):
 
 
 def test_rename_and_delete_of_an_animation_pose_say_where_it_lives():
-    state, runtime = opened()
+    state, runtime = figure()
     index = [(e.name, e.home) for e in entries(state)].index(("sway_left", Home.ANIMATION))
     seen, out = drive(state, runtime, [
         *[lambda: key(pygame.K_l, "l") for _ in range(index)],

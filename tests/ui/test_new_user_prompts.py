@@ -4,10 +4,9 @@ not typed into it, whichever key and prompt it is."""
 import pygame
 import pytest
 
-from robopose.ui.app import run
 from robopose.ui.spine import apply
 
-from .loop_support import FakeClock
+from .loop_support import drive
 
 
 def key(k, text="", mod=0):
@@ -19,21 +18,6 @@ def key(k, text="", mod=0):
 
 def typed(text):
     pygame.event.post(pygame.event.Event(pygame.TEXTINPUT, text=text))
-
-
-def drive(state, frames, **kwargs):
-    """Run the editor for ``frames`` (a list of callables, one per frame) and return the
-    states each frame began with, and the result."""
-    seen = []
-
-    def script(frame, s):
-        seen.append(s)
-        if frame < len(frames) and frames[frame] is not None:
-            frames[frame]()
-
-    result = run(state, max_frames=len(frames) + 1, clock=FakeClock(), fps=None,
-                 before_frame=script, **kwargs)
-    return seen, result
 
 
 def test_p_then_a_name_saves_the_name_and_r_renames_it(figure_state):

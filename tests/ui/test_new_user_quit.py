@@ -10,25 +10,16 @@ import pytest
 from robopose.cli.edit import ConfigStorage
 from robopose.cli.edit_panels import with_panels
 from robopose.config import load_arm, save_arm
-from robopose.ui.app import run
 from robopose.ui.editor import editing
 from robopose.ui.state import Layout, Question, initial_state
 from tests.helpers import CONFIGS, ROOT
 
-from .loop_support import FakeClock, key
+from .loop_support import drive as loop_drive
+from .loop_support import key
 
 
 def drive(state, frames, frame_count=8, **kwargs):
-    seen = []
-
-    def script(frame, s):
-        seen.append(s)
-        if frame < len(frames) and frames[frame] is not None:
-            frames[frame]()
-
-    result = run(state, max_frames=frame_count, clock=FakeClock(), fps=None,
-                 before_frame=script, storage=ConfigStorage(), **kwargs)
-    return seen, result
+    return loop_drive(state, frames, max_frames=frame_count, storage=ConfigStorage(), **kwargs)
 
 
 def ctrl_q():

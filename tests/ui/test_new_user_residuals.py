@@ -9,12 +9,11 @@ from functools import partial
 import numpy as np
 import pygame
 
-from robopose.ui.app import run
 from robopose.ui.draw.geometry import arm_geometry
 from robopose.ui.editor.panel import scene_of
 from robopose.ui.timeline.panel import strip_layout
 
-from .loop_support import FakeClock  # FakeClock(0.5): presses double-click only within a frame
+from .loop_support import drive as loop_drive
 
 
 def mouse(kind, pos, **fields):
@@ -31,15 +30,7 @@ def key(k, text="", mod=0):
 
 
 def drive(state, frames):
-    seen = []
-
-    def script(frame, s):
-        seen.append(s)
-        if frame < len(frames) and frames[frame] is not None:
-            frames[frame]()
-
-    result = run(state, max_frames=len(frames) + 1, clock=FakeClock(0.5), fps=None,
-                 before_frame=script)
+    seen, result = loop_drive(state, frames, step=0.5)  # presses double-click only within a frame
     return seen, result.state
 
 

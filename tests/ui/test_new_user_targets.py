@@ -7,12 +7,11 @@ import pygame
 import pytest
 
 from robopose.config import load_arm
-from robopose.ui.app import run
 from robopose.ui.draw.geometry import arm_geometry
 from robopose.ui.state import Layout, initial_state
 from tests.helpers import CONFIGS
 
-from .loop_support import FakeClock
+from .loop_support import drive as loop_drive
 
 
 def double_click(pos):
@@ -25,15 +24,7 @@ def key(k, mod=0, text=""):
 
 
 def drive(state, frames):
-    seen = []
-
-    def script(frame, s):
-        seen.append(s)
-        if frame < len(frames) and frames[frame] is not None:
-            frames[frame]()
-
-    result = run(state, max_frames=len(frames) + 1, clock=FakeClock(0.01), fps=None,
-                 before_frame=script)
+    seen, result = loop_drive(state, frames, step=0.01)
     return seen, result.state
 
 

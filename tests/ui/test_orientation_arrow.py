@@ -9,12 +9,11 @@ import pygame
 import pytest
 
 from robopose.config import load_arm
-from robopose.ui.app import run
 from robopose.ui.draw.aim import angle_residual, arrow_tip, effector_axis
 from robopose.ui.state import Layout, initial_state
 from tests.helpers import CONFIGS
 
-from .loop_support import FakeClock
+from .loop_support import drive as loop_drive
 
 
 def post(kind, **attrs):
@@ -32,14 +31,7 @@ def key(k, mod=0, text=""):
 
 def drive(state, frames):
     """Run the loop; ``frames[k](s)`` posts frame ``k``'s events, ``s`` the state it begins with."""
-    seen = []
-
-    def script(frame, s):
-        seen.append(s)
-        if frame < len(frames) and frames[frame] is not None:
-            frames[frame](s)
-
-    result = run(state, max_frames=len(frames) + 1, clock=FakeClock(0.01), fps=None, before_frame=script)
+    seen, result = loop_drive(state, frames, step=0.01, with_state=True)
     return seen, result.state
 
 
