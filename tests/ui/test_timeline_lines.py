@@ -97,34 +97,12 @@ def test_a_line_out_of_reach_opens_marked_and_the_editor_runs_on(tmp_path):
     assert np.isfinite(curves.values).all()
 
 
-def test_the_status_line_names_the_line_the_arm_cannot_follow(tmp_path):
-    from robopose.ui.draw.style import DEFAULT_THEME
-    from robopose.ui.timeline import view
-
-    state = opened(line_file(tmp_path, reachable=False))
-    said = []
-    real_text = view.pr.text
-
-    def text(surface, words, *args, **kwargs):
-        said.append(words)
-        return real_text(surface, words, *args, **kwargs)
-
-    surface = pygame.Surface((1280, 800))
-    view.pr.text = text
-    try:
-        view.draw_timeline(surface, state.timeline, strip_layout(state), DEFAULT_THEME)
-    finally:
-        view.pr.text = real_text
-    assert "pre-flight: a straight line the arm cannot follow" in said
-
-
-def test_the_strip_labels_a_straight_segment_as_a_line(tmp_path, monkeypatch):
+def strip_words(state, monkeypatch) -> list[str]:
+    """Every text the timeline strip draws for ``state``, its cached lane drawn afresh."""
     from robopose.ui.draw.style import DEFAULT_THEME
     from robopose.ui.timeline import view
     from robopose.ui.timeline.layer_cache import Layer
 
-    monkeypatch.setattr(view, "_LANE", Layer())  # drawn now, not taken from an earlier test
-    state = opened(line_file(tmp_path))
     said = []
     real_text = view.pr.text
 
@@ -132,12 +110,20 @@ def test_the_strip_labels_a_straight_segment_as_a_line(tmp_path, monkeypatch):
         said.append(words)
         return real_text(surface, words, *args, **kwargs)
 
-    view.pr.text = text
-    try:
-        view.draw_timeline(pygame.Surface((1280, 800)), state.timeline, strip_layout(state),
-                           DEFAULT_THEME)
-    finally:
-        view.pr.text = real_text
+    monkeypatch.setattr(view, "_LANE", Layer())  # drawn now, not taken from an earlier test
+    monkeypatch.setattr(view.pr, "text", text)
+    view.draw_timeline(pygame.Surface((1280, 800)), state.timeline, strip_layout(state),
+                       DEFAULT_THEME)
+    return said
+
+
+def test_the_status_line_names_the_line_the_arm_cannot_follow(tmp_path, monkeypatch):
+    said = strip_words(opened(line_file(tmp_path, reachable=False)), monkeypatch)
+    assert "pre-flight: a straight line the arm cannot follow" in said
+
+
+def test_the_strip_labels_a_straight_segment_as_a_line(tmp_path, monkeypatch):
+    said = strip_words(opened(line_file(tmp_path)), monkeypatch)
     assert "ease · line of end_effector" in said  # the segment after key 1
     assert "smooth" in said  # the joint-space segment before it, as before
 
