@@ -9,6 +9,10 @@ import tempfile
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+# The solver's Python attempts, in this process and the command lines tests start, unless the
+# environment says otherwise (ROBOPOSE_SOLVER=compiled runs every test on the compiled ones);
+# tests/solver runs its tests both ways.
+os.environ.setdefault("ROBOPOSE_SOLVER", "python")
 # The editor keeps a recent-files list in the user's settings folder: tests get their own.
 os.environ["XDG_CONFIG_HOME"] = tempfile.mkdtemp(prefix="robopose-test-config-")
 

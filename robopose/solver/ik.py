@@ -8,7 +8,17 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import NamedTuple
 
 from robopose.model import JointTree, Pose
-from robopose.solver.attempts import Seed, flip_joint, half_turn, near, plan, random_pose, sweep_orders
+from robopose.solver import backend
+from robopose.solver.attempts import (
+    Attempt,
+    Seed,
+    flip_joint,
+    half_turn,
+    near,
+    plan,
+    random_pose,
+    sweep_orders,
+)
 from robopose.solver.avoid import CollisionAvoidance
 from robopose.solver.ccd import sweep_root_first, sweep_tip_first
 from robopose.solver.ccd_point import root_first_sweeps, sweep_root_first_point, sweep_tip_first_point
@@ -170,6 +180,44 @@ def _ccd(kernel: Kernel, problem: Problem, q: list[float], sweep: Sweep, tol: fl
     return sweeps, e
 
 
+def _attempt(kernel: Kernel, problem: Problem, q: list[float], attempt: Attempt, options: SolveOptions,
+             tol: float, known, feasible, one_point: bool) -> tuple[int, float, float, list[Vec3]]:
+    """One attempt on ``q`` (in place) in Python: ``(iterations, cost [m²], worst [m], positions)``.
+
+    ``known`` is ``(frames, (positions, cost, worst))`` of ``q`` when the caller has them;
+    ``one_point`` says :func:`~robopose.solver.polish_point.applies`; ``feasible`` is the
+    clearance constraint, if any.
+    """
+    polish_steps = options.polish_budget
+    budget = options.iterations_per_attempt
+    sweep = (_POINT_SWEEPS if one_point else _SWEEPS)[attempt.order]
+    if polish_steps is None:
+        used, e = _ccd(kernel, problem, q, sweep, tol, budget, 1e-12)
+        cost, worst = problem.measure(e)
+        return used, cost, worst, e
+    point = one_point and feasible is None
+    sweeps = min(options.ccd_sweeps, budget)
+    frames, measured = known if known is not None else (None, None)
+    used = 0
+    if attempt.ccd and one_point and attempt.order is Ordering.ROOT_FIRST and sweeps:
+        # the frames the sweeps carried spare the polish a forward pass; a settled arm
+        # (neither more sweeps nor the polish move) ends the attempt
+        used, stuck, carried, after = root_first_sweeps(kernel, problem, q, tol, sweeps, 0.05)
+        if stuck:
+            e, cost, worst = after
+            return used, cost, worst, e
+        if point:
+            frames, measured = carried, after
+    elif attempt.ccd:
+        used, _ = _ccd(kernel, problem, q, sweep, tol, sweeps, 0.05)
+    steps_left = min(polish_steps, budget - used)
+    if point:
+        cost, worst, steps, e = polish_point(kernel, problem, q, tol, steps_left, frames, measured)
+    else:
+        cost, worst, steps, e = polish(kernel, problem, q, tol, steps_left, frames, feasible, measured)
+    return used + steps, cost, worst, e
+
+
 def solve(
     tree: JointTree,
     start_pose: Pose,
@@ -207,13 +255,21 @@ def solve(
     tol = options.tolerance_for(tree.reach)
     angle_tol = options.angle_tolerance
     kernel, problem, start = _prepare(tree, start_pose, targets, weights, tol, angle_tol)
-    frames = kernel.frames_of(start)
-    e = problem.positions(kernel, frames[0], frames[1])
-    cost0, worst0 = problem.measure(e)
-    worst = worst0
-    start_e = e
     avoid = options.avoid_collisions
     feasible = None if avoid is None else avoid.clear
+    # the compiled attempts, when they are the backend and cover the problem
+    accelerated = backend.compiled() if avoid is None else None
+    fast = (accelerated.CompiledProblem(kernel, problem) if accelerated and accelerated.handles(problem)
+            else None)
+    if fast is not None:
+        frames = None
+        cost0, worst0, e = fast.evaluate(start)
+    else:
+        frames = kernel.frames_of(start)
+        e = problem.positions(kernel, frames[0], frames[1])
+        cost0, worst0 = problem.measure(e)
+    worst = worst0
+    start_e = e
     if worst <= tol and (avoid is None or avoid.clear(start)):
         return _result(tree, kernel, problem, start, e, tol, angle_tol, 0, 0, avoid, cost0)
     polish_steps = options.polish_budget
@@ -224,7 +280,6 @@ def solve(
                                          else worst <= radius * tree.reach)
     flip: int | None = None  # the joint a half-turned restart turns, found when one is made
     one_point = applies(problem)  # one point target: the sweeps and the polish of ccd_point, polish_point
-    point = one_point and feasible is None
     rng: random.Random | None = None
     best_q, best_cost, best_e, iterations, repeats = start, math.inf, e, 0, 0
     best_ok = False  # whether the best pose keeps the clearance (always, without avoidance)
@@ -243,32 +298,14 @@ def solve(
             elif attempt.start is Seed.NEAR_BEST:
                 q = near(kernel, best_q, rng)
             kernel.complete(q)
-        sweep = (_POINT_SWEEPS if one_point else _SWEEPS)[attempt.order]
-        used = 0
-        if polish_steps is None:
-            used, e = _ccd(kernel, problem, q, sweep, tol, budget, 1e-12)
-            cost, worst = problem.measure(e)
+        if fast is not None:
+            used, cost, worst, e = fast.attempt(q, attempt.ccd, attempt.order is Ordering.ROOT_FIRST,
+                                                options.ccd_sweeps, polish_steps, budget, tol)
         else:
-            sweeps = min(options.ccd_sweeps, budget)
-            stuck = False
             first = not attempt.ccd and attempt.start is Seed.START
-            known, measured = (frames, (start_e, cost0, worst0)) if first else (None, None)
-            if attempt.ccd and one_point and attempt.order is Ordering.ROOT_FIRST and sweeps:
-                # the frames the sweeps carried spare the polish a forward pass; a settled arm
-                # (neither more sweeps nor the polish move) ends the attempt
-                used, stuck, carried, after = root_first_sweeps(kernel, problem, q, tol, sweeps, 0.05)
-                if point:
-                    known, measured = carried, after
-            elif attempt.ccd:
-                used, _ = _ccd(kernel, problem, q, sweep, tol, sweeps, 0.05)
-            steps_left = min(polish_steps, budget - used)
-            if stuck:
-                steps, (e, cost, worst) = 0, after
-            elif point:
-                cost, worst, steps, e = polish_point(kernel, problem, q, tol, steps_left, known, measured)
-            else:
-                cost, worst, steps, e = polish(kernel, problem, q, tol, steps_left, known, feasible, measured)
-            used += steps
+            known = (frames, (start_e, cost0, worst0)) if first else None
+            used, cost, worst, e = _attempt(kernel, problem, q, attempt, options, tol, known, feasible,
+                                            one_point)
         iterations += used
         ok = feasible is None or feasible(q)
         if worst <= tol and ok:

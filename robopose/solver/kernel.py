@@ -52,8 +52,8 @@ class Kernel:
     __slots__ = (
         "axial", "chain_reach", "consts", "effector_axis", "effector_joint", "effector_point",
         "effector_rotation", "followers", "independent", "kind", "layouts", "lower", "mimic", "n",
-        "name_index", "names", "parent", "reach", "recent", "shapes", "subtree_end",
-        "upper", "wrap_kind",
+        "name_index", "names", "packed", "packed_layouts", "packed_shapes", "parent", "reach", "recent",
+        "shapes", "subtree_end", "upper", "wrap_kind",
     )  # fmt: skip
 
     def __init__(self, tree: JointTree) -> None:
@@ -114,6 +114,10 @@ class Kernel:
         self.shapes: dict[tuple[str, ...], tuple] = {}
         # the frames of the last few poses solved from or to (a drag starts where the last ended)
         self.recent: dict[tuple[float, ...], tuple[list[Mat3], list[Vec3], list[Vec3]]] = {}
+        # the compiled solver's arrays of this kernel and of its layouts (solver/compiled/pack.py)
+        self.packed: tuple | None = None
+        self.packed_layouts: dict[int, tuple] = {}
+        self.packed_shapes: dict[tuple[str, ...], tuple] = {}
 
     def complete(self, q: list[float]) -> list[float]:
         """``q`` with every follower set from its leader, in place [rad or m]; returns ``q``."""

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from robopose.model import Effector, Joint, JointKind, JointTree
+from robopose.solver.backend import compiled_installed, solver_backend
 
 Y = (0.0, 1.0, 0.0)
 
@@ -102,3 +103,18 @@ def random_q(tree: JointTree, seed: int) -> np.ndarray:
 @pytest.fixture(scope="session")
 def draw():
     return random_q
+
+
+BACKENDS = [
+    "python",
+    pytest.param("compiled", marks=pytest.mark.skipif(
+        not compiled_installed(), reason="numba is not installed (pip install '.[fast]')")),
+]
+
+
+@pytest.fixture(scope="module", params=BACKENDS)
+def backend(request):
+    """The solver's attempts in Python, then compiled: a module that uses it runs once each way
+    (module-scoped, so hypothesis examples share it)."""
+    with solver_backend(request.param):
+        yield request.param

@@ -20,6 +20,9 @@ from robopose.solver.target import target_at
 
 from .conftest import figure, omx, random_q, skew
 
+# every test here runs on the Python attempts and on the compiled ones (tests/solver/conftest.py)
+pytestmark = pytest.mark.usefixtures("backend")
+
 CONFIG = Path(__file__).resolve().parents[2] / "configs" / "openmanipulator_x.yaml"
 
 

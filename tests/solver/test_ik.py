@@ -15,6 +15,9 @@ from robopose.solver import IKResult, Ordering, SolveOptions, solve, step
 from robopose.solver.attempts import half_turn, near
 from robopose.solver.kernel import REVOLUTE, kernel_for
 
+# every test here runs on the Python attempts and on the compiled ones (tests/solver/conftest.py)
+pytestmark = pytest.mark.usefixtures("backend")
+
 # Reachable by construction; the benchmark shows no misses in thousands of such targets, so a
 # miss here is a regression, not bad luck.
 REACHABLE = {

@@ -17,6 +17,9 @@ from robopose.solver.kernel import kernel_for
 from robopose.solver.problem import Problem
 from tests.model.mimic_arms import MIMIC_ARMS, geared, gripper_arm
 
+# every test here runs on the Python attempts and on the compiled ones (tests/solver/conftest.py)
+pytestmark = pytest.mark.usefixtures("backend")
+
 CASES = sorted(MIMIC_ARMS)
 
 

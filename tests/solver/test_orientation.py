@@ -20,6 +20,9 @@ from robopose.solver.kernel import kernel_for
 from robopose.solver.problem import Problem
 from robopose.solver.target import matrix_quaternion, quaternion_matrix, target_at
 
+# every test here runs on the Python attempts and on the compiled ones (tests/solver/conftest.py)
+pytestmark = pytest.mark.usefixtures("backend")
+
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 
 

@@ -1,0 +1,60 @@
+"""The solver's attempts compiled with numba (the optional extra ``robopose[fast]``).
+
+:func:`robopose.solver.solve` keeps its search (the attempts, their starts, the choice of the
+best) in Python and hands each attempt's arithmetic, the CCD sweeps and the polish, to the
+compiled functions here, which repeat the Python ones over arrays. They cover every problem but
+two the Python code handles alone: a mimic group that carries a target, and collision avoidance.
+See :mod:`robopose.solver.backend` for how the compiled path is chosen.
+
+Importing this package imports numba; :mod:`robopose.solver.backend` does so only when the
+compiled path is first used.
+"""
+
+from __future__ import annotations
+
+from typing import cast
+
+import numpy as np
+
+from robopose.solver.compiled.attempt import attempt, evaluate
+from robopose.solver.compiled.pack import kernel_arrays, problem_arrays
+from robopose.solver.kernel import Kernel, Vec3
+from robopose.solver.problem import Problem
+
+__all__ = ["CompiledProblem", "handles"]
+
+
+def handles(problem: Problem) -> bool:
+    """True when the compiled attempts solve ``problem`` (no mimic group carrying a target)."""
+    return not any(problem.coupled)
+
+
+class CompiledProblem:
+    """One problem's arrays, and the compiled attempt and evaluation on them."""
+
+    __slots__ = ("data", "e", "kernel", "layout", "one_point")
+
+    def __init__(self, kernel: Kernel, problem: Problem) -> None:
+        self.kernel = kernel_arrays(kernel)
+        self.layout, self.data = problem_arrays(kernel, problem)
+        self.e = np.empty((len(problem.points), 3))
+        self.one_point = problem.count == 1 and not problem.frames
+
+    def _entries(self) -> list[Vec3]:
+        # rows as lists, not tuples: every reader of entries unpacks them, and making tuples costs
+        return cast("list[Vec3]", self.e.tolist())
+
+    def evaluate(self, q: list[float]) -> tuple[float, float, list[Vec3]]:
+        """``(cost [m²], worst [m], entries)`` of joint values ``q``."""
+        cost, worst = evaluate(self.kernel, self.data, np.array(q), self.e)
+        return cost, worst, self._entries()
+
+    def attempt(self, q: list[float], ccd_first: bool, root_first: bool, sweeps: int,
+                polish_steps: int | None, budget: int, tol: float) -> tuple[int, float, float, list[Vec3]]:
+        """An attempt on ``q`` (in place): ``(iterations, cost [m²], worst [m], entries)``."""
+        values = np.array(q)
+        used, cost, worst = attempt(self.kernel, self.layout, self.data, values, ccd_first, root_first,
+                                    self.one_point, sweeps, -1 if polish_steps is None else polish_steps,
+                                    budget, tol, self.e)
+        q[:] = values.tolist()
+        return used, cost, worst, self._entries()

@@ -1,0 +1,212 @@
+"""The compiled attempts take the Python attempts' steps: the same poses, iteration counts and
+verdicts, on every kind of arm and target; and the backend is chosen as documented."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from robopose.errors import OptionError
+from robopose.model import Pose, forward
+from robopose.solver import Aim, CollisionAvoidance, Ordering, SolveOptions, Target, solve
+from robopose.solver import backend as backends
+from robopose.solver.backend import Backend, solver_backend, use_backend
+from robopose.solver.kernel import kernel_for
+from robopose.solver.problem import Problem
+from robopose.solver.target import target_at
+from tests.model.mimic_arms import coupled_finger, gripper_arm
+
+numba = pytest.importorskip("numba", reason="the compiled path needs numba (pip install '.[fast]')")
+
+from robopose.solver import compiled  # noqa: E402  (imports numba)
+
+ONE_POINT = {"planar3": "tip", "omx": "end_effector", "scara": "tool", "skew": "tip"}
+ALL = {"planar3": ("tip",), "omx": ("end_effector", "gripper"), "figure": ("head", "l_hand", "r_hand"),
+       "scara": ("tool",), "skew": ("tip", "mid")}
+
+
+def errors_by_fk(tree, pose, targets):
+    points = forward(tree, pose)
+    return {n: float(np.linalg.norm(points[n] - np.asarray(t))) for n, t in targets.items()}
+
+
+DEFAULTS = SolveOptions()
+
+
+def both(tree, start: Pose, targets, options: SolveOptions = DEFAULTS):
+    with solver_backend("python"):
+        slow = solve(tree, start, targets, options)
+    with solver_backend("compiled"):
+        fast = solve(tree, start, targets, options)
+    return slow, fast
+
+
+def alike(slow, fast, atol: float = 1e-12) -> None:
+    """The same search: counts and verdicts equal, poses and errors equal to rounding."""
+    counts = (slow.iterations, slow.restarts, slow.converged)
+    assert (fast.iterations, fast.restarts, fast.converged) == counts
+    np.testing.assert_allclose(fast.pose.q, slow.pose.q, rtol=0, atol=atol)
+    for name, error in slow.errors.items():
+        assert fast.errors[name] == pytest.approx(error, rel=1e-9, abs=1e-12)
+    assert fast.missed == slow.missed
+
+
+@pytest.mark.parametrize("name", sorted(ONE_POINT))
+@settings(max_examples=30)
+@given(seed=st.integers(0, 2**31 - 1), scale=st.sampled_from([0.4, 1.0, 1.6]),
+       tol=st.sampled_from([1e-3, 1e-6]))
+def test_one_point_targets_take_the_same_steps(arms, draw, name, seed, scale, tol):
+    """Reachable targets from zero, and targets the limits or the reach keep from (restarts,
+    giving up on the same closest pose)."""
+    tree = arms[name]
+    effector = ONE_POINT[name]
+    goal = forward(tree, draw(tree, seed))[effector] * scale
+    slow, fast = both(tree, tree.zero_pose(), {effector: goal}, SolveOptions(tolerance=tol * tree.reach))
+    alike(slow, fast)
+    assert tree.within_limits(fast.pose)
+
+
+@pytest.mark.parametrize("name", sorted(ONE_POINT))
+@settings(max_examples=20)
+@given(seed=st.integers(0, 2**31 - 1))
+def test_a_warm_start_and_every_ordering_take_the_same_steps(arms, draw, name, seed):
+    tree = arms[name]
+    effector = ONE_POINT[name]
+    q = draw(tree, seed)
+    start = tree.clip(q + 0.02)
+    goal = {effector: forward(tree, q)[effector]}
+    for ordering in Ordering:
+        alike(*both(tree, tree.zero_pose().with_q(start), goal, SolveOptions(ordering=ordering)))
+    plain = SolveOptions(ordering=Ordering.TIP_FIRST, polish=False, restarts=0, iterations_per_attempt=200)
+    alike(*both(tree, tree.zero_pose(), goal, plain))
+
+
+@pytest.mark.parametrize("name", sorted(ALL))
+@settings(max_examples=20)
+@given(seed=st.integers(0, 2**31 - 1))
+def test_several_targets_are_reached_as_by_the_python_path(arms, draw, name, seed):
+    """Several targets reachable by construction: the systems larger than 3×3 are factorised
+    differently (Cholesky for numpy's LU), so the search is the same only to rounding, which a
+    redundant arm's null space lets grow; both reach every target, inside the limits."""
+    tree = arms[name]
+    points = forward(tree, draw(tree, seed))
+    targets = {e: points[e] for e in ALL[name]}
+    slow, fast = both(tree, tree.zero_pose(), targets)
+    assert fast.converged and slow.converged
+    assert tree.within_limits(fast.pose)
+    tol = SolveOptions().tolerance_for(tree.reach)
+    assert max(errors_by_fk(tree, fast.pose, targets).values()) <= tol * (1 + 1e-6)
+
+
+@settings(max_examples=30)
+@given(seed=st.integers(0, 2**31 - 1), full=st.booleans())
+def test_direction_and_orientation_targets_are_reached(arms, draw, seed, full):
+    """A target made from a real pose, asking for the effector's frame or its axis."""
+    tree = arms["skew"]
+    q = draw(tree, seed)
+    target = target_at(tree, tree.zero_pose().with_q(q), "tip", Aim.ORIENTATION if full else Aim.DIRECTION)
+    slow, fast = both(tree, tree.zero_pose(), {"tip": target})
+    assert fast.converged == slow.converged
+    assert fast.angle_errors.keys() == slow.angle_errors.keys()
+    if fast.converged:
+        assert fast.angle_errors["tip"] <= SolveOptions().angle_tolerance
+
+
+def test_a_direction_out_of_reach_is_the_same_compromise(arms):
+    tree = arms["omx"]
+    target = Target((0.2, 0.1, 0.1), direction=(0.0, 1.0, 0.0))
+    slow, fast = both(tree, tree.zero_pose(), {"end_effector": target})
+    alike(slow, fast, atol=1e-9)
+    assert not fast.converged and fast.missed
+
+
+def test_mimic_followers_follow_and_a_carrying_group_runs_in_python():
+    tree = gripper_arm()
+    goal = forward(tree, tree.complete(np.array([0.4, 0.3, 0.02, 0.0])))
+    kernel = kernel_for(tree)
+    for effector in ("left_tip", "right_tip"):  # the right finger's group carries its target
+        slow, fast = both(tree, tree.zero_pose(), {effector: goal[effector]})
+        alike(slow, fast)
+        assert np.array_equal(tree.complete(fast.pose.q), fast.pose.q)
+    assert compiled.handles(Problem(tree, kernel, {"left_tip": goal["left_tip"]}))
+    assert not compiled.handles(Problem(tree, kernel, {"right_tip": goal["right_tip"]}))
+    finger = coupled_finger()
+    tip = forward(finger, finger.complete(np.array([0.3, 0.5, 0.0, 0.0])))["tip"]
+    alike(*both(finger, finger.zero_pose(), {"tip": tip}))
+
+
+class FarAway:
+    """A collision checker whose pairs are always 1 m apart."""
+
+    def clearance(self, q) -> float:
+        return 1.0
+
+    def collides(self, q, margin: float) -> bool:
+        return margin >= 1.0
+
+
+def test_collision_avoidance_runs_in_python(arms):
+    tree = arms["planar3"]
+    avoid = CollisionAvoidance(FarAway(), margin=0.1)  # type: ignore[arg-type]
+    options = SolveOptions(avoid_collisions=avoid)
+    slow, fast = both(tree, tree.zero_pose(), {"tip": (0.3, 0.3, 0.0)}, options)
+    alike(slow, fast)
+    assert fast.clearance == slow.clearance == 1.0
+
+
+def test_problem_arrays_are_kept_per_shape_and_take_the_new_points(arms):
+    tree = arms["omx"]
+    kernel = kernel_for(tree)
+    first = compiled.CompiledProblem(kernel, Problem(tree, kernel, {"end_effector": (0.2, 0.0, 0.1)}))
+    second = compiled.CompiledProblem(kernel, Problem(tree, kernel, {"end_effector": (0.1, 0.1, 0.2)}))
+    assert second.layout is first.layout
+    assert second.data[0] is first.data[0]  # the anchors, made once
+    np.testing.assert_array_equal(second.data[4], [[0.1, 0.1, 0.2]])
+    weighted = compiled.CompiledProblem(kernel, Problem(tree, kernel, {"end_effector": (0.1, 0.1, 0.2)},
+                                                        {"end_effector": 2.0}))
+    np.testing.assert_array_equal(weighted.data[5], [2.0])
+
+
+def test_the_backend_is_chosen_by_call_then_environment_then_auto(monkeypatch):
+    monkeypatch.delenv(backends.ENVIRONMENT, raising=False)
+    with solver_backend(None):
+        assert backends.chosen() is Backend.AUTO
+        assert backends.active() is Backend.COMPILED  # numba is installed here
+        monkeypatch.setenv(backends.ENVIRONMENT, "Python")
+        use_backend(None)  # the environment is read again at the next solve
+        assert backends.active() is Backend.PYTHON and backends.compiled() is None
+        with solver_backend("compiled"):
+            assert backends.compiled() is compiled
+        monkeypatch.setenv(backends.ENVIRONMENT, "fortran")
+        use_backend(None)
+        with pytest.raises(OptionError, match="python, compiled or auto"):
+            backends.chosen()
+    with pytest.raises(OptionError, match="python, compiled or auto"):
+        use_backend("fast")
+
+
+def test_compiled_without_numba_says_what_to_install(monkeypatch):
+    monkeypatch.setattr(backends, "compiled_installed", lambda: False)
+    with solver_backend("auto"):
+        assert backends.active() is Backend.PYTHON
+    with solver_backend("compiled"), pytest.raises(OptionError, match=r"pip install 'robopose\[fast\]'"):
+        solve_omx_once()
+
+
+def solve_omx_once():
+    from tests.solver.conftest import omx
+
+    tree = omx()
+    return solve(tree, tree.zero_pose(), {"end_effector": (0.2, 0.0, 0.1)})
+
+
+def test_results_are_the_same_type_whichever_backend(arms):
+    tree = arms["omx"]
+    slow, fast = both(tree, tree.zero_pose(), {"end_effector": (0.2, 0.05, 0.15)})
+    assert type(fast.pose) is type(slow.pose)
+    assert all(isinstance(v, float) for v in fast.errors.values())
+    assert isinstance(fast.total_error, float) and math.isfinite(fast.total_error)
