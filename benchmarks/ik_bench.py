@@ -15,6 +15,7 @@ the joint-space blend of the line's end poses, against rtb solving the same targ
     python benchmarks/ik_bench.py --cases omx,tree --no-ikpy --no-rtb
     python benchmarks/ik_bench.py --batch-only # the batch section alone
     python benchmarks/ik_bench.py --clock cpu  # this thread's CPU time: steadier on a busy machine
+    python benchmarks/ik_bench.py --backend python  # only the Python attempts (default: both)
 
 Times are per solve call, wall clock by default. ``--clock cpu`` counts only the CPU time of the
 calling thread, which leaves out time the process waits for a core others are using (it would
@@ -47,6 +48,7 @@ from ik_cases import CASES, CONFIGS, Case, check_rtb, ikpy_chain, rtb_ets
 from robopose import load_arm
 from robopose.model import JointTree, Pose, forward
 from robopose.solver import Aim, Ordering, SolveOptions, solve, solve_many
+from robopose.solver.backend import compiled_installed, solver_backend
 from robopose.solver.target import target_at
 
 TOLERANCES = (1e-3, 1e-6)
@@ -188,17 +190,21 @@ def run_rtb(case: Case, targets, tol: float) -> Tally:
     return tally
 
 
-def run_pair(case: Case, targets, tol: float, options: SolveOptions) -> tuple[Tally, Tally]:
-    """robopose and rtb on the same targets, one target each in turn, so that a change in the
-    machine's load reaches both: their ratio is then steadier than that of two separate runs."""
-    tree, mine, theirs = case.tree, Tally(), Tally()
+def run_pair(case: Case, targets, tol: float, options: SolveOptions,
+             backends: tuple[str, ...]) -> tuple[dict[str, Tally], Tally]:
+    """robopose on each backend and rtb on the same targets, one target each in turn, so that a
+    change in the machine's load reaches all: their ratios are then steadier than those of
+    separate runs. Returns the tally per backend and rtb's."""
+    tree, mine, theirs = case.tree, {b: Tally() for b in backends}, Tally()
     run, zero = rtb_solver(tree, case.effectors[0], tol), tree.zero_pose()
     options = replace(options, tolerance=tol)
     for t in targets:
-        start = clock()
-        result = solve(tree, zero, t, options)
-        elapsed = clock() - start
-        mine.add(elapsed, worst_error(case, result.pose, t), tol, tree.within_limits(result.pose))
+        for b in backends:
+            with solver_backend(b):
+                start = clock()
+                result = solve(tree, zero, t, options)
+                elapsed = clock() - start
+            mine[b].add(elapsed, worst_error(case, result.pose, t), tol, tree.within_limits(result.pose))
         start = clock()
         q = run(t[case.effectors[0]], zero.q)
         elapsed = clock() - start
@@ -206,24 +212,45 @@ def run_pair(case: Case, targets, tol: float, options: SolveOptions) -> tuple[Ta
     return mine, theirs
 
 
-def warm_pair(case: Case, paths, tol: float) -> tuple[Tally, Tally]:
-    """:func:`warm_robopose` and :func:`warm_rtb` along the same paths, a step of each in turn."""
-    tree, mine, theirs = case.tree, Tally(), Tally()
+def warm_pair(case: Case, paths, tol: float, backends: tuple[str, ...]) -> tuple[dict[str, Tally], Tally]:
+    """:func:`warm_robopose` on each backend and rtb along the same paths, a step of each in turn."""
+    tree, mine, theirs = case.tree, {b: Tally() for b in backends}, Tally()
     run, options = rtb_solver(tree, case.effectors[0], tol), SolveOptions(tolerance=tol)
     for path in paths:
-        pose = solve(tree, tree.zero_pose(), path[0], options).pose
+        poses = {b: solve(tree, tree.zero_pose(), path[0], options).pose for b in backends}
         q = run(path[0][case.effectors[0]], tree.zero_pose().q)
         for t in path[1:]:
-            start = clock()
-            result = solve(tree, pose, t, options)
-            elapsed = clock() - start
-            pose = result.pose
-            mine.add(elapsed, worst_error(case, pose, t), tol, tree.within_limits(pose))
+            for b in backends:
+                with solver_backend(b):
+                    start = clock()
+                    result = solve(tree, poses[b], t, options)
+                    elapsed = clock() - start
+                poses[b] = result.pose
+                mine[b].add(elapsed, worst_error(case, result.pose, t), tol, tree.within_limits(result.pose))
             start = clock()
             q = run(t[case.effectors[0]], q)
             elapsed = clock() - start
             theirs.add(elapsed, worst_error(case, q, t), tol, inside(case, q))
     return mine, theirs
+
+
+def backends_of(choice: str) -> tuple[str, ...]:
+    """The solver backends to time: ``both`` is compiled and Python when numba is installed."""
+    if choice == "both":
+        return ("compiled", "python") if compiled_installed() else ("python",)
+    return (choice,)
+
+
+def label_of(backend: str, backends: tuple[str, ...], base: str = "robopose") -> str:
+    return base if len(backends) == 1 else f"{base} {backend}"
+
+
+def load_compiled(backends: tuple[str, ...]) -> None:
+    """Load the compiled attempts before timing (numba's cache, or a compile on first use)."""
+    if "compiled" in backends:
+        tree = CASES["omx"].tree
+        with solver_backend("compiled"):
+            solve(tree, tree.zero_pose(), {"end_effector": (0.2, 0.0, 0.1)})
 
 
 def inside(case: Case, q: np.ndarray) -> bool:
@@ -341,20 +368,29 @@ def aimed_section(tree: JointTree, poses: np.ndarray, args) -> None:
         angle = float(np.arccos(np.clip(np.dot(reached.direction, target.direction), -1.0, 1.0)))
         gap = float(np.linalg.norm(np.subtract(reached.position, target.position)))
         ok += gap <= options.tolerance_for(aimed.reach) and angle <= options.angle_tolerance
-    single = []
-    for target in made:
-        begin = clock()
-        solve(aimed, aimed.zero_pose(), {"end_effector": target}, options)
-        single.append(clock() - begin)
     per = seconds / len(made)
-    print(f" position + gripper direction, tol 1e-3 × reach and 1e-3 rad: solve_many {1e3 * seconds:7.2f} ms"
-          f" total, {1e3 * per:6.4f} ms per target, success {100.0 * ok / len(made):6.2f}%;"
-          f" solve one by one median {1e3 * float(np.median(single)):6.4f} ms"
-          f" ({float(np.median(single)) / per:5.1f}× per target)")
+    text = (f" position + gripper direction, tol 1e-3 × reach and 1e-3 rad: solve_many"
+            f" {1e3 * seconds:7.2f} ms total, {1e3 * per:6.4f} ms per target,"
+            f" success {100.0 * ok / len(made):6.2f}%")
+    backends = backends_of(args.backend)
+    for b in backends:
+        single = []
+        with solver_backend(b):
+            for target in made:
+                begin = clock()
+                solve(aimed, aimed.zero_pose(), {"end_effector": target}, options)
+                single.append(clock() - begin)
+        median = float(np.median(single))
+        text += (f"; {label_of(b, backends, 'solve')} one by one median {1e3 * median:6.4f} ms"
+                 f" ({median / per:5.1f}× per target)")
+    print(text)
 
 
 def batch_section(args) -> None:
-    """solve_many on the bundled OpenMANIPULATOR-X: random targets and a straight line."""
+    """solve_many on the bundled OpenMANIPULATOR-X: random targets and a straight line, against
+    solve one target at a time on each backend."""
+    backends = backends_of(args.backend)
+    load_compiled(backends)
     tree = load_arm(CONFIGS / "openmanipulator_x.yaml").tree
     count = BATCH_TARGETS
     rng = np.random.default_rng(args.seed + 500)
@@ -377,9 +413,11 @@ def batch_section(args) -> None:
         per = seconds / count
         text = (f" tol {rel:g} × reach: solve_many {1e3 * seconds:7.2f} ms total, {1e3 * per:6.4f} ms"
                 f" per target, success {success:6.2f}%, in limits {inside_count}/{count}")
-        single = run_robopose(case, listed, tol, SolveOptions(tolerance=tol))
-        text += (f"; solve one by one median {1e3 * single.median:6.4f} ms"
-                 f" ({single.median / per:5.1f}× per target)")
+        for b in backends:
+            with solver_backend(b):
+                single = run_robopose(case, listed, tol, SolveOptions(tolerance=tol))
+            text += (f"; {label_of(b, backends, 'solve')} one by one median {1e3 * single.median:6.4f} ms"
+                     f" ({single.median / per:5.1f}× per target)")
         print(text)
         if use_rtb:
             peer = run_rtb(case, listed, tol)
@@ -427,6 +465,8 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--seed", type=int, default=2024)
     parser.add_argument("--clock", choices=sorted(CLOCKS), default="wall", help="what a solve's time is")
+    parser.add_argument("--backend", choices=("both", "compiled", "python"), default="both",
+                        help="the solver backend(s) timed (both: compiled and Python, with numba installed)")
     args = parser.parse_args(argv)
     global clock
     clock = CLOCKS[args.clock]
@@ -446,6 +486,10 @@ def main(argv: list[str] | None = None) -> int:
         print("(ikpy rows skipped: ikpy is not installed; pip install '.[bench]')")
     if names and not args.no_rtb and not have_rtb:
         print("(rtb rows skipped: roboticstoolbox-python is not installed; pip install '.[bench]')")
+    backends = backends_of(args.backend)
+    if args.backend == "both" and backends == ("python",):
+        print("(compiled rows skipped: numba is not installed; pip install '.[fast]')")
+    load_compiled(backends)
     for name in names:
         index = list(CASES).index(name)  # a case's targets do not depend on --cases
         case = CASES[name]
@@ -462,15 +506,22 @@ def main(argv: list[str] | None = None) -> int:
         for rel in TOLERANCES:
             tol = rel * tree.reach
             print(f" tol {rel:g} × reach = {tol:.3g} m")
-            mine, rtb = run_pair(case, targets, tol, variants["robopose"]) if use_rtb else (None, None)
+            if use_rtb:
+                mine, rtb = run_pair(case, targets, tol, variants["robopose"], backends)
+            else:
+                mine, rtb = {}, None
             peers = {
                 "rtb": rtb,
                 "ikpy": ikpy_tally(case, ikpy_runs, targets, tol) if ikpy_runs is not None else None,
             }
+            for b in backends:  # timed beside rtb above when it runs
+                with solver_backend(b):
+                    tally = mine.get(b) or run_robopose(case, targets, tol, variants["robopose"])
+                print(tally.row(label_of(b, backends), peers))
             for label, options in variants.items():
-                paired = mine is not None and label == "robopose"  # timed beside rtb above
-                tally = mine if paired and mine is not None else run_robopose(case, targets, tol, options)
-                print(tally.row(label, peers))
+                if label != "robopose":
+                    with solver_backend(backends[0]):
+                        print(run_robopose(case, targets, tol, options).row(label, peers))
             if peers["rtb"] is not None:
                 print(peers["rtb"].row("rtb ik_LM (C++)"))
             if peers["ikpy"] is not None:
@@ -481,11 +532,15 @@ def main(argv: list[str] | None = None) -> int:
             print(f" warm start, {paths} paths × {steps} steps, tol {rel:g} × reach")
             rtb_warm: Tally | None = None
             if use_rtb:
-                walked, rtb_warm = warm_pair(case, walk, tol)
+                walked, rtb_warm = warm_pair(case, walk, tol, backends)
             else:
-                walked = warm_robopose(case, walk, tol)
+                walked = {}
+                for b in backends:
+                    with solver_backend(b):
+                        walked[b] = warm_robopose(case, walk, tol)
             peers = {"rtb": rtb_warm, "ikpy": warm_ikpy(case, walk, tol) if use_ikpy else None}
-            print(walked.row("robopose warm", peers))
+            for b in backends:
+                print(walked[b].row(label_of(b, backends, "robopose warm"), peers))
             if peers["rtb"] is not None:
                 print(peers["rtb"].row("rtb ik_LM warm"))
             if peers["ikpy"] is not None:

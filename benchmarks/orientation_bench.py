@@ -9,6 +9,7 @@ kinematics, not the solver's word, and every result against the joint limits.
     python benchmarks/orientation_bench.py             # 500 targets per case
     python benchmarks/orientation_bench.py --quick     # 60
     python benchmarks/orientation_bench.py --clock cpu # this thread's CPU time
+    python benchmarks/orientation_bench.py --backend python  # the Python attempts alone (default: both)
 
 roboticstoolbox-python's C++ ``ETS.ik_LM`` is the anchor when it is installed, on the orientation
 cases with the full mask (position and orientation, its tolerance ½|e|² below ½ (1e-3 × reach)²),
@@ -32,6 +33,7 @@ import numpy as np
 from robopose import load_arm
 from robopose.model import Effector, Joint, JointTree, Pose
 from robopose.solver import Aim, SolveOptions, solve
+from robopose.solver.backend import compiled_installed, solver_backend
 from robopose.solver.target import Target, target_at
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"
@@ -113,19 +115,15 @@ def _rtb_row(case: Case, targets: list[Target], zero: Pose, tol: float, angle_to
         reached = target_at(tree, Pose(tree.names, tree.complete(q), tree=tree), case.effector, case.aim)
         distance = float(np.linalg.norm(np.subtract(reached.position, target.position)))
         ok += distance <= tol and _angle(case, reached, target) <= angle_tol + 1e-12
-    return (f"  {'  rtb ik_LM (C++)':<20}           success {100.0 * ok / len(targets):6.2f}%  "
+    return (f"  {'rtb ik_LM (C++)':<29}           success {100.0 * ok / len(targets):6.2f}%  "
             f"median {1e3 * statistics.median(times):7.3f} ms")
 
 
-def run(case: Case, count: int, seed: int, clock, rtb: bool) -> str:
+def _robopose_row(case: Case, label: str, targets: list[Target], zero: Pose, options: SolveOptions,
+                  clock) -> tuple[str, float]:
+    """The row of solving every target on the backend in force, and its median [ms]."""
     tree = case.tree
-    rng = np.random.default_rng(seed)
-    values = [tree.complete(rng.uniform(tree.lower, tree.upper)) for _ in range(count)]
-    poses = [Pose(tree.names, q, tree=tree) for q in values]
-    targets = [target_at(tree, pose, case.effector, case.aim) for pose in poses]
-    zero = Pose(tree.names, tree.complete(np.clip(np.zeros(len(tree)), tree.lower, tree.upper)), tree=tree)
-    tol, angle_tol = 1e-3 * tree.reach, 1e-3
-    options = SolveOptions(tolerance=tol, angle_tolerance=angle_tol)
+    tol, angle_tol = options.tolerance_for(tree.reach), options.angle_tolerance
     times, ok, inside = [], 0, 0
     for target in targets:
         start = clock()
@@ -139,15 +137,36 @@ def run(case: Case, count: int, seed: int, clock, rtb: bool) -> str:
     times_ms = sorted(t * 1e3 for t in times)
     p95 = times_ms[min(len(times_ms) - 1, int(0.95 * len(times_ms)))]
     median = statistics.median(times_ms)
-    row = (f"  {case.name:<20} {len(tree)} joints  success {100.0 * ok / count:6.2f}%  "
-           f"median {median:7.3f} ms  p95 {p95:7.3f} ms  in limits {inside}/{count}")
+    count = len(targets)
+    return (f"  {label:<29} {len(tree)} joints  success {100.0 * ok / count:6.2f}%  "
+            f"median {median:7.3f} ms  p95 {p95:7.3f} ms  in limits {inside}/{count}"), median
+
+
+def run(case: Case, count: int, seed: int, clock, rtb: bool, backends: tuple[str, ...]) -> str:
+    """A row per backend, and rtb's on the orientation cases, with the ratios of the medians."""
+    tree = case.tree
+    rng = np.random.default_rng(seed)
+    values = [tree.complete(rng.uniform(tree.lower, tree.upper)) for _ in range(count)]
+    poses = [Pose(tree.names, q, tree=tree) for q in values]
+    targets = [target_at(tree, pose, case.effector, case.aim) for pose in poses]
+    zero = Pose(tree.names, tree.complete(np.clip(np.zeros(len(tree)), tree.lower, tree.upper)), tree=tree)
+    options = SolveOptions(tolerance=1e-3 * tree.reach, angle_tolerance=1e-3)
+    rows, medians = [], []
+    for b in backends:
+        label = case.name if len(backends) == 1 else f"{case.name} ({b})"
+        with solver_backend(b):
+            solve(tree, zero, {case.effector: targets[0]}, options)  # loads the compiled code
+            row, median = _robopose_row(case, label, targets, zero, options, clock)
+        rows.append(row)
+        medians.append(median)
     if rtb and case.aim is Aim.ORIENTATION:
-        peer = _rtb_row(case, targets, zero, tol, angle_tol, clock)
-        row += "\n" + peer
+        tol = options.tolerance_for(tree.reach)
+        peer = _rtb_row(case, targets, zero, tol, options.angle_tolerance, clock)
         if "median" in peer:
             theirs = float(peer.rsplit("median", 1)[1].split()[0])
-            row += f"  robopose/rtb median {median / theirs:5.2f}×"
-    return row
+            rows = [f"{row}  robopose/rtb median {m / theirs:5.2f}×" for row, m in zip(rows, medians)]
+        rows.append(peer)
+    return "\n".join(rows)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -157,7 +176,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--clock", choices=sorted(CLOCKS), default="wall", help="what a solve's time is")
     parser.add_argument("--no-rtb", action="store_true", help="skip the roboticstoolbox-python rows")
+    parser.add_argument("--backend", choices=("both", "compiled", "python"), default="both",
+                        help="the solver backend(s) timed (both: compiled and Python, with numba installed)")
     args = parser.parse_args(argv)
+    if args.backend == "both":
+        backends = ("compiled", "python") if compiled_installed() else ("python",)
+        if backends == ("python",):
+            print("  (compiled rows skipped: numba is not installed; pip install '.[fast]')")
+    else:
+        backends = (args.backend,)
     count = args.targets or (60 if args.quick else 500)
     load = ", ".join(f"{v:.2f}" for v in os.getloadavg())
     print(f"{count} targets per case from the zero pose, tolerance 1e-3 x reach and 1e-3 rad "
@@ -169,7 +196,7 @@ def main(argv: list[str] | None = None) -> int:
         print("  (roboticstoolbox not installed: no same-run anchor)")
         rtb = False
     for make in (omx, six, koch):
-        print(run(make(), count, args.seed, CLOCKS[args.clock], rtb))
+        print(run(make(), count, args.seed, CLOCKS[args.clock], rtb, backends))
     return 0
 
 

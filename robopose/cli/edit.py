@@ -178,6 +178,9 @@ def run(args: argparse.Namespace) -> int:
     from robopose.cli.edit_panels import with_panels
 
     state, runtime = with_panels(state, arm, args)
+    from robopose.solver.backend import warm_up
+
+    warm_up()  # the compiled solver, when installed, loads before the window opens, not on the first drag
     try:
         result = run_editor(state, storage=ConfigStorage(), max_frames=args.frames,
                             screenshot=args.screenshot, runner=runtime,

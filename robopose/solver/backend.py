@@ -94,6 +94,16 @@ def compiled() -> ModuleType | None:
     return _resolved[1]
 
 
+def warm_up() -> Backend:
+    """Load the compiled attempts now, when they are the backend (import numba and read its cache,
+    or compile on the very first use), so that the first solve a user waits for does not pause;
+    returns the active backend. A program that solves at once need not call it."""
+    module = compiled()
+    if module is not None:
+        module.warm_up()
+    return active()
+
+
 @contextmanager
 def solver_backend(backend: Backend | str | None) -> Iterator[None]:
     """:func:`use_backend` for the duration of a ``with`` block, then the choice before it."""

@@ -210,3 +210,13 @@ def test_results_are_the_same_type_whichever_backend(arms):
     assert type(fast.pose) is type(slow.pose)
     assert all(isinstance(v, float) for v in fast.errors.values())
     assert isinstance(fast.total_error, float) and math.isfinite(fast.total_error)
+
+
+def test_warm_up_loads_the_compiled_attempts_before_the_first_solve():
+    from robopose.solver.compiled.attempt import attempt
+
+    with solver_backend("python"):
+        assert backends.warm_up() is Backend.PYTHON
+    with solver_backend("compiled"):
+        assert backends.warm_up() is Backend.COMPILED
+    assert attempt.signatures  # loaded (from numba's cache, or compiled) for the types every solve passes

@@ -16,12 +16,13 @@ from typing import cast
 
 import numpy as np
 
+from robopose.model import Effector, Joint, JointTree
 from robopose.solver.compiled.attempt import attempt, evaluate
 from robopose.solver.compiled.pack import kernel_arrays, problem_arrays
-from robopose.solver.kernel import Kernel, Vec3
+from robopose.solver.kernel import Kernel, Vec3, kernel_for
 from robopose.solver.problem import Problem
 
-__all__ = ["CompiledProblem", "handles"]
+__all__ = ["CompiledProblem", "handles", "warm_up"]
 
 
 def handles(problem: Problem) -> bool:
@@ -58,3 +59,16 @@ class CompiledProblem:
                                     budget, tol, self.e)
         q[:] = values.tolist()
         return used, cost, worst, self._entries()
+
+
+def warm_up() -> None:
+    """Run one attempt on a two-joint arm: numba loads (or, the first time, compiles) the code
+    for the argument types every problem passes."""
+    tree = JointTree([Joint("a", None, lower=-3.0, upper=3.0),
+                      Joint("b", "a", origin_xyz=(0.1, 0.0, 0.0), lower=-3.0, upper=3.0)],
+                     [Effector("tip", "b", (0.1, 0.0, 0.0))])
+    kernel = kernel_for(tree)
+    problem = CompiledProblem(kernel, Problem(tree, kernel, {"tip": (0.05, 0.1, 0.0)}))
+    q = [0.0, 0.0]
+    problem.evaluate(q)
+    problem.attempt(q, True, True, 2, 30, 100, 1e-6)
