@@ -220,3 +220,59 @@ def test_warm_up_loads_the_compiled_attempts_before_the_first_solve():
     with solver_backend("compiled"):
         assert backends.warm_up() is Backend.COMPILED
     assert attempt.signatures  # loaded (from numba's cache, or compiled) for the types every solve passes
+
+
+@pytest.mark.parametrize("name", sorted(ALL))
+@settings(max_examples=20)
+@given(seed=st.integers(0, 2**31 - 1), root_first=st.booleans(), aim=st.sampled_from(list(Aim)))
+def test_a_compiled_sweep_is_the_python_sweep(arms, draw, name, seed, root_first, aim):
+    """Every target of the arm, each with a direction or a whole orientation or neither: the
+    sweeps have no linear solve, so the same floats in the same order."""
+    from robopose.solver.ccd import sweep_root_first, sweep_tip_first
+    from robopose.solver.compiled.sweeps import sweep
+
+    tree = arms[name]
+    pose = tree.zero_pose().with_q(draw(tree, seed))
+    targets = {e: target_at(tree, pose, e, aim) for e in ALL[name]}
+    kernel = kernel_for(tree)
+    problem = Problem(tree, kernel, targets)
+    if not compiled.handles(problem):
+        return
+    start = tree.clip(draw(tree, seed + 1)).tolist()
+    q = list(start)
+    e = (sweep_root_first if root_first else sweep_tip_first)(kernel, problem, q)
+    fast = compiled.CompiledProblem(kernel, problem)
+    values = np.array(start)
+    n = len(start)
+    sweep(fast.kernel, fast.layout, fast.data, values, root_first, np.empty((n, 9)), np.empty((n, 3)),
+          np.empty((n, 3)), fast.e)
+    np.testing.assert_allclose(values, q, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(fast.e, np.array(e), rtol=0, atol=1e-13)
+
+
+@pytest.mark.parametrize("name", sorted(ONE_POINT))
+@settings(max_examples=20)
+@given(seed=st.integers(0, 2**31 - 1), scale=st.sampled_from([0.3, 1.0, 1.5]))
+def test_the_compiled_polish_is_the_python_polish(arms, draw, name, seed, scale):
+    """One point target (three rows: no numpy in the Python polish): the same steps."""
+    from robopose.solver.compiled.attempt import attempt
+    from robopose.solver.polish import polish
+
+    tree = arms[name]
+    effector = ONE_POINT[name]
+    goal = forward(tree, draw(tree, seed))[effector] * scale
+    kernel = kernel_for(tree)
+    problem = Problem(tree, kernel, {effector: goal})
+    start = tree.clip(draw(tree, seed + 1)).tolist()
+    tol = 1e-9 * tree.reach
+    q = list(start)
+    cost, worst, steps, e = polish(kernel, problem, q, tol, 30)
+    fast = compiled.CompiledProblem(kernel, problem)
+    values = np.array(start)
+    used, cost2, worst2 = attempt(fast.kernel, fast.layout, fast.data, values, False, False, True, 2, 30, 100,
+                                  tol, fast.e)
+    assert used == steps
+    np.testing.assert_allclose(values, q, rtol=0, atol=1e-12)
+    assert cost2 == pytest.approx(cost, rel=1e-9, abs=1e-300)
+    assert worst2 == pytest.approx(worst, rel=1e-9, abs=1e-300)
+    np.testing.assert_allclose(fast.e, np.array(e), rtol=0, atol=1e-12)

@@ -20,6 +20,7 @@ from robopose.model import Effector, Joint, JointTree
 from robopose.solver.compiled.attempt import attempt, evaluate
 from robopose.solver.compiled.pack import kernel_arrays, problem_arrays
 from robopose.solver.kernel import Kernel, Vec3, kernel_for
+from robopose.solver.polish_point import applies
 from robopose.solver.problem import Problem
 
 __all__ = ["CompiledProblem", "handles", "warm_up"]
@@ -39,7 +40,7 @@ class CompiledProblem:
         self.kernel = kernel_arrays(kernel)
         self.layout, self.data = problem_arrays(kernel, problem)
         self.e = np.empty((len(problem.points), 3))
-        self.one_point = problem.count == 1 and not problem.frames
+        self.one_point = applies(problem)  # the sweeps' settled rule and carried frames, as ik.solve
 
     def _entries(self) -> list[Vec3]:
         # rows as lists, not tuples: every reader of entries unpacks them, and making tuples costs
