@@ -8,7 +8,7 @@ from collections.abc import Iterator
 from enum import Enum
 from typing import NamedTuple
 
-from robopose.solver.kernel import REVOLUTE, Kernel
+from robopose.solver.kernel import FIXED, REVOLUTE, Kernel
 from robopose.solver.options import Ordering
 from robopose.solver.problem import Problem
 
@@ -121,3 +121,11 @@ def near(kernel: Kernel, best: list[float], rng: random.Random) -> list[float]:
         span = min(hi, v + math.pi) - max(lo, v - math.pi)
         q.append(min(max(v + rng.gauss(0.0, NEAR_SPREAD * span), lo), hi))
     return q
+
+
+def idle_joints(kernel: Kernel, problem: Problem) -> tuple[int, ...]:
+    """The independent joints that move but carry no target of ``problem``: a restart keeps
+    them where the start has them (a gripper stays as it is when the arm's tip is targeted)."""
+    active = set(problem.active)
+    return tuple(j for j in range(kernel.n)
+                 if kernel.kind[j] != FIXED and kernel.independent[j] and j not in active)

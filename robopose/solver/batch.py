@@ -279,7 +279,7 @@ def solve_many(
             elif kind == 1:
                 blocks.append((seeds.near(best_q), POLISH_ONLY, False))
             else:
-                blocks.append((seeds.random(todo.size), first if kind == 2 else other, True))
+                blocks.append((seeds.random(best_q), first if kind == 2 else other, True))
         if not blocks:
             break
         run(todo, blocks)

@@ -14,6 +14,7 @@ from robopose.solver.attempts import (
     Seed,
     flip_joint,
     half_turn,
+    idle_joints,
     near,
     plan,
     random_pose,
@@ -279,6 +280,7 @@ def solve(
     warm = polish_steps is not None and (_warm(problem, e, radius, tree.reach) if problem.frames
                                          else worst <= radius * tree.reach)
     flip: int | None = None  # the joint a half-turned restart turns, found when one is made
+    idle: tuple[int, ...] | None = None  # the joints no target depends on, found when a restart is made
     one_point = applies(problem)  # one point target: the sweeps and the polish of ccd_point, polish_point
     rng: random.Random | None = None
     best_q, best_cost, best_e, iterations, repeats = start, math.inf, e, 0, 0
@@ -290,13 +292,14 @@ def solve(
             q = list(start)
         else:
             rng = rng or random.Random(options.seed)
-            q = random_pose(kernel, rng)
+            q = near(kernel, best_q, rng) if attempt.start is Seed.NEAR_BEST else random_pose(kernel, rng)
             if attempt.start is Seed.TURNED:  # planned only when there is a joint to turn
                 flip = flip_joint(kernel, problem) if flip is None else flip
                 if flip is not None:
                     q[flip] = half_turn(kernel, flip, best_q[flip])
-            elif attempt.start is Seed.NEAR_BEST:
-                q = near(kernel, best_q, rng)
+            idle = idle_joints(kernel, problem) if idle is None else idle
+            for j in idle:  # joints no target depends on stay as the caller left them
+                q[j] = start[j]
             kernel.complete(q)
         if fast is not None:
             used, cost, worst, e = fast.attempt(q, attempt.ccd, attempt.order is Ordering.ROOT_FIRST,

@@ -152,6 +152,26 @@ def test_unreachable_targets_come_back_unconverged_and_closest(omx_config) -> No
     assert np.all(result.poses >= omx_config.lower) and np.all(result.poses <= omx_config.upper)
 
 
+def test_restarts_never_move_a_joint_no_target_depends_on() -> None:
+    """As solve: the gripper, which no target asks for, keeps each problem's start, though some
+    of these tip targets are reached only by restarts (14, 45 and 50 among them), and out of
+    reach within the chain's length the other arm and the head keep theirs."""
+    tree = omx()
+    goals = np.array([forward(tree, random_q(tree, s))["end_effector"] for s in range(60)])
+    starts = np.tile(tree.pose(gripper=0.012).q, (len(goals), 1))
+    starts[::2, 4] = -0.004
+    result = solve_many(tree, starts, {"end_effector": goals})
+    assert result.converged.all()
+    np.testing.assert_array_equal(result.poses[:, 4], starts[:, 4])
+    tree = figure()
+    starts = np.array([tree.clip(np.linspace(a, -a, len(tree))) for a in (-0.4, 0.3)])
+    result = solve_many(tree, starts, {"l_hand": np.array([[0.1, 0.3, 0.2], [0.1, 0.2, -0.2]])})
+    assert not result.converged.any()
+    carrying = ("waist", "spine", "l_shoulder", "l_elbow", "l_wrist")
+    idle = [j for j, name in enumerate(tree.names) if name not in carrying]
+    np.testing.assert_array_equal(result.poses[:, idle], starts[:, idle])
+
+
 def test_weights_are_used(omx_config) -> None:
     # two targets that cannot both be reached: the heavier one wins
     targets = {"end_effector": np.array([[0.2, 0.0, 0.1]]), "gripper": np.array([[0.0, 0.2, 0.3]])}

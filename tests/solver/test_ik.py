@@ -14,6 +14,7 @@ from robopose.model import Effector, Joint, JointKind, JointTree, Pose, forward
 from robopose.solver import IKResult, Ordering, SolveOptions, solve, step
 from robopose.solver.attempts import half_turn, near
 from robopose.solver.kernel import REVOLUTE, kernel_for
+from robopose.solver.problem import Problem
 
 # every test here runs on the Python attempts and on the compiled ones (tests/solver/conftest.py)
 pytestmark = pytest.mark.usefixtures("backend")
@@ -274,6 +275,37 @@ def test_restart_seeds_stay_inside_the_limits(arms):
                     assert tree.lower[j] <= turned <= tree.upper[j], name
                     if tree.upper[j] - tree.lower[j] >= 2 * math.pi:
                         assert math.cos(turned - best[j]) == pytest.approx(-1.0)
+
+
+@pytest.mark.parametrize(("name", "targeted", "far"), [
+    ("omx", "end_effector", (0.0, 0.0, -0.25)),  # under the base: the limits keep it out
+    ("figure", "head", (0.1, 0.3, 0.2)),  # off the figure's plane, within its reach
+    ("figure", "l_hand", (0.1, 0.3, 0.2)),
+])
+def test_restarts_never_move_a_joint_no_target_depends_on(arms, name, targeted, far):
+    """Out of reach within the chain's length, so every kind of restart runs: the joints that
+    cannot move the target (the gripper, the other arm, the head) stay where the start has them."""
+    tree = arms[name]
+    start = tree.clip(np.linspace(-0.4, 0.4, len(tree)))
+    pose = tree.zero_pose().with_q(start)
+    result = solve(tree, pose, {targeted: far})
+    assert result.restarts > 3 and not result.converged
+    kernel = kernel_for(tree)
+    carried = set(Problem(tree, kernel, {targeted: far}).active)
+    for j, name_ in enumerate(tree.names):
+        if j not in carried:
+            assert result.pose[name_] == pytest.approx(start[j], abs=0.0), name_
+
+
+@pytest.mark.parametrize("seed", [14, 236, 323])
+def test_a_target_reached_by_a_restart_keeps_the_gripper_as_it_was(arms, draw, seed):
+    """Targets of the arm's tip that the first attempts miss (a random restart reaches them):
+    the gripper, which no target asks for, keeps the start's opening."""
+    tree = arms["omx"]
+    start = tree.pose(gripper=0.012)
+    result = solve(tree, start, {"end_effector": forward(tree, draw(tree, seed))["end_effector"]})
+    assert result.converged and result.restarts > 0
+    assert result.pose["gripper"] == 0.012
 
 
 @pytest.mark.parametrize("name", sorted(REACHABLE))
