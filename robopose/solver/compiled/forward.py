@@ -15,6 +15,8 @@ import math
 import numpy as np
 from numba import njit
 
+from robopose.solver import orientation
+
 REVOLUTE, PRISMATIC = 1, 2
 
 
@@ -132,10 +134,7 @@ def positions(anchor_joints, anchor_points, vector_joints, vectors, rots, pos, e
         e[count + v, 2] = r[6] * x + r[7] * y + r[8] * z
 
 
-@njit(cache=True)
-def chord_angle(chord2):
-    """The angle [rad] whose squared chord ``4 sin²(φ/2)`` is ``chord2``."""
-    return 2.0 * math.asin(min(1.0, math.sqrt(max(chord2, 0.0)) / 2.0))
+chord_angle = njit(cache=True)(orientation.chord_angle)  # the Python function, compiled
 
 
 @njit(cache=True)

@@ -16,14 +16,9 @@ import math
 import numpy as np
 from numba import njit
 
+from robopose.solver import polish as python_polish
 from robopose.solver.compiled.forward import complete, frames, measured, positions
-
-STATIONARY = 1e-8  # as robopose.solver.polish
-INITIAL_DAMPING = 1e-4
-TAU = 2.0 * math.pi
-SQRT2 = math.sqrt(2.0)
-SQRT_HALF = math.sqrt(0.5)
-REVOLUTE = 1
+from robopose.solver.polish import INITIAL_DAMPING, SQRT2, SQRT_HALF, STATIONARY, TAU
 
 
 @njit(cache=True)
@@ -119,13 +114,7 @@ def damped_step(cols, r, rows, free, count, lam, dq, mat, low, rhs, y):
     return _cholesky_solve(mat, rhs, count, low, dq)
 
 
-@njit(cache=True)
-def wraps(kind, v, lower, upper):
-    """:func:`robopose.solver.polish.wraps`."""
-    if kind != REVOLUTE:
-        return False
-    shifted = v + TAU if v < lower else v - TAU
-    return lower <= shifted <= upper
+wraps = njit(cache=True)(python_polish.wraps)  # the Python function, compiled
 
 
 @njit(cache=True)

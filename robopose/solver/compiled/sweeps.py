@@ -13,36 +13,15 @@ import math
 
 from numba import njit
 
+from robopose.solver import angle, rotation
 from robopose.solver.compiled.forward import complete, frames, measured, positions
 
-TAU = 2.0 * math.pi
 #: Relative size below which a joint's first-order pull is taken as none (as ccd_point.STILL).
 STILL = 1e-9
 
-
-@njit(cache=True)
-def best_angle(q, c, s, lower, upper):
-    """:func:`robopose.solver.angle.best_angle`."""
-    if c == 0.0 and s == 0.0:
-        return q
-    best = q + math.atan2(s, c)
-    if lower <= best <= upper:
-        return best
-    turns = math.ceil((lower - best) / TAU)
-    wrapped = best + turns * TAU
-    if wrapped <= upper:
-        return min(max(wrapped, lower), upper)
-    return lower if math.cos(lower - best) >= math.cos(upper - best) else upper
-
-
-@njit(cache=True)
-def rotation_about(ax, ay, az, c, s):
-    """:func:`robopose.solver.rotation.rotation_about`, as nine floats."""
-    t = 1.0 - c
-    txy, txz, tyz = t * ax * ay, t * ax * az, t * ay * az
-    sx, sy, sz = s * ax, s * ay, s * az
-    return (t * ax * ax + c, txy - sz, txz + sy, txy + sz, t * ay * ay + c, tyz - sx,
-            txz - sy, tyz + sx, t * az * az + c)  # fmt: skip
+# The Python functions themselves, compiled: one source for both paths.
+best_angle = njit(cache=True)(angle.best_angle)
+rotation_about = njit(cache=True)(rotation.rotation_about)
 
 
 @njit(cache=True)
@@ -141,7 +120,7 @@ def sweep_root_first(kernel, layout, data, q, rots, pos, axes, e):
             continue
         if c == 1.0 and s == 0.0:
             continue
-        r = rotation_about(ax, ay, az, c, s)
+        r = rotation_about((ax, ay, az), c, s)
         _turn(e, reaches, reach_starts[n], reach_starts[n + 1], px, py, pz, r)
         _turn(e, turns, turn_starts[n], turn_starts[n + 1], 0.0, 0.0, 0.0, r)
         _turn(pos, below, below_starts[n], below_starts[n + 1], px, py, pz, r)
@@ -162,7 +141,7 @@ def sweep_tip_first(kernel, layout, data, q, rots, pos, axes, e):
         if not turned:
             _slide(e, reaches, reach_starts[n], reach_starts[n + 1], ax * c, ay * c, az * c)
         elif c != 1.0 or s != 0.0:
-            r = rotation_about(ax, ay, az, c, s)
+            r = rotation_about((ax, ay, az), c, s)
             _turn(e, reaches, reach_starts[n], reach_starts[n + 1], px, py, pz, r)
             _turn(e, turns, turn_starts[n], turn_starts[n + 1], 0.0, 0.0, 0.0, r)
     complete(kernel[3], kernel[4], q)
