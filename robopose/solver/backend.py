@@ -4,18 +4,24 @@ numba (:mod:`robopose.solver.compiled`, installed by ``pip install 'robopose[fas
 The choice is process-wide: :func:`use_backend`, or the environment variable
 ``ROBOPOSE_SOLVER`` (``python``, ``compiled`` or ``auto``) read when no call made one. ``auto``,
 the default, is the compiled path when numba is installed. Both paths take the same steps and
-end on the same poses to rounding; the compiled one is several times faster per solve. Its first
-use in a process imports numba and loads the compiled code from numba's on-disk cache (about a
-second), and the very first use after an install compiles it (tens of seconds, once). A
-backend of ``compiled`` without numba installed raises :class:`~robopose.errors.OptionError`
-when the solver is first used.
+end on the same poses to rounding; the compiled one is several times faster per solve.
+
+The compiled path is made ready on the first solve after a choice (or by :func:`warm_up`):
+numba is imported and one attempt runs on a two-joint arm, which loads the machine code from
+numba's on-disk cache (about a second), or compiles it on the very first use after an install
+(tens of seconds, once). When that fails (numba installed for another numpy, no cache it can
+write, a compiler error) ``auto`` warns once (:class:`RuntimeWarning`, with the reason) and
+solves in Python, and ``compiled`` raises :class:`~robopose.errors.OptionError` with the reason,
+as it does without numba installed.
 """
 
 from __future__ import annotations
 
 import functools
+import importlib
 import importlib.util
 import os
+import warnings
 from collections.abc import Iterator
 from contextlib import contextmanager
 from enum import Enum
@@ -25,6 +31,8 @@ from robopose.errors import OptionError
 
 #: The environment variable that chooses the backend when no call to :func:`use_backend` has.
 ENVIRONMENT = "ROBOPOSE_SOLVER"
+#: The module of the compiled attempts.
+COMPILED_MODULE = "robopose.solver.compiled"
 
 
 class Backend(Enum):
@@ -33,11 +41,11 @@ class Backend(Enum):
     PYTHON = "python"
     COMPILED = "compiled"
     AUTO = "auto"
-    """Compiled when numba is installed, else Python."""
+    """Compiled when numba is installed and loads, else Python."""
 
 
 _chosen: Backend | None = None
-#: The active backend and its module, worked out on first use after each choice.
+#: The backend that runs and its module, worked out on first use after each choice.
 _resolved: tuple[Backend, ModuleType | None] | None = None
 
 
@@ -71,36 +79,53 @@ def chosen() -> Backend:
     return _parse(os.environ.get(ENVIRONMENT) or Backend.AUTO)
 
 
+def _load() -> ModuleType:
+    """The compiled attempts, imported and run once (see the module's text)."""
+    module = importlib.import_module(COMPILED_MODULE)
+    module.warm_up()
+    return module
+
+
+def _resolve() -> tuple[Backend, ModuleType | None]:
+    global _resolved
+    if _resolved is None:
+        backend = chosen()
+        module = None
+        if backend is not Backend.PYTHON:
+            if not compiled_installed():
+                if backend is Backend.COMPILED:
+                    raise OptionError("solver backend", "compiled",
+                                      "installed numba: pip install 'robopose[fast]'")
+            else:
+                try:
+                    module = _load()
+                except Exception as exc:  # whatever numba raises; the Python path always works
+                    if backend is Backend.COMPILED:
+                        raise OptionError("solver backend", "compiled",
+                                          f"a numba that loads ({type(exc).__name__}: {exc})") from exc
+                    warnings.warn(f"robopose: the compiled solver did not load ({type(exc).__name__}: "
+                                  f"{exc}); solving in Python (ROBOPOSE_SOLVER=python hides this)",
+                                  RuntimeWarning, stacklevel=3)
+        _resolved = (Backend.PYTHON if module is None else Backend.COMPILED, module)
+    return _resolved
+
+
 def active() -> Backend:
-    """The backend that runs: :attr:`Backend.PYTHON` or :attr:`Backend.COMPILED`."""
-    backend = chosen()
-    if backend is Backend.AUTO:
-        return Backend.COMPILED if compiled_installed() else Backend.PYTHON
-    if backend is Backend.COMPILED and not compiled_installed():
-        raise OptionError("solver backend", "compiled", "installed numba: pip install 'robopose[fast]'")
-    return backend
+    """The backend that runs: :attr:`Backend.PYTHON` or :attr:`Backend.COMPILED` (making the
+    compiled one ready when it is the choice)."""
+    return _resolve()[0]
 
 
 def compiled() -> ModuleType | None:
-    """:mod:`robopose.solver.compiled` when it is the active backend (imported on first use),
-    else ``None``."""
-    global _resolved
-    if _resolved is None:
-        backend = active()
-        module: ModuleType | None = None
-        if backend is Backend.COMPILED:
-            module = importlib.import_module("robopose.solver.compiled")
-        _resolved = (backend, module)
-    return _resolved[1]
+    """:mod:`robopose.solver.compiled` when it is the active backend, else ``None``."""
+    resolved = _resolved or _resolve()
+    return resolved[1]
 
 
 def warm_up() -> Backend:
-    """Load the compiled attempts now, when they are the backend (import numba and read its cache,
-    or compile on the very first use), so that the first solve a user waits for does not pause;
-    returns the active backend. A program that solves at once need not call it."""
-    module = compiled()
-    if module is not None:
-        module.warm_up()
+    """Make the chosen backend ready now (for the compiled one: load or compile its code), so
+    that the first solve a user waits for does not pause; returns the active backend. A program
+    that solves at once need not call it."""
     return active()
 
 

@@ -276,3 +276,30 @@ def test_the_compiled_polish_is_the_python_polish(arms, draw, name, seed, scale)
     assert cost2 == pytest.approx(cost, rel=1e-9, abs=1e-300)
     assert worst2 == pytest.approx(worst, rel=1e-9, abs=1e-300)
     np.testing.assert_allclose(fast.e, np.array(e), rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("failure", [ImportError("Numba needs NumPy 2.3 or less"),
+                                     RuntimeError("cannot cache function 'attempt': no locator available")])
+def test_a_numba_that_does_not_load_falls_back_to_python_or_says_why(monkeypatch, failure):
+    """numba built for another numpy, or no cache it can write: auto warns once and solves in
+    Python; compiled refuses with the reason."""
+    def broken(name):
+        raise failure
+
+    monkeypatch.setattr(backends.importlib, "import_module", broken)
+    with solver_backend("auto"):
+        with pytest.warns(RuntimeWarning, match="did not load.*solving in Python"):
+            result = solve_omx_once()
+        assert result.converged
+        assert backends.active() is Backend.PYTHON and backends.compiled() is None
+    with solver_backend("compiled"), pytest.raises(OptionError, match=str(failure)):
+        solve_omx_once()
+
+
+def test_a_compiled_attempt_that_fails_to_compile_falls_back_too(monkeypatch):
+    def refuses() -> None:
+        raise numba.core.errors.TypingError("an argument of a type this numba does not know")
+
+    monkeypatch.setattr(compiled, "warm_up", refuses)
+    with solver_backend("auto"), pytest.warns(RuntimeWarning, match="TypingError"):
+        assert backends.warm_up() is Backend.PYTHON
