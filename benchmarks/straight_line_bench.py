@@ -7,6 +7,9 @@
 - ``robopose.solve_many``: every sample at once, each started from the timeline's joint-space
   pose at its time.
 
+The three solve the lines' points alone (the tracker with ``turn: free``); a fourth row runs the
+tracker on the lines as the file has them, the gripper's direction or pitch held as well.
+
 Per method: the median wall time over the example's lines per second of line, the worst
 distance of a sample from its line point [× reach], the largest joint step between samples
 [rad] and how far the last sample is from the next key's pose [rad] (0 means it arrives at
@@ -26,6 +29,7 @@ import robopose
 from robopose.config.animation_file import load_animation
 from robopose.model.kinematics import forward
 from robopose.motion.cartesian import SOLVE_TOLERANCE, LinePath, forget_solved_lines, solve_line, time_law
+from robopose.motion.turns import Turn
 
 try:
     from benchmarks.timing import median_time
@@ -48,8 +52,16 @@ def _lines(animation):
 
 
 def tracker(animation) -> list[np.ndarray]:
+    """The tracker on the lines' points alone (``turn: free``), the task the solvers below have."""
     forget_solved_lines()
-    return [solve_line(animation.timeline, segment, LinePath(path.effector)).sample(times)
+    return [solve_line(animation.timeline, segment, LinePath(path.effector, Turn.FREE)).sample(times)
+            for segment, path, times, _, _ in _lines(animation)]
+
+
+def tracker_turning(animation) -> list[np.ndarray]:
+    """The tracker on the lines as the file has them: the gripper's direction or pitch held too."""
+    forget_solved_lines()
+    return [solve_line(animation.timeline, segment, path).sample(times)
             for segment, path, times, _, _ in _lines(animation)]
 
 
@@ -97,7 +109,7 @@ def main() -> None:
           f"{samples} samples at {RATE:g} Hz; medians of {args.repeats} runs")
     results = {}
     for name, method in (("robopose.motion tracker", tracker), ("robopose.solve warm", solve_warm),
-                         ("robopose.solve_many", solve_batch)):
+                         ("robopose.solve_many", solve_batch), ("tracker, turns held", tracker_turning)):
         elapsed = median_time(lambda m=method: m(animation), args.repeats)
         worst, step, gap = measure(animation, method(animation))
         results[name] = elapsed

@@ -4,7 +4,8 @@
 # key's; the key's interpolation is the time law along it (ease: at rest at both ends). The
 # other segments move joint by joint. Keys at the ends of a line set every arm joint, so the
 # arm is at rest where a line starts and ends. The gripper's direction (the config's effector
-# axis) turns evenly along a line unless the path says `turn: free`.
+# axis) turns evenly along a line unless the path says `turn: pitch` (its tilt in the arm's
+# plane only) or `turn: free` (the point only).
 version: 2
 arm: ../configs/openmanipulator_x.yaml
 poses:
@@ -36,8 +37,9 @@ keyframes:
 - time: 5.9
   pose: above_pick
   interpolation: ease
-  path: {line: end_effector, turn: free}   # across at the same height; the point only: four
-                                # joints cannot hold the gripper's direction off their plane
+  path: {line: end_effector, turn: pitch}   # across at the same height; four joints cannot
+                                # hold the gripper's direction off their plane, but they hold its
+                                # tilt in it: pitch turns that evenly while the base swings round
 - time: 7.4
   pose: above_place
   interpolation: ease

@@ -11,13 +11,16 @@
       pose: at_pick
 
 ``turn:`` says what of the effector's orientation the line holds to: ``free`` (the point
-only), ``direction`` (its axis turns at a constant rate between the keys' axes) or ``frame``
-(its whole frame, a slerp). Without it: the effector's frame decides (``frame`` for an
-effector with an ``rpy``, ``direction`` for one with only an ``axis``, else ``free``).
+only), ``direction`` (its axis turns at a constant rate between the keys' axes), ``frame``
+(its whole frame, a slerp) or ``pitch`` (its axis's angles to the arm's plane through the base
+joint's axis, which turns with the point: what a yaw-and-pitch arm can hold on any line).
+Without it: the effector's frame decides (``frame`` for an effector with an ``rpy``,
+``direction`` for one with only an ``axis``, else ``free``).
 
 ``path`` is optional and needs file version 2 (an older robopose then says the file is newer
 than it reads, instead of refusing an unknown key). Each entry is checked at its line: the
-effector exists, the key has a next key to run to, and its interpolation is not ``step``.
+effector exists, the key has a next key to run to, its interpolation is not ``step``, and a
+``pitch`` has a base joint that turns.
 Whether the arm can follow the line is not a load matter: the pre-flight says, with the time
 and the place (:class:`~robopose.motion.cartesian.PathError`).
 """
@@ -25,9 +28,10 @@ and the place (:class:`~robopose.motion.cartesian.PathError`).
 from __future__ import annotations
 
 from robopose.config.source import Node
+from robopose.errors import ModelError
 from robopose.model import JointTree
 from robopose.motion.cartesian import LinePath, StraightPaths
-from robopose.motion.turns import Turn
+from robopose.motion.turns import Turn, base_axis
 
 PATHS_VERSION = 2  # the first file version with key paths
 _KINDS = ("line",)
@@ -59,6 +63,11 @@ def parse_paths(tree: JointTree, keyframes: Node | None, version: int) -> Straig
             raise node.error("a straight line cannot follow a step key frame (it jumps); "
                              "use linear, smooth or ease")
         turn = Turn(node["turn"].as_str(_TURNS)) if node.has("turn") else None
+        if turn is Turn.PITCH:
+            try:
+                base_axis(tree, effector)
+            except ModelError as exc:
+                raise node["turn"].error(str(exc)) from None
         paths[i] = LinePath(effector, turn)
     return StraightPaths.of(paths)
 

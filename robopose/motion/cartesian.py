@@ -35,7 +35,7 @@ from robopose.motion.line_batch import Goals, solve_batch
 from robopose.motion.line_samples import SolvedLine, monotone_slopes
 from robopose.motion.line_track import ChainJacobian, Goal, Placement, TrackedSample, solve_sample
 from robopose.motion.timeline import Timeline
-from robopose.motion.turns import Turn, slerp_directions, slerp_frames
+from robopose.motion.turns import Turn, base_axis, pitch_directions, slerp_directions, slerp_frames
 
 LINE_RATE_HZ = 100.0  # [Hz] the grid the joint values are solved on
 LINE_TOLERANCE = 1e-4  # the largest distance from the line, × the arm's reach; [rad] off the turn
@@ -124,6 +124,11 @@ class StraightPaths(Mapping[int, LinePath]):
             if timeline[segment].interpolation is Interpolation.STEP:
                 raise ModelError(f"segment {segment}: a straight line cannot follow a step key frame "
                                  "(it jumps); use linear, smooth or ease")
+            if path.turn is Turn.PITCH:
+                try:
+                    base_axis(timeline.tree, path.effector)
+                except ModelError as exc:
+                    raise ModelError(f"segment {segment}: {exc}", subject=path.effector) from None
 
     def carried(self, old: Timeline, new: Timeline) -> StraightPaths:
         """The paths of ``old`` on ``new``, an edit of it: by index while the number of keys
@@ -167,7 +172,8 @@ class _Line:
         self.t0, self.t1 = timeline[segment].departure, timeline[segment + 1].time
         self.law = timeline[segment].interpolation
         self.turn = path.turn_on(timeline.tree)
-        self.chain = ChainJacobian(timeline.tree, path.effector, self.turn)
+        self.chain = ChainJacobian(timeline.tree, path.effector, self.turn.held)
+        self.base = base_axis(timeline.tree, path.effector) if self.turn is Turn.PITCH else None
         self.start, self.end = (self.chain.placement(q) for q in
                                 timeline.sample_many(np.array([self.t0, self.t1])))
         self.length = float(np.linalg.norm(self.end.point - self.start.point))
@@ -185,6 +191,10 @@ class _Line:
                                                       for f in s]))
         if self.turn is Turn.FRAME:
             return Goals(points, frames=np.array([slerp_frames(a.frame, b.frame, f) for f in s]))
+        if self.base is not None:
+            origin, axis = self.base
+            return Goals(points, directions=pitch_directions(points, origin, axis, (a.point, a.direction),
+                                                             (b.point, b.direction), s))
         return Goals(points)
 
     def misses(self, q: np.ndarray, goals: Goals) -> tuple[np.ndarray, np.ndarray]:
@@ -207,17 +217,20 @@ class _Line:
         what = f"leaves the reachable space (the effector stays {sample.residual * 1000:.3g} mm off the line"
         if self.turn is not Turn.FREE:
             what += f" and {math.degrees(sample.angle):.3g}° off its turn"
-            if self.followed_without_turning():
+            if self.turn is not Turn.PITCH and self.followed_with(Turn.PITCH):
+                what += ("; turn: pitch can follow it, holding the effector's angle to the arm's plane "
+                         "as the base turns")
+            elif self.followed_with(Turn.FREE):
                 what += "; the point alone can follow the line: turn: free runs it without turning"
         return self.error(PathFailure.UNREACHABLE, time, what + ")", residual=sample.residual,
                           angle=sample.angle)
 
-    def followed_without_turning(self) -> bool:
-        """Whether the same line with ``turn: free`` can be followed (a hint for a failure,
-        asked once: outcomes are kept)."""
+    def followed_with(self, turn: Turn) -> bool:
+        """Whether the same line with ``turn`` can be followed (a hint for a failure, asked
+        once: outcomes are kept)."""
         try:
-            solve_line(self.timeline, self.segment, LinePath(self.effector, Turn.FREE))
-        except PathError:
+            solve_line(self.timeline, self.segment, LinePath(self.effector, turn))
+        except ModelError:  # a PathError, or no base joint for a pitch
             return False
         return True
 

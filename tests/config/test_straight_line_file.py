@@ -178,7 +178,9 @@ def test_a_turn_is_read_saved_and_refused_by_name(tmp_path):
     save_animation(framed, path)
     assert "  path: {line: end_effector, turn: direction}   # straight down\n" in path.read_text()
     assert load_animation(path, OMX) == framed
-    path.write_text(path.read_text().replace("turn: direction", "turn: sideways"))
+    path.write_text(path.read_text().replace("turn: direction", "turn: pitch"))
+    assert load_animation(path, OMX).paths[1] == LinePath("end_effector", Turn.PITCH)
+    path.write_text(path.read_text().replace("turn: pitch", "turn: sideways"))
     with pytest.raises(ConfigError, match=r"line.yaml:13: keyframes\[1\].path.turn: .*'sideways'"):
         load_animation(path, OMX)
 
@@ -204,17 +206,20 @@ def test_robopose_check_reports_a_flip_by_the_continuity_rule(tmp_path, capsys):
     assert "(at most 0.15 in 10 ms) at " in out and " m along the " in out
 
 
-def test_a_turn_the_arm_cannot_hold_says_the_point_alone_is_in_reach(tmp_path):
+def test_a_turn_the_arm_cannot_hold_names_the_turn_it_can(tmp_path):
+    """The example's line across with the gripper's direction slerped: four joints cannot, and
+    the finding says turn: pitch can; where pitch cannot either, that the point alone can."""
     from robopose.motion import PathError
 
-    text = EXAMPLE.read_text().replace("path: {line: end_effector, turn: free}",
+    text = EXAMPLE.read_text().replace("path: {line: end_effector, turn: pitch}",
                                        "path: {line: end_effector}")
     path = tmp_path / "across.yaml"
     path.write_text(text.replace("arm: ../configs/", f"arm: {CONFIGS}/"))
     with pytest.raises(PathError) as info:
         load_animation(path, OMX).sample_uniform(100.0)
     assert info.value.segment == 5 and "(turning its direction)" in str(info.value)
-    assert "the point alone can follow the line: turn: free runs it without turning" in str(info.value)
+    assert "turn: pitch can follow it, holding the effector's angle to the arm's plane" in str(info.value)
+    assert "turn: free" not in str(info.value)
 
 
 def test_a_line_out_of_reach_for_its_point_gives_no_such_hint(tmp_path, capsys):
@@ -222,3 +227,27 @@ def test_a_line_out_of_reach_for_its_point_gives_no_such_hint(tmp_path, capsys):
     assert main(["check", str(CONFIGS / "openmanipulator_x.yaml"), str(write(tmp_path, text))]) == 1
     out = capsys.readouterr().out
     assert "(turning its direction): leaves the reachable space" in out and "alone" not in out
+
+
+SLIDING_BASE = """\
+version: 1
+name: lift first
+joints:
+  - {name: lift, type: prismatic, axis: [0, 0, 1], xyz: [0, 0, 0], limits: [0.0, 0.2]}
+  - {name: yaw, parent: lift, type: revolute, axis: [0, 0, 1], xyz: [0, 0, 0.1], limits: [-2.0, 2.0]}
+  - {name: arm, parent: yaw, type: revolute, axis: [0, 1, 0], xyz: [0.2, 0, 0], limits: [-2.0, 2.0]}
+effectors:
+  - {name: tip, joint: arm, point: [0.1, 0, 0], axis: [1, 0, 0]}
+"""
+
+
+def test_a_pitch_on_an_arm_whose_base_slides_is_refused_at_its_line(tmp_path):
+    arm = tmp_path / "lift.yaml"
+    arm.write_text(SLIDING_BASE)
+    path = tmp_path / "line.yaml"
+    path.write_text("version: 2\narm: lift.yaml\nkeyframes:\n- time: 0.0\n  pose: {yaw: 0.1}\n"
+                    "  path: {line: tip, turn: pitch}\n- time: 1.0\n  pose: {yaw: 0.6}\n")
+    with pytest.raises(ConfigError, match=r"line.yaml:6: keyframes\[0\].path.turn: turn: pitch needs tip's "
+                                          r"chain to start with a joint that turns; its first moving joint, "
+                                          r"'lift', slides"):
+        load_animation(path)

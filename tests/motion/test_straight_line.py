@@ -10,6 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from robopose.config import load_arm
+from robopose.errors import ModelError
 from robopose.model import Effector, Joint, JointKind, JointTree
 from robopose.model.kinematics import forward, joint_frames
 from robopose.motion import Animation, Interpolation, Keyframe, PartialPose, Timeline, cartesian, check
@@ -21,7 +22,7 @@ from robopose.motion.cartesian import (
     StraightPaths,
     time_law,
 )
-from robopose.motion.turns import Turn
+from robopose.motion.turns import Turn, base_axis, pitch_directions
 from tests.helpers import CONFIGS
 
 _BUNDLED = load_arm(CONFIGS / "openmanipulator_x.yaml")
@@ -289,7 +290,85 @@ def test_the_omx_cannot_turn_its_gripper_across_and_says_so_or_goes_free():
     assert exc.failure is PathFailure.UNREACHABLE and exc.time < 0.1
     assert exc.residual > LINE_TOLERANCE * tree.reach or exc.angle > LINE_TOLERANCE
     assert "(turning its direction)" in str(exc) and "° off its turn" in str(exc)
+    assert "turn: pitch can follow it" in str(exc)
     free = Animation("arm.yaml", anim.timeline,
                      paths=StraightPaths.of({0: LinePath("end_effector", Turn.FREE)}))
     off, _ = line_distances(free, "end_effector", 100.0)
     assert off.max() <= LINE_TOLERANCE * tree.reach
+
+
+def _pitch_and_lean(points: np.ndarray, axes: np.ndarray, origin: np.ndarray, up: np.ndarray):
+    """Each sample's axis angle within the arm's plane at its point, and out of it [rad]."""
+    out = []
+    for p, d in zip(points, axes):
+        radial = (p - origin) - ((p - origin) @ up) * up
+        radial /= np.linalg.norm(radial)
+        out.append((np.arctan2(d @ up, d @ radial), np.arcsin(np.clip(d @ np.cross(up, radial), -1, 1))))
+    return np.array(out).T
+
+
+def test_a_pitch_turn_holds_the_omx_gripper_s_tilt_as_the_base_turns_across():
+    """The line across that four joints cannot run with their gripper's direction slerped: the
+    gripper's angle in the arm's plane turns evenly from the first key's to the second's and the
+    gripper never leans out of that plane."""
+    tree = _omx_with_axis()
+    anim = Animation("arm.yaml", animation(tree, OMX_A, OMX_B, "end_effector").timeline,
+                     paths=StraightPaths.of({0: LinePath("end_effector", Turn.PITCH)}))
+    off, _ = line_distances(anim, "end_effector", 100.0)
+    assert off.max() <= LINE_TOLERANCE * tree.reach
+    _, points, axes, _ = placements(anim, "end_effector", 100.0)
+    origin, up = base_axis(tree, "end_effector")
+    np.testing.assert_allclose(up, (0.0, 0.0, 1.0))
+    pitch, lean = _pitch_and_lean(points, axes, origin, up)
+    s = time_law(Interpolation.EASE, np.linspace(0, 1, len(axes)))
+    np.testing.assert_allclose(pitch, pitch[0] + s * (pitch[-1] - pitch[0]), atol=LINE_TOLERANCE)
+    np.testing.assert_allclose(lean, 0.0, atol=1e-9)
+    assert abs(pitch[-1] - pitch[0]) > 0.05  # the keys' tilts differ: the turn is not trivial
+
+
+def test_a_pitch_turn_in_the_arm_s_own_plane_is_the_direction_turn():
+    tree = _omx_with_axis()
+    down = {"joint1": 0.6, "joint2": 0.2, "joint3": 0.2, "joint4": 0.95}
+    timeline = animation(tree, OMX_A, down, "end_effector").timeline
+    times = np.linspace(0.0, 2.0, 41)
+    sampled = {turn: Animation("arm.yaml", timeline, paths=StraightPaths.of(
+        {0: LinePath("end_effector", turn)})).sample_many(times) for turn in (Turn.PITCH, Turn.DIRECTION)}
+    np.testing.assert_allclose(sampled[Turn.PITCH], sampled[Turn.DIRECTION], atol=1e-6)
+
+
+def test_pitch_directions_start_and_end_on_the_keys_and_lean_evenly():
+    rng = np.random.default_rng(5)
+    origin, up = np.array([0.01, 0.0, 0.05]), np.array([0.0, 0.0, 1.0])
+    for _ in range(20):
+        p0, p1 = rng.uniform(-0.3, 0.3, 3), rng.uniform(-0.3, 0.3, 3)
+        d0, d1 = (v / np.linalg.norm(v) for v in rng.normal(size=(2, 3)))
+        s = np.linspace(0.0, 1.0, 11)
+        points = p0 + s[:, None] * (p1 - p0)
+        out = pitch_directions(points, origin, up, (p0, d0), (p1, d1), s)
+        np.testing.assert_allclose(out[0], d0, atol=1e-12)
+        np.testing.assert_allclose(out[-1], d1, atol=1e-12)
+        np.testing.assert_allclose(np.linalg.norm(out, axis=1), 1.0, atol=1e-12)
+        _, lean = _pitch_and_lean(points, out, origin, up)
+        np.testing.assert_allclose(lean, lean[0] + s * (lean[-1] - lean[0]), atol=1e-9)
+
+
+def test_a_point_on_the_base_axis_keeps_the_plane_of_the_sample_before():
+    origin, up = np.zeros(3), np.array([0.0, 0.0, 1.0])
+    p0, p1 = np.array([0.2, 0.0, 0.1]), np.array([-0.2, 0.0, 0.1])  # through the axis at s = 0.5
+    s = np.array([0.0, 0.25, 0.5, 0.75, 1.0])
+    d = np.array([1.0, 0.0, 0.0])
+    out = pitch_directions(p0 + s[:, None] * (p1 - p0), origin, up, (p0, d), (p1, -d), s)
+    assert np.all(np.isfinite(out))
+    np.testing.assert_allclose(out[2], out[1], atol=1e-12)
+
+
+def test_a_pitch_needs_a_base_joint_that_turns():
+    joints = [Joint("lift", None, JointKind.PRISMATIC, (0, 0, 1), lower=0.0, upper=0.2),
+              Joint("yaw", "lift", origin_xyz=(0, 0, 0.1), lower=-2.0, upper=2.0),
+              Joint("pitch", "yaw", axis=(0, 1, 0), origin_xyz=(0.2, 0, 0), lower=-2.0, upper=2.0)]
+    tree = JointTree(joints, [Effector("tip", "pitch", (0.1, 0, 0), axis=(1, 0, 0))])
+    timeline = animation(tree, {"yaw": 0.1}, {"yaw": 0.5}, "tip").timeline
+    with pytest.raises(ModelError, match="segment 0: turn: pitch needs tip's chain to start with a joint "
+                                         "that turns; its first moving joint, 'lift', slides"):
+        Animation("arm.yaml", timeline, paths=StraightPaths.of({0: LinePath("tip", Turn.PITCH)}))
+

@@ -203,3 +203,42 @@ def test_a_key_dragged_on_the_strip_rechecks_the_lines_once_on_release(tmp_path)
     (after,) = result.state.timeline.marks
     assert result.state.timeline.timeline[2].time == pytest.approx(3.0, abs=0.06)
     assert after.end == result.state.timeline.timeline[2].time and after != before
+
+
+def test_alt_t_cycles_a_line_s_turn_saved_shown_and_undone(tmp_path, monkeypatch):
+    """The bundled OpenMANIPULATOR-X (a base that turns: pitch is offered): the turn the
+    effector's frame says, then free, direction, pitch, frame and back; the strip shows a turn
+    given; Ctrl+Z steps back; Ctrl+E writes it."""
+    from robopose.cli.edit_panels import AnimationFiles
+    from robopose.motion.turns import Turn
+    from robopose.ui.runner import Runner
+
+    from .loop_support import key
+
+    path = line_file(tmp_path)
+    state = opened(path)
+    alt_t = lambda: key(pygame.K_t, "", pygame.KMOD_ALT)  # noqa: E731
+    frames = [lambda: key(pygame.K_PERIOD, "."), *[alt_t] * 5, None]
+    seen, result = drive(state, frames)
+    turns = [s.timeline.animation.paths[1].turn for s in seen[2:7]]  # each frame begins after a press
+    assert turns == [Turn.FREE, Turn.DIRECTION, Turn.PITCH, Turn.FRAME, None]
+    assert seen[4].message == ("segment after key 1: line of end_effector, turn pitch (the axis's tilt "
+                               "in the arm's plane as the base turns)")
+    assert result.state.message == ("segment after key 1: line of end_effector, turn as end_effector's "
+                                    "frame says: direction (the effector's axis, slerped)")
+    assert "ease · line of end_effector, pitch" in strip_words(seen[4], monkeypatch)
+    seen, result = drive(result.state, [lambda: key(pygame.K_z, "", pygame.KMOD_CTRL),
+                                        lambda: key(pygame.K_e, "", pygame.KMOD_CTRL), None, None],
+                         runner=Runner(animations=AnimationFiles()))
+    assert result.state.timeline.animation.paths[1] == LineOf("end_effector", Turn.FRAME)
+    assert "path: {line: end_effector, turn: frame}" in path.read_text()
+
+
+def test_alt_t_off_a_line_says_how_to_make_one(tmp_path):
+    from robopose.ui.spine import apply
+    from robopose.ui.timeline import commands as tc
+
+    state = opened(line_file(tmp_path))
+    out = apply(state, tc.CycleTurn(0))
+    assert out.timeline.animation == state.timeline.animation
+    assert out.message == "the segment after key 0 is not a straight line: Shift+T makes it one"

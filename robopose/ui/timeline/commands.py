@@ -59,6 +59,13 @@ class CycleLine:
 
 
 @dataclass(frozen=True)
+class CycleTurn:
+    """The straight line after a key: what of its effector's orientation it holds, in turn."""
+
+    index: int | None = None  # None: the selected key
+
+
+@dataclass(frozen=True)
 class SetHold:
     hold: float  # [s]
     index: int | None = None
@@ -140,8 +147,8 @@ class StripRelease:
 
 TimelineCommand = (
     AddKey | AddLibraryKey | KeyFromInterpolated | DeleteKey | SelectKey | SetInterpolation
-    | CycleLine | SetHold | MoveKey | Scrub | TogglePlay | ToggleLoop | ChangeSpeed | Advance | ToggleOnion
-    | Retime | TimelineUndo | TimelineRedo | StripPress | StripMotion | StripRelease
+    | CycleLine | CycleTurn | SetHold | MoveKey | Scrub | TogglePlay | ToggleLoop | ChangeSpeed | Advance
+    | ToggleOnion | Retime | TimelineUndo | TimelineRedo | StripPress | StripMotion | StripRelease
     | SheetCommand  # the dope sheet's, the curves view's and the transport's
 )
 TIMELINE_COMMANDS = get_args(TimelineCommand)

@@ -23,6 +23,7 @@ from robopose.ui.timeline.commands import (
     Advance,
     ChangeSpeed,
     CycleLine,
+    CycleTurn,
     DeleteKey,
     KeyFromInterpolated,
     MoveKey,
@@ -44,7 +45,7 @@ from robopose.ui.timeline.commands import (
 from robopose.ui.timeline.dope_commands import SHEET_COMMANDS, SheetCommand
 from robopose.ui.timeline.files import FileCommand, apply_file_command
 from robopose.ui.timeline.layout import StripZone, key_at
-from robopose.ui.timeline.line_edit import cycle_line
+from robopose.ui.timeline.line_edit import cycle_line, cycle_turn
 from robopose.ui.timeline.state import (
     SPEEDS,
     TimelineDrag,
@@ -348,6 +349,8 @@ def _apply(state: TimelineState, command: TimelineCommand | FileCommand) -> Time
             return set_interpolation(state, interpolation, index)
         case CycleLine(index):
             return cycle_line(state, index)
+        case CycleTurn(index):
+            return cycle_turn(state, index)
         case SetHold(hold, index):
             return set_hold(state, hold, index)
         case MoveKey(index, time):

@@ -17,6 +17,7 @@ HELP: Help = (
     (", .  D", "previous / next key frame; delete the selected key frame"),
     ("T, F7", "cycle the selected segment's interpolation; type the key's hold [s]"),
     ("Shift+T", "the selected segment: joint by joint, or a straight line of each effector"),
+    ("Alt+T", "the selected straight line's turn: as the effector says, free, direction, pitch, frame"),
     ("G, Shift+G, Home, End", "play / pause, loop on/off, playhead to the start / end"),
     ("[ ]  O", "playback slower / faster; onion skin on/off"),
     ("Ctrl+R", "retime the segments the pre-flight check marks"),
@@ -57,7 +58,7 @@ def timeline_keys(key: Key, state: EditorState) -> list[Command] | None:
         command = shifted if key.shift else plain
         return [command] if command is not None else None
     if key.alt:
-        return None
+        return [tc.CycleTurn()] if key.key == pygame.K_t and not key.shift else None
     if key.key in (pygame.K_HOME, pygame.K_END):
         return [tc.Scrub(0.0 if key.key == pygame.K_HOME else ts.duration)]
     if key.key in _PLAIN:

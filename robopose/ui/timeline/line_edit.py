@@ -1,5 +1,7 @@
 """Straight-line segments made and unmade in the editor: the segment after a key frame cycles
-from joint by joint to a straight line of each effector in turn, and back (Shift+T)."""
+from joint by joint to a straight line of each effector in turn, and back (Shift+T); a line's
+turn, what of the effector's orientation it holds, cycles from what the effector's frame says
+through free, direction, pitch and frame (Alt+T)."""
 
 from __future__ import annotations
 
@@ -7,7 +9,15 @@ from dataclasses import replace
 
 from robopose.errors import ModelError
 from robopose.motion import Interpolation, LinePath, StraightPaths
+from robopose.motion.turns import Turn, base_axis
 from robopose.ui.timeline.state import TimelineState, edited
+
+#: The turns Alt+T cycles through; None: as the effector's frame says.
+TURNS: tuple[Turn | None, ...] = (None, Turn.FREE, Turn.DIRECTION, Turn.PITCH, Turn.FRAME)
+#: What each turn holds, for the status line.
+HOLDS = {Turn.FREE: "the point only", Turn.DIRECTION: "the effector's axis, slerped",
+         Turn.PITCH: "the axis's tilt in the arm's plane as the base turns",
+         Turn.FRAME: "the effector's whole frame, slerped"}
 
 
 def cycle_line(state: TimelineState, index: int | None) -> TimelineState:
@@ -38,3 +48,36 @@ def cycle_line(state: TimelineState, index: int | None) -> TimelineState:
     except ModelError as exc:
         return replace(state, message=str(exc))
     return edited(state, animation, message)
+
+
+def cycle_turn(state: TimelineState, index: int | None) -> TimelineState:
+    """``state`` with the straight line after key ``index`` (None: the selected key) holding the
+    next turn of :data:`TURNS` (a pitch only on an arm whose base joint turns); one undo step."""
+    index = state.selected if index is None else index
+    if index is None or not 0 <= index < len(state.timeline):
+        return replace(state, message="select a key frame first (, and . step through them)")
+    paths = dict(state.animation.paths)
+    path = paths.get(index)
+    if path is None:
+        return replace(state, message=f"the segment after key {index} is not a straight line: "
+                                      "Shift+T makes it one")
+    tree = state.timeline.tree
+    choices = [t for t in TURNS if t is not Turn.PITCH or _pitch_applies(tree, path.effector)]
+    turn = choices[(choices.index(path.turn) + 1) % len(choices)]
+    paths[index] = LinePath(path.effector, turn)
+    held = paths[index].turn_on(tree)
+    said = (f"as {path.effector}'s frame says: {held.value}" if turn is None else held.value)
+    message = f"segment after key {index}: line of {path.effector}, turn {said} ({HOLDS[held]})"
+    try:
+        animation = replace(state.animation, paths=StraightPaths.of(paths))
+    except ModelError as exc:
+        return replace(state, message=str(exc))
+    return edited(state, animation, message)
+
+
+def _pitch_applies(tree, effector: str) -> bool:
+    try:
+        base_axis(tree, effector)
+    except ModelError:
+        return False
+    return True

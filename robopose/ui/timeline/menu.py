@@ -28,6 +28,7 @@ TIMELINE_MENU: tuple[MenuEntry, ...] = (
     ("Interpolation: linear", "T cycles", lambda: tc.SetInterpolation(Interpolation.LINEAR)),
     ("Interpolation: step", "T cycles", lambda: tc.SetInterpolation(Interpolation.STEP)),
     ("Straight line (next effector, or joint by joint)", "Shift+T", tc.CycleLine),
+    ("Straight line's turn (free, direction, pitch, frame)", "Alt+T", tc.CycleTurn),
     ("Tangent mode (auto-clamped, aligned, free, vector)", "V", dk.CycleTangent),
     ("Add marker at the playhead", "Ctrl+M", dk.AddMarker),
     ("Delete the nearest marker", "Ctrl+Shift+M", dk.DeleteMarker),

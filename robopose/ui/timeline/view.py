@@ -107,10 +107,11 @@ def _lane(surface: pygame.Surface, ts: TimelineState, lay: StripLayout, span: fl
             pygame.draw.line(surface, theme.label, (round(x), mid), (round(xd), mid), 7)
         if i + 1 < len(timeline):
             pygame.draw.line(surface, colour, (round(xd), mid), (round(xn), mid), 3)
-            if xn - xd > 60:  # a straight-line segment says so, and of which effector
+            if xn - xd > 60:  # a straight-line segment says so, of which effector, and a turn given
                 path = ts.animation.paths.get(i)
+                turn = "" if path is None or path.turn is None else f", {path.turn.value}"
                 label = key.interpolation.value + ("" if path is None else
-                                                   f" · line of {path.effector}")
+                                                   f" · line of {path.effector}{turn}")
                 if path is not None and pr.text_width(label, TEXT - 4) > xn - xd - 8:
                     label = f"{key.interpolation.value} · line"
                 pr.text(surface, label, ((xd + xn) / 2, mid - 5), TEXT - 4, colour,
