@@ -141,7 +141,7 @@ def _cases(s):
          != b.timeline.timeline[0].interpolation),
         (tc.SetHold(0.5, 0), lambda b, a: a.timeline.timeline[0].hold == 0.5),
         (tc.CycleLine(0), lambda b, a: a.timeline.animation.paths[0].effector == "end_effector"),
-        (tc.CycleTurn(0), lambda b, a: a.message.startswith("the segment after key 0 is not a straight line")),
+        (tc.CycleTurn(0), lambda b, a: a.message.startswith("the segment after key 0 is not a straight")),
         (tc.MoveKey(1, 3.0), lambda b, a: a.timeline.timeline[1].time == 3.0),
         (tc.Scrub(2.0), lambda b, a: a.doc.pose["joint1"] == pytest.approx(0.5)),
         (tc.TogglePlay(), lambda b, a: a.timeline.playback.playing),

@@ -108,6 +108,5 @@ def _data(problem: Problem) -> tuple:
     roots = np.array(problem.roots, dtype=float)
     frame_starts, frame_entries = _ragged(entries for _, entries, _ in problem.frames)
     frame_factors = np.array([f for _, _, factors in problem.frames for f in factors], dtype=float)
-    data = (anchor_joints, anchor_points, vector_joints, vectors, points, weights, roots, frame_starts,
+    return (anchor_joints, anchor_points, vector_joints, vectors, points, weights, roots, frame_starts,
             frame_entries, frame_factors, problem.angle_length)
-    return data

@@ -8,6 +8,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from robopose.errors import ModelError
+from robopose.model import JointTree
 from robopose.motion import Interpolation, LinePath, StraightPaths
 from robopose.motion.turns import Turn, base_axis
 from robopose.ui.timeline.state import TimelineState, edited
@@ -75,7 +76,7 @@ def cycle_turn(state: TimelineState, index: int | None) -> TimelineState:
     return edited(state, animation, message)
 
 
-def _pitch_applies(tree, effector: str) -> bool:
+def _pitch_applies(tree: JointTree, effector: str) -> bool:
     try:
         base_axis(tree, effector)
     except ModelError:
