@@ -25,7 +25,8 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from robopose.config.arm_file import arm_to_data, dump_arm, parse_arm
+from robopose.config.arm_dump import arm_to_data, dump_arm
+from robopose.config.arm_file import parse_arm
 from robopose.config.roundtrip import reconcile, write_merged
 from robopose.config.source import Document
 from robopose.config.yaml_text import YamlText

@@ -21,7 +21,7 @@ from robopose.config.animation_file import (
     parse_animation,
 )
 from robopose.config.animation_save import save_animation
-from robopose.config.arm_file import arm_to_data, dump_arm
+from robopose.config.arm_dump import arm_to_data, dump_arm
 from robopose.config.source import Document
 from robopose.config.yaml_text import YamlText
 from robopose.model import Arm

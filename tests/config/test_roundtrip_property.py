@@ -12,7 +12,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from robopose.config import load_arm, parse_arm, save_arm
-from robopose.config.arm_file import dump_arm
+from robopose.config.arm_dump import dump_arm
 from robopose.config.source import Document
 from robopose.model import Arm
 from robopose.ui.editor import structure
