@@ -303,3 +303,54 @@ def test_a_compiled_attempt_that_fails_to_compile_falls_back_too(monkeypatch):
     monkeypatch.setattr(compiled, "warm_up", refuses)
     with solver_backend("auto"), pytest.warns(RuntimeWarning, match="TypingError"):
         assert backends.warm_up() is Backend.PYTHON
+
+
+CALLEE = "from numba import njit\n\n\n@njit(cache=True)\ndef callee(x):\n    return x + {step}\n"
+CALLER = ("from numba import njit\n\nfrom stamped.callee import callee\n\n\n@njit(cache=True)\n"
+          "def caller(x):\n    return 2.0 * callee(x)\n")
+RUN = """\
+import sys
+from pathlib import Path
+from robopose.solver.compiled import cache
+here = Path(sys.argv[1])
+cache.SOURCES = (here / "stamped" / "callee.py", here / "stamped" / "caller.py")
+cache.install()
+sys.path.insert(0, str(here))
+from stamped.caller import caller
+print(caller(1.0), type(caller._cache._impl._locator).__name__)
+"""
+
+
+def test_a_change_to_a_callee_s_file_recompiles_its_callers(tmp_path):
+    """numba alone would keep the caller's cached code, the old callee inside it; keyed to all
+    the sources, the caller is compiled again. Fresh processes, as two runs of a program are."""
+    import subprocess
+    import sys
+
+    package = tmp_path / "stamped"
+    package.mkdir()
+    (package / "__init__.py").write_text("")
+    (package / "caller.py").write_text(CALLER)
+    script = tmp_path / "run.py"
+    script.write_text(RUN)
+
+    def run(step: float) -> list[str]:
+        (package / "callee.py").write_text(CALLEE.format(step=step))
+        done = subprocess.run([sys.executable, str(script), str(tmp_path)], capture_output=True, text=True,
+                              check=True, timeout=120)
+        return done.stdout.split()
+
+    assert run(1.0) == ["4.0", "SolverInTreeCacheLocator"]
+    assert run(1.0) == ["4.0", "SolverInTreeCacheLocator"]  # from the cache
+    assert run(100.0) == ["202.0", "SolverInTreeCacheLocator"]  # the caller's file is unchanged
+
+
+def test_every_compiled_function_is_cached_under_the_sources_digest():
+    from robopose.solver.compiled import attempt, cache, forward, polish, sweeps
+
+    assert len(cache.sources_digest()) == 32
+    for module in (attempt, forward, polish, sweeps):
+        for name in dir(module):
+            value = getattr(module, name)
+            if isinstance(value, numba.core.registry.CPUDispatcher):
+                assert type(value._cache._impl._locator).__name__.startswith("Solver"), name

@@ -16,12 +16,16 @@ from typing import cast
 
 import numpy as np
 
-from robopose.model import Effector, Joint, JointTree
-from robopose.solver.compiled.attempt import attempt, evaluate
-from robopose.solver.compiled.pack import kernel_arrays, problem_arrays
-from robopose.solver.kernel import Kernel, Vec3, kernel_for
-from robopose.solver.polish_point import applies
-from robopose.solver.problem import Problem
+from robopose.solver.compiled import cache
+
+cache.install()  # before any compiled function is decorated (the imports below decorate them)
+
+from robopose.model import Effector, Joint, JointTree  # noqa: E402
+from robopose.solver.compiled.attempt import attempt, evaluate  # noqa: E402
+from robopose.solver.compiled.pack import kernel_arrays, problem_arrays  # noqa: E402
+from robopose.solver.kernel import Kernel, Vec3, kernel_for  # noqa: E402
+from robopose.solver.polish_point import applies  # noqa: E402
+from robopose.solver.problem import Problem  # noqa: E402
 
 __all__ = ["CompiledProblem", "handles", "warm_up"]
 
