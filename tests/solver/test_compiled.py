@@ -345,12 +345,46 @@ def test_a_change_to_a_callee_s_file_recompiles_its_callers(tmp_path):
     assert run(100.0) == ["202.0", "SolverInTreeCacheLocator"]  # the caller's file is unchanged
 
 
+COMPILED_MODULES = ("attempt", "forward", "polish", "sweeps")  # those that define compiled functions
+
+
+def _compiled_module(name: str):
+    import importlib
+
+    return importlib.import_module(f"robopose.solver.compiled.{name}")
+
+
 def test_every_compiled_function_is_cached_under_the_sources_digest():
-    from robopose.solver.compiled import attempt, cache, forward, polish, sweeps
+    from robopose.solver.compiled import cache
 
     assert len(cache.sources_digest()) == 32
-    for module in (attempt, forward, polish, sweeps):
+    seen = 0
+    for module in map(_compiled_module, COMPILED_MODULES):
         for name in dir(module):
             value = getattr(module, name)
             if isinstance(value, numba.core.registry.CPUDispatcher):
                 assert type(value._cache._impl._locator).__name__.startswith("Solver"), name
+                seen += 1
+    assert seen >= 20
+
+
+def test_every_module_the_compiled_code_imports_is_among_the_cache_s_sources():
+    """numba freezes what a compiled function reads (functions compiled from them, constants)
+    into its machine code: a change to any of those files must recompile it."""
+    import ast
+    from pathlib import Path
+
+    from robopose.solver.compiled import cache
+
+    sources = {p.resolve() for p in cache.SOURCES}
+    root = Path(cache.__file__).resolve().parents[3]
+    for module in map(_compiled_module, COMPILED_MODULES):
+        for node in ast.walk(ast.parse(Path(module.__file__).read_text())):
+            if not (isinstance(node, ast.ImportFrom) and (node.module or "").startswith("robopose")):
+                continue
+            for alias in node.names:  # a module imported by name, or a name from a module
+                as_module = root / f"{node.module}.{alias.name}".replace(".", "/")
+                path = as_module.with_suffix(".py")
+                if not path.exists():
+                    path = (root / node.module.replace(".", "/")).with_suffix(".py")
+                assert path.resolve() in sources, (module.__name__, node.module, alias.name)

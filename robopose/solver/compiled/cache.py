@@ -20,10 +20,11 @@ from numba.core import caching
 
 _HERE = Path(__file__).resolve().parent
 #: Every file the compiled code is made from: this package, and the Python modules it compiles
-#: functions of (``njit(...)(module.function)``).
+#: functions of (``njit(...)(module.function)``) or reads constants from, which numba freezes
+#: into the machine code.
 SOURCES: tuple[Path, ...] = (*sorted(_HERE.glob("*.py")),
-                             *(_HERE.parent / f"{name}.py" for name in ("angle", "orientation", "polish",
-                                                                        "rotation")))
+                             *(_HERE.parent / f"{name}.py" for name in ("angle", "ccd_point", "kernel",
+                                                                        "orientation", "polish", "rotation")))
 #: The numba locators (by the name they have had) given the solver's stamp.
 _LOCATORS = ("UserProvidedCacheLocator", "InTreeCacheLocator", "UserWideCacheLocator")
 

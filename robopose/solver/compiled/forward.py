@@ -16,8 +16,7 @@ import numpy as np
 from numba import njit
 
 from robopose.solver import orientation
-
-REVOLUTE, PRISMATIC = 1, 2
+from robopose.solver.kernel import PRISMATIC, REVOLUTE
 
 
 @njit(cache=True)

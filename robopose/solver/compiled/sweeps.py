@@ -14,10 +14,8 @@ import math
 from numba import njit
 
 from robopose.solver import angle, rotation
+from robopose.solver.ccd_point import STILL
 from robopose.solver.compiled.forward import complete, frames, measured, positions
-
-#: Relative size below which a joint's first-order pull is taken as none (as ccd_point.STILL).
-STILL = 1e-9
 
 # The Python functions themselves, compiled: one source for both paths.
 best_angle = njit(cache=True)(angle.best_angle)
