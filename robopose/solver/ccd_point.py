@@ -124,21 +124,28 @@ def settled(kernel: Kernel, problem: Problem, e: Vec3, pos: list[Vec3], axes: li
     another sweep nor a Gauss–Newton step moves (the straight-arm saddle a root-first sweep
     leaves a SCARA arm on). ``e``, ``pos`` and ``axes`` are from :func:`root_first_frames`.
     """
-    tx, ty, tz = problem.points[0]
-    ex, ey, ez = e
+    target = problem.points[0]
     for j, turns in zip(problem.active, problem.revolute):
-        ax, ay, az = axes[j]
-        if turns:
-            px, py, pz = pos[j]
-            rx, ry, rz = ex - px, ey - py, ez - pz
-            sx, sy, sz = tx - px, ty - py, tz - pz
-            ss = ax * (ry * sz - rz * sy) + ay * (rz * sx - rx * sz) + az * (rx * sy - ry * sx)
-            cc = rx * sx + ry * sy + rz * sz - (ax * rx + ay * ry + az * rz) * (ax * sx + ay * sy + az * sz)
-            if not abs(ss) <= STILL * cc and not (ss == 0.0 and cc == 0.0):
-                return False
-        elif abs(ax * (tx - ex) + ay * (ty - ey) + az * (tz - ez)) > STILL * kernel.reach:
+        if not still(axes[j], pos[j], e, target, turns, kernel.reach):
             return False
     return True
+
+
+def still(a: Vec3, p: Vec3, e: Vec3, t: Vec3, turns: bool, reach: float) -> bool:
+    """True when a joint of unit axis ``a`` through ``p`` [m] (turning, or sliding when not
+    ``turns``) has no pull on the effector at ``e`` towards ``t`` [m]: :func:`settled` for one
+    joint (``reach`` [m] scales a slide's). Scalars only, so the compiled sweeps compile it."""
+    ax, ay, az = a
+    ex, ey, ez = e
+    tx, ty, tz = t
+    if turns:
+        px, py, pz = p
+        rx, ry, rz = ex - px, ey - py, ez - pz
+        sx, sy, sz = tx - px, ty - py, tz - pz
+        ss = ax * (ry * sz - rz * sy) + ay * (rz * sx - rx * sz) + az * (rx * sy - ry * sx)
+        cc = rx * sx + ry * sy + rz * sz - (ax * rx + ay * ry + az * rz) * (ax * sx + ay * sy + az * sz)
+        return abs(ss) <= STILL * cc or (ss == 0.0 and cc == 0.0)
+    return abs(ax * (tx - ex) + ay * (ty - ey) + az * (tz - ez)) <= STILL * reach
 
 
 def root_first_sweeps(kernel: Kernel, problem: Problem, q: list[float], tol: float, budget: int,

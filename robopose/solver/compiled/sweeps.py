@@ -13,13 +13,13 @@ import math
 
 from numba import njit
 
-from robopose.solver import angle, rotation
-from robopose.solver.ccd_point import STILL
+from robopose.solver import angle, ccd_point, rotation
 from robopose.solver.compiled.forward import complete, frames, measured, positions
 
 # The Python functions themselves, compiled: one source for both paths.
 best_angle = njit(cache=True)(angle.best_angle)
 rotation_about = njit(cache=True)(rotation.rotation_about)
+still = njit(cache=True)(ccd_point.still)
 
 
 @njit(cache=True)
@@ -150,21 +150,12 @@ def settled(kernel, layout, data, pos, axes, e):
     """:func:`robopose.solver.ccd_point.settled` for one point target."""
     active, revolute = layout[0], layout[1]
     points = data[4]
-    tx, ty, tz = points[0, 0], points[0, 1], points[0, 2]
-    ex, ey, ez = e[0, 0], e[0, 1], e[0, 2]
-    reach = kernel[5]
+    target = (points[0, 0], points[0, 1], points[0, 2])
+    effector = (e[0, 0], e[0, 1], e[0, 2])
     for n in range(active.shape[0]):
         j = active[n]
-        ax, ay, az = axes[j, 0], axes[j, 1], axes[j, 2]
-        if revolute[n]:
-            px, py, pz = pos[j, 0], pos[j, 1], pos[j, 2]
-            rx, ry, rz = ex - px, ey - py, ez - pz
-            sx, sy, sz = tx - px, ty - py, tz - pz
-            ss = ax * (ry * sz - rz * sy) + ay * (rz * sx - rx * sz) + az * (rx * sy - ry * sx)
-            cc = rx * sx + ry * sy + rz * sz - (ax * rx + ay * ry + az * rz) * (ax * sx + ay * sy + az * sz)
-            if not abs(ss) <= STILL * cc and not (ss == 0.0 and cc == 0.0):
-                return False
-        elif abs(ax * (tx - ex) + ay * (ty - ey) + az * (tz - ez)) > STILL * reach:
+        axis, pivot = (axes[j, 0], axes[j, 1], axes[j, 2]), (pos[j, 0], pos[j, 1], pos[j, 2])
+        if not still(axis, pivot, effector, target, revolute[n] != 0, kernel[5]):
             return False
     return True
 

@@ -44,11 +44,7 @@ def cycle_line(state: TimelineState, index: int | None) -> TimelineState:
         message = f"segment after key {index}: a straight line of {effectors[after]}"
     else:
         message = f"segment after key {index}: joint by joint"
-    try:
-        animation = replace(state.animation, paths=StraightPaths.of(paths))
-    except ModelError as exc:
-        return replace(state, message=str(exc))
-    return edited(state, animation, message)
+    return _with_paths(state, paths, message)
 
 
 def cycle_turn(state: TimelineState, index: int | None) -> TimelineState:
@@ -69,11 +65,7 @@ def cycle_turn(state: TimelineState, index: int | None) -> TimelineState:
     held = paths[index].turn_on(tree)
     said = (f"as {path.effector}'s frame says: {held.value}" if turn is None else held.value)
     message = f"segment after key {index}: line of {path.effector}, turn {said} ({HOLDS[held]})"
-    try:
-        animation = replace(state.animation, paths=StraightPaths.of(paths))
-    except ModelError as exc:
-        return replace(state, message=str(exc))
-    return edited(state, animation, message)
+    return _with_paths(state, paths, message)
 
 
 def _pitch_applies(tree: JointTree, effector: str) -> bool:
@@ -82,3 +74,13 @@ def _pitch_applies(tree: JointTree, effector: str) -> bool:
     except ModelError:
         return False
     return True
+
+
+def _with_paths(state: TimelineState, paths: dict[int, LinePath], message: str) -> TimelineState:
+    """``state`` with its animation's straight lines ``paths`` (one undo step), or the reason
+    they cannot be, in the status line."""
+    try:
+        animation = replace(state.animation, paths=StraightPaths.of(paths))
+    except ModelError as exc:
+        return replace(state, message=str(exc))
+    return edited(state, animation, message)
