@@ -79,11 +79,24 @@ def chosen() -> Backend:
     return _parse(os.environ.get(ENVIRONMENT) or Backend.AUTO)
 
 
+#: The compiled module once it has loaded and run, or why it did not: worked out once per process.
+_loaded: ModuleType | Exception | None = None
+
+
 def _load() -> ModuleType:
-    """The compiled attempts, imported and run once (see the module's text)."""
-    module = importlib.import_module(COMPILED_MODULE)
-    module.warm_up()
-    return module
+    """The compiled attempts, imported and run once per process (see the module's text); raises
+    what the first try raised, every time."""
+    global _loaded
+    if _loaded is None:
+        try:
+            module = importlib.import_module(COMPILED_MODULE)
+            module.warm_up()
+            _loaded = module
+        except Exception as exc:  # whatever numba raises: kept, so it is not tried again
+            _loaded = exc
+    if isinstance(_loaded, Exception):
+        raise _loaded
+    return _loaded
 
 
 def _resolve() -> tuple[Backend, ModuleType | None]:

@@ -57,16 +57,26 @@ def damped_step3(cols: Sequence[Sequence[float]], r: Sequence[float], lam: float
         xy += cx * cy
         xz += cx * cz
         yz += cy * cz
+    solved = solve3(xx, yy, zz, xy, xz, yz, r)
+    if solved is None:
+        return None
+    yx, yy_, yz_ = solved
+    return [cx * yx + cy * yy_ + cz * yz_ for cx, cy, cz in cols]
+
+
+def solve3(xx: float, yy: float, zz: float, xy: float, xz: float, yz: float,
+           r: Sequence[float]) -> tuple[float, float, float] | None:
+    """``m⁻¹ r`` for the symmetric 3×3 ``m`` of diagonal ``xx, yy, zz`` and off-diagonal ``xy, xz,
+    yz``, by cofactors; None unless ``m`` is positive definite (its determinant > 0). Scalars only,
+    so the compiled polish compiles it."""
     c00, c01, c02 = yy * zz - yz * yz, xz * yz - xy * zz, xy * yz - xz * yy
     det = xx * c00 + xy * c01 + xz * c02
     if not det > 0.0:
         return None
     c11, c12, c22 = xx * zz - xz * xz, xy * xz - xx * yz, xx * yy - xy * xy
     rx, ry, rz = r
-    yx = (c00 * rx + c01 * ry + c02 * rz) / det
-    yy_ = (c01 * rx + c11 * ry + c12 * rz) / det
-    yz_ = (c02 * rx + c12 * ry + c22 * rz) / det
-    return [cx * yx + cy * yy_ + cz * yz_ for cx, cy, cz in cols]
+    return ((c00 * rx + c01 * ry + c02 * rz) / det, (c01 * rx + c11 * ry + c12 * rz) / det,
+            (c02 * rx + c12 * ry + c22 * rz) / det)
 
 
 def damped_step_numpy(cols: list[list[float]], r: list[float], lam: float) -> list[float] | None:

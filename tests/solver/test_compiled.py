@@ -4,6 +4,7 @@ verdicts, on every kind of arm and target; and the backend is chosen as document
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -212,6 +213,19 @@ def test_results_are_the_same_type_whichever_backend(arms):
     assert isinstance(fast.total_error, float) and math.isfinite(fast.total_error)
 
 
+def test_choosing_the_backend_again_does_not_load_it_again(monkeypatch):
+    """A choice made per solve (a benchmark alternating the backends) costs no warm-up each time."""
+    calls = []
+    monkeypatch.setattr(compiled, "warm_up", lambda: calls.append(1))
+    monkeypatch.setattr(backends, "_loaded", None)
+    for _ in range(5):
+        with solver_backend("compiled"):
+            solve_omx_once()
+        with solver_backend("python"):
+            solve_omx_once()
+    assert calls == [1]
+
+
 def test_warm_up_loads_the_compiled_attempts_before_the_first_solve():
     from robopose.solver.compiled.attempt import attempt
 
@@ -287,13 +301,18 @@ def test_a_numba_that_does_not_load_falls_back_to_python_or_says_why(monkeypatch
         raise failure
 
     monkeypatch.setattr(backends.importlib, "import_module", broken)
+    monkeypatch.setattr(backends, "_loaded", None)  # as in a fresh process
     with solver_backend("auto"):
         with pytest.warns(RuntimeWarning, match="did not load.*solving in Python"):
             result = solve_omx_once()
         assert result.converged
         assert backends.active() is Backend.PYTHON and backends.compiled() is None
     with solver_backend("compiled"), pytest.raises(OptionError, match=str(failure)):
-        solve_omx_once()
+        solve_omx_once()  # the first failure, kept: not tried again
+    with solver_backend("auto"), warnings.catch_warnings(record=True) as again:
+        warnings.simplefilter("always")
+        assert backends.active() is Backend.PYTHON
+    assert [w.category for w in again] == [RuntimeWarning]
 
 
 def test_a_compiled_attempt_that_fails_to_compile_falls_back_too(monkeypatch):
@@ -301,6 +320,7 @@ def test_a_compiled_attempt_that_fails_to_compile_falls_back_too(monkeypatch):
         raise numba.core.errors.TypingError("an argument of a type this numba does not know")
 
     monkeypatch.setattr(compiled, "warm_up", refuses)
+    monkeypatch.setattr(backends, "_loaded", None)
     with solver_backend("auto"), pytest.warns(RuntimeWarning, match="TypingError"):
         assert backends.warm_up() is Backend.PYTHON
 

@@ -23,8 +23,9 @@ _HERE = Path(__file__).resolve().parent
 #: functions of (``njit(...)(module.function)``) or reads constants from, which numba freezes
 #: into the machine code.
 SOURCES: tuple[Path, ...] = (*sorted(_HERE.glob("*.py")),
-                             *(_HERE.parent / f"{name}.py" for name in ("angle", "ccd_point", "kernel",
-                                                                        "orientation", "polish", "rotation")))
+                             *(_HERE.parent / f"{name}.py" for name in ("angle", "ccd_point", "damped",
+                                                                        "kernel", "orientation", "polish",
+                                                                        "rotation")))
 #: The numba locators (by the name they have had) given the solver's stamp.
 _LOCATORS = ("UserProvidedCacheLocator", "InTreeCacheLocator", "UserWideCacheLocator")
 

@@ -16,6 +16,7 @@ import math
 import numpy as np
 from numba import njit
 
+from robopose.solver import damped
 from robopose.solver import polish as python_polish
 from robopose.solver.compiled.forward import complete, frames, measured, positions
 from robopose.solver.polish import INITIAL_DAMPING, SQRT2, SQRT_HALF, STATIONARY, TAU
@@ -66,15 +67,10 @@ def damped_step(cols, r, rows, free, count, lam, dq, mat, low, rhs, y):
             xy += cx * cy
             xz += cx * cz
             yz += cy * cz
-        c00, c01, c02 = yy * zz - yz * yz, xz * yz - xy * zz, xy * yz - xz * yy
-        det = xx * c00 + xy * c01 + xz * c02
-        if not det > 0.0:
+        solved = solve3(xx, yy, zz, xy, xz, yz, (r[0], r[1], r[2]))
+        if solved is None:
             return False
-        c11, c12, c22 = xx * zz - xz * xz, xy * xz - xx * yz, xx * yy - xy * xy
-        rx, ry, rz = r[0], r[1], r[2]
-        ux = (c00 * rx + c01 * ry + c02 * rz) / det
-        uy = (c01 * rx + c11 * ry + c12 * rz) / det
-        uz = (c02 * rx + c12 * ry + c22 * rz) / det
+        ux, uy, uz = solved
         for a in range(count):
             f = free[a]
             dq[a] = cols[f, 0] * ux + cols[f, 1] * uy + cols[f, 2] * uz
@@ -114,7 +110,9 @@ def damped_step(cols, r, rows, free, count, lam, dq, mat, low, rhs, y):
     return _cholesky_solve(mat, rhs, count, low, dq)
 
 
-wraps = njit(cache=True)(python_polish.wraps)  # the Python function, compiled
+# the Python functions, compiled
+wraps = njit(cache=True)(python_polish.wraps)
+solve3 = njit(cache=True)(damped.solve3)
 
 
 @njit(cache=True)
