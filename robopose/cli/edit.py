@@ -180,7 +180,9 @@ def run(args: argparse.Namespace) -> int:
     state, runtime = with_panels(state, arm, args)
     from robopose.solver.backend import warm_up
 
-    warm_up()  # the compiled solver, when installed, loads before the window opens, not on the first drag
+    # the compiled solver, when installed, loads before the window opens, not on the first drag
+    warm_up(lambda: print("robopose edit: compiling the solver, once after installing (about half a "
+                          "minute)...", file=sys.stderr, flush=True))
     try:
         result = run_editor(state, storage=ConfigStorage(), max_frames=args.frames,
                             screenshot=args.screenshot, runner=runtime,

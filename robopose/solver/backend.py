@@ -21,8 +21,9 @@ import functools
 import importlib
 import importlib.util
 import os
+import threading
 import warnings
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from enum import Enum
 from types import ModuleType
@@ -135,11 +136,25 @@ def compiled() -> ModuleType | None:
     return resolved[1]
 
 
-def warm_up() -> Backend:
+#: [s] a load taking longer than this is a compile: :func:`warm_up` says so.
+SLOW_LOAD = 1.5
+
+
+def warm_up(slow: Callable[[], None] | None = None, after: float = SLOW_LOAD) -> Backend:
     """Make the chosen backend ready now (for the compiled one: load or compile its code), so
-    that the first solve a user waits for does not pause; returns the active backend. A program
-    that solves at once need not call it."""
-    return active()
+    that the first solve a user waits for does not pause; returns the active backend. ``slow``
+    is called (from another thread) if that takes more than ``after`` [s], as a compile after
+    installing does: a program can tell its user why it waits. A program that solves at once
+    need not call it."""
+    timer = threading.Timer(after, slow) if slow is not None else None
+    if timer is not None:
+        timer.daemon = True
+        timer.start()
+    try:
+        return active()
+    finally:
+        if timer is not None:
+            timer.cancel()
 
 
 @contextmanager

@@ -408,3 +408,20 @@ def test_every_module_the_compiled_code_imports_is_among_the_cache_s_sources():
                 if not path.exists():
                     path = (root / node.module.replace(".", "/")).with_suffix(".py")
                 assert path.resolve() in sources, (module.__name__, node.module, alias.name)
+
+
+def test_warm_up_says_why_it_waits_only_when_loading_is_slow(monkeypatch):
+    """A compile after installing takes half a minute: the editor tells its user; a load from
+    the cache is quick and says nothing."""
+    import time
+
+    told = []
+    monkeypatch.setattr(compiled, "warm_up", lambda: time.sleep(0.5))
+    monkeypatch.setattr(backends, "_loaded", None)
+    with solver_backend("compiled"):
+        assert backends.warm_up(lambda: told.append("slow"), after=0.05) is Backend.COMPILED
+    assert told == ["slow"]
+    with solver_backend("compiled"):  # loaded now: quick
+        backends.warm_up(lambda: told.append("again"), after=0.2)
+    time.sleep(0.3)
+    assert told == ["slow"]
