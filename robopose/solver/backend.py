@@ -96,7 +96,7 @@ def _load() -> ModuleType:
         except Exception as exc:  # whatever numba raises: kept, so it is not tried again
             _loaded = exc
     if isinstance(_loaded, Exception):
-        raise _loaded
+        raise _loaded.with_traceback(None)  # the kept error, its traceback never growing
     return _loaded
 
 
