@@ -217,7 +217,10 @@ def warm_pair(case: Case, paths, tol: float, backends: tuple[str, ...]) -> tuple
     tree, mine, theirs = case.tree, {b: Tally() for b in backends}, Tally()
     run, options = rtb_solver(tree, case.effectors[0], tol), SolveOptions(tolerance=tol)
     for path in paths:
-        poses = {b: solve(tree, tree.zero_pose(), path[0], options).pose for b in backends}
+        poses = {}
+        for b in backends:
+            with solver_backend(b):
+                poses[b] = solve(tree, tree.zero_pose(), path[0], options).pose
         q = run(path[0][case.effectors[0]], tree.zero_pose().q)
         for t in path[1:]:
             for b in backends:
