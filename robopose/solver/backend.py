@@ -6,10 +6,10 @@ The choice is process-wide: :func:`use_backend`, or the environment variable
 the default, is the compiled path when numba is installed. Both paths take the same steps and
 end on the same poses to rounding; the compiled one is several times faster per solve.
 
-The compiled path is made ready on the first solve after a choice (or by :func:`warm_up`):
-numba is imported and one attempt runs on a two-joint arm, which loads the machine code from
-numba's on-disk cache (about a second), or compiles it on the very first use after an install
-(tens of seconds, once). When that fails (numba installed for another numpy, no cache it can
+The compiled path is made ready, once per process, by the first solve that would run it (or by
+:func:`warm_up`): numba is imported and one attempt runs on a two-joint arm, which loads the
+machine code from numba's on-disk cache (about a second), or compiles it on the very first use
+after an install (tens of seconds, once). When that fails (numba installed for another numpy, no cache it can
 write, a compiler error) ``auto`` warns once (:class:`RuntimeWarning`, with the reason) and
 solves in Python, and ``compiled`` raises :class:`~robopose.errors.OptionError` with the reason,
 as it does without numba installed.
