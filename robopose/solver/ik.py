@@ -24,7 +24,15 @@ from robopose.solver.avoid import CollisionAvoidance
 from robopose.solver.ccd import sweep_root_first, sweep_tip_first
 from robopose.solver.ccd_point import root_first_sweeps, sweep_root_first_point, sweep_tip_first_point
 from robopose.solver.kernel import Kernel, Vec3, kernel_for
-from robopose.solver.options import DEFAULT_OPTIONS, DEFAULT_RELATIVE_TOL, WARM_RADIUS, Ordering, SolveOptions
+from robopose.solver.options import (
+    CCD_STALL,
+    CCD_STALL_ALONE,
+    DEFAULT_OPTIONS,
+    DEFAULT_RELATIVE_TOL,
+    WARM_RADIUS,
+    Ordering,
+    SolveOptions,
+)
 from robopose.solver.polish import polish
 from robopose.solver.polish_point import applies, polish_point
 from robopose.solver.problem import Problem
@@ -193,7 +201,7 @@ def _attempt(kernel: Kernel, problem: Problem, q: list[float], attempt: Attempt,
     budget = options.iterations_per_attempt
     sweep = (_POINT_SWEEPS if one_point else _SWEEPS)[attempt.order]
     if polish_steps is None:
-        used, e = _ccd(kernel, problem, q, sweep, tol, budget, 1e-12)
+        used, e = _ccd(kernel, problem, q, sweep, tol, budget, CCD_STALL_ALONE)
         cost, worst = problem.measure(e)
         return used, cost, worst, e
     point = one_point and feasible is None
@@ -203,14 +211,14 @@ def _attempt(kernel: Kernel, problem: Problem, q: list[float], attempt: Attempt,
     if attempt.ccd and one_point and attempt.order is Ordering.ROOT_FIRST and sweeps:
         # the frames the sweeps carried spare the polish a forward pass; a settled arm
         # (neither more sweeps nor the polish move) ends the attempt
-        used, stuck, carried, after = root_first_sweeps(kernel, problem, q, tol, sweeps, 0.05)
+        used, stuck, carried, after = root_first_sweeps(kernel, problem, q, tol, sweeps, CCD_STALL)
         if stuck:
             e, cost, worst = after
             return used, cost, worst, e
         if point:
             frames, measured = carried, after
     elif attempt.ccd:
-        used, _ = _ccd(kernel, problem, q, sweep, tol, sweeps, 0.05)
+        used, _ = _ccd(kernel, problem, q, sweep, tol, sweeps, CCD_STALL)
     steps_left = min(polish_steps, budget - used)
     if point:
         cost, worst, steps, e = polish_point(kernel, problem, q, tol, steps_left, frames, measured)

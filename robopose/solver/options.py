@@ -15,6 +15,10 @@ DEFAULT_RELATIVE_TOL = 1e-5
 DEFAULT_ANGLE_TOL = 1e-3
 #: Start errors below this fraction of the reach count as a drag: polish without CCD first.
 WARM_RADIUS = 0.05
+#: A CCD sweep gaining less than this fraction of the error ends the sweeps before the polish.
+CCD_STALL = 0.05
+#: The same for CCD without the polish, which sweeps on to a fixed point.
+CCD_STALL_ALONE = 1e-12
 
 
 class Ordering(Enum):

@@ -9,11 +9,7 @@ from numba import njit
 from robopose.solver.compiled.forward import frames, measured, positions
 from robopose.solver.compiled.polish import polish
 from robopose.solver.compiled.sweeps import ccd, root_first_sweeps
-
-#: A sweep that gains less than this fraction ends the sweeps before the polish (as ik.solve).
-STALL = 0.05
-#: The same without the polish, where the sweeps run to a fixed point.
-STALL_ALONE = 1e-12
+from robopose.solver.options import CCD_STALL, CCD_STALL_ALONE
 
 
 @njit(cache=True)
@@ -39,7 +35,7 @@ def attempt(kernel, layout, data, q, ccd_first, root_first, one_point, sweeps, p
     n = q.shape[0]
     rots, pos, axes = np.empty((n, 9)), np.empty((n, 3)), np.empty((n, 3))
     if polish_steps < 0:
-        used = ccd(kernel, layout, data, q, root_first, tol, budget, STALL_ALONE, rots, pos, axes, e)
+        used = ccd(kernel, layout, data, q, root_first, tol, budget, CCD_STALL_ALONE, rots, pos, axes, e)
         cost, worst = measured(data, e)
         return used, cost, worst
     sweeps = min(sweeps, budget)
@@ -47,13 +43,13 @@ def attempt(kernel, layout, data, q, ccd_first, root_first, one_point, sweeps, p
     cost = worst = 0.0
     carried = False
     if ccd_first and one_point and root_first and sweeps > 0:
-        used, stuck, cost, worst = root_first_sweeps(kernel, layout, data, q, tol, sweeps, STALL, rots, pos,
-                                                     axes, e)
+        used, stuck, cost, worst = root_first_sweeps(kernel, layout, data, q, tol, sweeps, CCD_STALL, rots,
+                                                     pos, axes, e)
         if stuck:
             return used, cost, worst
         carried = True
     elif ccd_first:
-        used = ccd(kernel, layout, data, q, root_first, tol, sweeps, STALL, rots, pos, axes, e)
+        used = ccd(kernel, layout, data, q, root_first, tol, sweeps, CCD_STALL, rots, pos, axes, e)
     if not carried:
         frames(kernel[0], kernel[1], kernel[2], q, rots, pos, axes)
         positions(data[0], data[1], data[2], data[3], rots, pos, e)

@@ -24,8 +24,8 @@ _HERE = Path(__file__).resolve().parent
 #: into the machine code.
 SOURCES: tuple[Path, ...] = (*sorted(_HERE.glob("*.py")),
                              *(_HERE.parent / f"{name}.py" for name in ("angle", "ccd_point", "damped",
-                                                                        "kernel", "orientation", "polish",
-                                                                        "rotation")))
+                                                                        "kernel", "options", "orientation",
+                                                                        "polish", "rotation")))
 #: The numba locators (by the name they have had) given the solver's stamp.
 _LOCATORS = ("UserProvidedCacheLocator", "InTreeCacheLocator", "UserWideCacheLocator")
 
