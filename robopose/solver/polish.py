@@ -22,8 +22,9 @@ column ``√(2w) a``, give the same normal equations and so the same step.
 
 from __future__ import annotations
 
+import functools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from operator import mul
 
 from robopose.solver.damped import DampedSystem
@@ -73,6 +74,26 @@ def pinned_columns(free: Sequence[int], dq: Sequence[float], q: Sequence[float],
     return out
 
 
+def held_step(solve: Callable[[list[int], float], list[float] | None], lam: float, free: list[int],
+              bound: bool, q: Sequence[float], active: Sequence[int], lower: Sequence[float],
+              upper: Sequence[float], wrap_kind: Sequence[int]) -> tuple[list[int], list[float] | None]:
+    """The active set of one damped step: ``solve(free, lam)`` for the columns ``free`` at damping
+    ``lam``, then again without those it pushes on past the limit they sit on
+    (:func:`pinned_columns`) until none does. Returns the columns left free and their step;
+    ``None`` for a singular system or when the limits hold every column (more damping turns the
+    step towards the gradient). With no joint on a limit (``bound`` false) the first step stands."""
+    while True:
+        dq = solve(free, lam)
+        if dq is None or not bound:
+            return free, dq
+        pinned = pinned_columns(free, dq, q, active, lower, upper, wrap_kind)
+        if not pinned:
+            return free, dq
+        free = [f for f in free if f not in pinned]
+        if not free:
+            return free, None
+
+
 def stepped(q: Sequence[float], free: Sequence[int], dq: Sequence[float],
             active: Sequence[int], lower: Sequence[float], upper: Sequence[float],
             wrap_kind: Sequence[int]) -> list[float]:
@@ -88,6 +109,17 @@ def stepped(q: Sequence[float], free: Sequence[int], dq: Sequence[float],
             v = v - TAU if wraps(wrap_kind[j], v, lower[j], upper[j]) else upper[j]
         trial[j] = v
     return trial
+
+
+def _kept_step(systems: dict[tuple[int, ...], DampedSystem], cols: list[list[float]], r: list[float],
+               bound: bool, free: list[int], lam: float) -> list[float] | None:
+    """The damped step of the columns ``free`` at ``lam``, each set's system made once per
+    polish step (``systems``): a retry with more damping reuses the normal matrix."""
+    key = tuple(free)
+    system = systems.get(key)
+    if system is None:
+        system = systems[key] = DampedSystem([cols[f] for f in free] if bound else cols, r)
+    return system.step(lam)
 
 
 def _linear_gain(r: list[float], cols: list[list[float]], free: list[int], dq: list[float]) -> float:
@@ -258,28 +290,14 @@ def polish(kernel: Kernel, problem: Problem, q: list[float], tol: float, max_ste
         scale = scale / len(cols) or 1.0
         if len(r) > 3:
             r, cols = _drop_still_rows(r, cols)
-        bound = [
-            f for f, j in enumerate(active) if q[j] <= lower[j] or q[j] >= upper[j]
-        ]  # joints on a limit, which the active set may have to hold
+        # some joint on a limit, which the active set may have to hold
+        bound = any(q[j] <= lower[j] or q[j] >= upper[j] for j in active)
         accepted = stationary = rejected = False
         systems: dict[tuple[int, ...], DampedSystem] = {}  # this step's, per set of free joints
+        solve = functools.partial(_kept_step, systems, cols, r, bound)
         while mu < 1e6 and not stationary:
-            free = list(range(len(active)))
-            while True:
-                key = tuple(free)
-                system = systems.get(key)
-                if system is None:
-                    system = systems[key] = DampedSystem([cols[f] for f in free] if bound else cols, r)
-                dq = system.step(mu * scale)
-                if dq is None or not bound:
-                    break
-                pinned = pinned_columns(free, dq, q, active, lower, upper, wrap_kind)
-                if not pinned:
-                    break
-                free = [f for f in free if f not in pinned]
-                if not free:  # all held by limits; more damping turns the step towards the gradient
-                    dq = None
-                    break
+            free, dq = held_step(solve, mu * scale, list(range(len(active))), bound, q, active, lower, upper,
+                                 wrap_kind)
             if dq is None:
                 mu *= 10.0
                 continue

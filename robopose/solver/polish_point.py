@@ -11,11 +11,12 @@ when it may be used.
 
 from __future__ import annotations
 
+import functools
 import math
 
 from robopose.solver.damped import damped_step3
 from robopose.solver.kernel import Kernel, Vec3
-from robopose.solver.polish import INITIAL_DAMPING, STATIONARY, pinned_columns, stepped
+from robopose.solver.polish import INITIAL_DAMPING, STATIONARY, held_step, stepped
 from robopose.solver.problem import Problem
 
 
@@ -78,20 +79,9 @@ def polish_point(kernel: Kernel, problem: Problem, q: list[float], tol: float, m
                 bound = True
         scale = scale / count or 1.0
         accepted = stationary = rejected = False
+        solve = functools.partial(_point_step, cols, everything, (rx, ry, rz))
         while mu < 1e6 and not stationary:
-            free = everything
-            while True:
-                dq = damped_step3(cols if free is everything else [cols[f] for f in free], (rx, ry, rz),
-                                  mu * scale)
-                if dq is None or not bound:
-                    break
-                pinned = pinned_columns(free, dq, q, active, lower, upper, wrap_kind)
-                if not pinned:
-                    break
-                free = [f for f in free if f not in pinned]
-                if not free:  # all held by limits; more damping turns the step towards the gradient
-                    dq = None
-                    break
+            free, dq = held_step(solve, mu * scale, everything, bound, q, active, lower, upper, wrap_kind)
             if dq is None:
                 mu *= 10.0
                 continue
@@ -133,3 +123,10 @@ def polish_point(kernel: Kernel, problem: Problem, q: list[float], tol: float, m
         kernel.remember(tuple(q), moved)
         e = [(ex, ey, ez)]
     return cost, worst, steps, e
+
+
+def _point_step(cols: list[Vec3], everything: list[int], r: Vec3, free: list[int],
+                lam: float) -> list[float] | None:
+    """The damped step of the columns ``free`` at ``lam`` (all of ``cols`` when ``free`` is
+    ``everything``)."""
+    return damped_step3(cols if free is everything else [cols[f] for f in free], r, lam)
