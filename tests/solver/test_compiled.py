@@ -412,16 +412,23 @@ def test_every_module_the_compiled_code_imports_is_among_the_cache_s_sources():
 
 def test_warm_up_says_why_it_waits_only_when_loading_is_slow(monkeypatch):
     """A compile after installing takes half a minute: the editor tells its user; a load from
-    the cache is quick and says nothing."""
-    import time
+    the cache is quick and says nothing. Nothing here depends on how fast the machine is: the
+    slow load lasts until the notice comes, and the quick one's timer is cancelled, not outrun."""
+    import threading
 
-    told = []
-    monkeypatch.setattr(compiled, "warm_up", lambda: time.sleep(0.5))
+    told = threading.Event()
+
+    def compiling() -> None:  # until the user has been told
+        assert told.wait(60)
+
+    monkeypatch.setattr(compiled, "warm_up", compiling)
     monkeypatch.setattr(backends, "_loaded", None)
     with solver_backend("compiled"):
-        assert backends.warm_up(lambda: told.append("slow"), after=0.05) is Backend.COMPILED
-    assert told == ["slow"]
-    with solver_backend("compiled"):  # loaded now: quick
-        backends.warm_up(lambda: told.append("again"), after=0.2)
-    time.sleep(0.3)
-    assert told == ["slow"]
+        assert backends.warm_up(told.set, after=0.01) is Backend.COMPILED
+    late = []
+    with solver_backend("compiled"):  # loaded now
+        assert backends.warm_up(lambda: late.append(1), after=30.0) is Backend.COMPILED
+    for timer in [t for t in threading.enumerate() if isinstance(t, threading.Timer)]:
+        timer.join(10)  # a cancelled timer ends at once; one still waiting would not
+        assert not timer.is_alive()
+    assert late == []
